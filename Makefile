@@ -1,0 +1,52 @@
+# Two commands on a fresh Debian/Ubuntu machine: `make run` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+# System packages the GL tests need: Mesa's EGL/GL (llvmpipe where there is
+# no GPU), Xvfb for the real-window tests, xdotool to drive that window.
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool
+
+.PHONY: venv run test system-deps lint goldens character bench clean
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+# apt-get only when something is missing and we are root; otherwise say what is missing.
+system-deps:
+	@missing=""; \
+	for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    echo "installing:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else \
+	    echo "warning: missing system packages:$$missing (run as root or: sudo apt-get install$$missing)"; \
+	  fi; \
+	fi
+
+run: venv
+	$(VENV)/bin/viewer
+
+test: venv system-deps
+	$(PY) -m pytest -q
+
+lint: venv
+	$(VENV)/bin/ruff check viewer tests tools
+
+# Regenerate the golden screenshots after an intended change of the renderer.
+goldens: venv
+	$(PY) -m pytest -q tests/render/test_goldens.py --update-goldens
+
+# Rebuild the bundled character (assets/skater.glb) from its script.
+character: venv
+	$(PY) tools/build_character.py assets/skater.glb
+
+clean:
+	rm -rf $(VENV) build dist *.egg-info tests/_failures

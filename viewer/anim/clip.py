@@ -1,0 +1,146 @@
+"""Animation clips as packed, read-only key arrays.
+
+All channels that share a path (translation / rotation / scale) and an
+interpolation are packed into one ``Track``: their key times and values are
+concatenated with per-channel offsets, so sampling every channel of a clip at
+N times is a handful of numpy calls, never a loop over joints.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+PATHS = ("translation", "rotation", "scale")
+INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
+WIDTH = {"translation": 3, "rotation": 4, "scale": 3}
+
+
+def _ro(a, dtype=None) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=dtype)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One animated property of one joint, as read from a file.
+
+    ``values`` is (K, D) for STEP / LINEAR and (K, 3, D) for CUBICSPLINE
+    (in-tangent, value, out-tangent per key, as glTF stores them).
+    """
+
+    target: int
+    path: str
+    interpolation: str
+    times: np.ndarray
+    values: np.ndarray
+
+
+@dataclass(frozen=True)
+class Track:
+    path: str
+    interpolation: str
+    targets: np.ndarray  # (C,) int32 joint indices
+    offsets: np.ndarray  # (C+1,) int64 into times / values
+    times: np.ndarray  # (M,) float64, strictly increasing within a channel
+    values: np.ndarray  # (M, D) or (M, 3, D) for CUBICSPLINE
+    # Derived for sampling: keys shifted so that one searchsorted serves all channels.
+    search: np.ndarray = field(init=False, repr=False)
+    channel_base: np.ndarray = field(init=False, repr=False)
+    first: np.ndarray = field(init=False, repr=False)
+    last: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        counts = np.diff(self.offsets)
+        channel = np.repeat(np.arange(len(self.targets)), counts)
+        tmin = float(self.times.min()) if len(self.times) else 0.0
+        tmax = float(self.times.max()) if len(self.times) else 0.0
+        stride = (tmax - tmin) + 1.0
+        base = np.arange(len(self.targets)) * stride - tmin
+        set_ = object.__setattr__
+        set_(self, "channel_base", _ro(base, np.float64))
+        set_(self, "search", _ro(self.times + base[channel], np.float64))
+        set_(self, "first", _ro(self.times[self.offsets[:-1]], np.float64))
+        set_(self, "last", _ro(self.times[self.offsets[1:] - 1], np.float64))
+
+    @property
+    def starts(self) -> np.ndarray:
+        return self.offsets[:-1]
+
+    @property
+    def ends(self) -> np.ndarray:
+        return self.offsets[1:]
+
+
+@dataclass(frozen=True)
+class MorphChannel:
+    """A morph-target ``weights`` channel, kept for the renderer (not yet applied)."""
+
+    target: int
+    interpolation: str
+    times: np.ndarray
+    values: np.ndarray  # (K, W) or (K, 3, W)
+
+
+@dataclass(frozen=True)
+class Clip:
+    name: str
+    duration: float  # the largest key time: playback runs over [0, duration]
+    tracks: tuple[Track, ...]
+    morph_channels: tuple[MorphChannel, ...] = ()
+    start: float = 0.0  # the smallest key time
+
+    @property
+    def channel_count(self) -> int:
+        return sum(len(t.targets) for t in self.tracks) + len(self.morph_channels)
+
+    @property
+    def interpolations(self) -> tuple[str, ...]:
+        found = {t.interpolation for t in self.tracks} | {m.interpolation for m in self.morph_channels}
+        return tuple(i for i in INTERPOLATIONS if i in found)
+
+    @property
+    def key_times(self) -> np.ndarray:
+        """Every distinct key time of the clip, sorted (for timeline ticks and stepping)."""
+        parts = [t.times for t in self.tracks] + [m.times for m in self.morph_channels]
+        return np.unique(np.concatenate(parts)) if parts else np.zeros(0)
+
+    def animated_joints(self) -> np.ndarray:
+        parts = [t.targets for t in self.tracks]
+        return np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int32)
+
+
+def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChannel] = ()) -> Clip:
+    """Pack channels into tracks grouped by (path, interpolation)."""
+    channels = list(channels)
+    morph = tuple(morph)
+    tracks = []
+    for path in PATHS:
+        for interp in INTERPOLATIONS:
+            group = [c for c in channels if c.path == path and c.interpolation == interp]
+            if not group:
+                continue
+            counts = [len(c.times) for c in group]
+            offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+            times = np.concatenate([np.asarray(c.times, np.float64) for c in group])
+            values = np.concatenate([np.asarray(c.values, np.float64) for c in group])
+            if path == "rotation" and interp != "CUBICSPLINE":
+                # Some files store keys slightly off unit length.
+                values = values / np.linalg.norm(values, axis=-1, keepdims=True)
+            tracks.append(
+                Track(
+                    path=path,
+                    interpolation=interp,
+                    targets=_ro([c.target for c in group], np.int32),
+                    offsets=_ro(offsets),
+                    times=_ro(times),
+                    values=_ro(values),
+                )
+            )
+    all_times = [c.times for c in channels] + [m.times for m in morph]
+    duration = max((float(np.max(t)) for t in all_times if len(t)), default=0.0)
+    start = min((float(np.min(t)) for t in all_times if len(t)), default=0.0)
+    return Clip(name=name, duration=duration, tracks=tuple(tracks), morph_channels=morph, start=start)

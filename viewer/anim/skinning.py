@@ -1,0 +1,59 @@
+"""Bone palettes and the CPU skinning reference that the GPU shader must match."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def palette(world: np.ndarray, joints: np.ndarray, inverse_bind: np.ndarray) -> np.ndarray:
+    """Skinning matrices (..., K, 4, 4) float32: world[joints] @ inverse_bind, contiguous for upload."""
+    m = world[..., joints, :, :] @ inverse_bind
+    return np.ascontiguousarray(m, dtype=np.float32)
+
+
+def limit_influences(joints: np.ndarray, weights: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Keep the k largest of 4 weights per vertex, renormalised (rigid skinning at k = 1)."""
+    if not 1 <= k <= 4:
+        raise ValueError(f"influence limit {k}: expected 1 to 4")
+    order = np.argsort(-weights, axis=-1, kind="stable")
+    w = np.take_along_axis(weights, order, -1).copy()
+    j = np.take_along_axis(joints, order, -1).copy()
+    w[..., k:] = 0.0
+    total = w.sum(-1, keepdims=True)
+    w = np.where(total > 0, w / np.where(total > 0, total, 1.0), w)
+    return j, w
+
+
+def blend_matrices(palette: np.ndarray, joints: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Per-vertex blended skinning matrices (..., V, 4, 4) = sum_i w_i * palette[j_i]."""
+    pal = np.asarray(palette, dtype=np.float64)
+    gathered = pal[..., joints, :, :]  # (..., V, 4, 4, 4)
+    return np.einsum("...vi,...vijk->...vjk", np.asarray(weights, np.float64), gathered)
+
+
+def cpu_skin(positions: np.ndarray, joints: np.ndarray, weights: np.ndarray, palette: np.ndarray,
+             normals: np.ndarray | None = None):
+    """Linear blend skinning: positions (V,3), joints (V,4) int, weights (V,4), palette (...,K,4,4).
+
+    Returns skinned positions (..., V, 3) and, if given, normals (..., V, 3)
+    transformed by the cofactor of the blended matrix (correct under
+    non-uniform scale) and normalised.
+    """
+    m = blend_matrices(palette, joints, weights)
+    p = np.einsum("...vij,vj->...vi", m[..., :3, :3], np.asarray(positions, np.float64)) + m[..., :3, 3]
+    if normals is None:
+        return p, None
+    basis = m[..., :3, :3]
+    n = np.einsum("...vij,vj->...vi", cofactor3(basis), np.asarray(normals, np.float64))
+    n *= np.where(np.linalg.det(basis) < 0, -1.0, 1.0)[..., None]  # mirrored: keep facing out
+    length = np.linalg.norm(n, axis=-1, keepdims=True)
+    n = np.where(length > 1e-20, n / np.where(length > 1e-20, length, 1.0), 0.0)
+    return p, n
+
+
+def cofactor3(a: np.ndarray) -> np.ndarray:
+    """Cofactor matrices (det * inverse transpose) of (..., 3, 3): the normal matrix without a divide."""
+    c0 = np.cross(a[..., :, 1], a[..., :, 2])
+    c1 = np.cross(a[..., :, 2], a[..., :, 0])
+    c2 = np.cross(a[..., :, 0], a[..., :, 1])
+    return np.stack([c0, c1, c2], axis=-1)

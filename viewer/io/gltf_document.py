@@ -1,0 +1,180 @@
+"""Reading a glTF 2.0 file into its JSON document (pygltflib) and its raw buffers.
+
+Everything that can lie is checked here before anything is allocated: the GLB
+header and chunk lengths against the file size, buffer byteLength against the
+bytes really there, and every URI against the model's own folder.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import json
+import struct
+import urllib.parse
+from dataclasses import dataclass
+from pathlib import Path
+
+from pygltflib import GLTF2
+
+from ..errors import ModelError
+
+GLB_MAGIC = b"glTF"
+CHUNK_JSON = 0x4E4F534A
+CHUNK_BIN = 0x004E4942
+MAX_FILE_BYTES = 2 << 30  # refuse anything larger than 2 GiB up front
+
+
+@dataclass
+class Document:
+    path: Path
+    gltf: GLTF2
+    buffers: list[bytes]
+    is_glb: bool
+
+
+def read_document(path: str | Path) -> Document:
+    path = Path(path)
+    data = _read_file(path, path)
+    is_glb = data[:4] == GLB_MAGIC
+    if is_glb:
+        text, blob = _split_glb(path, data)
+    else:
+        if path.suffix.lower() == ".glb":
+            raise ModelError(path, "not a GLB file (missing 'glTF' magic)")
+        blob = None
+        try:
+            text = data.decode("utf-8-sig")
+        except UnicodeDecodeError as e:
+            raise ModelError(path, f"not UTF-8 JSON text ({e.reason} at byte {e.start})") from None
+    gltf = _parse_json(path, text)
+    buffers = [_load_buffer(path, gltf, i, blob) for i in range(len(gltf.buffers or []))]
+    return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb)
+
+
+def _read_file(path: Path, model: Path) -> bytes:
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise ModelError(model, f"no such file: {path}") from None
+    except OSError as e:
+        raise ModelError(model, f"cannot read {path}: {e.strerror}") from None
+    if path.is_dir():
+        raise ModelError(model, f"{path} is a directory, not a file")
+    if size > MAX_FILE_BYTES:
+        raise ModelError(model, f"{path.name} is {size} bytes, larger than the {MAX_FILE_BYTES} limit")
+    try:
+        return path.read_bytes()
+    except OSError as e:
+        raise ModelError(model, f"cannot read {path}: {e.strerror}") from None
+
+
+def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
+    if len(data) < 20:
+        raise ModelError(path, f"truncated GLB: {len(data)} bytes, shorter than a header and one chunk")
+    _, version, length = struct.unpack_from("<4sII", data, 0)
+    if version != 2:
+        raise ModelError(path, f"GLB version {version} is not supported (only glTF 2.0)")
+    if length > len(data):
+        raise ModelError(path, f"truncated GLB: header says {length} bytes, file has {len(data)}")
+    text, blob, offset, n = None, None, 12, 0
+    while offset < length:
+        if offset + 8 > length:
+            raise ModelError(path, f"truncated GLB: chunk {n} header at byte {offset} runs past the end")
+        chunk_len, chunk_type = struct.unpack_from("<II", data, offset)
+        start = offset + 8
+        if start + chunk_len > length:
+            raise ModelError(
+                path, f"truncated GLB: chunk {n} needs {chunk_len} bytes at {start}, file has {length}"
+            )
+        chunk = data[start:start + chunk_len]
+        if n == 0 and chunk_type != CHUNK_JSON:
+            raise ModelError(path, "GLB: the first chunk is not JSON")
+        if chunk_type == CHUNK_JSON and text is None:
+            try:
+                text = chunk.decode("utf-8")
+            except UnicodeDecodeError as e:
+                raise ModelError(path, f"GLB JSON chunk is not UTF-8 ({e.reason})") from None
+        elif chunk_type == CHUNK_BIN and blob is None:
+            blob = chunk
+        offset = start + ((chunk_len + 3) & ~3)
+        n += 1
+    if text is None:
+        raise ModelError(path, "GLB has no JSON chunk")
+    return text, blob
+
+
+def _parse_json(path: Path, text: str) -> GLTF2:
+    try:
+        obj = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ModelError(path, f"invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
+    except RecursionError:
+        raise ModelError(path, "invalid JSON: nested too deeply") from None
+    if not isinstance(obj, dict):
+        raise ModelError(path, "invalid glTF: the JSON document is not an object")
+    version = str((obj.get("asset") or {}).get("version", ""))
+    if not version.startswith("2"):
+        raise ModelError(path, f"glTF asset version {version or '(missing)'} is not supported (only 2.x)")
+    for key in ("nodes", "meshes", "accessors", "bufferViews", "buffers", "skins", "animations",
+                "scenes", "materials", "textures", "images"):
+        if key in obj and not isinstance(obj[key], list):
+            raise ModelError(path, f"invalid glTF: '{key}' is not an array")
+    try:
+        return GLTF2.from_json(text, infer_missing=True)
+    except Exception as e:  # pygltflib reports schema trouble with assorted exception types
+        raise ModelError(path, f"invalid glTF document: {type(e).__name__}: {e}") from None
+
+
+def resolve_uri(model: Path, uri: str, what: str) -> Path:
+    """A relative URI resolved inside the model's folder; anything escaping it is refused."""
+    rel = urllib.parse.unquote(uri)
+    if "://" in rel or rel.startswith("/") or Path(rel).is_absolute():
+        raise ModelError(model, f"{what} URI {uri!r} is not a relative path")
+    folder = model.resolve().parent
+    target = (folder / rel).resolve()
+    if not target.is_relative_to(folder):
+        raise ModelError(model, f"{what} URI {uri!r} points outside the model's folder")
+    return target
+
+
+def read_uri(model: Path, gltf: GLTF2, uri: str, what: str) -> bytes:
+    """Bytes of a data: URI or of a file next to the model."""
+    if uri.startswith("data:"):
+        if ";base64," not in uri[:200]:
+            raise ModelError(model, f"{what} data URI is not base64")
+        # Not pygltflib's decode_data_uri: it only knows the application/octet-stream
+        # header, and glTF also allows application/gltf-buffer and image types.
+        try:
+            return _decode_base64(uri)
+        except ValueError as e:
+            raise ModelError(model, f"{what} data URI is not valid base64 ({e})") from None
+    target = resolve_uri(model, uri, what)
+    return _read_file(target, model)
+
+
+def _decode_base64(uri: str) -> bytes:
+    payload = uri.split(",", 1)[1]
+    try:
+        return base64.b64decode(payload, validate=False)
+    except binascii.Error as e:
+        raise ValueError(str(e)) from None
+
+
+def _load_buffer(model: Path, gltf: GLTF2, index: int, blob: bytes | None) -> bytes:
+    buf = gltf.buffers[index]
+    length = buf.byteLength
+    if not isinstance(length, int) or isinstance(length, bool) or length < 0:
+        raise ModelError(model, f"buffer {index} has no valid byteLength ({length!r})")
+    if buf.uri is None:
+        if blob is None:
+            raise ModelError(model, f"buffer {index} has no uri and the file has no GLB binary chunk")
+        data = blob
+        source = "the GLB binary chunk"
+    else:
+        data = read_uri(model, gltf, buf.uri, f"buffer {index}")
+        source = "its data" if buf.uri.startswith("data:") else repr(buf.uri)
+    if len(data) < length:
+        raise ModelError(model, f"buffer {index} is truncated: byteLength {length}, "
+                                f"{source} has {len(data)} bytes")
+    return data[:length]

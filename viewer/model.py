@@ -1,0 +1,53 @@
+"""The runtime model every reader produces: skeleton, skins, meshes, materials and clips."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .anim.clip import Clip
+from .anim.mesh import Skin, SkinnedMesh
+from .anim.skeleton import Skeleton
+
+
+@dataclass(frozen=True)
+class Material:
+    name: str = ""
+    base_color_factor: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    base_color_texture: np.ndarray | None = None  # (H, W, 4) uint8 RGBA, first row at the top
+    double_sided: bool = False
+
+
+@dataclass
+class Model:
+    path: Path
+    format: str  # "gltf", "glb", "x"
+    skeleton: Skeleton
+    skins: list[Skin]
+    meshes: list[SkinnedMesh]
+    materials: list[Material]
+    clips: list[Clip]
+    warnings: list[str] = field(default_factory=list)
+    # Facts about the source file for `viewer info` (scenes, node count, influence stats...).
+    source: dict = field(default_factory=dict)
+
+    def clip_index(self, key: str | int | None) -> int | None:
+        """Resolve ``--clip`` (name, index or 'none'); None means the rest pose."""
+        if key is None or key == "none":
+            return None
+        if isinstance(key, int) or (isinstance(key, str) and key.lstrip("-").isdigit()):
+            i = int(key)
+            if not 0 <= i < len(self.clips):
+                raise KeyError(f"clip index {i} out of range (the model has {len(self.clips)} clips)")
+            return i
+        for i, c in enumerate(self.clips):
+            if c.name == key:
+                return i
+        names = ", ".join(repr(c.name) for c in self.clips) or "none"
+        raise KeyError(f"no clip named {key!r} (clips: {names})")
+
+    def clip(self, key: str | int | None) -> Clip | None:
+        i = self.clip_index(key)
+        return None if i is None else self.clips[i]
