@@ -167,7 +167,7 @@ class Reference:
         """World positions of every skinned primitive, by node then primitive order."""
         anim = self.sample(anim_index, time)
         result = []
-        for ni, node in enumerate(self.nodes):
+        for node in self.nodes:
             if "mesh" not in node or "skin" not in node:
                 continue
             skin = self.j["skins"][node["skin"]]
