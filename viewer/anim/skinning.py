@@ -57,3 +57,45 @@ def cofactor3(a: np.ndarray) -> np.ndarray:
     c1 = np.cross(a[..., :, 2], a[..., :, 0])
     c2 = np.cross(a[..., :, 0], a[..., :, 1])
     return np.stack([c0, c1, c2], axis=-1)
+
+
+def dual_quaternions(palette: np.ndarray) -> np.ndarray:
+    """Per-joint (real, dual, scale) rows (..., K, 3, 4) float32 for dual-quaternion skinning.
+
+    Each palette matrix is split as T @ R @ S: R and T become a unit dual
+    quaternion (real = r, dual = 0.5 * (t, 0) * r), S is kept apart and blended
+    linearly, so uniformly scaled rigs still skin correctly.
+    """
+    from . import quat
+    from .transform import decompose
+
+    t, r, s = decompose(np.asarray(palette, np.float64))
+    t4 = np.concatenate([t, np.zeros(t.shape[:-1] + (1,))], axis=-1)
+    dual = 0.5 * quat.multiply(t4, r)
+    s4 = np.concatenate([s, np.zeros(s.shape[:-1] + (1,))], axis=-1)
+    return np.ascontiguousarray(np.stack([r, dual, s4], axis=-2), dtype=np.float32)
+
+
+def cpu_skin_dqs(positions, joints, weights, dq, normals=None):
+    """Dual-quaternion skinning reference, the same arithmetic as the DQS vertex shader."""
+    from . import quat
+
+    dq = np.asarray(dq, np.float64)
+    g = dq[..., joints, :, :]  # (..., V, 4, 3, 4)
+    w = np.asarray(weights, np.float64)
+    first = g[..., 0:1, 0, :]
+    sign = np.where(np.sum(g[..., 0, :] * first, axis=-1) < 0, -1.0, 1.0)
+    ws = w * sign
+    real = np.einsum("...vi,...vij->...vj", ws, g[..., 0, :])
+    dual = np.einsum("...vi,...vij->...vj", ws, g[..., 1, :])
+    scale = np.einsum("...vi,...vij->...vj", w, g[..., 2, :])[..., :3]
+    length = np.linalg.norm(real, axis=-1, keepdims=True)
+    real, dual = real / length, dual / length
+    p = np.asarray(positions, np.float64) * scale
+    rv, rw = real[..., :3], real[..., 3:]
+    t = 2.0 * (rw * dual[..., :3] - dual[..., 3:] * rv + np.cross(rv, dual[..., :3]))
+    out = quat.rotate(real, p) + t
+    if normals is None:
+        return out, None
+    n = quat.rotate(real, np.asarray(normals, np.float64) / scale)
+    return out, n / np.linalg.norm(n, axis=-1, keepdims=True)

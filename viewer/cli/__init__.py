@@ -15,6 +15,7 @@ from ..errors import ModelError
 COMMANDS = {
     "info": "viewer.cli.info",
     "pose": "viewer.cli.pose",
+    "shot": "viewer.cli.shot",
 }
 
 

@@ -31,7 +31,11 @@ INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
 
 def load_gltf(path: str | Path) -> Model:
     doc = read_document(path)
-    return _Builder(doc).build()
+    try:
+        return _Builder(doc).build()
+    except (TypeError, AttributeError, KeyError, IndexError, ValueError) as e:
+        # A member of the wrong JSON type somewhere the checks above do not look.
+        raise ModelError(doc.path, f"malformed glTF document ({type(e).__name__}: {e})") from None
 
 
 def _matrix_from_list(values) -> np.ndarray:

@@ -3,6 +3,11 @@
 Everything that can lie is checked here before anything is allocated: the GLB
 header and chunk lengths against the file size, buffer byteLength against the
 bytes really there, and every URI against the model's own folder.
+
+The JSON is read into ``JsonObject``s (attribute access with the glTF property
+names, None when absent) rather than pygltflib's dataclasses: decoding those
+through dataclasses_json costs 0.2 s on CesiumMan, a third of a whole
+``viewer shot``. pygltflib stays the writer (viewer.io.gltf_writer).
 """
 
 from __future__ import annotations
@@ -15,8 +20,6 @@ import urllib.parse
 from dataclasses import dataclass
 from pathlib import Path
 
-from pygltflib import GLTF2
-
 from ..errors import ModelError
 
 GLB_MAGIC = b"glTF"
@@ -25,10 +28,38 @@ CHUNK_BIN = 0x004E4942
 MAX_FILE_BYTES = 2 << 30  # refuse anything larger than 2 GiB up front
 
 
+class JsonObject:
+    """A JSON object whose members read as attributes; absent members read as None.
+
+    Not a dict subclass, so members such as a sparse accessor's ``values`` never
+    collide with dict methods.
+    """
+
+    __slots__ = ("_members",)
+
+    def __init__(self, members: dict):
+        self._members = members
+
+    def __getattr__(self, name):
+        try:
+            return object.__getattribute__(self, "_members").get(name)
+        except AttributeError:  # during copy/pickle, before _members exists
+            raise AttributeError(name) from None
+
+    def get(self, name, default=None):
+        return self._members.get(name, default)
+
+    def __contains__(self, name) -> bool:
+        return name in self._members
+
+    def __getitem__(self, name):
+        return self._members[name]
+
+
 @dataclass
 class Document:
     path: Path
-    gltf: GLTF2
+    gltf: JsonObject
     buffers: list[bytes]
     is_glb: bool
 
@@ -104,26 +135,27 @@ def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
     return text, blob
 
 
-def _parse_json(path: Path, text: str) -> GLTF2:
+def _parse_json(path: Path, text: str) -> JsonObject:
     try:
-        obj = json.loads(text)
+        obj = json.loads(text, object_hook=JsonObject)
     except json.JSONDecodeError as e:
         raise ModelError(path, f"invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
     except RecursionError:
         raise ModelError(path, "invalid JSON: nested too deeply") from None
-    if not isinstance(obj, dict):
+    if not isinstance(obj, JsonObject):
         raise ModelError(path, "invalid glTF: the JSON document is not an object")
-    version = str((obj.get("asset") or {}).get("version", ""))
+    asset = obj.asset
+    version = str(asset.version or "") if isinstance(asset, JsonObject) else ""
     if not version.startswith("2"):
         raise ModelError(path, f"glTF asset version {version or '(missing)'} is not supported (only 2.x)")
     for key in ("nodes", "meshes", "accessors", "bufferViews", "buffers", "skins", "animations",
                 "scenes", "materials", "textures", "images"):
         if key in obj and not isinstance(obj[key], list):
             raise ModelError(path, f"invalid glTF: '{key}' is not an array")
-    try:
-        return GLTF2.from_json(text, infer_missing=True)
-    except Exception as e:  # pygltflib reports schema trouble with assorted exception types
-        raise ModelError(path, f"invalid glTF document: {type(e).__name__}: {e}") from None
+        for i, item in enumerate(obj.get(key) or []):
+            if not isinstance(item, JsonObject):
+                raise ModelError(path, f"invalid glTF: {key}[{i}] is not an object")
+    return obj
 
 
 def resolve_uri(model: Path, uri: str, what: str) -> Path:
@@ -138,13 +170,13 @@ def resolve_uri(model: Path, uri: str, what: str) -> Path:
     return target
 
 
-def read_uri(model: Path, gltf: GLTF2, uri: str, what: str) -> bytes:
+def read_uri(model: Path, gltf: JsonObject, uri: str, what: str) -> bytes:
     """Bytes of a data: URI or of a file next to the model."""
     if uri.startswith("data:"):
         if ";base64," not in uri[:200]:
             raise ModelError(model, f"{what} data URI is not base64")
-        # Not pygltflib's decode_data_uri: it only knows the application/octet-stream
-        # header, and glTF also allows application/gltf-buffer and image types.
+        # base64 after the first comma: glTF allows application/octet-stream,
+        # application/gltf-buffer and image media types.
         try:
             return _decode_base64(uri)
         except ValueError as e:
@@ -161,7 +193,7 @@ def _decode_base64(uri: str) -> bytes:
         raise ValueError(str(e)) from None
 
 
-def _load_buffer(model: Path, gltf: GLTF2, index: int, blob: bytes | None) -> bytes:
+def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) -> bytes:
     buf = gltf.buffers[index]
     length = buf.byteLength
     if not isinstance(length, int) or isinstance(length, bool) or length < 0:

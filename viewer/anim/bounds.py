@@ -1,0 +1,40 @@
+"""Bounds of a model over a clip, for framing the camera and placing the ground."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .pose import evaluate
+from .skinning import cpu_skin
+from .transform import transform_points
+
+MAX_POINTS_PER_MESH = 2000
+
+
+def animated_bounds(model, clip, samples: int = 12, mode: str = "auto") -> tuple[np.ndarray, np.ndarray]:
+    """(min, max) of every drawn vertex over ``samples`` evenly spaced times of ``clip``.
+
+    Vertices are subsampled on large meshes; the poses are one batched evaluation.
+    """
+    if clip is None or clip.duration <= clip.start:
+        times = np.array([0.0 if clip is None else clip.start])
+    else:
+        times = np.linspace(clip.start, clip.duration, samples)
+    pose = evaluate(model.skeleton, model.skins, clip, times, mode)
+    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    for mesh in model.meshes:
+        if not mesh.in_scene:
+            continue
+        for prim in mesh.primitives:
+            step = max(1, prim.vertex_count // MAX_POINTS_PER_MESH)
+            pos = prim.positions[::step]
+            if mesh.skin is not None and prim.skinned:
+                p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin])
+            else:
+                p = transform_points(pose.world[:, mesh.node, None], pos[None])
+            lo = np.minimum(lo, p.reshape(-1, 3).min(0))
+            hi = np.maximum(hi, p.reshape(-1, 3).max(0))
+    if not np.all(np.isfinite(lo)):  # nothing drawn: frame the joints instead
+        pts = pose.world[..., :3, 3].reshape(-1, 3)
+        lo, hi = pts.min(0), pts.max(0)
+    return lo, hi

@@ -1,0 +1,84 @@
+"""Primitives and textures uploaded once; per frame only palettes and uniforms change."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ..anim.mesh import Primitive
+
+ATTRS = ("in_position", "in_normal", "in_uv", "in_color", "in_joints", "in_weights")
+
+
+@dataclass
+class GpuPrimitive:
+    vbo: moderngl.Buffer
+    ibo: moderngl.Buffer
+    index_count: int
+    vertex_count: int
+    material: int | None
+    vaos: dict  # program id -> VertexArray
+    # CPU-side data kept for --cpu-skinning re-uploads
+    source: Primitive
+
+    def vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
+        key = program.glo
+        vao = self.vaos.get(key)
+        if vao is None:
+            names = [a for a in ATTRS if a in program]
+            fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f", "in_color": "4f",
+                   "in_joints": "4i", "in_weights": "4f"}
+            layout = " ".join(fmt[a] if a in names else _skip(fmt[a]) for a in ATTRS)
+            vao = ctx.vertex_array(program, [(self.vbo, layout, *names)], index_buffer=self.ibo,
+                                   index_element_size=4)
+            self.vaos[key] = vao
+        return vao
+
+    def release(self):
+        for v in self.vaos.values():
+            v.release()
+        self.vbo.release()
+        self.ibo.release()
+
+
+def _skip(fmt: str) -> str:
+    n = int(fmt[0])
+    return f"{4 * n}x"
+
+
+def interleave(prim: Primitive, positions=None, normals=None) -> np.ndarray:
+    """One interleaved float32/int32 record per vertex (defaults where the file has none)."""
+    v = prim.vertex_count
+    rec = np.zeros(v, dtype=[("p", "<f4", 3), ("n", "<f4", 3), ("uv", "<f4", 2), ("c", "<f4", 4),
+                             ("j", "<i4", 4), ("w", "<f4", 4)])
+    rec["p"] = prim.positions if positions is None else positions
+    rec["n"] = prim.normals if normals is None else normals
+    if prim.texcoords is not None:
+        rec["uv"] = prim.texcoords
+    rec["c"] = 1.0 if prim.colors is None else prim.colors
+    if prim.joints is not None:
+        rec["j"] = prim.joints
+        rec["w"] = prim.weights
+    else:
+        rec["w"] = (1.0, 0.0, 0.0, 0.0)
+    return rec
+
+
+def upload_primitive(ctx: moderngl.Context, prim: Primitive, dynamic: bool = False) -> GpuPrimitive:
+    vbo = ctx.buffer(interleave(prim).tobytes(), dynamic=dynamic)
+    ibo = ctx.buffer(np.ascontiguousarray(prim.indices, np.uint32).tobytes())
+    return GpuPrimitive(vbo=vbo, ibo=ibo, index_count=len(prim.indices), vertex_count=prim.vertex_count,
+                        material=prim.material, vaos={}, source=prim)
+
+
+def upload_texture(ctx: moderngl.Context, image: np.ndarray) -> moderngl.Texture:
+    h, w = image.shape[:2]
+    # GL's first row is the bottom, glTF UV (0,0) is the image's top-left: upload as is and
+    # the v coordinate lands on the right row without flipping.
+    tex = ctx.texture((w, h), 4, np.ascontiguousarray(image, np.uint8).tobytes())
+    tex.build_mipmaps()
+    tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+    tex.repeat_x = tex.repeat_y = True
+    return tex

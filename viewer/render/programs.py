@@ -1,0 +1,42 @@
+"""Shader programs built from shaders/ with compile-time defines, cached per variant."""
+
+from __future__ import annotations
+
+import moderngl
+
+from .. import resources
+
+
+def _with_defines(source: str, defines: dict[str, object]) -> str:
+    head, _, body = source.partition("\n")  # keep #version first
+    lines = [f"#define {k} {'' if v is True else v}".rstrip() for k, v in defines.items()]
+    return "\n".join([head, *lines, body])
+
+
+class Programs:
+    def __init__(self, ctx: moderngl.Context):
+        self.ctx = ctx
+        self._cache: dict[tuple, moderngl.Program] = {}
+
+    def get(self, vert: str, frag: str | None, defines: dict | None = None,
+            varyings: tuple[str, ...] = ()) -> moderngl.Program:
+        defines = defines or {}
+        key = (vert, frag, tuple(sorted(defines.items())), varyings)
+        prog = self._cache.get(key)
+        if prog is None:
+            vs = _with_defines(resources.shader_source(vert), defines)
+            fs = None if frag is None else _with_defines(resources.shader_source(frag), defines)
+            prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs,
+                                    varyings=list(varyings) or ())
+            self._cache[key] = prog
+        return prog
+
+    def skinned(self, palette_defines: dict, skinning: str, capture: bool = False) -> moderngl.Program:
+        defines = dict(palette_defines)
+        defines["SKIN_DQS" if skinning == "dqs" else "SKIN_LBS"] = True
+        if capture:
+            return self.get("skinned.vert", None, defines, varyings=("v_world",))
+        return self.get("skinned.vert", "lit.frag", defines)
+
+    def lines(self) -> moderngl.Program:
+        return self.get("lines.vert", "lines.frag")

@@ -1,0 +1,215 @@
+"""Drawing a posed model: palettes to the GPU, the skinning shader blends the vertices.
+
+Per frame the CPU work is one palette upload per skin (a single buffer write
+of the whole (K, rows, 4) array) plus a few uniforms per primitive; nothing
+runs per joint in Python.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from ..anim.pose import Pose
+from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
+from .camera import OrbitCamera
+from .gpu_mesh import GpuPrimitive, interleave, upload_primitive, upload_texture
+from .overlays import LineBatch, bone_lines, bone_pairs, grid_lines
+from .palette import PaletteStore, choose_storage, lbs_rows, ubo_capacity
+from .programs import Programs
+
+SKY = (0.36, 0.39, 0.46)
+GROUND = (0.13, 0.12, 0.11)
+
+
+@dataclass
+class RenderOptions:
+    skinning: str = "lbs"  # "lbs" | "dqs"
+    max_influences: int = 4
+    cpu_skinning: bool = False
+    skeleton: bool = False
+    grid: bool = True
+    background: tuple[float, float, float] = (0.15, 0.16, 0.19)
+
+
+def _set(prog: moderngl.Program, name: str, value):
+    if name in prog:
+        prog[name].value = value
+
+
+def _set_matrix(prog: moderngl.Program, name: str, m: np.ndarray):
+    if name in prog:
+        prog[name].write(np.ascontiguousarray(np.asarray(m).T, np.float32))
+
+
+class ModelRenderer:
+    def __init__(self, ctx: moderngl.Context, model, palette: str = "auto",
+                 programs: Programs | None = None):
+        self.ctx, self.model = ctx, model
+        self.programs = programs or Programs(ctx)
+        max_joints = max((len(s.joints) for s in model.skins), default=1)
+        self.storage = choose_storage(ctx, max_joints, palette)
+        capacity = ubo_capacity(max_joints)
+        self.palettes = [PaletteStore(ctx, len(s.joints), self.storage, capacity) for s in model.skins]
+        self._static_palette = PaletteStore(ctx, 1, self.storage, capacity)
+        self.meshes: list[tuple[object, list[GpuPrimitive]]] = [
+            (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
+            for m in model.meshes if m.in_scene
+        ]
+        self.textures = [None if m.base_color_texture is None else upload_texture(ctx, m.base_color_texture)
+                         for m in model.materials]
+        lines = self.programs.lines()
+        self.grid = LineBatch(ctx, lines, 512)
+        self.bones = LineBatch(ctx, lines, 256)
+        skel = model.skeleton
+        joints = np.unique(np.concatenate([s.joints for s in model.skins])) if model.skins \
+            else np.arange(skel.joint_count)
+        self.bone_pairs = bone_pairs(skel.parents, joints)
+        self._grid_key = None
+        self._cpu_dirty = False
+
+    # -- per frame ------------------------------------------------------------------
+
+    def palette_defines(self, skinning: str) -> dict:
+        store = self.palettes[0] if self.palettes else self._static_palette
+        return store.defines(skinning)
+
+    def program(self, skinning: str, capture: bool = False) -> moderngl.Program:
+        return self.programs.skinned(self.palette_defines(skinning), skinning, capture)
+
+    def upload_palettes(self, pose: Pose, skinning: str, index: int = 0):
+        for store, pal in zip(self.palettes, pose.palettes, strict=True):
+            store.upload(dual_quaternions(pal[index]) if skinning == "dqs" else lbs_rows(pal[index]))
+
+    def draw(self, pose: Pose, camera: OrbitCamera, aspect: float, options: RenderOptions,
+             ground: tuple[np.ndarray, np.ndarray] | None = None, index: int = 0):
+        """Draw batch entry ``index`` of ``pose`` into the bound framebuffer."""
+        ctx = self.ctx
+        ctx.clear(*options.background, 1.0)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        view_proj = camera.view_projection(aspect)
+        if options.grid and ground is not None:
+            self._draw_grid(view_proj, *ground)
+        skinning = options.skinning
+        prog = self.program(skinning)
+        if options.cpu_skinning:
+            self._cpu_skin_into_buffers(pose, options, index)
+        else:
+            self.upload_palettes(pose, skinning, index)
+            if self._cpu_dirty:  # restore the bind-pose vertices after a CPU-skinned frame
+                for _, prims in self.meshes:
+                    for gp in prims:
+                        gp.vbo.write(interleave(gp.source).tobytes())
+                self._cpu_dirty = False
+        _set_matrix(prog, "u_view_proj", view_proj)
+        _set(prog, "u_max_influences", int(options.max_influences))
+        _set(prog, "u_eye", tuple(camera.eye()))
+        self._set_lights(prog, camera)
+        for mesh, prims in self.meshes:
+            skinned = mesh.skin is not None and not options.cpu_skinning
+            _set(prog, "u_skinned", skinned)
+            if skinned:
+                self.palettes[mesh.skin].bind(prog, 0)
+            else:
+                self._static_palette.bind(prog, 0)
+                model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
+                    else pose.world[index, mesh.node]
+                _set_matrix(prog, "u_model", model_matrix)
+            for gp in prims:
+                self._set_material(prog, gp.material)
+                gp.vao(ctx, prog).render(moderngl.TRIANGLES, vertices=gp.index_count)
+        if options.skeleton and len(self.bone_pairs):
+            ctx.disable(moderngl.DEPTH_TEST)
+            self.bones.set(bone_lines(pose.world[index], self.bone_pairs))
+            self.bones.draw(view_proj)
+            ctx.enable(moderngl.DEPTH_TEST)
+
+    def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
+        """The CPU reference path: skin on the CPU and draw the result as static geometry."""
+        dq = [dual_quaternions(p[index]) for p in pose.palettes] if options.skinning == "dqs" else None
+        for mesh, prims in self.meshes:
+            if mesh.skin is None:
+                continue
+            for gp in prims:
+                src = gp.source
+                joints, weights = limit_influences(src.joints, src.weights, options.max_influences)
+                if dq is not None:
+                    p, n = cpu_skin_dqs(src.positions, joints, weights, dq[mesh.skin], src.normals)
+                else:
+                    p, n = cpu_skin(src.positions, joints, weights, pose.palettes[mesh.skin][index],
+                                    src.normals)
+                gp.vbo.write(interleave(src, positions=p, normals=n).tobytes())
+        self._cpu_dirty = True
+
+    def _set_material(self, prog, material: int | None):
+        mat = self.model.materials[material] if material is not None else None
+        factor = mat.base_color_factor if mat is not None else (0.8, 0.8, 0.8, 1.0)
+        _set(prog, "u_base_color", tuple(map(float, factor)))
+        tex = self.textures[material] if material is not None else None
+        _set(prog, "u_textured", tex is not None)
+        if tex is not None:
+            _set(prog, "u_texture", 1)
+            tex.use(1)
+
+    def _set_lights(self, prog, camera: OrbitCamera):
+        rot = camera.view()[:3, :3].T  # view -> world for directions
+        key = rot @ np.array([-0.45, 0.75, 0.55])
+        fill = rot @ np.array([0.7, 0.1, 0.45])
+        _set(prog, "u_key_dir", tuple(key / np.linalg.norm(key)))
+        _set(prog, "u_fill_dir", tuple(fill / np.linalg.norm(fill)))
+        _set(prog, "u_sky", SKY)
+        _set(prog, "u_ground", GROUND)
+
+    def _draw_grid(self, view_proj, lo, hi):
+        key = (tuple(np.round(lo, 6)), tuple(np.round(hi, 6)))
+        size = float(max(hi[0] - lo[0], hi[2] - lo[2], hi[1] - lo[1])) * 1.5
+        center = (lo + hi) / 2
+        if key != self._grid_key:
+            self.grid.set(grid_lines(center, size, float(lo[1])))
+            self._grid_key = key
+        self.ctx.enable(moderngl.BLEND)
+        self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        self.grid.draw(view_proj, fade_center=center, fade_radius=size)
+        self.ctx.disable(moderngl.BLEND)
+
+    # -- capture for tests -----------------------------------------------------------
+
+    def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
+        """World positions the vertex shader computes, per drawn primitive (transform feedback)."""
+        prog = self.program(options.skinning, capture=True)
+        self.upload_palettes(pose, options.skinning, index)
+        _set(prog, "u_max_influences", int(options.max_influences))
+        out = []
+        for mesh, prims in self.meshes:
+            skinned = mesh.skin is not None
+            _set(prog, "u_skinned", skinned)
+            if skinned:
+                self.palettes[mesh.skin].bind(prog, 0)
+            else:
+                self._static_palette.bind(prog, 0)
+                _set_matrix(prog, "u_model", pose.world[index, mesh.node])
+            for gp in prims:
+                buf = self.ctx.buffer(reserve=gp.vertex_count * 12)
+                vao = self.ctx.vertex_array(prog, [(gp.vbo, "3f 12x 8x 16x 4i 4f", "in_position",
+                                                    "in_joints", "in_weights")])
+                vao.transform(buf, moderngl.POINTS, vertices=gp.vertex_count)
+                out.append(np.frombuffer(buf.read(), np.float32).reshape(-1, 3).copy())
+                vao.release()
+                buf.release()
+        return out
+
+    def release(self):
+        for _, prims in self.meshes:
+            for gp in prims:
+                gp.release()
+        for t in self.textures:
+            if t is not None:
+                t.release()
+        for p in self.palettes:
+            p.release()
+        self._static_palette.release()
+        self.grid.release()
+        self.bones.release()
