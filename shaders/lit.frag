@@ -33,7 +33,7 @@ void main() {
     vec3 ambient = mix(u_ground, u_sky, 0.5 + 0.5 * n.y);
     vec3 h = normalize(u_key_dir + v);
     float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25;
-    vec3 light = ambient + key * vec3(1.0, 0.96, 0.9) * 0.95 + fill * vec3(0.55, 0.65, 0.85) * 0.35;
+    vec3 light = ambient + key * vec3(1.0, 0.96, 0.9) * 0.75 + fill * vec3(0.55, 0.65, 0.85) * 0.3;
     vec3 color = base.rgb * light + spec * key;
     frag_color = vec4(pow(color, vec3(1.0 / 2.2)), base.a);
 }

@@ -20,8 +20,8 @@ from .overlays import LineBatch, bone_lines, bone_pairs, grid_lines
 from .palette import PaletteStore, choose_storage, lbs_rows, ubo_capacity
 from .programs import Programs
 
-SKY = (0.36, 0.39, 0.46)
-GROUND = (0.13, 0.12, 0.11)
+SKY = (0.30, 0.32, 0.38)
+GROUND = (0.11, 0.10, 0.09)
 
 
 @dataclass
