@@ -13,6 +13,11 @@ ROOT = Path(__file__).resolve().parent.parent
 SHARED_MODELS = (ROOT / ".." / "shared" / "models").resolve()
 
 
+def pytest_addoption(parser):
+    parser.addoption("--update-goldens", action="store_true",
+                     help="rewrite tests/render/goldens/*.png from the current renderer")
+
+
 def shared_model(rel: str) -> Path:
     """A file under ../shared/models, or skip the test with the reason."""
     path = SHARED_MODELS / rel

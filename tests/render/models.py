@@ -1,0 +1,110 @@
+"""Synthetic skinned models for renderer tests, written as real .glb files."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from viewer.anim import quat
+from viewer.io.gltf_writer import GltfWriter
+
+
+def tube(length: float, radius: float, rings: int, segments: int):
+    """A closed cylinder along +Y from 0 to length: positions, normals, triangle indices."""
+    y = np.linspace(0.0, length, rings)
+    a = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+    ring = np.stack([np.cos(a), np.zeros_like(a), np.sin(a)], 1)
+    pos = (ring[None] * radius + y[:, None, None] * np.array([0, 1.0, 0])).reshape(-1, 3)
+    nrm = np.repeat(ring[None], rings, 0).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(rings - 1), np.arange(segments), indexing="ij")
+    v0 = i * segments + j
+    v1 = i * segments + (j + 1) % segments
+    tris = np.stack([np.stack([v0, v0 + segments, v1], -1), np.stack([v1, v0 + segments, v1 + segments], -1)],
+                    2).reshape(-1, 3)
+    # caps
+    caps, cap_pos, cap_nrm = [], [], []
+    for end, sign in ((0, -1.0), (rings - 1, 1.0)):
+        centre = len(pos) + len(cap_pos)
+        cap_pos.append([0, y[end], 0])
+        cap_nrm.append([0, sign, 0])
+        base = end * segments
+        for k in range(segments):
+            a0, a1 = base + k, base + (k + 1) % segments
+            caps.append([centre, a1, a0] if sign > 0 else [centre, a0, a1])
+    pos = np.concatenate([pos, cap_pos])
+    nrm = np.concatenate([nrm, cap_nrm])
+    tris = np.concatenate([tris, np.array(caps)])
+    return pos.astype(np.float32), nrm.astype(np.float32), tris.astype(np.uint32)
+
+
+def chain_model(joints: int, length: float = 2.0, twist: float = 0.0, path=None) -> GltfWriter:
+    """A tube skinned to a chain of ``joints`` bones along +Y, each vertex blended over two.
+
+    Clip 'bend' rotates every joint a little about Z (and ``twist`` radians about Y
+    spread over the chain), so the whole chain curls.
+    """
+    seg = length / joints
+    rings = max(joints * 2 + 1, 9)
+    pos, nrm, tris = tube(length, 0.1 * max(length / 2, 0.2), rings, 12)
+    w = GltfWriter()
+    # weights: linear between the two joints around each vertex's height
+    s = np.clip(pos[:, 1] / seg - 0.5, 0, joints - 1)
+    j0 = np.floor(s).astype(int)
+    j1 = np.minimum(j0 + 1, joints - 1)
+    t = s - j0
+    jw = np.zeros((len(pos), 4), np.uint16)
+    ww = np.zeros((len(pos), 4), np.float32)
+    jw[:, 0], jw[:, 1] = j0, j1
+    ww[:, 0], ww[:, 1] = 1 - t, t
+    order = np.argsort(-ww, axis=1)
+    jw = np.take_along_axis(jw, order, 1)
+    ww = np.take_along_axis(ww, order, 1)
+    attrs = {"POSITION": w.accessor(pos, min_max=True), "NORMAL": w.accessor(nrm),
+             "JOINTS_0": w.accessor(jw), "WEIGHTS_0": w.accessor(ww)}
+    mesh = w.mesh([{"attributes": attrs, "indices": w.accessor(tris.reshape(-1))}])
+    nodes = [w.node(f"j{k}", translation=[0.0, 0.0 if k == 0 else seg, 0.0]) for k in range(joints)]
+    for a, b in zip(nodes[:-1], nodes[1:], strict=True):
+        w.doc.nodes[a].children.append(b)
+    ibm = np.tile(np.eye(4), (joints, 1, 1))
+    ibm[:, 1, 3] = -np.arange(joints) * seg
+    skin = w.skin(nodes, ibm)
+    w.scene([nodes[0], w.node("mesh", mesh=mesh, skin=skin)])
+    times = np.array([0.0, 1.0])
+    channels = []
+    for k, n in enumerate(nodes):
+        bend = 1.2 / joints * (0.5 + 0.5 * np.sin(k * 0.1))
+        q = np.stack([quat.IDENTITY, quat.multiply(quat.from_axis_angle([0, 1, 0], twist / joints),
+                                                   quat.from_axis_angle([0, 0, 1], bend))])
+        channels.append((n, "rotation", times, q, "LINEAR"))
+    w.animation("bend", channels)
+    if path is not None:
+        w.save_glb(path)
+    return w
+
+
+def twisted_pair(path, angle: float = np.pi) -> None:
+    """Two bones along +Y; the second turns ``angle`` about its own long axis over the clip.
+
+    The middle ring is weighted 50/50, where LBS collapses a 180-degree twist to a point.
+    """
+    pos, nrm, tris = tube(2.0, 0.2, 21, 24)
+    w = GltfWriter()
+    t = np.clip((pos[:, 1] - 0.5) / 1.0, 0, 1)  # blend over y in [0.5, 1.5]
+    jw = np.zeros((len(pos), 4), np.uint16)
+    ww = np.zeros((len(pos), 4), np.float32)
+    first = t <= 0.5
+    jw[:, 0] = np.where(first, 0, 1)
+    jw[:, 1] = np.where(first, 1, 0)
+    ww[:, 0] = np.where(first, 1 - t, t)
+    ww[:, 1] = np.where(first, t, 1 - t)
+    attrs = {"POSITION": w.accessor(pos, min_max=True), "NORMAL": w.accessor(nrm),
+             "JOINTS_0": w.accessor(jw), "WEIGHTS_0": w.accessor(ww)}
+    mesh = w.mesh([{"attributes": attrs, "indices": w.accessor(tris.reshape(-1))}])
+    j1 = w.node("upper", translation=[0.0, 1.0, 0.0])
+    j0 = w.node("lower", children=[j1])
+    ibm = np.tile(np.eye(4), (2, 1, 1))
+    ibm[1, 1, 3] = -1.0
+    skin = w.skin([j0, j1], ibm)
+    w.scene([j0, w.node("tube", mesh=mesh, skin=skin)])
+    q = np.stack([quat.IDENTITY, quat.from_axis_angle([0, 1, 0], angle)])
+    w.animation("twist", [(j1, "rotation", np.array([0.0, 1.0]), q, "LINEAR")])
+    w.save_glb(path)
