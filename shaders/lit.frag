@@ -17,7 +17,9 @@ uniform vec3 u_ground;
 
 out vec4 frag_color;
 
-vec3 to_linear(vec3 c) { return pow(c, vec3(2.2)); }
+// Gamma 2 (square / square root) stands in for sRGB's 2.2: close, and far cheaper
+// than pow() per pixel on a software rasteriser.
+vec3 to_linear(vec3 c) { return c * c; }
 
 void main() {
     vec4 base = u_base_color * v_color;
@@ -32,8 +34,10 @@ void main() {
     float fill = max(dot(n, u_fill_dir), 0.0);
     vec3 ambient = mix(u_ground, u_sky, 0.5 + 0.5 * n.y);
     vec3 h = normalize(u_key_dir + v);
-    float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.25;
+    float s = max(dot(n, h), 0.0);
+    s *= s; s *= s; s *= s; s *= s; s *= s;  // s^32
+    float spec = s * 0.25;
     vec3 light = ambient + key * vec3(1.0, 0.96, 0.9) * 0.75 + fill * vec3(0.55, 0.65, 0.85) * 0.3;
     vec3 color = base.rgb * light + spec * key;
-    frag_color = vec4(pow(color, vec3(1.0 / 2.2)), base.a);
+    frag_color = vec4(sqrt(max(color, vec3(0.0))), base.a);
 }

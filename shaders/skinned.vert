@@ -4,6 +4,9 @@
 // Compile-time switches, prepended by viewer/render/programs.py:
 //   PALETTE_UBO n | PALETTE_TEXTURE   where the bone palette lives (sized from GL limits)
 //   SKIN_LBS | SKIN_DQS               linear blend or dual-quaternion skinning
+//   SKINNED                           absent: the static path (node-animated meshes)
+// Separate variants rather than runtime branches: on a software rasteriser
+// (llvmpipe) every lane pays for both sides of a branch.
 // The palette is a flat array of vec4: LBS stores each joint's matrix as its four
 // columns (stride 4), DQS its real part, dual part and scale (stride 3).
 
@@ -30,7 +33,6 @@ in vec4 in_weights;   // sorted largest first by the reader
 
 uniform mat4 u_view_proj;
 uniform mat4 u_model;         // static meshes: the node's world matrix
-uniform bool u_skinned;
 uniform int u_max_influences; // 1..4: keep the k largest weights, renormalised
 
 out vec3 v_world;             // also the transform-feedback output
@@ -77,14 +79,14 @@ void skin(out vec3 position, out vec3 normal) {
     normal = n + 2.0 * cross(real.xyz, cross(real.xyz, n) + real.w * n);
 }
 #else
+mat4 bone(int j) {
+    return mat4(palette_fetch(j, 0), palette_fetch(j, 1), palette_fetch(j, 2), palette_fetch(j, 3));
+}
+
 void skin(out vec3 position, out vec3 normal) {
     vec4 w = limited_weights();
-    mat4 m = mat4(0.0);
-    for (int i = 0; i < 4; ++i) {
-        int j = in_joints[i];
-        m += w[i] * mat4(palette_fetch(j, 0), palette_fetch(j, 1),
-                         palette_fetch(j, 2), palette_fetch(j, 3));
-    }
+    mat4 m = w.x * bone(in_joints.x) + w.y * bone(in_joints.y)
+           + w.z * bone(in_joints.z) + w.w * bone(in_joints.w);
     position = (m * vec4(in_position, 1.0)).xyz;
     mat3 basis = mat3(m);
     normal = cofactor(basis) * in_normal * sign(determinant(basis));
@@ -93,13 +95,13 @@ void skin(out vec3 position, out vec3 normal) {
 
 void main() {
     vec3 position, normal;
-    if (u_skinned) {
-        skin(position, normal);
-    } else {
-        position = (u_model * vec4(in_position, 1.0)).xyz;
-        mat3 basis = mat3(u_model);
-        normal = cofactor(basis) * in_normal * sign(determinant(basis));
-    }
+#if defined(SKINNED)
+    skin(position, normal);
+#else
+    position = (u_model * vec4(in_position, 1.0)).xyz;
+    mat3 basis = mat3(u_model);
+    normal = cofactor(basis) * in_normal * sign(determinant(basis));
+#endif
     v_world = position;
     v_normal = normal;
     v_uv = in_uv;

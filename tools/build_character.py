@@ -208,7 +208,7 @@ def surface_nets(shape_list, lo, hi, cell):
     return verts, tris
 
 
-def build_mesh(cell=0.011):
+def build_mesh(cell=0.017):
     shape_list = shapes()
     lo = np.array([-0.75, -0.05, -0.35])
     hi = np.array([0.75, 1.90, 0.35])

@@ -16,6 +16,7 @@ COMMANDS = {
     "info": "viewer.cli.info",
     "pose": "viewer.cli.pose",
     "shot": "viewer.cli.shot",
+    "bench": "viewer.cli.bench",
 }
 
 

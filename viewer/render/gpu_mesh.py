@@ -22,23 +22,40 @@ class GpuPrimitive:
     vaos: dict  # program id -> VertexArray
     # CPU-side data kept for --cpu-skinning re-uploads
     source: Primitive
+    skinned_vbo: moderngl.Buffer | None = None  # the skinning pass's output: (V, 6) float32
+    skinned_vao: moderngl.VertexArray | None = None
 
-    def vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
-        key = program.glo
+    def vao(self, ctx: moderngl.Context, program: moderngl.Program,
+            indexed: bool = True) -> moderngl.VertexArray:
+        """The vertex array for ``program``; ``indexed=False`` walks vertices in order (capture)."""
+        key = (program.glo, indexed)
         vao = self.vaos.get(key)
         if vao is None:
             names = [a for a in ATTRS if a in program]
             fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f", "in_color": "4f",
                    "in_joints": "4i", "in_weights": "4f"}
             layout = " ".join(fmt[a] if a in names else _skip(fmt[a]) for a in ATTRS)
-            vao = ctx.vertex_array(program, [(self.vbo, layout, *names)], index_buffer=self.ibo,
-                                   index_element_size=4)
+            vao = ctx.vertex_array(program, [(self.vbo, layout, *names)],
+                                   index_buffer=self.ibo if indexed else None, index_element_size=4)
             self.vaos[key] = vao
         return vao
+
+    def skinned_draw_vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
+        """Draws the skinning pass's output, with uv and colour from the bind-pose buffer."""
+        if self.skinned_vao is None:
+            self.skinned_vbo = ctx.buffer(reserve=self.vertex_count * 24, dynamic=True)
+            self.skinned_vao = ctx.vertex_array(program, [
+                (self.skinned_vbo, "3f 3f", "in_position", "in_normal"),
+                (self.vbo, "24x 2f 4f 32x", "in_uv", "in_color"),
+            ], index_buffer=self.ibo, index_element_size=4)
+        return self.skinned_vao
 
     def release(self):
         for v in self.vaos.values():
             v.release()
+        if self.skinned_vao is not None:
+            self.skinned_vao.release()
+            self.skinned_vbo.release()
         self.vbo.release()
         self.ibo.release()
 
@@ -79,6 +96,6 @@ def upload_texture(ctx: moderngl.Context, image: np.ndarray) -> moderngl.Texture
     # the v coordinate lands on the right row without flipping.
     tex = ctx.texture((w, h), 4, np.ascontiguousarray(image, np.uint8).tobytes())
     tex.build_mipmaps()
-    tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+    tex.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
     tex.repeat_x = tex.repeat_y = True
     return tex

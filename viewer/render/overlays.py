@@ -6,16 +6,25 @@ import moderngl
 import numpy as np
 
 
+def nice_step(x: float) -> float:
+    """The 1-2-5 series value at or above x (metres: 0.1, 0.2, 0.5, 1, ...)."""
+    base = 10 ** np.floor(np.log10(max(x, 1e-9)))
+    for m in (1, 2, 5, 10):
+        if m * base >= x:
+            return float(m * base)
+    return float(10 * base)
+
+
 def grid_lines(center: np.ndarray, size: float, height: float) -> np.ndarray:
     """Line vertices (x, y, z, r, g, b, a) of a square grid on the plane y = height."""
-    step = 10 ** np.floor(np.log10(max(size, 1e-6) / 4))
+    step = nice_step(size / 8)
     half = np.ceil(size / step) * step
     cx = np.round(center[0] / step) * step
     cz = np.round(center[2] / step) * step
     ticks = np.arange(-half, half + step / 2, step)
     n = len(ticks)
     verts = np.zeros((n * 4, 7), np.float32)
-    major = np.isclose(np.mod(np.round(ticks / step), 5), 0)
+    major = np.isclose(np.mod(np.round((cx + ticks) / step), 5), 0)
     color = np.where(major[:, None], [0.55, 0.57, 0.62, 0.9], [0.4, 0.42, 0.46, 0.6])
     for axis in range(2):  # lines along x, then along z
         block = verts[axis * 2 * n:(axis + 1) * 2 * n].reshape(n, 2, 7)

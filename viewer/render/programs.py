@@ -31,12 +31,20 @@ class Programs:
             self._cache[key] = prog
         return prog
 
-    def skinned(self, palette_defines: dict, skinning: str, capture: bool = False) -> moderngl.Program:
+    def mesh(self, palette_defines: dict, skinning: str, skinned: bool = True,
+             capture: bool = False) -> moderngl.Program:
+        """The skinned (or, with ``skinned=False``, the static) mesh program."""
         defines = dict(palette_defines)
         defines["SKIN_DQS" if skinning == "dqs" else "SKIN_LBS"] = True
-        if capture:
-            return self.get("skinned.vert", None, defines, varyings=("v_world",))
+        if skinned:
+            defines["SKINNED"] = True
+        if capture:  # the skinning pass: world positions and normals into a buffer
+            return self.get("skinned.vert", None, defines, varyings=("v_world", "v_normal"))
         return self.get("skinned.vert", "lit.frag", defines)
+
+    def passthrough(self) -> moderngl.Program:
+        """Draws the output of the skinning pass."""
+        return self.get("skinned_passthrough.vert", "lit.frag")
 
     def lines(self) -> moderngl.Program:
         return self.get("lines.vert", "lines.frag")

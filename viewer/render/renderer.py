@@ -29,6 +29,9 @@ class RenderOptions:
     skinning: str = "lbs"  # "lbs" | "dqs"
     max_influences: int = 4
     cpu_skinning: bool = False
+    # "prepass": skin each vertex once into a GPU buffer (transform feedback), then draw it;
+    # "direct": skin inside the draw's vertex shader (re-run for every index on llvmpipe).
+    skin_pass: str = "prepass"
     skeleton: bool = False
     grid: bool = True
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
@@ -53,7 +56,6 @@ class ModelRenderer:
         self.storage = choose_storage(ctx, max_joints, palette)
         capacity = ubo_capacity(max_joints)
         self.palettes = [PaletteStore(ctx, len(s.joints), self.storage, capacity) for s in model.skins]
-        self._static_palette = PaletteStore(ctx, 1, self.storage, capacity)
         self.meshes: list[tuple[object, list[GpuPrimitive]]] = [
             (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
             for m in model.meshes if m.in_scene
@@ -73,11 +75,12 @@ class ModelRenderer:
     # -- per frame ------------------------------------------------------------------
 
     def palette_defines(self, skinning: str) -> dict:
-        store = self.palettes[0] if self.palettes else self._static_palette
-        return store.defines(skinning)
+        if not self.palettes:
+            return {"PALETTE_UBO": 4}  # no skin: only the static path is drawn
+        return self.palettes[0].defines(skinning)
 
-    def program(self, skinning: str, capture: bool = False) -> moderngl.Program:
-        return self.programs.skinned(self.palette_defines(skinning), skinning, capture)
+    def program(self, skinning: str, skinned: bool = True, capture: bool = False) -> moderngl.Program:
+        return self.programs.mesh(self.palette_defines(skinning), skinning, skinned, capture)
 
     def upload_palettes(self, pose: Pose, skinning: str, index: int = 0):
         for store, pal in zip(self.palettes, pose.palettes, strict=True):
@@ -89,12 +92,10 @@ class ModelRenderer:
         ctx = self.ctx
         ctx.clear(*options.background, 1.0)
         ctx.enable(moderngl.DEPTH_TEST)
-        ctx.disable(moderngl.CULL_FACE)
         view_proj = camera.view_projection(aspect)
         if options.grid and ground is not None:
             self._draw_grid(view_proj, *ground)
         skinning = options.skinning
-        prog = self.program(skinning)
         if options.cpu_skinning:
             self._cpu_skin_into_buffers(pose, options, index)
         else:
@@ -104,23 +105,30 @@ class ModelRenderer:
                     for gp in prims:
                         gp.vbo.write(interleave(gp.source).tobytes())
                 self._cpu_dirty = False
-        _set_matrix(prog, "u_view_proj", view_proj)
-        _set(prog, "u_max_influences", int(options.max_influences))
-        _set(prog, "u_eye", tuple(camera.eye()))
-        self._set_lights(prog, camera)
+        prepass = options.skin_pass == "prepass" and not options.cpu_skinning
+        if prepass:
+            self._skinning_pass(options, index)
+        programs = {"static": self.program(skinning, False),
+                    "skinned": self.programs.passthrough() if prepass else self.program(skinning, True)}
+        for prog in programs.values():
+            _set_matrix(prog, "u_view_proj", view_proj)
+            _set(prog, "u_max_influences", int(options.max_influences))
+            _set(prog, "u_eye", tuple(camera.eye()))
+            self._set_lights(prog, camera)
         for mesh, prims in self.meshes:
             skinned = mesh.skin is not None and not options.cpu_skinning
-            _set(prog, "u_skinned", skinned)
-            if skinned:
+            prog = programs["skinned" if skinned else "static"]
+            if skinned and not prepass:
                 self.palettes[mesh.skin].bind(prog, 0)
-            else:
-                self._static_palette.bind(prog, 0)
+            elif not skinned:
                 model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
                     else pose.world[index, mesh.node]
                 _set_matrix(prog, "u_model", model_matrix)
             for gp in prims:
                 self._set_material(prog, gp.material)
-                gp.vao(ctx, prog).render(moderngl.TRIANGLES, vertices=gp.index_count)
+                vao = gp.skinned_draw_vao(ctx, prog) if skinned and prepass else gp.vao(ctx, prog)
+                vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+        ctx.disable(moderngl.CULL_FACE)
         if options.skeleton and len(self.bone_pairs):
             ctx.disable(moderngl.DEPTH_TEST)
             self.bones.set(bone_lines(pose.world[index], self.bone_pairs))
@@ -146,6 +154,11 @@ class ModelRenderer:
 
     def _set_material(self, prog, material: int | None):
         mat = self.model.materials[material] if material is not None else None
+        # glTF's single-sided default: cull back faces (half the fragments on closed meshes)
+        if mat is not None and mat.double_sided:
+            self.ctx.disable(moderngl.CULL_FACE)
+        else:
+            self.ctx.enable(moderngl.CULL_FACE)
         factor = mat.base_color_factor if mat is not None else (0.8, 0.8, 0.8, 1.0)
         _set(prog, "u_base_color", tuple(map(float, factor)))
         tex = self.textures[material] if material is not None else None
@@ -177,27 +190,37 @@ class ModelRenderer:
 
     # -- capture for tests -----------------------------------------------------------
 
-    def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
-        """World positions the vertex shader computes, per drawn primitive (transform feedback)."""
-        prog = self.program(options.skinning, capture=True)
-        self.upload_palettes(pose, options.skinning, index)
+    def _skinning_pass(self, options: RenderOptions, index: int = 0):
+        """Skin every vertex of every skinned primitive once, into its GPU buffer."""
+        prog = self.program(options.skinning, True, capture=True)
         _set(prog, "u_max_influences", int(options.max_influences))
+        draw_prog = self.programs.passthrough()
+        for mesh, prims in self.meshes:
+            if mesh.skin is None:
+                continue
+            self.palettes[mesh.skin].bind(prog, 0)
+            for gp in prims:
+                gp.skinned_draw_vao(self.ctx, draw_prog)  # makes the output buffer
+                gp.vao(self.ctx, prog, indexed=False).transform(gp.skinned_vbo, moderngl.POINTS,
+                                                                 vertices=gp.vertex_count)
+
+    def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
+        """World positions the vertex shaders compute, per drawn primitive (transform feedback)."""
+        self.upload_palettes(pose, options.skinning, index)
+        self._skinning_pass(options, index)
+        static = self.program(options.skinning, False, capture=True)
         out = []
         for mesh, prims in self.meshes:
-            skinned = mesh.skin is not None
-            _set(prog, "u_skinned", skinned)
-            if skinned:
-                self.palettes[mesh.skin].bind(prog, 0)
-            else:
-                self._static_palette.bind(prog, 0)
-                _set_matrix(prog, "u_model", pose.world[index, mesh.node])
+            if mesh.skin is not None:
+                out += [np.frombuffer(gp.skinned_vbo.read(), np.float32).reshape(-1, 6)[:, :3].copy()
+                        for gp in prims]
+                continue
+            _set_matrix(static, "u_model", pose.world[index, mesh.node])
             for gp in prims:
-                buf = self.ctx.buffer(reserve=gp.vertex_count * 12)
-                vao = self.ctx.vertex_array(prog, [(gp.vbo, "3f 12x 8x 16x 4i 4f", "in_position",
-                                                    "in_joints", "in_weights")])
-                vao.transform(buf, moderngl.POINTS, vertices=gp.vertex_count)
-                out.append(np.frombuffer(buf.read(), np.float32).reshape(-1, 3).copy())
-                vao.release()
+                buf = self.ctx.buffer(reserve=gp.vertex_count * 24)
+                gp.vao(self.ctx, static, indexed=False).transform(buf, moderngl.POINTS,
+                                                                  vertices=gp.vertex_count)
+                out.append(np.frombuffer(buf.read(), np.float32).reshape(-1, 6)[:, :3].copy())
                 buf.release()
         return out
 
@@ -210,6 +233,5 @@ class ModelRenderer:
                 t.release()
         for p in self.palettes:
             p.release()
-        self._static_palette.release()
         self.grid.release()
         self.bones.release()
