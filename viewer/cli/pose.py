@@ -4,24 +4,33 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import UsageError
 from .common import load_model, resolve_clip
 
 
 def add_arguments(p):
+    from .anim_options import add_animation_arguments
+
     p.add_argument("model")
     p.add_argument("--clip", default=None, help="clip name, index, or 'none' for the rest pose "
                                                  "(default: the first clip)")
     p.add_argument("--time", type=float, default=0.0, help="seconds (default 0)")
     p.add_argument("--interp", default="auto", choices=["auto", "nearest", "linear", "cubic"])
     p.add_argument("--out", required=True, help="the .npz file to write")
+    add_animation_arguments(p)
 
 
 def pose_arrays(model, clip, time: float, mode: str = "auto") -> dict:
+    """The npz arrays for one clip at one time (no blending or procedural layers)."""
     from ..anim.pose import evaluate
+
+    return arrays_from_pose(model, evaluate(model.skeleton, model.skins, clip, [time], mode))
+
+
+def arrays_from_pose(model, pose) -> dict:
     from ..anim.skinning import cpu_skin
 
     skel = model.skeleton
-    pose = evaluate(skel, model.skins, clip, [time], mode)
     world = pose.world[0]
     # Joint space of the npz: the first skin's joints in the file's order (all nodes if no skin).
     if model.skins:
@@ -64,16 +73,22 @@ def pose_arrays(model, clip, time: float, mode: str = "auto") -> dict:
         "normals": np.concatenate(normals).astype(np.float32) if normals
         else np.zeros((0, 3), np.float32),
         "counts": np.asarray(counts, np.int64),
-        "time": np.float64(time),
-        "clip": np.array(clip.name if clip is not None else ""),
     }
 
 
 def run(args) -> int:
+    from .anim_options import engine_for
+
     model = load_model(args.model)
     clip = resolve_clip(model, args.clip)
-    arrays = pose_arrays(model, clip, args.time, args.interp)
-    np.savez(args.out, **arrays)
+    engine = engine_for(model, args)
+    arrays = arrays_from_pose(model, engine.pose_at(args.time))
+    arrays["time"] = np.float64(args.time)
+    arrays["clip"] = np.array(clip.name if clip is not None else "")
+    try:
+        np.savez(args.out, **arrays)
+    except OSError as e:
+        raise UsageError(f"cannot write {args.out}: {e.strerror or e}") from None
     print(f"wrote {args.out}: {len(arrays['joint_names'])} joints, "
           f"{len(arrays['positions'])} skinned vertices, clip "
           f"{clip.name if clip else 'none'!r} at {args.time:g} s")

@@ -50,6 +50,11 @@ def add_view_arguments(p):
     p.add_argument("--msaa", type=int, default=4, help="samples per pixel (0 or 1: off)")
     p.add_argument("--palette", default="auto", choices=["auto", "ubo", "texture"],
                    help="bone palette storage (default: a uniform block while it fits)")
+    p.add_argument("--skin-pass", default="prepass", choices=["prepass", "direct"],
+                   help="skin once per vertex into a buffer, then draw (default), or in the draw")
+    from .anim_options import add_animation_arguments
+
+    add_animation_arguments(p)
 
 
 def add_arguments(p):
@@ -76,25 +81,31 @@ def prepare(args):
         camera.distance = args.distance
         camera.near, camera.far = args.distance * 0.01, args.distance * 10 + float(np.ptp(hi - lo)) * 4
     options = RenderOptions(skinning=args.skinning, max_influences=args.max_influences,
-                            cpu_skinning=args.cpu_skinning, skeleton=args.skeleton,
+                            cpu_skinning=args.cpu_skinning, skeleton=args.skeleton, skin_pass=args.skin_pass,
                             grid=not args.no_grid, background=parse_rgb(args.background))
     return model, clip, size, camera, options, (lo, hi)
 
 
-def run(args) -> int:
-    from ..anim.pose import evaluate
+def open_view(model, size, args):
     from ..render.context import ContextError
     from ..render.headless import HeadlessView
-    from ..render.offscreen import save_png
 
-    model, clip, size, camera, options, ground = prepare(args)
-    pose = evaluate(model.skeleton, model.skins, clip, [args.time], args.interp)
     try:
-        view = HeadlessView(model, size, samples=args.msaa, palette=args.palette)
+        return HeadlessView(model, size, samples=args.msaa, palette=args.palette)
     except ContextError as e:
         raise UsageError(str(e)) from None
     except ValueError as e:
         raise ModelError(model.path, str(e)) from None
+
+
+def run(args) -> int:
+    from ..render.offscreen import save_png
+    from .anim_options import engine_for
+
+    model, clip, size, camera, options, ground = prepare(args)
+    engine = engine_for(model, args)
+    pose = engine.pose_at(args.time)
+    view = open_view(model, size, args)
     rgb = view.render(pose, camera, options, ground=ground)
     try:
         save_png(rgb, args.out)

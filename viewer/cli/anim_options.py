@@ -1,0 +1,154 @@
+"""The animation engine's options, shared by pose, shot, render-anim and bench."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import UsageError
+
+
+def add_animation_arguments(p):
+    g = p.add_argument_group("animation")
+    g.add_argument("--speed", type=float, default=1.0, help="playback speed (negative: backwards)")
+    g.add_argument("--loop", default="loop", choices=["loop", "once", "pingpong"])
+    g.add_argument("--blend", metavar="CLIP_B:W", help="mix CLIP_B at weight W, --clip at 1 - W")
+    g.add_argument("--then", metavar="CLIP_B", help="CLIP_B follows --clip (time on the combined timeline)")
+    g.add_argument("--transition", type=float, default=0.3, metavar="D",
+                   help="seconds of A blending into B for --then (default 0.3)")
+    g.add_argument("--crossfade", metavar="CLIP_B", help="cross-fade from --clip to CLIP_B")
+    g.add_argument("--at", type=float, default=0.0, metavar="T0", help="cross-fade start time")
+    g.add_argument("--duration", type=float, default=0.5, metavar="D", help="cross-fade length")
+    g.add_argument("--warp", action="store_true", help="phase-sync the cross-fade (walk/run in step)")
+    g.add_argument("--layer", action="append", default=[], metavar="CLIP:SUBTREE[:W]",
+                   help="override the subtree with CLIP at weight W (repeatable)")
+    g.add_argument("--additive", action="append", default=[], metavar="CLIP[:W]",
+                   help="add CLIP minus its first frame, at weight W (repeatable)")
+    g.add_argument("--shake", metavar="PRESET|FILE.json",
+                   help="the procedural shake: arm-shake, shiver, head-bob, hit-react or a JSON file")
+    g.add_argument("--shake-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="set a shake parameter (speed, amplitude, attenuation, trans, rot, fade, bone); "
+                        "vectors as x,y,z")
+    g.add_argument("--trigger", action="append", default=[], metavar="PRESET@T0[:STRENGTH[:DURATION]]",
+                   help="an event-triggered shake starting at T0 (repeatable)")
+    g.add_argument("--bumps", type=int, default=None, metavar="SEED",
+                   help="trigger shakes from a ride over rough terrain (seeded)")
+    g.add_argument("--noise", type=float, default=None, metavar="AMPLITUDE",
+                   help="band-limited noise shake, radians at the subtree root")
+    g.add_argument("--noise-frequency", type=float, default=1.5)
+    g.add_argument("--noise-seed", type=int, default=0)
+    g.add_argument("--noise-bone", default=None)
+    g.add_argument("--spring", metavar="CHAIN_ROOT", help="damped-spring secondary motion on a chain")
+    g.add_argument("--spring-stiffness", type=float, default=120.0)
+    g.add_argument("--spring-damping", type=float, default=8.0)
+    g.add_argument("--spring-gravity", type=float, default=0.0)
+
+
+def _split_weight(text: str, what: str) -> tuple[str, float | None]:
+    head, sep, tail = text.rpartition(":")
+    if sep:
+        try:
+            return head, float(tail)
+        except ValueError:
+            pass
+    return text, None
+
+
+def state_from_args(args):
+    """An AnimState from parsed options (names are checked against the model by the Engine)."""
+    from ..playback.state import (
+        AnimState,
+        Layer,
+        Trigger,
+        load_shake,
+        preset_names,
+        set_shake_param,
+        shake_from_preset,
+    )
+
+    st = AnimState(clip=args.clip, time=args.time, interp=args.interp,
+                   speed=args.speed, mode=args.loop)
+    if args.blend:
+        name, w = _split_weight(args.blend, "--blend")
+        if w is None:
+            raise UsageError(f"--blend {args.blend!r}: expected CLIP_B:WEIGHT")
+        st.blend_clip, st.blend_weight = name, w
+    if args.then:
+        st.then_clip, st.transition = args.then, args.transition
+        if args.transition < 0:
+            raise UsageError("--transition must be >= 0")
+    if args.crossfade:
+        st.crossfade_clip, st.crossfade_at, st.crossfade_duration = args.crossfade, args.at, args.duration
+        st.crossfade_warp = args.warp
+        if args.duration < 0:
+            raise UsageError("--duration must be >= 0")
+    for spec in args.layer:
+        rest, w = _split_weight(spec, "--layer")
+        clip, sep, subtree = rest.partition(":")
+        if not sep or not subtree:
+            raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
+        st.layers.append(Layer(clip=clip, subtree=subtree, weight=1.0 if w is None else w))
+    for spec in args.additive:
+        clip, w = _split_weight(spec, "--additive")
+        st.layers.append(Layer(clip=clip, weight=1.0 if w is None else w, additive=True))
+    if args.shake or args.shake_set:
+        st.shake_enabled = True
+        if args.shake:
+            try:
+                if args.shake in preset_names():
+                    st.shake = shake_from_preset(args.shake)
+                elif args.shake.endswith(".json") or Path(args.shake).exists():
+                    st.shake = load_shake(args.shake)
+                else:
+                    raise UsageError(f"--shake {args.shake!r}: not a preset ({', '.join(preset_names())}) "
+                                     "or a JSON file")
+            except ValueError as e:
+                raise UsageError(f"--shake: {e}") from None
+        for kv in args.shake_set:
+            key, sep, value = kv.partition("=")
+            if not sep:
+                raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
+            try:
+                set_shake_param(st.shake, key.strip(), value.strip(), "--shake-set")
+            except ValueError as e:
+                raise UsageError(str(e)) from None
+    for spec in args.trigger:
+        preset, sep, rest = spec.partition("@")
+        parts = rest.split(":") if sep else []
+        try:
+            vals = [float(v) for v in parts]
+        except ValueError:
+            vals = []
+        if not sep or not 1 <= len(vals) <= 3 or preset not in preset_names():
+            raise UsageError(f"--trigger {spec!r}: expected PRESET@T0[:STRENGTH[:DURATION]] with PRESET "
+                             f"one of {', '.join(preset_names())}")
+        st.triggers.append(Trigger(preset, *vals))
+    if args.bumps is not None:
+        from ..playback.events import rough_terrain_triggers
+
+        st.triggers += rough_terrain_triggers(seed=args.bumps, duration=max(args.time, 10.0) + 10.0)
+    if args.noise is not None:
+        st.noise.enabled = True
+        st.noise.amplitude = args.noise
+        st.noise.frequency = args.noise_frequency
+        st.noise.seed = args.noise_seed
+        st.noise.bone = args.noise_bone
+    if args.spring:
+        st.spring.enabled = True
+        st.spring.chain = args.spring
+        st.spring.stiffness = args.spring_stiffness
+        st.spring.damping = args.spring_damping
+        st.spring.gravity = args.spring_gravity
+    return st
+
+
+def engine_for(model, args):
+    """An Engine for the options, with every clip and joint name checked now (one-line errors)."""
+    from ..errors import ModelError
+    from ..playback.engine import Engine, EngineError
+
+    engine = Engine(model, state_from_args(args))
+    try:
+        engine.validate()
+    except EngineError as e:
+        raise ModelError(model.path, str(e)) from None
+    return engine

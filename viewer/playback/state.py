@@ -1,0 +1,202 @@
+"""The one plain state object of the animation engine, shared by the CLI, the tests and the UI.
+
+Everything a user can tune lives here as plain data (numbers, strings, small
+lists), so it can be edited by a slider, set from `--shake-set speed=30`,
+saved as JSON and compared in a test.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+
+
+@dataclass
+class ShakeParams:
+    """The paper's shake: factor = cos(t * speed) * amplitude, per-bone modifiers, fade."""
+
+    speed: float = 40.0
+    amplitude: float = 0.3
+    attenuation: float = 0.3
+    trans: tuple[float, float, float] = (0.0, 1.0, 0.0)
+    rot: tuple[float, float, float] = (0.0, 0.1, 0.0)  # radians
+    fade: float = 0.0  # 0: full effect, 1: none
+    type: str = "custom"  # the preset it came from
+    bone: str | None = None  # subtree root; None: the whole skeleton
+
+
+@dataclass
+class Trigger:
+    """An event-triggered shake: fades in, holds and fades out through ``fade``."""
+
+    preset: str
+    start: float
+    strength: float = 1.0
+    duration: float = 0.8
+
+
+@dataclass
+class NoiseParams:
+    enabled: bool = False
+    amplitude: float = 0.05  # radians at modifier 1
+    frequency: float = 1.5  # Hz, centre of the band
+    attenuation: float = 0.0  # the shake's rule, per level below ``bone``
+    seed: int = 0
+    bone: str | None = None
+
+
+@dataclass
+class SpringSettings:
+    enabled: bool = False
+    chain: str | None = None  # the chain's root joint (e.g. ponytail_01)
+    stiffness: float = 120.0
+    damping: float = 8.0
+    gravity: float = 0.0
+
+
+@dataclass
+class Layer:
+    """A clip on top of the base: masked override, or additive (clip minus its first frame)."""
+
+    clip: str
+    weight: float = 1.0
+    subtree: str | None = None  # mask spec "Spine" or "Spine:1,LeftArm:0.5"; None: all joints
+    additive: bool = False
+
+
+@dataclass
+class AnimState:
+    clip: str | None = None  # base clip: name, index as text, or None for the first clip
+    time: float = 0.0  # playback time in seconds (on the combined timeline for `then`)
+    interp: str = "auto"  # auto | nearest | linear | cubic
+    speed: float = 1.0
+    mode: str = "loop"  # loop | once | pingpong
+    playing: bool = True
+    blend_clip: str | None = None  # a second clip mixed at blend_weight, both at the same time
+    blend_weight: float = 0.0
+    then_clip: str | None = None  # plays after the base clip, blending over `transition` s
+    transition: float = 0.3
+    crossfade_clip: str | None = None  # fades in over crossfade_duration from crossfade_at
+    crossfade_at: float = 0.0
+    crossfade_duration: float = 0.5
+    crossfade_warp: bool = False  # phase-lock the incoming clip to the outgoing one
+    layers: list[Layer] = field(default_factory=list)
+    shake_enabled: bool = False
+    shake: ShakeParams = field(default_factory=ShakeParams)
+    triggers: list[Trigger] = field(default_factory=list)
+    noise: NoiseParams = field(default_factory=NoiseParams)
+    spring: SpringSettings = field(default_factory=SpringSettings)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+# -- shake presets -------------------------------------------------------------------------
+
+# Bones are lists of candidate names, tried in order against the model's joints.
+PRESETS: dict[str, dict] = {
+    "arm-shake": dict(speed=40.0, amplitude=0.3, attenuation=0.3, trans=(0.0, 1.0, 0.0),
+                      rot=(0.0, 0.1, 0.0),
+                      bone=["chest", "spine_02", "Spine2", "Spine1", "Chest", "torso_joint_3",
+                            "mixamorig:Spine2"]),
+    "shiver": dict(speed=75.0, amplitude=0.12, attenuation=0.05, trans=(0.4, 0.3, 0.2),
+                   rot=(0.04, 0.03, 0.06), bone=None),
+    "head-bob": dict(speed=9.0, amplitude=0.6, attenuation=0.0, trans=(0.0, 0.4, 0.0),
+                     rot=(0.18, 0.0, 0.0), bone=["neck", "Neck", "head", "Head", "neck_joint_1",
+                                                  "mixamorig:Neck"]),
+    "hit-react": dict(speed=22.0, amplitude=0.9, attenuation=-0.15, trans=(0.0, 0.0, -1.5),
+                      rot=(0.22, 0.0, 0.06), bone=["spine_01", "Spine", "spine", "torso_joint_1",
+                                                    "mixamorig:Spine"]),
+}
+
+
+def preset_names() -> list[str]:
+    return sorted(PRESETS)
+
+
+def shake_from_preset(name: str) -> ShakeParams:
+    if name not in PRESETS:
+        raise KeyError(f"unknown shake preset {name!r} (presets: {', '.join(preset_names())})")
+    p = dict(PRESETS[name])
+    bone = p.pop("bone")
+    params = ShakeParams(**p, type=name)
+    params.bone = bone[0] if isinstance(bone, list) else bone
+    return params
+
+
+def preset_bone_candidates(name: str) -> list[str] | None:
+    bone = PRESETS.get(name, {}).get("bone")
+    return bone if isinstance(bone, list) or bone is None else [bone]
+
+
+SHAKE_KEYS = {f.name for f in fields(ShakeParams)}
+
+
+def shake_from_dict(data: dict, source: str = "shake") -> ShakeParams:
+    unknown = set(data) - SHAKE_KEYS
+    if unknown:
+        raise ValueError(f"{source}: unknown shake parameter(s) {', '.join(sorted(unknown))} "
+                         f"(known: {', '.join(sorted(SHAKE_KEYS))})")
+    params = ShakeParams()
+    for key, value in data.items():
+        set_shake_param(params, key, value, source)
+    return params
+
+
+def set_shake_param(params: ShakeParams, key: str, value, source: str = "shake"):
+    """Set one parameter from a JSON value or a CLI string (vectors as 'x,y,z')."""
+    if key not in SHAKE_KEYS:
+        known = ", ".join(sorted(SHAKE_KEYS))
+        known = ", ".join(sorted(SHAKE_KEYS))
+        raise ValueError(f"{source}: unknown shake parameter {key!r} (known: {known})")
+    try:
+        if key in ("trans", "rot"):
+            vals = [float(v) for v in value.split(",")] if isinstance(value, str) else list(map(float, value))
+            if len(vals) != 3:
+                raise ValueError
+            value = tuple(vals)
+        elif key in ("type",):
+            value = str(value)
+        elif key == "bone":
+            value = None if value in (None, "", "none", "None") else str(value)
+        else:
+            value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{source}: {key}={value!r} is not a valid value") from None
+    if key == "fade" and not 0.0 <= value <= 1.0:
+        raise ValueError(f"{source}: fade must be between 0 and 1")
+    setattr(params, key, value)
+
+
+def save_shake(params: ShakeParams, path: str | Path):
+    """Write a shake preset as JSON atomically (a temp file renamed over the target)."""
+    path = Path(path)
+    data = json.dumps(asdict(params), indent=2)
+    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(data + "\n")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def load_shake(path: str | Path) -> ShakeParams:
+    """A shake preset from JSON; ValueError with one clear line when it is unusable."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path.name}: no such file") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ValueError(f"{path.name}: cannot read ({e})") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path.name}: invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path.name}: a shake preset must be a JSON object")
+    return shake_from_dict(data, path.name)
