@@ -18,7 +18,7 @@ import numpy as np
 from . import quat
 from .skeleton import Skeleton
 
-SUBSTEP = 1.0 / 240.0
+SUBSTEP = 1.0 / 600.0  # divides 24, 25, 30, 50, 60, 100, 120, 150, 200, 300 fps frames
 
 
 def chain_from(skeleton: Skeleton, root: int, max_links: int = 32) -> list[int]:
@@ -50,58 +50,60 @@ class SpringChain:
         self.batch = batch
         # joints moved by each link's swing, precomputed once (not per frame)
         self.below = [np.flatnonzero(skeleton.subtree_mask(j)) for j in self.chain[:-1]]
-        self.pos = None  # (N, L, 3) world positions of the link tips
-        self.vel = None
-        self.prev_targets = None
-        self.remainder = 0.0
+        self.reset()
 
     def reset(self):
-        self.pos = self.vel = self.prev_targets = None
+        self.pos = None  # (N, L, 3) world positions of the link tips
+        self.vel = self.prev_targets = self.prev_root = None
         self.remainder = 0.0
 
     def update(self, world: np.ndarray, dt: float) -> np.ndarray:
         """Advance by dt and bend the chain in ``world`` (N, J, 4, 4); returns world."""
         links = self.chain
         tips = world[:, links[1:]][..., :3, 3].copy()  # animated tip targets (N, L, 3)
-        if self.pos is None or dt <= 0:
-            if self.pos is None:
-                self.pos = tips.copy()
-                self.vel = np.zeros_like(tips)
-                self.prev_targets = tips.copy()
-            self._bend(world)
-            return world
+        root = world[:, links[0], :3, 3].copy()
+        if self.pos is None:
+            self.pos = tips.copy()
+            self.vel = np.zeros_like(tips)
+            self.prev_targets, self.prev_root = tips.copy(), root.copy()
+        if dt > 0:
+            self._simulate(tips, root, dt)
+        # the state lags the frame by the unfinished part of a substep: draw it extrapolated
+        self._bend(world, self.pos + self.vel * self.remainder)
+        return world
+
+    def _simulate(self, tips, root, dt):
         p = self.params
         k = min(p.stiffness, 0.8 / SUBSTEP**2)  # keep omega * h below 1: stable
         total = self.remainder + dt
         steps = int(total / SUBSTEP + 1e-9)
         self.remainder = total - steps * SUBSTEP
         gravity = np.array([0.0, -p.gravity, 0.0])
+        # bone lengths from the animation (targets are where the animation puts each tip)
+        bases = np.concatenate([root[:, None], tips[:, :-1]], axis=1)
+        lengths = np.linalg.norm(tips - bases, axis=-1, keepdims=True)
         for s in range(steps):
-            a = (s + 1) * SUBSTEP / total  # animated targets move linearly over the frame
-            target = self.prev_targets + (tips - self.prev_targets) * min(a, 1.0)
-            acc = k * (target - self.pos) - p.damping * self.vel + gravity
-            self.vel += SUBSTEP * acc
-            self.pos += SUBSTEP * self.vel
-        self.prev_targets = tips
-        self._bend(world)
-        return world
+            a = min((s + 1) * SUBSTEP / total, 1.0)  # animated targets move linearly over the frame
+            target = self.prev_targets + (tips - self.prev_targets) * a
+            base = self.prev_root + (root - self.prev_root) * a
+            self.vel += SUBSTEP * (k * (target - self.pos) - p.damping * self.vel + gravity)
+            new = self.pos + SUBSTEP * self.vel
+            for li in range(new.shape[1]):  # rigid links, base to tip (a loop over chain links)
+                d = new[:, li] - base
+                n = np.linalg.norm(d, axis=-1, keepdims=True)
+                new[:, li] = np.where(n > 1e-12, base + d / np.maximum(n, 1e-12) * lengths[:, li], new[:, li])
+                base = new[:, li]
+            self.vel = (new - self.pos) / SUBSTEP
+            self.pos = new
+        self.prev_targets, self.prev_root = tips, root
 
-    def _bend(self, world: np.ndarray):
-        """Turn each link toward its particle, keeping bone lengths; update the subtree below."""
+    def _bend(self, world: np.ndarray, particles: np.ndarray):
+        """Turn each link toward its particle; rotate everything below it with it."""
         links = self.chain
         for li in range(len(links) - 1):  # a loop over chain links, batched over N
             j, child = links[li], links[li + 1]
             base = world[:, j, :3, 3]
-            anim_dir = world[:, child, :3, 3] - base
-            length = np.linalg.norm(anim_dir, axis=-1, keepdims=True)
-            want = self.pos[:, li] - base
-            want_len = np.linalg.norm(want, axis=-1, keepdims=True)
-            ok = (want_len[..., 0] > 1e-9) & (length[..., 0] > 1e-9)
-            # keep the particle at the bone's length (the rigid-link constraint)
-            self.pos[:, li] = np.where(ok[:, None], base + want / np.maximum(want_len, 1e-9) * length,
-                                       self.pos[:, li])
-            q = _rotation_between(anim_dir, want)
-            q = np.where(ok[:, None], q, quat.IDENTITY)
+            q = _rotation_between(world[:, child, :3, 3] - base, particles[:, li] - base)
             rot = quat.to_matrix(q)  # world-space swing about the link's base
             below = self.below[li]
             w = world[:, below]

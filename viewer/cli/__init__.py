@@ -17,6 +17,7 @@ COMMANDS = {
     "pose": "viewer.cli.pose",
     "shot": "viewer.cli.shot",
     "bench": "viewer.cli.bench",
+    "render-anim": "viewer.cli.render_anim",
 }
 
 

@@ -1,0 +1,50 @@
+"""Render a frame sequence headless: a folder of PNGs or an animated GIF."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import UsageError
+from .shot import add_view_arguments, open_view, prepare
+
+
+def add_arguments(p):
+    add_view_arguments(p)
+    p.add_argument("--frames", type=int, default=60)
+    p.add_argument("--fps", type=float, default=30.0)
+    p.add_argument("--out", required=True, help="a folder (frame_0000.png ...) or a .gif file")
+
+
+def run(args) -> int:
+    import numpy as np
+    from PIL import Image
+
+    from .anim_options import engine_for
+
+    if args.frames < 1 or args.fps <= 0:
+        raise UsageError("--frames must be >= 1 and --fps > 0")
+    model, clip, size, camera, options, ground = prepare(args)
+    engine = engine_for(model, args)
+    out = Path(args.out)
+    gif = out.suffix.lower() == ".gif"
+    if not gif:
+        out.mkdir(parents=True, exist_ok=True)
+    view = open_view(model, size, args)
+    dt = 1.0 / args.fps
+    # the first frame settles springs from 0 like `pose`; then real-time steps of 1/fps
+    pose = engine.pose_at(args.time)
+    engine.state.time = args.time
+    images = []
+    for k in range(args.frames):
+        if k:
+            pose = engine.advance(dt)
+        rgb = view.render(pose, camera, options, ground=ground)
+        if gif:
+            images.append(Image.fromarray(np.ascontiguousarray(rgb)))
+        else:
+            Image.fromarray(np.ascontiguousarray(rgb)).save(out / f"frame_{k:04d}.png", compress_level=1)
+    if gif:
+        images[0].save(out, save_all=True, append_images=images[1:], duration=int(round(1000 * dt)),
+                       loop=0, optimize=False)
+    print(f"{out}: {args.frames} frames at {args.fps:g} fps")
+    return 0
