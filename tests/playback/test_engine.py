@@ -63,7 +63,8 @@ def test_shake_matches_the_formula_on_a_3_level_chain(attenuation, modifiers, t)
     for j in range(3):
         f = factor * modifiers[j] * (1 - 0.25)
         rest = compose(model.skeleton.rest_translation[j], quat.IDENTITY, np.ones(3))
-        expected = rest @ tr(np.array([0.2, 1.0, -0.5]) * f * unit) @ rz(-0.2 * f) @ ry(0.1 * f) @ rx(0.05 * f)
+        shift = tr(np.array([0.2, 1.0, -0.5]) * f * unit)
+        expected = rest @ shift @ rz(-0.2 * f) @ ry(0.1 * f) @ rx(0.05 * f)
         np.testing.assert_allclose(got[j], expected, atol=1e-12)
     # outside the subtree: untouched
     np.testing.assert_array_equal(got[3], compose(np.array([1.0, 0, 0]), quat.IDENTITY, np.ones(3)))
@@ -122,10 +123,10 @@ def test_blend_option_mixes_at_the_same_time(skater):
 
 def test_masked_layer_moves_only_its_subtree(skater):
     base = Engine(skater, AnimState(clip="idle")).local_pose(1.0)
-    layered = Engine(skater, AnimState(clip="idle", layers=[])).local_pose(1.0)
     from viewer.playback.state import Layer
 
-    layered = Engine(skater, AnimState(clip="idle", layers=[Layer("wave", subtree="clavicle_r")])).local_pose(1.0)
+    state = AnimState(clip="idle", layers=[Layer("wave", subtree="clavicle_r")])
+    layered = Engine(skater, state).local_pose(1.0)
     sk = skater.skeleton
     inside = sk.subtree_mask(sk.index("clavicle_r"))
     np.testing.assert_array_equal(layered.rotation[0, ~inside], base.rotation[0, ~inside])
