@@ -17,15 +17,13 @@ from .skeleton import Skeleton
 
 
 def _w(weight, n: int, j: int) -> np.ndarray:
-    """Any scalar, (N,), (J,) or (N, J) weight as (N, J, 1)."""
+    """A scalar, per-joint (J,), per-instance (N, 1) or (N, J) weight as (N, J, 1)."""
     w = np.asarray(weight, dtype=np.float64)
-    if w.ndim == 1 and w.shape[0] == n and n != j:
-        w = w[:, None]
     return np.broadcast_to(w, (n, j))[..., None]
 
 
 def mix(poses: list[LocalPose], weights: list, skeleton: Skeleton) -> LocalPose:
-    """Weighted blend of ``poses`` (each (N, J, .)); ``weights`` scalars or (N,) / (J,) / (N, J)."""
+    """Weighted blend of ``poses`` (each (N, J, .)); weights scalars, (J,), (N, 1) or (N, J)."""
     if not poses:
         raise ValueError("mix: no poses to blend")
     n, j = poses[0].translation.shape[:2]

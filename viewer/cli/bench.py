@@ -1,4 +1,10 @@
-"""Benchmarks: `--render` times headless frames (pose evaluation, palette upload, draw)."""
+"""Benchmarks: the batched CPU pipeline (default) or, with --render, headless frames.
+
+CPU: every instance cross-fades two clips (the same clip at two offsets if the
+model has one) at its own staggered time with the shake on every joint; the
+time is the whole per-frame work from sampling to the float32 palettes of all
+instances. --render: pose evaluation, palette upload and the draw at 1280x720.
+"""
 
 from __future__ import annotations
 
@@ -11,7 +17,10 @@ from .shot import add_view_arguments, prepare
 
 def add_arguments(p):
     add_view_arguments(p)
-    p.add_argument("--render", action="store_true", help="time headless rendering (required for now)")
+    p.add_argument("--render", action="store_true", help="time headless rendering instead")
+    p.add_argument("--instances", type=int, default=1, help="characters per frame (CPU bench)")
+    p.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"],
+                   help="CPU bench: the compiled kernel (auto: when numba is present) or the numpy reference")
     p.add_argument("--frames", type=int, default=200)
     p.add_argument("--warmup", type=int, default=10)
     p.add_argument("--fps", type=float, default=30.0, help="animation time step per frame")
@@ -21,10 +30,10 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    if not args.render:
-        raise UsageError("bench: pass --render to time headless rendering")
     if args.frames < 1:
         raise UsageError("--frames must be at least 1")
+    if not args.render:
+        return run_cpu(args)
     import numpy as np
 
     from ..anim.pose import evaluate
@@ -73,4 +82,74 @@ def run(args) -> int:
               f"({result['ms_per_frame_p95']:.2f} p95), pose {result['pose_ms_median']:.3f} ms, "
               f"{result['size']} msaa {result['msaa']}{' + readback' if args.readback else ''} "
               f"on {result['renderer']}")
+    return 0
+
+
+def run_cpu(args) -> int:
+    import numpy as np
+
+    from ..anim.crowd import CrowdPipeline
+    from ..anim.procedural import shake_modifiers
+    from ..errors import ModelError
+    from ..playback.engine import Engine
+    from ..playback.state import shake_from_preset
+    from .common import load_model
+
+    if args.instances < 1:
+        raise UsageError("--instances must be at least 1")
+    model = load_model(args.model)
+    if not model.clips or not model.skins:
+        raise ModelError(model.path, "the CPU bench needs a skinned model with at least one clip")
+    clip_a = model.clips[0]
+    clip_b = model.clips[1] if len(model.clips) > 1 else model.clips[0]
+    skel, skin = model.skeleton, model.skins[0]
+    shake = shake_from_preset("arm-shake")  # on every joint: the whole skeleton from its roots
+    mods = shake_modifiers(skel, None, shake.attenuation)
+    unit = Engine(model).unit
+    try:
+        pipe = CrowdPipeline(skel, skin, clip_a, clip_b, mods, shake.trans, shake.rot, unit, args.backend)
+    except ImportError as e:
+        raise UsageError(f"--backend numba: numba is not importable ({e})") from None
+    n = args.instances
+    idx = np.arange(n)
+    len_a = max(clip_a.duration - clip_a.start, 1e-9)
+    len_b = max(clip_b.duration - clip_b.start, 1e-9)
+    offset_b = 0.5 * len_b if clip_b is clip_a else 0.0
+    out = np.empty((n, len(skin.joints), 4, 4), np.float32)
+    dt = 1.0 / args.fps
+
+    def frame(k):
+        t = args.time + k * dt + idx * 0.137  # staggered per instance
+        ta = clip_a.start + np.mod(t, len_a)
+        tb = clip_b.start + np.mod(t + offset_b, len_b)
+        w = 0.5 + 0.5 * np.sin(0.8 * t + idx)  # each at its own moment of the cross-fade
+        f = np.cos(t * shake.speed) * shake.amplitude * (1.0 - shake.fade)
+        return pipe.evaluate(ta, tb, w, f, out)
+
+    for k in range(max(args.warmup, 3)):  # compiles (or loads) the kernel, warms caches
+        frame(k)
+    times = np.empty(args.frames)
+    for k in range(args.frames):
+        start = time.perf_counter()
+        frame(k)
+        times[k] = time.perf_counter() - start
+    median = float(np.median(times))
+    joints = len(skin.joints)
+    result = {
+        "model": model.path.name,
+        "backend": pipe.backend,
+        "instances": n,
+        "joints": joints,
+        "nodes": skel.joint_count,
+        "frames": args.frames,
+        "ms_per_frame_median": round(median * 1e3, 5),
+        "ms_per_frame_min": round(float(times.min()) * 1e3, 5),
+        "ns_per_joint": round(median * 1e9 / (n * joints), 2),
+    }
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"{result['model']}: {n} instances x {joints} joints ({skel.joint_count} nodes), "
+              f"{result['ms_per_frame_median']:.4f} ms/frame median, {result['ns_per_joint']:.1f} ns/joint "
+              f"[{pipe.backend}]")
     return 0

@@ -1,0 +1,89 @@
+"""The compiled crowd kernel agrees with the numpy reference, on every interpolation."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import shared_model
+from viewer import resources
+from viewer.anim import quat
+from viewer.anim.crowd import CrowdPipeline, PackedClip
+from viewer.anim.procedural import shake_modifiers
+from viewer.io import load
+from viewer.io.gltf_writer import GltfWriter
+
+pytest.importorskip("numba", reason="numba is not installed: only the numpy reference runs")
+
+
+def mixed_interpolation_model(path):
+    """Three joints in a chain; clip 'a' keys them STEP / LINEAR / CUBICSPLINE with uneven times."""
+    w = GltfWriter()
+    j2 = w.node("c", translation=[0.0, 0.5, 0.0])
+    j1 = w.node("b", translation=[0.0, 0.5, 0.0], children=[j2])
+    j0 = w.node("a", children=[j1])
+    pos = np.array([[0, 0, 0], [0.1, 0.5, 0], [0, 1.0, 0.1]], np.float32)
+    joints = np.array([[0, 0, 0, 0], [1, 2, 0, 0], [2, 0, 0, 0]], np.uint16)
+    weights = np.array([[1, 0, 0, 0], [0.6, 0.4, 0, 0], [1, 0, 0, 0]], np.float32)
+    mesh = w.mesh([{"attributes": {"POSITION": w.accessor(pos, min_max=True), "JOINTS_0": w.accessor(joints),
+                                   "WEIGHTS_0": w.accessor(weights)}}])
+    ibm = np.tile(np.eye(4), (3, 1, 1))
+    ibm[1, 1, 3], ibm[2, 1, 3] = -0.5, -1.0
+    skin = w.skin([j0, j1, j2], ibm)
+    w.scene([j0, w.node("m", mesh=mesh, skin=skin)])
+    rng = np.random.default_rng(4)
+    t = np.array([0.0, 0.3, 0.35, 1.0, 1.9])
+    rots = quat.normalize(rng.normal(size=(5, 4)))
+    tangents_in, tangents_out = rng.normal(size=(2, 5, 1, 4)) * 0.3
+    cubic = np.concatenate([tangents_in, rots[:, None], tangents_out], axis=1).reshape(15, 4)
+    w.animation("a", [
+        (j0, "translation", t, rng.normal(size=(5, 3)) * 0.1, "STEP"),
+        (j1, "rotation", t, rots, "LINEAR"),
+        (j2, "rotation", t, cubic, "CUBICSPLINE"),
+        (j2, "scale", t[:3], 1 + rng.uniform(-0.2, 0.2, size=(3, 3)), "LINEAR"),
+        (j1, "translation", [0.7], [[0.0, 0.6, 0.0]], "LINEAR"),  # a single key
+    ])
+    w.animation("b", [(j1, "rotation", np.linspace(0, 1, 11), quat.normalize(rng.normal(size=(11, 4))),
+                       "LINEAR")])
+    w.save_glb(path)
+    return load(path)
+
+
+def compare(model, clip_a, clip_b, n=257, attenuation=0.3):
+    sk, skin = model.skeleton, model.skins[0]
+    mods = shake_modifiers(sk, None, attenuation)
+    args = (sk, skin, clip_a, clip_b, mods, (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
+    fast = CrowdPipeline(*args, backend="numba")
+    ref = CrowdPipeline(*args, backend="numpy")
+    assert fast.backend == "numba" and ref.backend == "numpy"
+    rng = np.random.default_rng(0)
+    span = max(clip_a.duration, clip_b.duration) + 0.5
+    ta, tb = rng.uniform(-0.2, span, n), rng.uniform(-0.2, span, n)
+    ta[:3] = [clip_a.start, clip_a.duration, 0.3]  # exactly on keys and at the ends
+    w = rng.uniform(0, 1, n)
+    w[:2] = [0.0, 1.0]
+    f = rng.uniform(-0.4, 0.4, n)
+    got, want = fast.evaluate(ta, tb, w, f), ref.evaluate(ta, tb, w, f)
+    assert got.dtype == np.float32 and got.shape == want.shape
+    np.testing.assert_allclose(got, want, atol=2e-6)
+
+
+def test_every_interpolation_matches_the_reference(tmp_path):
+    model = mixed_interpolation_model(tmp_path / "mixed.glb")
+    compare(model, model.clip("a"), model.clip("b"))
+    compare(model, model.clip("b"), model.clip("a"), attenuation=-0.4)
+
+
+def test_bundled_character_matches_the_reference():
+    model = load(resources.bundled_character())
+    compare(model, model.clip("walk"), model.clip("ride"))
+
+
+def test_cesiumman_matches_the_reference():
+    model = load(shared_model("gltf/khronos/CesiumMan.glb"))
+    compare(model, model.clips[0], model.clips[0])
+
+
+def test_packing_shares_timelines_and_detects_even_keys():
+    model = load(resources.bundled_character())
+    packed = PackedClip.pack(model.clip("walk"))
+    assert len(packed.lstart) == 1  # every channel keyed at the same 30 fps times
+    assert packed.lstep[0] == pytest.approx(1 / 30)
