@@ -5,6 +5,7 @@ in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
 in vec4 v_color;
+in float v_heat;
 
 uniform vec4 u_base_color;
 uniform bool u_textured;
@@ -14,6 +15,14 @@ uniform vec3 u_key_dir;      // towards the light, world space
 uniform vec3 u_fill_dir;
 uniform vec3 u_sky;
 uniform vec3 u_ground;
+uniform bool u_heat_map;     // colour by the selected joint's skin weight instead
+
+// blue (0) -> cyan -> green -> yellow -> red (1)
+vec3 heat(float w) {
+    w = clamp(w, 0.0, 1.0);
+    return clamp(vec3(1.5 - abs(4.0 * w - 3.0), 1.5 - abs(4.0 * w - 2.0), 1.5 - abs(4.0 * w - 1.0)),
+                 0.0, 1.0);
+}
 
 out vec4 frag_color;
 
@@ -23,7 +32,10 @@ vec3 to_linear(vec3 c) { return c * c; }
 
 void main() {
     vec4 base = u_base_color * v_color;
-    if (u_textured) {
+    if (u_heat_map) {
+        vec3 h = heat(v_heat);
+        base = vec4(h * h, 1.0);  // to linear, like a texture
+    } else if (u_textured) {
         vec4 t = texture(u_texture, v_uv);
         base *= vec4(to_linear(t.rgb), t.a);
     }

@@ -34,11 +34,13 @@ in vec4 in_weights;   // sorted largest first by the reader
 uniform mat4 u_view_proj;
 uniform mat4 u_model;         // static meshes: the node's world matrix
 uniform int u_max_influences; // 1..4: keep the k largest weights, renormalised
+uniform int u_heat_joint;     // skin joint whose weights the heat map shows (-1: off)
 
 out vec3 v_world;             // also the transform-feedback output
 out vec3 v_normal;
 out vec2 v_uv;
 out vec4 v_color;
+out float v_heat;             // the heat map joint's weight on this vertex
 
 vec4 limited_weights() {
     vec4 w = in_weights;
@@ -106,5 +108,6 @@ void main() {
     v_normal = normal;
     v_uv = in_uv;
     v_color = in_color;
+    v_heat = dot(in_weights, vec4(equal(in_joints, ivec4(u_heat_joint))));
     gl_Position = u_view_proj * vec4(position, 1.0);
 }

@@ -7,18 +7,23 @@ in vec3 in_position;   // skinned, world space
 in vec3 in_normal;     // skinned, unnormalised
 in vec2 in_uv;
 in vec4 in_color;
+in ivec4 in_joints;    // bind-pose influences, for the heat map only
+in vec4 in_weights;
 
 uniform mat4 u_view_proj;
+uniform int u_heat_joint;  // -1: off
 
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
 out vec4 v_color;
+out float v_heat;
 
 void main() {
     v_world = in_position;
     v_normal = in_normal;
     v_uv = in_uv;
     v_color = in_color;
+    v_heat = dot(in_weights, vec4(equal(in_joints, ivec4(u_heat_joint))));
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

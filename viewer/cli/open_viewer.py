@@ -1,36 +1,84 @@
-"""Open the viewer on a model (the bundled character by default).
+"""Open the interactive viewer on a model (the bundled character by default).
 
-The interactive window is not built yet: until it is, this renders the model
-headless (EGL) to out/<model>.png and prints the path.
+With no display (no $DISPLAY / $WAYLAND_DISPLAY) it renders the model headless
+to out/<model>.png instead and prints the path.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+from . import UsageError
 
 
 def add_arguments(p):
-    from .shot import add_view_arguments
+    from .anim_options import add_animation_arguments
+    from .shot import parse_size  # noqa: F401  (size parsing shared with shot)
 
-    add_view_arguments(p)
-    p.set_defaults(model=None)
-    # the model is optional here: the bundled character by default
-    for action in p._actions:
-        if action.dest == "model":
-            action.nargs = "?"
-            action.help = "a .glb / .gltf file (default: the bundled character)"
-    p.add_argument("--out", default=None, help="PNG path (default: out/<model>.png)")
+    p.add_argument("model", nargs="?", default=None, help="a .glb / .gltf file (default: the bundled character)")
+    p.add_argument("--clip", default=None)
+    p.add_argument("--time", type=float, default=0.0, help="start time (s)")
+    p.add_argument("--paused", action="store_true", help="start paused")
+    p.add_argument("--interp", default="auto", choices=["auto", "nearest", "linear", "cubic"])
+    p.add_argument("--skinning", default=None, choices=["lbs", "dqs"])
+    p.add_argument("--size", default="1280x720", help="window size")
+    p.add_argument("--record", metavar="DIR", help="write every frame to DIR/frame_NNNNN.png")
+    p.add_argument("--screenshot-dir", default="out", help="where F12 writes PNGs (default out/)")
+    p.add_argument("--frames", type=int, default=0, help="quit after N frames (0: run until closed)")
+    p.add_argument("--fixed-frames", action="store_true",
+                   help="advance the animation exactly one fixed step per frame (deterministic runs)")
+    p.add_argument("--layout-dump", metavar="FILE", help=argparse_hidden())
+    p.add_argument("--out", default=None, help="headless fallback: PNG path (default: out/<model>.png)")
+    add_animation_arguments(p)
+
+
+def argparse_hidden():
+    import argparse
+
+    return argparse.SUPPRESS
+
+
+def has_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
 def run(args) -> int:
     from .. import resources
-    from . import shot
+    from .anim_options import engine_for
+    from .common import load_model
+    from .shot import parse_size
 
     if args.model is None:
         args.model = str(resources.bundled_character())
+    if not has_display():
+        return _headless(args)
+    args.window_size = parse_size(args.size)
+    model = load_model(args.model)
+    engine = engine_for(model, args)
+    engine.state.playing = not args.paused
+    from ..render.window import WindowError
+
+    try:
+        from ..app import App
+
+        app = App(model, engine.state, args)
+    except WindowError as e:
+        raise UsageError(str(e)) from None
+    return app.run()
+
+
+def _headless(args) -> int:
+    from . import shot
+
     if args.out is None:
         out = Path("out").resolve()
         out.mkdir(exist_ok=True)
         args.out = str(out / (Path(args.model).stem + ".png"))
-    print("the interactive window is not built yet; rendering headless instead:")
+    print("no display: rendering headless instead (run under a desktop or xvfb-run for the window)")
+    for name, value in (("yaw", 25.0), ("pitch", 12.0), ("distance", None), ("background", "0.15,0.16,0.19"),
+                        ("skeleton", False), ("no_grid", False), ("max_influences", 4), ("cpu_skinning", False),
+                        ("msaa", 4), ("palette", "auto"), ("skin_pass", "prepass")):
+        setattr(args, name, getattr(args, name, value))
+    args.skinning = args.skinning or "lbs"
     return shot.run(args)

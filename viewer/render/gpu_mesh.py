@@ -46,7 +46,7 @@ class GpuPrimitive:
             self.skinned_vbo = ctx.buffer(reserve=self.vertex_count * 24, dynamic=True)
             self.skinned_vao = ctx.vertex_array(program, [
                 (self.skinned_vbo, "3f 3f", "in_position", "in_normal"),
-                (self.vbo, "24x 2f 4f 32x", "in_uv", "in_color"),
+                (self.vbo, "24x 2f 4f 4i 4f", "in_uv", "in_color", "in_joints", "in_weights"),
             ], index_buffer=self.ibo, index_element_size=4)
         return self.skinned_vao
 

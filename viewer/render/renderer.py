@@ -32,6 +32,8 @@ class RenderOptions:
     # "prepass": skin each vertex once into a GPU buffer (transform feedback), then draw it;
     # "direct": skin inside the draw's vertex shader (re-run for every index on llvmpipe).
     skin_pass: str = "prepass"
+    wireframe: bool = False
+    heat_joint: int | None = None  # skeleton joint whose skin weights colour the mesh
     skeleton: bool = False
     grid: bool = True
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
@@ -69,6 +71,12 @@ class ModelRenderer:
         joints = np.unique(np.concatenate([s.joints for s in model.skins])) if model.skins \
             else np.arange(skel.joint_count)
         self.bone_pairs = bone_pairs(skel.parents, joints)
+        # skeleton joint -> its index in each skin (-1 where the skin does not use it)
+        self.skin_slot = []
+        for s in model.skins:
+            slot = np.full(skel.joint_count, -1, np.int32)
+            slot[s.joints] = np.arange(len(s.joints), dtype=np.int32)
+            self.skin_slot.append(slot)
         self._grid_key = None
         self._cpu_dirty = False
 
@@ -115,9 +123,15 @@ class ModelRenderer:
             _set(prog, "u_max_influences", int(options.max_influences))
             _set(prog, "u_eye", tuple(camera.eye()))
             self._set_lights(prog, camera)
+        ctx.wireframe = options.wireframe
         for mesh, prims in self.meshes:
             skinned = mesh.skin is not None and not options.cpu_skinning
             prog = programs["skinned" if skinned else "static"]
+            heat = -1
+            if options.heat_joint is not None and mesh.skin is not None:
+                heat = int(self.skin_slot[mesh.skin][options.heat_joint])
+            _set(prog, "u_heat_joint", heat if mesh.skin is not None else -1)
+            _set(prog, "u_heat_map", options.heat_joint is not None)
             if skinned and not prepass:
                 self.palettes[mesh.skin].bind(prog, 0)
             elif not skinned:
@@ -128,6 +142,7 @@ class ModelRenderer:
                 self._set_material(prog, gp.material)
                 vao = gp.skinned_draw_vao(ctx, prog) if skinned and prepass else gp.vao(ctx, prog)
                 vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+        ctx.wireframe = False
         ctx.disable(moderngl.CULL_FACE)
         if options.skeleton and len(self.bone_pairs):
             ctx.disable(moderngl.DEPTH_TEST)

@@ -1,0 +1,449 @@
+"""The interactive viewer: one frame loop, in DESIGN.md's order.
+
+    input -> fixed-step animation clock -> engine (mixer, procedural, springs)
+          -> renderer (palettes to the GPU, draw) -> overlays and the ImGui panel -> swap
+
+The animation advances in fixed steps (ViewState.fixed_dt) however fast the
+frames come, so what you see at a given time is what `viewer pose` computes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ModelError
+from .playback.engine import Engine, EngineError
+from .view_state import ViewState
+
+MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
+
+
+@dataclasses.dataclass
+class Stats:
+    fps: float = 0.0
+    frame_ms: float = 0.0
+    pose_ms: float = 0.0
+    draw_ms: float = 0.0
+    ui_ms: float = 0.0
+
+    def smooth(self, name: str, value: float, k: float = 0.1):
+        setattr(self, name, getattr(self, name) * (1 - k) + value * k)
+
+
+class App:
+    def __init__(self, model, state, args):
+        from .render.camera import OrbitCamera
+        from .render.window import Window
+        from .ui import layout
+        from .ui.backend import ImGuiLayer
+        from .ui.files import load_recent
+        from .ui.panel import PanelMemory
+        from .ui.plots import CurveCache
+
+        self.args = args
+        self.model = model
+        self.view = ViewState(recent_files=load_recent())
+        if args.skinning:
+            self.view.skinning = args.skinning
+        self.window = Window(f"viewer - {model.path.name}", args.window_size)
+        self.ctx = self.window.ctx
+        fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
+        self.ui_scale = max(1.0, fw / max(ww, 1))
+        import glfw
+
+        self._drops: list[str] = []
+        glfw.set_drop_callback(self.window.handle, lambda _w, paths: self._drops.extend(paths))
+        self.ui = ImGuiLayer(self.window.address, self.ui_scale)
+        layout.enable(bool(args.layout_dump))
+        self.mem = PanelMemory()
+        self.curves = CurveCache()
+        self.stats = Stats()
+        self.shake_history: deque = deque(maxlen=600)
+        self.camera = OrbitCamera()
+        self.engine = Engine(model, state)
+        self.compare_engines: list[Engine] = []
+        self._setup_model(model)
+        self.frame_index = 0
+        self.screenshots = 0
+        self.dialog = None
+        self.accumulator = 0.0
+
+    # -- model ---------------------------------------------------------------------
+
+    def _setup_model(self, model):
+        from .anim.bounds import animated_bounds
+        from .render.renderer import ModelRenderer
+
+        self.renderer = ModelRenderer(self.ctx, model)
+        clip = self.engine.clip(self.engine.state.clip)
+        self.bounds = animated_bounds(model, clip)
+        self.frame_camera()
+        self.view.selected_joint = None
+        self.window.set_title(f"viewer - {model.path.name}")
+
+    def open(self, path: str):
+        """Load a model; a bad file leaves the current one on screen with the error in the panel."""
+        from .io import load
+
+        try:
+            model = load(Path(path))
+            if not model.meshes and not model.clips:
+                raise ModelError(path, "nothing to show (no meshes, no animations)")
+        except ModelError as e:
+            self.view.error = f"error: {e}"
+            print(self.view.error, flush=True)
+            return
+        old = self.renderer
+        state = dataclasses.replace(self.engine.state, clip=None, then_clip=None, crossfade_clip=None,
+                                    blend_clip=None, layers=[], time=0.0)
+        state.spring = dataclasses.replace(state.spring, chain=None, enabled=False)
+        state.shake = dataclasses.replace(state.shake, bone=None) if state.shake.type == "custom" \
+            else state.shake
+        self.model = model
+        self.engine = Engine(model, state)
+        try:
+            self.engine.validate()
+        except EngineError:
+            self.engine = Engine(model)
+        self._setup_model(model)
+        old.release()
+        self.view.error = None
+        from .ui.files import remember
+
+        self.view.recent_files = remember(self.view.recent_files, path)
+        print(f"opened {path}", flush=True)
+
+    def frame_camera(self):
+        w, h = self.window.framebuffer_size()
+        self.camera.frame(*self.bounds, aspect=max(w, 1) / max(h, 1))
+
+    def reset_camera(self):
+        self.camera.yaw, self.camera.pitch = 25.0, 12.0
+        self.frame_camera()
+
+    def restart_springs(self):
+        self.engine._spring = None
+        for e in self.compare_engines:
+            e._spring = None
+
+    def step_key(self, direction: int):
+        from .playback.controller import Playback
+
+        st = self.engine.state
+        clip = self.engine.clip(st.clip)
+        if clip is None:
+            return
+        pb = Playback(start=clip.start, end=clip.duration, time=st.time, mode=st.mode)
+        st.time = pb.step_key(clip.key_times, direction)
+        st.playing = False
+        self.restart_springs()
+
+    # -- the loop ------------------------------------------------------------------
+
+    def run(self) -> int:
+        last = time.perf_counter()
+        try:
+            while not self.window.should_close():
+                now = time.perf_counter()
+                frame_dt, last = now - last, now
+                self.frame(frame_dt)
+                if self.args.frames and self.frame_index >= self.args.frames:
+                    break
+        finally:
+            self.shutdown()
+        return 0
+
+    def frame(self, frame_dt: float):
+        from .ui.panel import Actions, draw_menu, draw_panel
+
+        self.window.poll()
+        start = time.perf_counter()
+        for path in self._drops:
+            self.open(path)
+        self._drops.clear()
+        # fixed-step animation clock
+        st = self.engine.state
+        self.accumulator = min(self.accumulator + frame_dt, MAX_STEPS_PER_FRAME * self.view.fixed_dt)
+        steps = int(self.accumulator / self.view.fixed_dt) if not self.args.fixed_frames else 1
+        self.accumulator -= steps * self.view.fixed_dt if not self.args.fixed_frames else 0.0
+        t0 = time.perf_counter()
+        try:
+            poses = self._advance(steps)
+        except EngineError as e:
+            self.view.error = f"error: {e}"
+            st.shake.bone = None
+            poses = self._advance(0)
+        t1 = time.perf_counter()
+        self._record_shake()
+        self._draw_scene(poses)
+        t2 = time.perf_counter()
+        self.ui.new_frame()
+        actions = Actions()
+        self._input(actions)
+        draw_menu(self, actions, self.mem)
+        draw_panel(self, actions, self.mem)
+        self._overlays(poses)
+        self.ui.render()
+        t3 = time.perf_counter()
+        self._handle(actions)
+        if actions.screenshot or self.args.record:
+            self._capture(actions.screenshot)
+        if self.args.layout_dump:
+            from .ui import layout
+
+            layout.dump(self.args.layout_dump)
+        self.window.swap()
+        self.frame_index += 1
+        s = self.stats
+        s.smooth("pose_ms", (t1 - t0) * 1e3)
+        s.smooth("draw_ms", (t2 - t1) * 1e3)
+        s.smooth("ui_ms", (t3 - t2) * 1e3)
+        s.smooth("frame_ms", (time.perf_counter() - start) * 1e3)
+        if frame_dt > 0:
+            s.smooth("fps", 1.0 / frame_dt)
+
+    def _advance(self, steps: int):
+        """Step the clock `steps` times; returns the pose(s) to draw (three in compare mode)."""
+        dt = self.view.fixed_dt
+        engines = [self.engine]
+        if self.view.compare:
+            self._sync_compare_engines()
+            engines = self.compare_engines
+        poses = []
+        for e in engines:
+            pose = None
+            for _ in range(max(steps, 0)):
+                pose = e.advance(dt)
+            if pose is None:
+                pose = e.advance(0.0)
+            poses.append(pose)
+        if self.view.compare:
+            self.engine.state.time = self.compare_engines[2].state.time
+        return poses
+
+    def _sync_compare_engines(self):
+        """Baked only | procedural only (over the rest pose) | both: same clock, same parameters."""
+        st = self.engine.state
+        baked = dataclasses.replace(st, shake_enabled=False, triggers=[],
+                                    noise=dataclasses.replace(st.noise, enabled=False),
+                                    spring=dataclasses.replace(st.spring, enabled=False))
+        procedural = dataclasses.replace(st, clip="none", then_clip=None, crossfade_clip=None,
+                                         blend_clip=None, layers=[])
+        if len(self.compare_engines) != 3 or self.compare_engines[2] is not self.engine:
+            self.compare_engines = [Engine(self.model, baked), Engine(self.model, procedural), self.engine]
+        else:
+            for e, s in zip(self.compare_engines[:2], (baked, procedural), strict=True):
+                spring, chain_key = e._spring, e._spring_key
+                e.state = s
+                e._spring, e._spring_key = spring, chain_key
+        for e in self.compare_engines[:2]:
+            e.state.time = st.time
+
+    def _record_shake(self):
+        from .anim.procedural import shake_factor
+
+        st = self.engine.state
+        sh = st.shake
+        f = float(shake_factor(st.time, sh.speed, sh.amplitude)) * (1 - sh.fade) if st.shake_enabled else 0.0
+        self.shake_history.append((st.time, f))
+
+    def _options(self):
+        from .render.renderer import RenderOptions
+
+        v = self.view
+        return RenderOptions(skinning=v.skinning, max_influences=v.max_influences, cpu_skinning=v.cpu_skinning,
+                             skeleton=v.skeleton, grid=v.grid, background=v.background, wireframe=v.wireframe,
+                             heat_joint=v.selected_joint if v.heat_map else None)
+
+    def viewports(self, n: int) -> list[tuple[int, int, int, int]]:
+        """GL viewports (x, y, w, h) in framebuffer pixels, right of the panel."""
+        fw, fh = self.window.framebuffer_size()
+        x0 = int(self._panel_px()) if self.view.show_panel else 0
+        width = max(fw - x0, 1)
+        return [(x0 + (width * k) // n, 0, width // n, fh) for k in range(n)]
+
+    def _panel_px(self) -> float:
+        from .ui.panel import PANEL_WIDTH
+
+        return PANEL_WIDTH * self.ui_scale
+
+    def _draw_scene(self, poses):
+        import moderngl
+
+        ctx = self.ctx
+        ctx.screen.use()
+        fw, fh = self.window.framebuffer_size()
+        ctx.viewport = (0, 0, fw, fh)
+        ctx.scissor = None
+        ctx.clear(*self.view.background, 1.0)
+        options = self._options()
+        self._view_proj = []
+        for pose, vp in zip(poses, self.viewports(len(poses)), strict=True):
+            if self.view.bind_pose:
+                pose = self._bind_pose(pose)
+            ctx.viewport = vp
+            ctx.scissor = vp
+            aspect = vp[2] / max(vp[3], 1)
+            self.renderer.draw(pose, self.camera, aspect, options, ground=self.bounds)
+            self._view_proj.append((self.camera.view_projection(aspect), vp, pose))
+        ctx.scissor = None
+        ctx.viewport = (0, 0, fw, fh)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+
+    def _bind_pose(self, pose):
+        """The mesh as authored: identity palettes; the skeleton where the inverse binds put it."""
+        from .anim.pose import Pose
+
+        world = pose.world.copy()
+        for s in self.model.skins:
+            world[0, s.joints] = np.linalg.inv(s.inverse_bind)
+        pal = [np.broadcast_to(np.eye(4, dtype=np.float32), p.shape).copy() for p in pose.palettes]
+        return Pose(local=pose.local, world=world, palettes=pal)
+
+    def _overlays(self, poses):
+        from .ui import overlay
+
+        fw, fh = self.window.framebuffer_size()
+        scale = self.window.size()[0] / max(fw, 1)  # framebuffer -> window (imgui) pixels
+        labels = ["baked animation", "procedural shake only", "both"] if self.view.compare else []
+        for k, (view_proj, vp, pose) in enumerate(self._view_proj):
+            x, y, w, h = vp
+            window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
+            if labels:
+                overlay.label(labels[k], window_vp[0] + 10, window_vp[1] + 28)
+            if self.view.skeleton and self.view.joint_names:
+                joints = self.renderer.bone_pairs.reshape(-1) if len(self.renderer.bone_pairs) \
+                    else np.arange(self.model.skeleton.joint_count)
+                world = self._bind_pose(pose).world if self.view.bind_pose else pose.world
+                hovered = overlay.joint_hover(self.model.skeleton.names, world[0], np.unique(joints), view_proj,
+                                              window_vp)
+                if hovered is not None and imgui_clicked():
+                    self.view.selected_joint = hovered
+
+    # -- input and actions ---------------------------------------------------------------
+
+    def _input(self, actions):
+        from imgui_bundle import imgui
+
+        io = imgui.get_io()
+        if not io.want_capture_mouse:
+            cam = self.camera
+            if imgui.is_mouse_dragging(imgui.MouseButton_.left):
+                d = io.mouse_delta
+                cam.yaw -= d.x * 0.4
+                cam.pitch = float(np.clip(cam.pitch + d.y * 0.4, -89.0, 89.0))
+            if imgui.is_mouse_dragging(imgui.MouseButton_.right) or imgui.is_mouse_dragging(imgui.MouseButton_.middle):
+                d = io.mouse_delta
+                view = cam.view()
+                right, up = view[0, :3], view[1, :3]
+                k = cam.distance * 0.0015
+                cam.target = cam.target - right * d.x * k + up * d.y * k
+            if io.mouse_wheel:
+                cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
+                cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
+        if io.want_capture_keyboard:
+            return
+        key = imgui.Key
+        if imgui.is_key_pressed(key.escape, False):
+            actions.quit = True
+        if imgui.is_key_pressed(key.f12, False):
+            actions.screenshot = True
+        if imgui.is_key_pressed(key.f, False):
+            actions.frame_camera = True
+        if imgui.is_key_pressed(key.r, False):
+            actions.reset_camera = True
+        if imgui.is_key_pressed(key.space, False):
+            self.engine.state.playing = not self.engine.state.playing
+        if imgui.is_key_pressed(key.tab, False):
+            self.view.show_panel = not self.view.show_panel
+        if imgui.is_key_pressed(key.s, False):
+            self.view.skeleton = not self.view.skeleton
+        if imgui.is_key_pressed(key.w, False):
+            self.view.wireframe = not self.view.wireframe
+        if imgui.is_key_pressed(key.g, False):
+            self.view.grid = not self.view.grid
+        if imgui.is_key_pressed(key.c, False):
+            self.view.compare = not self.view.compare
+        if imgui.is_key_pressed(key.right_arrow):
+            self.step_key(+1)
+        if imgui.is_key_pressed(key.left_arrow):
+            self.step_key(-1)
+        if io.key_ctrl and imgui.is_key_pressed(key.o, False):
+            actions.open_dialog = True
+
+    def _handle(self, actions):
+        from .playback.state import load_shake, save_shake
+
+        if actions.quit:
+            self.window.close()
+        if actions.frame_camera:
+            self.frame_camera()
+        if actions.reset_camera:
+            self.reset_camera()
+        if actions.scrubbed:
+            self.restart_springs()
+        if actions.open_path:
+            self.open(actions.open_path)
+        if actions.open_dialog and self.dialog is None:
+            try:
+                from .ui.files import OpenDialog
+
+                self.dialog = OpenDialog(str(self.model.path.parent))
+            except Exception as e:  # no zenity / kdialog on this desktop: say so, use the path field
+                self.view.error = f"no file dialog available ({e}); type a path in 'open path'"
+        if self.dialog is not None:
+            done, path = self.dialog.poll()
+            if done:
+                self.dialog = None
+                if path:
+                    self.open(path)
+        if actions.save_preset:
+            try:
+                save_shake(self.engine.state.shake, actions.save_preset)
+                self.view.error = None
+            except OSError as e:
+                self.view.error = f"error: cannot save {actions.save_preset}: {e.strerror or e}"
+        if actions.load_preset:
+            try:
+                self.engine.state.shake = load_shake(actions.load_preset)
+                self.engine.state.shake_enabled = True
+                self.view.error = None
+            except ValueError as e:
+                self.view.error = f"error: {e}"
+        # forget triggers long finished
+        t = self.engine.state.time
+        self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+
+    def _capture(self, screenshot: bool):
+        from PIL import Image
+
+        fw, fh = self.window.framebuffer_size()
+        data = self.ctx.screen.read(components=3, alignment=1)
+        img = Image.frombytes("RGB", (fw, fh), data).transpose(Image.Transpose.FLIP_TOP_BOTTOM)
+        if screenshot:
+            folder = Path(self.args.screenshot_dir)
+            folder.mkdir(parents=True, exist_ok=True)
+            self.screenshots += 1
+            path = folder / f"viewer_{time.strftime('%Y%m%d_%H%M%S')}_{self.screenshots:03d}.png"
+            img.save(path)
+            print(f"screenshot {path}", flush=True)
+        if self.args.record:
+            folder = Path(self.args.record)
+            folder.mkdir(parents=True, exist_ok=True)
+            img.save(folder / f"frame_{self.frame_index:05d}.png", compress_level=1)
+
+    def shutdown(self):
+        self.renderer.release()
+        self.ui.shutdown()
+        self.window.destroy()
+
+
+def imgui_clicked() -> bool:
+    from imgui_bundle import imgui
+
+    return imgui.is_mouse_clicked(imgui.MouseButton_.left)

@@ -1,0 +1,71 @@
+"""A desktop window (glfw, GL 3.3 core, vsync) with a moderngl context on it.
+
+imgui_bundle is imported before glfw so that both use the libglfw that ships
+with imgui_bundle: its C++ glfw backend then drives the same window.
+"""
+
+from __future__ import annotations
+
+import glfw
+import imgui_bundle  # noqa: F401  (sets glfw's library search path first)
+import moderngl
+
+
+class WindowError(RuntimeError):
+    pass
+
+
+class Window:
+    def __init__(self, title: str, size: tuple[int, int] = (1280, 720), visible: bool = True):
+        if not glfw.init():
+            raise WindowError("cannot initialise glfw (is there a display? try xvfb-run)")
+        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+        glfw.window_hint(glfw.SCALE_TO_MONITOR, True)  # HiDPI: logical size, a larger framebuffer
+        glfw.window_hint(glfw.VISIBLE, visible)
+        self.handle = glfw.create_window(size[0], size[1], title, None, None)
+        if not self.handle:
+            glfw.terminate()
+            raise WindowError("cannot create an OpenGL 3.3 core window")
+        glfw.make_context_current(self.handle)
+        glfw.swap_interval(1)
+        self.ctx = moderngl.create_context(require=330)
+
+    @property
+    def address(self) -> int:
+        import ctypes
+
+        return ctypes.cast(self.handle, ctypes.c_void_p).value
+
+    def framebuffer_size(self) -> tuple[int, int]:
+        return glfw.get_framebuffer_size(self.handle)
+
+    def size(self) -> tuple[int, int]:
+        return glfw.get_window_size(self.handle)
+
+    def should_close(self) -> bool:
+        return glfw.window_should_close(self.handle)
+
+    def close(self):
+        glfw.set_window_should_close(self.handle, True)
+
+    def set_title(self, title: str):
+        glfw.set_window_title(self.handle, title)
+
+    def swap(self):
+        glfw.swap_buffers(self.handle)
+
+    @staticmethod
+    def poll():
+        glfw.poll_events()
+
+    @staticmethod
+    def time() -> float:
+        return glfw.get_time()
+
+    def destroy(self):
+        self.ctx.release()
+        glfw.destroy_window(self.handle)
+        glfw.terminate()

@@ -1,0 +1,46 @@
+"""Dear ImGui (+ ImPlot) on the window through imgui-bundle's own C++ glfw / opengl3 backends."""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui, implot
+
+
+class ImGuiLayer:
+    def __init__(self, window_address: int, content_scale: float = 1.0):
+        imgui.create_context()
+        implot.create_context()
+        io = imgui.get_io()
+        io.set_ini_filename("")  # no imgui.ini in the user's folder: the layout is the program's
+        io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
+        imgui.style_colors_dark()
+        style = imgui.get_style()
+        style.window_rounding = 4.0
+        style.frame_rounding = 3.0
+        if content_scale != 1.0:  # HiDPI: bigger widgets and text
+            style.scale_all_sizes(content_scale)
+            io.font_global_scale = content_scale
+        imgui.backends.glfw_init_for_opengl(window_address, True)
+        imgui.backends.opengl3_init("#version 330")
+
+    def new_frame(self):
+        imgui.backends.opengl3_new_frame()
+        imgui.backends.glfw_new_frame()
+        imgui.new_frame()
+
+    def render(self):
+        imgui.render()
+        imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
+
+    @staticmethod
+    def wants_mouse() -> bool:
+        return imgui.get_io().want_capture_mouse
+
+    @staticmethod
+    def wants_keyboard() -> bool:
+        return imgui.get_io().want_capture_keyboard
+
+    def shutdown(self):
+        imgui.backends.opengl3_shutdown()
+        imgui.backends.glfw_shutdown()
+        implot.destroy_context()
+        imgui.destroy_context()

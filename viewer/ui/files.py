@@ -1,0 +1,53 @@
+"""Opening files: imgui-bundle's portable file dialogs, and a recent-files list on disk."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+RECENT_MAX = 10
+FILTERS = ["Models", "*.glb *.gltf *.x", "All files", "*"]
+
+
+def recent_path() -> Path:
+    base = Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))
+    return base / "viewer" / "recent.json"
+
+
+def load_recent() -> list[str]:
+    try:
+        data = json.loads(recent_path().read_text())
+        return [str(p) for p in data if isinstance(p, str)][:RECENT_MAX]
+    except (OSError, ValueError):
+        return []
+
+
+def remember(recent: list[str], path: str) -> list[str]:
+    path = str(Path(path).resolve())
+    recent = [path] + [p for p in recent if p != path]
+    recent = recent[:RECENT_MAX]
+    try:
+        target = recent_path()
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = target.with_suffix(".tmp")
+        tmp.write_text(json.dumps(recent))
+        os.replace(tmp, target)
+    except OSError:
+        pass  # a read-only home: the list lives for this session only
+    return recent
+
+
+class OpenDialog:
+    """A non-blocking native open dialog; ``poll`` returns the chosen path once, or None."""
+
+    def __init__(self, start: str = "."):
+        from imgui_bundle import portable_file_dialogs as pfd
+
+        self.dialog = pfd.open_file("Open a model", start, FILTERS)
+
+    def poll(self) -> tuple[bool, str | None]:
+        if not self.dialog.ready(0):
+            return False, None
+        result = self.dialog.result()
+        return True, (result[0] if result else None)

@@ -1,0 +1,437 @@
+"""The ImGui panel: every playback, blending, procedural and view parameter, edited in place.
+
+It edits the AnimState and the ViewState and asks the app for actions (open a
+file, take a screenshot); it holds no animation logic and makes no GL calls.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from imgui_bundle import imgui
+
+from ..playback.state import Layer, Trigger, preset_names, shake_from_preset
+from . import layout
+
+INTERPS = ["auto", "nearest", "linear", "cubic"]
+MODES = ["loop", "once", "pingpong"]
+PANEL_WIDTH = 380
+
+
+@dataclass
+class Actions:
+    open_path: str | None = None
+    open_dialog: bool = False
+    screenshot: bool = False
+    frame_camera: bool = False
+    reset_camera: bool = False
+    quit: bool = False
+    save_preset: str | None = None
+    load_preset: str | None = None
+    scrubbed: bool = False  # time jumped: springs restart
+
+
+@dataclass
+class PanelMemory:
+    """Widget-local values that are not part of any state (text fields, pending choices)."""
+
+    open_text: str = ""
+    preset_path: str = "shake.json"
+    trigger_preset: int = 0
+    trigger_strength: float = 1.0
+    trigger_duration: float = 0.8
+    target_clip: int = 1
+    fade_duration: float = 0.5
+    layer_clip: int = 0
+    layer_weight: float = 1.0
+    layer_additive: bool = False
+    warp: bool = False
+    plot_history: list = field(default_factory=list)
+
+
+def _clip_names(model) -> list[str]:
+    return [c.name for c in model.clips]
+
+
+def _combo(label: str, current: int, items: list[str]) -> tuple[bool, int]:
+    if not items:
+        imgui.text_disabled(f"{label}: none")
+        return False, 0
+    changed, value = imgui.combo(label, min(max(current, 0), len(items) - 1), items)
+    layout.mark(label)
+    return changed, value
+
+
+def _slider(label: str, value: float, lo: float, hi: float, fmt: str = "%.3f") -> tuple[bool, float]:
+    changed, v = imgui.slider_float(label, float(value), lo, hi, fmt)
+    layout.mark(label)
+    return changed, v
+
+
+def _check(label: str, value: bool) -> tuple[bool, bool]:
+    changed, v = imgui.checkbox(label, bool(value))
+    layout.mark(label)
+    return changed, v
+
+
+def _button(label: str) -> bool:
+    pressed = imgui.button(label)
+    layout.mark(label)
+    return pressed
+
+
+def draw_menu(app, actions: Actions, mem: PanelMemory):
+    view = app.view
+    if imgui.begin_main_menu_bar():
+        if imgui.begin_menu("File"):
+            if imgui.menu_item("Open...", "Ctrl+O", False)[0]:
+                actions.open_dialog = True
+            if imgui.begin_menu("Recent", bool(view.recent_files)):
+                for path in view.recent_files:
+                    if imgui.menu_item(path, "", False)[0]:
+                        actions.open_path = path
+                imgui.end_menu()
+            if imgui.menu_item("Screenshot", "F12", False)[0]:
+                actions.screenshot = True
+            imgui.separator()
+            if imgui.menu_item("Quit", "Esc", False)[0]:
+                actions.quit = True
+            imgui.end_menu()
+        if imgui.begin_menu("View"):
+            view.show_panel = imgui.menu_item("Panel", "Tab", view.show_panel)[1]
+            view.skeleton = imgui.menu_item("Skeleton", "S", view.skeleton)[1]
+            view.wireframe = imgui.menu_item("Wireframe", "W", view.wireframe)[1]
+            view.grid = imgui.menu_item("Ground grid", "G", view.grid)[1]
+            view.compare = imgui.menu_item("Compare baked / procedural / both", "C", view.compare)[1]
+            if imgui.menu_item("Frame model", "F", False)[0]:
+                actions.frame_camera = True
+            if imgui.menu_item("Reset camera", "R", False)[0]:
+                actions.reset_camera = True
+            imgui.end_menu()
+        imgui.end_main_menu_bar()
+
+
+def draw_panel(app, actions: Actions, mem: PanelMemory):
+    view, model = app.view, app.model
+    if not view.show_panel:
+        return
+    height = imgui.get_io().display_size.y
+    imgui.set_next_window_pos((0, 20), imgui.Cond_.always)
+    imgui.set_next_window_size((PANEL_WIDTH * app.ui_scale, height - 20), imgui.Cond_.always)
+    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
+    imgui.begin("viewer", None, flags)
+    imgui.push_item_width(-150 * app.ui_scale)
+    imgui.text(f"{model.path.name}: {model.skeleton.joint_count} joints, "
+               f"{sum(m.vertex_count for m in model.meshes)} vertices")
+    if view.error:
+        imgui.push_text_wrap_pos(0.0)
+        imgui.text_colored((1.0, 0.45, 0.4, 1.0), view.error)
+        imgui.pop_text_wrap_pos()
+    changed, mem.open_text = imgui.input_text("open path", mem.open_text,
+                                              imgui.InputTextFlags_.enter_returns_true)
+    layout.mark("open path")
+    if changed and mem.open_text.strip():
+        actions.open_path = mem.open_text.strip()
+    _playback(app, actions, mem)
+    _blending(app, actions, mem)
+    _shake(app, actions, mem)
+    _secondary(app, mem)
+    _view_options(app)
+    _bones(app)
+    from .plots import draw_plots
+
+    draw_plots(app, mem)
+    _stats(app)
+    imgui.pop_item_width()
+    imgui.end()
+
+
+def _playback(app, actions: Actions, mem: PanelMemory):
+    st, model = app.engine.state, app.model
+    if not imgui.collapsing_header("Playback", imgui.TreeNodeFlags_.default_open):
+        return
+    names = _clip_names(model)
+    current = app.engine.clip(st.clip)
+    idx = names.index(current.name) if current is not None else 0
+    changed, idx = _combo("clip", idx, names)
+    if changed:
+        st.clip = names[idx]
+        st.then_clip = st.crossfade_clip = st.blend_clip = None
+        actions.scrubbed = True
+    if _button("Pause" if st.playing else "Play"):
+        st.playing = not st.playing
+    imgui.same_line()
+    if _button("<|"):
+        app.step_key(-1)
+    imgui.same_line()
+    if _button("|>"):
+        app.step_key(+1)
+    imgui.same_line()
+    imgui.text(f"t = {st.time:.3f} s")
+    changed, st.speed = _slider("speed", st.speed, -2.0, 2.0, "%.2f")
+    for i, mode in enumerate(MODES):
+        if i:
+            imgui.same_line()
+        if imgui.radio_button(mode, st.mode == mode):
+            st.mode = mode
+        layout.mark(mode)
+    clip = current
+    if clip is not None:
+        length = max(clip.duration, 1e-6)
+        from ..playback.controller import wrap_time
+
+        shown = wrap_time(st.time, clip.start, clip.duration, st.mode)
+        changed, value = _slider("time", shown, clip.start, length, "%.3f s")
+        _key_ticks(clip, length)
+        if changed:
+            st.time = value
+            actions.scrubbed = True
+    imgui.text("keys")
+    imgui.same_line()
+    for i, name in enumerate(INTERPS):
+        if i:
+            imgui.same_line()
+        if imgui.radio_button(name, st.interp == name):
+            st.interp = name
+        layout.mark(f"interp {name}")
+
+
+def _key_ticks(clip, length: float):
+    """Tick marks under the timeline slider, one per key time."""
+    lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    draw = imgui.get_window_draw_list()
+    keys = clip.key_times
+    if len(keys) > 400:
+        keys = keys[:: int(np.ceil(len(keys) / 400))]
+    span = max(length - clip.start, 1e-6)
+    col = imgui.get_color_u32((0.9, 0.75, 0.3, 0.8))
+    for k in keys:
+        x = lo.x + (hi.x - lo.x) * (k - clip.start) / span
+        draw.add_line((x, hi.y - 4), (x, hi.y), col)
+
+
+def _blending(app, actions: Actions, mem: PanelMemory):
+    st, model = app.engine.state, app.model
+    if not imgui.collapsing_header("Transitions and layers"):
+        return
+    names = _clip_names(model)
+    if not names:
+        return
+    _, mem.target_clip = _combo("target", mem.target_clip, names)
+    _, mem.fade_duration = _slider("duration", mem.fade_duration, 0.0, 2.0, "%.2f s")
+    _, mem.warp = _check("phase sync (warp)", mem.warp)
+    if _button("Cross-fade now"):
+        st.crossfade_clip = names[mem.target_clip]
+        st.crossfade_at = st.time
+        st.crossfade_duration = mem.fade_duration
+        st.crossfade_warp = mem.warp
+        st.then_clip = None
+    imgui.same_line()
+    if _button("Play after clip"):
+        # A then B on a combined timeline from 0
+        st.then_clip = names[mem.target_clip]
+        st.transition = mem.fade_duration
+        st.crossfade_clip = None
+        st.time = 0.0
+        actions.scrubbed = True
+    if st.crossfade_clip or st.then_clip:
+        imgui.text(f"-> {st.crossfade_clip or st.then_clip}")
+        imgui.same_line()
+        if _button("Clear"):
+            if st.crossfade_clip:  # keep playing the clip we faded to
+                st.clip = st.crossfade_clip
+            st.crossfade_clip = st.then_clip = None
+    bl = names.index(st.blend_clip) if st.blend_clip in names else 0
+    changed, bl = _combo("blend clip", bl, names)
+    if changed:
+        st.blend_clip = names[bl]
+    _, st.blend_weight = _slider("blend weight", st.blend_weight, 0.0, 1.0)
+    if st.blend_weight > 0 and st.blend_clip is None:
+        st.blend_clip = names[bl]
+    imgui.separator_text("layers")
+    _, mem.layer_clip = _combo("layer clip", mem.layer_clip, names)
+    _, mem.layer_weight = _slider("layer weight", mem.layer_weight, 0.0, 1.0)
+    _, mem.layer_additive = _check("additive", mem.layer_additive)
+    bone = app.view.selected_joint
+    label = "Add layer" + ("" if mem.layer_additive else
+                           f" on {model.skeleton.names[bone]}" if bone is not None else " (select a bone)")
+    if _button(label) and (mem.layer_additive or bone is not None):
+        st.layers.append(Layer(clip=names[mem.layer_clip], weight=mem.layer_weight,
+                               subtree=None if mem.layer_additive else model.skeleton.names[bone],
+                               additive=mem.layer_additive))
+    for i, layer in enumerate(list(st.layers)):
+        imgui.push_id(i)
+        kind = "add" if layer.additive else (layer.subtree or "all")
+        _, layer.weight = imgui.slider_float(f"{layer.clip} [{kind}]", layer.weight, 0.0, 1.0)
+        imgui.same_line()
+        if imgui.small_button("x"):
+            st.layers.remove(layer)
+        imgui.pop_id()
+
+
+def _joint_combo(app, label: str, current: str | None, allow_none: str | None = None) -> tuple[bool, str | None]:
+    names = list(app.model.skeleton.names)
+    items = ([allow_none] if allow_none else []) + names
+    idx = 0 if current is None and allow_none else (items.index(current) if current in items else 0)
+    changed, idx = _combo(label, idx, items)
+    if not changed:
+        return False, current
+    return True, None if (allow_none and idx == 0) else items[idx]
+
+
+def _shake(app, actions: Actions, mem: PanelMemory):
+    st = app.engine.state
+    if not imgui.collapsing_header("Procedural shake", imgui.TreeNodeFlags_.default_open):
+        return
+    sh = st.shake
+    _, st.shake_enabled = _check("shake", st.shake_enabled)
+    presets = preset_names()
+    items = ["custom"] + presets
+    idx = items.index(sh.type) if sh.type in items else 0
+    changed, idx = _combo("type", idx, items)
+    if changed and idx > 0:
+        fade = sh.fade
+        st.shake = sh = shake_from_preset(items[idx])
+        sh.fade = fade
+        st.shake_enabled = True
+    _, sh.speed = _slider("speed##shake", sh.speed, 0.0, 120.0, "%.1f")
+    _, sh.amplitude = _slider("amplitude", sh.amplitude, 0.0, 2.0)
+    _, sh.attenuation = _slider("attenuation", sh.attenuation, -1.0, 1.0)
+    changed, v = imgui.slider_float3("trans", list(sh.trans), -3.0, 3.0)
+    layout.mark("trans")
+    sh.trans = tuple(v)
+    changed, v = imgui.slider_float3("rot (rad)", list(sh.rot), -0.5, 0.5)
+    layout.mark("rot (rad)")
+    sh.rot = tuple(v)
+    _, sh.fade = _slider("fade", sh.fade, 0.0, 1.0)
+    changed, bone = _joint_combo(app, "bone", sh.bone, "(whole skeleton)")
+    if changed:
+        sh.bone = bone
+        app.engine.warnings.clear()
+    imgui.separator_text("event trigger")
+    _, mem.trigger_preset = _combo("preset", mem.trigger_preset, presets)
+    _, mem.trigger_strength = _slider("strength", mem.trigger_strength, 0.0, 3.0)
+    _, mem.trigger_duration = _slider("length", mem.trigger_duration, 0.1, 3.0, "%.2f s")
+    if _button("Trigger"):
+        st.triggers.append(Trigger(presets[mem.trigger_preset], st.time, mem.trigger_strength,
+                                   mem.trigger_duration))
+    imgui.same_line()
+    if _button("Rough terrain"):
+        from ..playback.events import rough_terrain_triggers
+
+        st.triggers += [Trigger(t.preset, t.start + st.time, t.strength, t.duration)
+                        for t in rough_terrain_triggers(seed=len(st.triggers), duration=20.0)]
+    active = sum(1 for t in st.triggers if t.start <= st.time <= t.start + t.duration)
+    imgui.text(f"{active} active, {len(st.triggers)} scheduled")
+    imgui.separator_text("presets (JSON)")
+    _, mem.preset_path = imgui.input_text("file", mem.preset_path)
+    layout.mark("preset file")
+    if _button("Save preset"):
+        actions.save_preset = mem.preset_path
+    imgui.same_line()
+    if _button("Load preset"):
+        actions.load_preset = mem.preset_path
+    for w in app.engine.warnings[-2:]:
+        imgui.text_colored((1.0, 0.8, 0.4, 1.0), w)
+
+
+def _secondary(app, mem: PanelMemory):
+    st = app.engine.state
+    if not imgui.collapsing_header("Noise and springs"):
+        return
+    n = st.noise
+    _, n.enabled = _check("noise shake", n.enabled)
+    _, n.amplitude = _slider("noise amplitude", n.amplitude, 0.0, 0.3)
+    _, n.frequency = _slider("noise frequency", n.frequency, 0.1, 8.0, "%.2f Hz")
+    _, n.attenuation = _slider("noise attenuation", n.attenuation, -0.5, 0.5)
+    changed, seed = imgui.input_int("noise seed", n.seed)
+    if changed:
+        n.seed = max(0, seed)
+    changed, bone = _joint_combo(app, "noise bone", n.bone, "(whole skeleton)")
+    if changed:
+        n.bone = bone
+    sp = st.spring
+    imgui.separator_text("spring chain")
+    _, sp.enabled = _check("spring", sp.enabled)
+    changed, chain = _joint_combo(app, "chain root", sp.chain)
+    if changed:
+        sp.chain = chain
+    if sp.enabled and sp.chain is None:
+        for name in app.model.skeleton.names:
+            if "ponytail" in name.lower() or "tail" in name.lower() or "hair" in name.lower():
+                sp.chain = name
+                break
+        else:
+            sp.chain = app.model.skeleton.names[-1]
+    _, sp.stiffness = _slider("stiffness", sp.stiffness, 5.0, 600.0, "%.0f")
+    _, sp.damping = _slider("damping", sp.damping, 0.0, 40.0, "%.1f")
+    _, sp.gravity = _slider("gravity", sp.gravity, 0.0, 20.0, "%.1f")
+
+
+def _view_options(app):
+    view = app.view
+    if not imgui.collapsing_header("View", imgui.TreeNodeFlags_.default_open):
+        return
+    for i, mode in enumerate(("lbs", "dqs")):
+        if i:
+            imgui.same_line()
+        if imgui.radio_button(mode.upper(), view.skinning == mode):
+            view.skinning = mode
+        layout.mark(mode)
+    imgui.same_line()
+    _, view.cpu_skinning = _check("CPU skinning", view.cpu_skinning)
+    changed, k = imgui.slider_int("influences", view.max_influences, 1, 4)
+    layout.mark("influences")
+    view.max_influences = k
+    _, view.skeleton = _check("skeleton", view.skeleton)
+    imgui.same_line()
+    _, view.joint_names = _check("joint names", view.joint_names)
+    _, view.wireframe = _check("wireframe", view.wireframe)
+    imgui.same_line()
+    _, view.grid = _check("grid", view.grid)
+    imgui.same_line()
+    _, view.bind_pose = _check("bind pose", view.bind_pose)
+    _, view.heat_map = _check("weight heat map (selected bone)", view.heat_map)
+    _, view.compare = _check("compare: baked | shake only | both", view.compare)
+
+
+def _bones(app):
+    view, skel = app.view, app.model.skeleton
+    if not imgui.collapsing_header("Bones"):
+        return
+    children = [[] for _ in range(skel.joint_count)]
+    for j, p in enumerate(skel.parents):
+        if p >= 0:
+            children[p].append(j)
+    imgui.begin_child("bone tree", (0, 220 * app.ui_scale), imgui.ChildFlags_.borders)
+
+    def node(j):
+        flags = imgui.TreeNodeFlags_.open_on_arrow | imgui.TreeNodeFlags_.default_open
+        if not children[j]:
+            flags |= imgui.TreeNodeFlags_.leaf
+        if view.selected_joint == j:
+            flags |= imgui.TreeNodeFlags_.selected
+        opened = imgui.tree_node_ex(f"{skel.names[j]}##{j}", flags)
+        if imgui.is_item_clicked():
+            view.selected_joint = j
+        if opened:
+            for c in children[j]:
+                node(c)
+            imgui.tree_pop()
+
+    for root in np.flatnonzero(skel.parents < 0):
+        node(int(root))
+    imgui.end_child()
+
+
+def _stats(app):
+    if not imgui.collapsing_header("Stats", imgui.TreeNodeFlags_.default_open):
+        return
+    s = app.stats
+    imgui.text(f"{s.fps:5.1f} fps   frame {s.frame_ms:5.2f} ms")
+    imgui.text(f"pose (CPU) {s.pose_ms:5.2f} ms   draw {s.draw_ms:5.2f} ms   ui {s.ui_ms:5.2f} ms")
+    m = app.model
+    verts = sum(x.vertex_count for x in m.meshes)
+    imgui.text(f"{m.skeleton.joint_count} joints, {len(m.skins)} skins, {verts} vertices, "
+               f"max {m.source.get('max_influences', 0)} influences")

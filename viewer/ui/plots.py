@@ -1,0 +1,68 @@
+"""Live plots (implot): the shake factor over the last seconds, and the selected bone's
+local rotation and translation over the clip with a draggable playhead."""
+
+from __future__ import annotations
+
+import numpy as np
+from imgui_bundle import imgui, implot
+
+HISTORY_SECONDS = 4.0
+
+
+class CurveCache:
+    """The selected bone's local curves over the clip, sampled once per (clip, bone, interp)."""
+
+    def __init__(self):
+        self.key = None
+        self.t = self.rot = self.trans = None
+
+    def get(self, engine, clip, joint: int, interp: str):
+        key = (id(clip), clip.name, joint, interp)
+        if key != self.key:
+            from ..anim.sampling import sample
+
+            t = np.linspace(clip.start, clip.duration, 240)
+            pose = sample(clip, engine.model.skeleton, t, interp)
+            q = pose.rotation[:, joint]
+            q = q * np.where(q[:, 3:4] < 0, -1.0, 1.0)
+            # rotation as a rotation vector (axis * angle, radians): continuous and readable
+            angle = 2 * np.arctan2(np.linalg.norm(q[:, :3], axis=1), q[:, 3])
+            axis = q[:, :3] / np.maximum(np.linalg.norm(q[:, :3], axis=1, keepdims=True), 1e-12)
+            self.t, self.rot, self.trans = t, axis * angle[:, None], pose.translation[:, joint]
+            self.key = key
+        return self.t, self.rot, self.trans
+
+
+def draw_plots(app, mem):
+    if not imgui.collapsing_header("Plots"):
+        return
+    hist = app.shake_history
+    if len(hist):
+        h = np.asarray(hist)
+        if implot.begin_plot("shake factor", (-1, 140 * app.ui_scale)):
+            implot.setup_axes("s", "f")
+            implot.setup_axis_limits(implot.ImAxis_.x1, float(h[-1, 0] - HISTORY_SECONDS), float(h[-1, 0]),
+                                     imgui.Cond_.always)
+            implot.plot_line("f", np.ascontiguousarray(h[:, 0]), np.ascontiguousarray(h[:, 1]))
+            implot.end_plot()
+    engine = app.engine
+    clip = engine.clip(engine.state.clip)
+    joint = app.view.selected_joint
+    if clip is None or joint is None:
+        imgui.text_disabled("select a bone to plot its curves")
+        return
+    t, rot, trans = app.curves.get(engine, clip, joint, engine.state.interp)
+    from ..playback.controller import wrap_time
+
+    now = wrap_time(engine.state.time, clip.start, clip.duration, engine.state.mode)
+    for title, ys, labels in (("local rotation (rad)", rot, "xyz"), ("local translation", trans, "xyz")):
+        if implot.begin_plot(f"{title}##{joint}", (-1, 150 * app.ui_scale)):
+            implot.setup_axes("clip time (s)", "")
+            for k in range(3):
+                implot.plot_line(labels[k], t, np.ascontiguousarray(ys[:, k]))
+            changed, x, *_ = implot.drag_line_x(0, float(now), (1.0, 0.8, 0.2, 1.0), 2.0)
+            if changed:  # drag the playhead to scrub
+                engine.state.time = x
+                engine.state.playing = False
+                app.restart_springs()
+            implot.end_plot()

@@ -1,0 +1,25 @@
+"""What the window shows and how: plain data the panel edits, next to the AnimState."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class ViewState:
+    skinning: str = "lbs"  # lbs | dqs
+    max_influences: int = 4
+    cpu_skinning: bool = False
+    skeleton: bool = False
+    joint_names: bool = True  # names of joints under the mouse when the skeleton is shown
+    grid: bool = True
+    wireframe: bool = False
+    bind_pose: bool = False
+    heat_map: bool = False  # colour by the selected joint's skin weights
+    selected_joint: int | None = None
+    compare: bool = False  # baked only | procedural only | both, side by side
+    show_panel: bool = True
+    background: tuple[float, float, float] = (0.15, 0.16, 0.19)
+    fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
+    recent_files: list[str] = field(default_factory=list)
+    error: str | None = None  # the last load / preset error, shown in the panel
