@@ -346,9 +346,10 @@ class App:
             if io.mouse_wheel:
                 cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
                 cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
-        if io.want_capture_keyboard:
-            return
         key = imgui.Key
+        if io.want_text_input:  # typing into a field: the keys are the field's
+            return
+        # Global shortcuts even while the panel has keyboard navigation focus.
         if imgui.is_key_pressed(key.escape, False):
             actions.quit = True
         if imgui.is_key_pressed(key.f12, False):
