@@ -50,6 +50,10 @@ class App:
         self.view = ViewState(recent_files=load_recent())
         if args.skinning:
             self.view.skinning = args.skinning
+        self.view.skeleton = bool(getattr(args, "skeleton", False))
+        self.view.compare = bool(getattr(args, "compare", False))
+        self.view.heat_map = bool(getattr(args, "heat_map", False))
+        self.view.show_panel = not getattr(args, "no_panel", False)
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
         self.ctx = self.window.ctx
         fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
@@ -68,6 +72,13 @@ class App:
         self.engine = Engine(model, state)
         self.compare_engines: list[Engine] = []
         self._setup_model(model)
+        if getattr(args, "select", None):
+            from .anim.masks import resolve_joint
+
+            try:
+                self.view.selected_joint = resolve_joint(model.skeleton, args.select)
+            except KeyError as e:
+                self.view.error = f"error: {e.args[0]}"
         self.frame_index = 0
         self.screenshots = 0
         self.dialog = None
@@ -147,15 +158,23 @@ class App:
 
     def run(self) -> int:
         last = time.perf_counter()
+        times = []
         try:
             while not self.window.should_close():
                 now = time.perf_counter()
                 frame_dt, last = now - last, now
                 self.frame(frame_dt)
+                times.append(time.perf_counter() - now)
                 if self.args.frames and self.frame_index >= self.args.frames:
                     break
         finally:
             self.shutdown()
+        if self.args.frames and len(times) > 10:
+            ms = np.array(times[10:]) * 1e3  # past the first frames' shader compiles
+            s = self.stats
+            print(f"{len(ms)} frames: {np.median(ms):.2f} ms median per frame "
+                  f"(pose {s.pose_ms:.2f}, scene {s.draw_ms:.2f}, panel {s.ui_ms:.2f} ms), "
+                  f"panel {'on' if self.view.show_panel else 'off'}", flush=True)
         return 0
 
     def frame(self, frame_dt: float):
@@ -283,17 +302,31 @@ class App:
         ctx.clear(*self.view.background, 1.0)
         options = self._options()
         self._view_proj = []
-        for pose, vp in zip(poses, self.viewports(len(poses)), strict=True):
+        viewports = self.viewports(len(poses))
+        camera = self._camera_for(viewports[0][2] / max(viewports[0][3], 1)) if len(poses) > 1 else self.camera
+        for pose, vp in zip(poses, viewports, strict=True):
             if self.view.bind_pose:
                 pose = self._bind_pose(pose)
             ctx.viewport = vp
             ctx.scissor = vp
             aspect = vp[2] / max(vp[3], 1)
-            self.renderer.draw(pose, self.camera, aspect, options, ground=self.bounds)
-            self._view_proj.append((self.camera.view_projection(aspect), vp, pose))
+            self.renderer.draw(pose, camera, aspect, options, ground=self.bounds)
+            self._view_proj.append((camera.view_projection(aspect), vp, pose))
         ctx.scissor = None
         ctx.viewport = (0, 0, fw, fh)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+
+    def _camera_for(self, aspect: float):
+        """The user's camera, backed off so the model still fits a narrower (compare) viewport."""
+        from .render.camera import OrbitCamera
+
+        w, h = self.window.framebuffer_size()
+        wide = OrbitCamera(fov_y=self.camera.fov_y).frame(*self.bounds, aspect=max(w, 1) / max(h, 1)).distance
+        narrow = OrbitCamera(fov_y=self.camera.fov_y).frame(*self.bounds, aspect=aspect).distance
+        cam = dataclasses.replace(self.camera, target=self.camera.target.copy())
+        cam.distance *= narrow / wide
+        cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
+        return cam
 
     def _bind_pose(self, pose):
         """The mesh as authored: identity palettes; the skeleton where the inverse binds put it."""
