@@ -28,6 +28,7 @@ SHOTS = {
     "cesiumman": (SHARED_MODELS / "gltf/khronos/CesiumMan.glb", ["--time", "0.5"]),
     "riggedfigure": (SHARED_MODELS / "gltf/khronos/RiggedFigure.glb", ["--time", "0.6", "--yaw", "60"]),
     "boxanimated": (SHARED_MODELS / "gltf/khronos/BoxAnimated.glb", ["--time", "1.2", "--pitch", "25"]),
+    "tiny_x": (SHARED_MODELS / "x/tiny.x", ["--time", "0.4", "--yaw", "-20"]),
 }
 
 

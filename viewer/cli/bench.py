@@ -18,6 +18,7 @@ from .shot import add_view_arguments, prepare
 def add_arguments(p):
     add_view_arguments(p)
     p.add_argument("--render", action="store_true", help="time headless rendering instead")
+    p.add_argument("--parse", action="store_true", help="time loading the file instead (--frames repeats)")
     p.add_argument("--instances", type=int, default=1, help="characters per frame (CPU bench)")
     p.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"],
                    help="CPU bench: the compiled kernel (auto: when numba is present) or the numpy reference")
@@ -32,6 +33,8 @@ def add_arguments(p):
 def run(args) -> int:
     if args.frames < 1:
         raise UsageError("--frames must be at least 1")
+    if args.parse:
+        return run_parse(args)
     if not args.render:
         return run_cpu(args)
     import numpy as np
@@ -152,4 +155,35 @@ def run_cpu(args) -> int:
         print(f"{result['model']}: {n} instances x {joints} joints ({skel.joint_count} nodes), "
               f"{result['ms_per_frame_median']:.4f} ms/frame median, {result['ns_per_joint']:.1f} ns/joint "
               f"[{pipe.backend}]")
+    return 0
+
+
+def run_parse(args) -> int:
+    """Whole loads (read, tokenize, build the model, decode textures) and the parse alone."""
+    import numpy as np
+
+    from .common import load_model
+
+    model = load_model(args.model)  # warm the imports and the file cache
+    totals = []
+    for _ in range(args.frames):
+        start = time.perf_counter()
+        load_model(args.model)
+        totals.append(time.perf_counter() - start)
+    result = {"model": model.path.name, "bytes": model.path.stat().st_size, "repeats": args.frames,
+              "load_s_median": round(float(np.median(totals)), 4)}
+    if model.format == "x":
+        from ..io.xfile_objects import parse_objects
+        from ..io.xfile_tokens import tokenize
+
+        data = model.path.read_bytes()
+        parse = []
+        for _ in range(args.frames):
+            start = time.perf_counter()
+            items, _info = tokenize(model.path, data)
+            parse_objects(model.path, items)
+            parse.append(time.perf_counter() - start)
+        result["tokenize_and_parse_s_median"] = round(float(np.median(parse)), 4)
+    print(json.dumps(result) if args.json else
+          ", ".join(f"{k} {v}" for k, v in result.items()))
     return 0

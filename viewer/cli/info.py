@@ -57,7 +57,12 @@ def run(args) -> int:
         return 0
     print(f"{info['file']} ({info['format']})")
     scenes = info["scenes"]
-    print(f"  scenes: {len(scenes)}" + (f", default {info['default_scene']}" if scenes else ""))
+    if model.format != "x":
+        print(f"  scenes: {len(scenes)}" + (f", default {info['default_scene']}" if scenes else ""))
+    else:
+        src = model.source
+        print(f"  .x {src['x_version']} {src['x_encoding']} ({src['float_bits']}-bit floats), "
+              f"{src['ticks_per_second']:g} ticks per second")
     print(f"  nodes: {info['nodes']}")
     for i, s in enumerate(info["skins"]):
         print(f"  skin {i} {s['name']!r}: {s['joints']} joints")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..errors import ModelError
 
-SUFFIXES = {".gltf": "gltf", ".glb": "gltf"}
+SUFFIXES = {".gltf": "gltf", ".glb": "gltf", ".x": "x"}
 
 
 def load(path: str | Path):
@@ -18,6 +18,10 @@ def load(path: str | Path):
             raise ModelError(path, f"no such file: {path}")
         known = ", ".join(sorted(SUFFIXES))
         raise ModelError(path, f"unsupported file type {path.suffix or '(none)'!r} (known: {known})")
+    if kind == "x":
+        from .xfile import load_xfile
+
+        return load_xfile(path)
     from .gltf import load_gltf
 
     return load_gltf(path)

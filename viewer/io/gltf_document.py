@@ -21,11 +21,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ModelError
+from .files import read_file, resolve_inside
 
 GLB_MAGIC = b"glTF"
 CHUNK_JSON = 0x4E4F534A
 CHUNK_BIN = 0x004E4942
-MAX_FILE_BYTES = 2 << 30  # refuse anything larger than 2 GiB up front
 
 
 class JsonObject:
@@ -66,7 +66,7 @@ class Document:
 
 def read_document(path: str | Path) -> Document:
     path = Path(path)
-    data = _read_file(path, path)
+    data = read_file(path, path)
     is_glb = data[:4] == GLB_MAGIC
     if is_glb:
         text, blob = _split_glb(path, data)
@@ -81,23 +81,6 @@ def read_document(path: str | Path) -> Document:
     gltf = _parse_json(path, text)
     buffers = [_load_buffer(path, gltf, i, blob) for i in range(len(gltf.buffers or []))]
     return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb)
-
-
-def _read_file(path: Path, model: Path) -> bytes:
-    try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        raise ModelError(model, f"no such file: {path}") from None
-    except OSError as e:
-        raise ModelError(model, f"cannot read {path}: {e.strerror}") from None
-    if path.is_dir():
-        raise ModelError(model, f"{path} is a directory, not a file")
-    if size > MAX_FILE_BYTES:
-        raise ModelError(model, f"{path.name} is {size} bytes, larger than the {MAX_FILE_BYTES} limit")
-    try:
-        return path.read_bytes()
-    except OSError as e:
-        raise ModelError(model, f"cannot read {path}: {e.strerror}") from None
 
 
 def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
@@ -160,14 +143,7 @@ def _parse_json(path: Path, text: str) -> JsonObject:
 
 def resolve_uri(model: Path, uri: str, what: str) -> Path:
     """A relative URI resolved inside the model's folder; anything escaping it is refused."""
-    rel = urllib.parse.unquote(uri)
-    if "://" in rel or rel.startswith("/") or Path(rel).is_absolute():
-        raise ModelError(model, f"{what} URI {uri!r} is not a relative path")
-    folder = model.resolve().parent
-    target = (folder / rel).resolve()
-    if not target.is_relative_to(folder):
-        raise ModelError(model, f"{what} URI {uri!r} points outside the model's folder")
-    return target
+    return resolve_inside(model, urllib.parse.unquote(uri), f"{what} URI", shown=uri)
 
 
 def read_uri(model: Path, gltf: JsonObject, uri: str, what: str) -> bytes:
@@ -182,7 +158,7 @@ def read_uri(model: Path, gltf: JsonObject, uri: str, what: str) -> bytes:
         except ValueError as e:
             raise ModelError(model, f"{what} data URI is not valid base64 ({e})") from None
     target = resolve_uri(model, uri, what)
-    return _read_file(target, model)
+    return read_file(target, model)
 
 
 def _decode_base64(uri: str) -> bytes:
