@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 # no GPU), Xvfb for the real-window tests, xdotool to drive that window.
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool
 
-.PHONY: venv run test system-deps lint goldens character bench clean
+.PHONY: venv run test system-deps lint goldens character demos clean
 
 venv: $(STAMP)
 
@@ -50,3 +50,7 @@ character: venv
 
 clean:
 	rm -rf $(VENV) build dist *.egg-info tests/_failures
+
+# The engine's features on the bundled character, as GIFs in out/demos/.
+demos: venv
+	bash tools/demos.sh

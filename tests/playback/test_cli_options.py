@@ -142,3 +142,20 @@ def test_bad_options_give_one_line(tmp_path, args, message):
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr
+
+
+def test_pose_past_the_end_holds_the_last_frame_unless_looping(tmp_path):
+    ref = Reference(BUNDLED)
+    names = [a["name"] for a in ref.j["animations"]]
+    walk = names.index("walk")
+    r = run_cli("pose", BUNDLED, "--clip", "walk", "--time", "99", "--out", tmp_path / "a.npz")
+    assert r.returncode == 0, r.stderr
+    got = np.load(tmp_path / "a.npz")["node_world"]
+    want = np.stack([ref.world(i, ref.sample(walk, 99.0)) for i in range(len(ref.nodes))])
+    np.testing.assert_allclose(got, want, atol=1e-5)
+    r = run_cli("pose", BUNDLED, "--clip", "walk", "--time", "1.5", "--loop", "loop", "--out", tmp_path / "b.npz")
+    assert r.returncode == 0, r.stderr
+    looped = np.load(tmp_path / "b.npz")["node_world"]
+    length = max(max(t) for t in (ref.accessor(s["input"])[:, 0] for s in ref.j["animations"][walk]["samplers"]))
+    want = np.stack([ref.world(i, ref.sample(walk, 1.5 - length)) for i in range(len(ref.nodes))])
+    np.testing.assert_allclose(looped, want, atol=1e-5)

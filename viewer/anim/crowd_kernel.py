@@ -128,7 +128,7 @@ def crowd_frame(a_path, a_interp, a_target, a_line, a_coff, a_values, a_lstart, 
                 b_path, b_interp, b_target, b_line, b_coff, b_values, b_lstart, b_lend, b_lvoff,
                 b_bstride, b_lstep, b_times, b_lk, b_lu, b_ldt,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
-                rest, parents, fixed_index, fixed_matrix, joints, inverse_bind, pa, pb, local, world, out):
+                rest, parents, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, local, world, out):
     n_inst = time_a.shape[0]
     n_joint = parents.shape[0]
     fixed_slot = np.full(n_joint, -1, np.int64)
@@ -230,11 +230,18 @@ def crowd_frame(a_path, a_interp, a_target, a_line, a_coff, a_values, a_lstart, 
             jj = joints[k]
             for r in range(3):
                 w0, w1, w2, w3 = world[jj, r, 0], world[jj, r, 1], world[jj, r, 2], world[jj, r, 3]
-                for c in range(4):
-                    out[n, k, r, c] = (w0 * inverse_bind[k, 0, c] + w1 * inverse_bind[k, 1, c]
-                                       + w2 * inverse_bind[k, 2, c] + w3 * inverse_bind[k, 3, c])
+                if affine:  # inverse binds with a (0, 0, 0, 1) bottom row: 12 fewer products
+                    for c in range(3):
+                        out[n, k, r, c] = w0 * inverse_bind[k, 0, c] + w1 * inverse_bind[k, 1, c] \
+                            + w2 * inverse_bind[k, 2, c]
+                    out[n, k, r, 3] = w0 * inverse_bind[k, 0, 3] + w1 * inverse_bind[k, 1, 3] \
+                        + w2 * inverse_bind[k, 2, 3] + w3
+                else:
+                    for c in range(4):
+                        out[n, k, r, c] = (w0 * inverse_bind[k, 0, c] + w1 * inverse_bind[k, 1, c]
+                                           + w2 * inverse_bind[k, 2, c] + w3 * inverse_bind[k, 3, c])
             for c in range(4):
-                out[n, k, 3, c] = inverse_bind[k, 3, c]
+                out[n, k, 3, c] = inverse_bind[k, 3, c] if not affine else (1.0 if c == 3 else 0.0)
     return out
 
 
@@ -254,7 +261,8 @@ class CrowdKernel:
                        np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1),
                        sk.parents.astype(np.int64),
                        sk.fixed_local_index.astype(np.int64), sk.fixed_local_matrix,
-                       skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind))
+                       skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
+                       bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
         def clip_args(c):
             lines = len(c.lstart)
             return (c.path, c.interp, c.target, c.line, c.coff, c.values, c.lstart, c.lend, c.lvoff,

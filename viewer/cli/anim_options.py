@@ -10,7 +10,9 @@ from . import UsageError
 def add_animation_arguments(p):
     g = p.add_argument_group("animation")
     g.add_argument("--speed", type=float, default=1.0, help="playback speed (negative: backwards)")
-    g.add_argument("--loop", default="loop", choices=["loop", "once", "pingpong"])
+    g.add_argument("--loop", default=None, choices=["loop", "once", "pingpong"],
+                   help="loop mode (default: once for pose and shot, so a time past the end holds the last "
+                        "frame; loop for render-anim and the window)")
     g.add_argument("--blend", metavar="CLIP_B:W", help="mix CLIP_B at weight W, --clip at 1 - W")
     g.add_argument("--then", metavar="CLIP_B", help="CLIP_B follows --clip (time on the combined timeline)")
     g.add_argument("--transition", type=float, default=0.3, metavar="D",
@@ -53,7 +55,7 @@ def _split_weight(text: str, what: str) -> tuple[str, float | None]:
     return text, None
 
 
-def state_from_args(args):
+def state_from_args(args, default_mode: str = "once"):
     """An AnimState from parsed options (names are checked against the model by the Engine)."""
     from ..playback.state import (
         AnimState,
@@ -66,7 +68,7 @@ def state_from_args(args):
     )
 
     st = AnimState(clip=args.clip, time=args.time, interp=args.interp,
-                   speed=args.speed, mode=args.loop)
+                   speed=args.speed, mode=args.loop or default_mode)
     if args.blend:
         name, w = _split_weight(args.blend, "--blend")
         if w is None:
@@ -141,12 +143,12 @@ def state_from_args(args):
     return st
 
 
-def engine_for(model, args):
+def engine_for(model, args, default_mode: str = "once"):
     """An Engine for the options, with every clip and joint name checked now (one-line errors)."""
     from ..errors import ModelError
     from ..playback.engine import Engine, EngineError
 
-    engine = Engine(model, state_from_args(args))
+    engine = Engine(model, state_from_args(args, default_mode))
     try:
         engine.validate()
     except EngineError as e:

@@ -60,7 +60,7 @@ def run(args) -> int:
         return _headless(args)
     args.window_size = parse_size(args.size)
     model = load_model(args.model)
-    engine = engine_for(model, args)
+    engine = engine_for(model, args, default_mode="loop")
     engine.state.playing = not args.paused
     from ..render.window import WindowError
 

@@ -24,7 +24,7 @@ def run(args) -> int:
     if args.frames < 1 or args.fps <= 0:
         raise UsageError("--frames must be >= 1 and --fps > 0")
     model, clip, size, camera, options, ground = prepare(args)
-    engine = engine_for(model, args)
+    engine = engine_for(model, args, default_mode="loop")
     out = Path(args.out)
     gif = out.suffix.lower() == ".gif"
     if not gif:

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Render the engine's features on the bundled character as GIFs in out/demos/ (`make demos`).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+V=".venv/bin/viewer render-anim assets/skater.glb --size 480x360 --fps 30"
+OUT=out/demos
+mkdir -p "$OUT"
+$V --clip walk --frames 34 --out "$OUT/walk_loop.gif"
+$V --clip walk --interp nearest --speed 0.25 --frames 60 --out "$OUT/walk_nearest_slow.gif"
+$V --clip walk --then wave --transition 0.4 --frames 90 --out "$OUT/transition_walk_wave.gif"
+$V --clip walk --crossfade ride --at 0.5 --duration 0.8 --warp --frames 75 --out "$OUT/crossfade_walk_ride.gif"
+$V --clip walk --layer wave:clavicle_r --frames 75 --yaw 0 --out "$OUT/layer_wave_on_walk.gif"
+$V --clip idle --additive jump:0.4 --frames 60 --out "$OUT/additive_jump_on_idle.gif"
+$V --clip ride --shake arm-shake --shake-set amplitude=0.8 --frames 60 --yaw -60 --out "$OUT/shake_arms_ride.gif"
+$V --clip ride --bumps 0 --time 6.3 --frames 75 --yaw -60 --out "$OUT/bumps_ride.gif"
+$V --clip idle --noise 0.08 --noise-frequency 2 --frames 60 --out "$OUT/noise_idle.gif"
+$V --clip jump --spring ponytail_01 --frames 60 --yaw 120 --out "$OUT/spring_ponytail_jump.gif"
+echo "wrote $(ls "$OUT" | wc -l) GIFs to $OUT"
