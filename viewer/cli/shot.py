@@ -91,7 +91,9 @@ def open_view(model, size, args):
     from ..render.headless import HeadlessView
 
     try:
-        return HeadlessView(model, size, samples=args.msaa, palette=args.palette)
+        # textures no larger than the image: one frame of a whole character cannot show more
+        return HeadlessView(model, size, samples=args.msaa, palette=args.palette,
+                            max_texture_size=max(256, 1 << (max(size) - 1).bit_length() - 1))
     except ContextError as e:
         raise UsageError(str(e)) from None
     except ValueError as e:

@@ -90,7 +90,16 @@ def upload_primitive(ctx: moderngl.Context, prim: Primitive, dynamic: bool = Fal
                         material=prim.material, vaos={}, source=prim)
 
 
-def upload_texture(ctx: moderngl.Context, image: np.ndarray) -> moderngl.Texture:
+def upload_texture(ctx: moderngl.Context, image: np.ndarray, max_size: int | None = None) -> moderngl.Texture:
+    """A mipmapped RGBA texture; ``max_size`` first shrinks big images (Pillow, Lanczos), which
+    costs a one-frame render nothing visible and saves most of the mipmap building."""
+    if max_size and max(image.shape[:2]) > max_size:
+        from PIL import Image
+
+        img = Image.fromarray(np.ascontiguousarray(image))
+        scale = max_size / max(img.size)
+        img = img.resize((max(1, round(img.width * scale)), max(1, round(img.height * scale))), Image.LANCZOS)
+        image = np.asarray(img)
     h, w = image.shape[:2]
     # GL's first row is the bottom, glTF UV (0,0) is the image's top-left: upload as is and
     # the v coordinate lands on the right row without flipping.

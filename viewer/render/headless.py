@@ -13,12 +13,12 @@ from .renderer import ModelRenderer, RenderOptions
 
 class HeadlessView:
     def __init__(self, model, size: tuple[int, int] = (1280, 720), samples: int = 4,
-                 palette: str = "auto", ctx=None):
+                 palette: str = "auto", ctx=None, max_texture_size: int | None = None):
         self.ctx = ctx or headless_context()
         self.size = size
         self.target = Offscreen(self.ctx, size, samples)
         self.target.use()  # a bound framebuffer also makes transform feedback work on EGL
-        self.renderer = ModelRenderer(self.ctx, model, palette=palette)
+        self.renderer = ModelRenderer(self.ctx, model, palette=palette, max_texture_size=max_texture_size)
 
     @property
     def aspect(self) -> float:

@@ -51,7 +51,7 @@ def _set_matrix(prog: moderngl.Program, name: str, m: np.ndarray):
 
 class ModelRenderer:
     def __init__(self, ctx: moderngl.Context, model, palette: str = "auto",
-                 programs: Programs | None = None):
+                 programs: Programs | None = None, max_texture_size: int | None = None):
         self.ctx, self.model = ctx, model
         self.programs = programs or Programs(ctx)
         max_joints = max((len(s.joints) for s in model.skins), default=1)
@@ -62,8 +62,8 @@ class ModelRenderer:
             (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
             for m in model.meshes if m.in_scene
         ]
-        self.textures = [None if m.base_color_texture is None else upload_texture(ctx, m.base_color_texture)
-                         for m in model.materials]
+        self.textures = [None if m.base_color_texture is None
+                         else upload_texture(ctx, m.base_color_texture, max_texture_size) for m in model.materials]
         lines = self.programs.lines()
         self.grid = LineBatch(ctx, lines, 512)
         self.bones = LineBatch(ctx, lines, 256)
