@@ -109,6 +109,13 @@ class Viewer:
         self.xdo("click", "1")
         self.xdo("mousemove", "900", "400")
 
+    def open_path(self, path):
+        """Type a path into the panel's "open path" field and press Enter."""
+        self.click("open path")
+        self.xdo("type", str(path))
+        self.xdo("key", "Return")
+        self.xdo("mousemove", "900", "400")
+
     def screenshot(self) -> np.ndarray:
         before = set(self.shots.glob("*.png")) if self.shots.exists() else set()
         self.xdo("key", "F12")
@@ -159,10 +166,7 @@ def test_a_broken_file_leaves_the_window_and_the_model(display, tmp_path):
     v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--time", "0.2", "--paused")
     try:
         before = v.screenshot()
-        v.click("open path")
-        v.xdo("type", str(broken))
-        v.xdo("key", "Return")
-        v.xdo("mousemove", "900", "400")
+        v.open_path(broken)
         v.wait(lambda: "error: broken.glb: truncated GLB" in v.output(), 20, "the error message")
         after = v.screenshot()
         np.testing.assert_array_equal(scene(before), scene(after))  # still the skater, same frame
@@ -181,10 +185,7 @@ def test_opening_a_good_file_switches_the_model(display, tmp_path):
     v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
     try:
         before = v.screenshot()
-        v.click("open path")
-        v.xdo("type", str(other))
-        v.xdo("key", "Return")
-        v.xdo("mousemove", "900", "400")
+        v.open_path(other)
         v.wait(lambda: f"opened {other}" in v.output(), 20, "the new model")
         after = v.screenshot()
         assert (np.abs(scene(before).astype(int) - scene(after).astype(int)).max(axis=2) > 16).mean() > 0.01

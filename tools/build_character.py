@@ -463,6 +463,18 @@ def eye_spheres(shape_list, radius=0.013, rings=10, segments=16):
     return verts, normals, tris, colours.astype(np.float32)
 
 
+def skinned_attributes(w: GltfWriter, positions, normals, colours, joints, weights) -> dict:
+    """Vertex accessors of a skinned primitive: colours as normalized bytes, joints as bytes."""
+    vertex_buffer = 34962
+    return {
+        "POSITION": w.accessor(positions.astype(np.float32), min_max=True, target=vertex_buffer),
+        "NORMAL": w.accessor(normals.astype(np.float32), target=vertex_buffer),
+        "COLOR_0": w.accessor(np.round(colours * 255).astype(np.uint8), normalized=True, target=vertex_buffer),
+        "JOINTS_0": w.accessor(joints.astype(np.uint8), target=vertex_buffer),
+        "WEIGHTS_0": w.accessor(weights.astype(np.float32), target=vertex_buffer),
+    }
+
+
 def main(out: str):
     verts, normals, tris, shape_list = build_mesh()
     joints, weights, d = skin_weights(verts, shape_list)
@@ -475,26 +487,14 @@ def main(out: str):
     for i, (_, parent, _) in enumerate(JOINTS):
         if parent is not None:
             w.doc.nodes[node_of[parent]].children.append(node_of[NAMES[i]])
-    attrs = {
-        "POSITION": w.accessor(verts.astype(np.float32), min_max=True, target=34962),
-        "NORMAL": w.accessor(normals.astype(np.float32), target=34962),
-        "COLOR_0": w.accessor(np.round(colours * 255).astype(np.uint8), normalized=True, target=34962),
-        "JOINTS_0": w.accessor(joints, target=34962),
-        "WEIGHTS_0": w.accessor(weights, target=34962),
-    }
+    attrs = skinned_attributes(w, verts, normals, colours, joints, weights)
     mat = w.material("skater", base_color=(1, 1, 1, 1))
     ev, en, et, ec = eye_spheres(shape_list)
     eye_joints = np.zeros((len(ev), 4), np.uint8)
     eye_joints[:, 0] = INDEX["head"]
     eye_weights = np.zeros((len(ev), 4), np.float32)
     eye_weights[:, 0] = 1.0
-    eye_attrs = {
-        "POSITION": w.accessor(ev.astype(np.float32), min_max=True, target=34962),
-        "NORMAL": w.accessor(en.astype(np.float32), target=34962),
-        "COLOR_0": w.accessor(np.round(ec * 255).astype(np.uint8), normalized=True, target=34962),
-        "JOINTS_0": w.accessor(eye_joints, target=34962),
-        "WEIGHTS_0": w.accessor(eye_weights, target=34962),
-    }
+    eye_attrs = skinned_attributes(w, ev, en, ec, eye_joints, eye_weights)
     mesh = w.mesh([{"attributes": attrs, "indices": w.accessor(tris.reshape(-1).astype(np.uint32),
                                                                target=34963), "material": mat},
                    {"attributes": eye_attrs, "indices": w.accessor(et.reshape(-1).astype(np.uint16),
