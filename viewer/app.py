@@ -55,13 +55,11 @@ class App:
         self.view.heat_map = bool(getattr(args, "heat_map", False))
         self.view.show_panel = not getattr(args, "no_panel", False)
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
-        self.ctx = self.window.ctx
+        self.ctx = self.window.ctx  # handed to the renderer; the app itself makes no GL calls
         fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
         self.ui_scale = max(1.0, fw / max(ww, 1))
-        import glfw
-
         self._drops: list[str] = []
-        glfw.set_drop_callback(self.window.handle, lambda _w, paths: self._drops.extend(paths))
+        self.window.on_drop(self._drops.extend)
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
         layout.enable(bool(args.layout_dump))
         self.mem = PanelMemory()
@@ -178,6 +176,7 @@ class App:
         return 0
 
     def frame(self, frame_dt: float):
+        from .ui.controls import handle_input
         from .ui.panel import Actions, draw_menu, draw_panel
 
         self.window.poll()
@@ -203,7 +202,7 @@ class App:
         t2 = time.perf_counter()
         self.ui.new_frame()
         actions = Actions()
-        self._input(actions)
+        handle_input(self, actions)
         draw_menu(self, actions, self.mem)
         draw_panel(self, actions, self.mem)
         self._overlays(poses)
@@ -292,29 +291,16 @@ class App:
         return PANEL_WIDTH * self.ui_scale
 
     def _draw_scene(self, poses):
-        import moderngl
+        from .render.screen import draw_views
 
-        ctx = self.ctx
-        ctx.screen.use()
-        fw, fh = self.window.framebuffer_size()
-        ctx.viewport = (0, 0, fw, fh)
-        ctx.scissor = None
-        ctx.clear(*self.view.background, 1.0)
-        options = self._options()
-        self._view_proj = []
         viewports = self.viewports(len(poses))
         camera = self._camera_for(viewports[0][2] / max(viewports[0][3], 1)) if len(poses) > 1 else self.camera
-        for pose, vp in zip(poses, viewports, strict=True):
-            if self.view.bind_pose:
-                pose = self._bind_pose(pose)
-            ctx.viewport = vp
-            ctx.scissor = vp
-            aspect = vp[2] / max(vp[3], 1)
-            self.renderer.draw(pose, camera, aspect, options, ground=self.bounds)
-            self._view_proj.append((camera.view_projection(aspect), vp, pose))
-        ctx.scissor = None
-        ctx.viewport = (0, 0, fw, fh)
-        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        if self.view.bind_pose:
+            poses = [self._bind_pose(p) for p in poses]
+        draw_views(self.ctx, self.renderer, self.window.framebuffer_size(), poses, viewports, camera,
+                   self._options(), self.bounds, self.view.background)
+        self._view_proj = [(camera.view_projection(vp[2] / max(vp[3], 1)), vp, pose)
+                           for pose, vp in zip(poses, viewports, strict=True)]
 
     def _camera_for(self, aspect: float):
         """The user's camera, backed off so the model still fits a narrower (compare) viewport."""
@@ -340,6 +326,7 @@ class App:
 
     def _overlays(self, poses):
         from .ui import overlay
+        from .ui.controls import clicked
 
         fw, fh = self.window.framebuffer_size()
         scale = self.window.size()[0] / max(fw, 1)  # framebuffer -> window (imgui) pixels
@@ -352,63 +339,13 @@ class App:
             if self.view.skeleton and self.view.joint_names:
                 joints = self.renderer.bone_pairs.reshape(-1) if len(self.renderer.bone_pairs) \
                     else np.arange(self.model.skeleton.joint_count)
-                world = self._bind_pose(pose).world if self.view.bind_pose else pose.world
+                world = pose.world
                 hovered = overlay.joint_hover(self.model.skeleton.names, world[0], np.unique(joints), view_proj,
                                               window_vp)
-                if hovered is not None and imgui_clicked():
+                if hovered is not None and clicked():
                     self.view.selected_joint = hovered
 
     # -- input and actions ---------------------------------------------------------------
-
-    def _input(self, actions):
-        from imgui_bundle import imgui
-
-        io = imgui.get_io()
-        if not io.want_capture_mouse:
-            cam = self.camera
-            if imgui.is_mouse_dragging(imgui.MouseButton_.left):
-                d = io.mouse_delta
-                cam.yaw -= d.x * 0.4
-                cam.pitch = float(np.clip(cam.pitch + d.y * 0.4, -89.0, 89.0))
-            if imgui.is_mouse_dragging(imgui.MouseButton_.right) or imgui.is_mouse_dragging(imgui.MouseButton_.middle):
-                d = io.mouse_delta
-                view = cam.view()
-                right, up = view[0, :3], view[1, :3]
-                k = cam.distance * 0.0015
-                cam.target = cam.target - right * d.x * k + up * d.y * k
-            if io.mouse_wheel:
-                cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
-                cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
-        key = imgui.Key
-        if io.want_text_input:  # typing into a field: the keys are the field's
-            return
-        # Global shortcuts even while the panel has keyboard navigation focus.
-        if imgui.is_key_pressed(key.escape, False):
-            actions.quit = True
-        if imgui.is_key_pressed(key.f12, False):
-            actions.screenshot = True
-        if imgui.is_key_pressed(key.f, False):
-            actions.frame_camera = True
-        if imgui.is_key_pressed(key.r, False):
-            actions.reset_camera = True
-        if imgui.is_key_pressed(key.space, False):
-            self.engine.state.playing = not self.engine.state.playing
-        if imgui.is_key_pressed(key.tab, False):
-            self.view.show_panel = not self.view.show_panel
-        if imgui.is_key_pressed(key.s, False):
-            self.view.skeleton = not self.view.skeleton
-        if imgui.is_key_pressed(key.w, False):
-            self.view.wireframe = not self.view.wireframe
-        if imgui.is_key_pressed(key.g, False):
-            self.view.grid = not self.view.grid
-        if imgui.is_key_pressed(key.c, False):
-            self.view.compare = not self.view.compare
-        if imgui.is_key_pressed(key.right_arrow):
-            self.step_key(+1)
-        if imgui.is_key_pressed(key.left_arrow):
-            self.step_key(-1)
-        if io.key_ctrl and imgui.is_key_pressed(key.o, False):
-            actions.open_dialog = True
 
     def _handle(self, actions):
         from .playback.state import load_shake, save_shake
@@ -456,9 +393,7 @@ class App:
     def _capture(self, screenshot: bool):
         from PIL import Image
 
-        fw, fh = self.window.framebuffer_size()
-        data = self.ctx.screen.read(components=3, alignment=1)
-        img = Image.frombytes("RGB", (fw, fh), data).transpose(Image.Transpose.FLIP_TOP_BOTTOM)
+        img = Image.fromarray(self.window.read_rgb())
         if screenshot:
             folder = Path(self.args.screenshot_dir)
             folder.mkdir(parents=True, exist_ok=True)
@@ -475,9 +410,3 @@ class App:
         self.renderer.release()
         self.ui.shutdown()
         self.window.destroy()
-
-
-def imgui_clicked() -> bool:
-    from imgui_bundle import imgui
-
-    return imgui.is_mouse_clicked(imgui.MouseButton_.left)

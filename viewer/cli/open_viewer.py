@@ -13,8 +13,9 @@ from . import UsageError
 
 
 def add_arguments(p):
+    import argparse
+
     from .anim_options import add_animation_arguments
-    from .shot import parse_size  # noqa: F401  (size parsing shared with shot)
 
     p.add_argument("model", nargs="?", default=None, help="a .glb / .gltf file (default: the bundled character)")
     p.add_argument("--clip", default=None)
@@ -33,15 +34,9 @@ def add_arguments(p):
     p.add_argument("--frames", type=int, default=0, help="quit after N frames (0: run until closed)")
     p.add_argument("--fixed-frames", action="store_true",
                    help="advance the animation exactly one fixed step per frame (deterministic runs)")
-    p.add_argument("--layout-dump", metavar="FILE", help=argparse_hidden())
+    p.add_argument("--layout-dump", metavar="FILE", help=argparse.SUPPRESS)  # widget rects, for the tests
     p.add_argument("--out", default=None, help="headless fallback: PNG path (default: out/<model>.png)")
     add_animation_arguments(p)
-
-
-def argparse_hidden():
-    import argparse
-
-    return argparse.SUPPRESS
 
 
 def has_display() -> bool:

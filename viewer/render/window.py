@@ -39,11 +39,23 @@ class Window:
 
         return ctypes.cast(self.handle, ctypes.c_void_p).value
 
+    def on_drop(self, callback):
+        """callback(list of paths) when files are dropped on the window."""
+        glfw.set_drop_callback(self.handle, lambda _window, paths: callback(list(paths)))
+
     def framebuffer_size(self) -> tuple[int, int]:
         return glfw.get_framebuffer_size(self.handle)
 
     def size(self) -> tuple[int, int]:
         return glfw.get_window_size(self.handle)
+
+    def read_rgb(self):
+        """The window's framebuffer as (H, W, 3) uint8, first row at the top."""
+        import numpy as np
+
+        w, h = self.framebuffer_size()
+        data = self.ctx.screen.read(components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1]
 
     def should_close(self) -> bool:
         return glfw.window_should_close(self.handle)

@@ -1,0 +1,58 @@
+"""Mouse and keyboard: orbit / pan / zoom and the shortcuts, read from ImGui's input state
+(so the panel gets first claim on every event)."""
+
+from __future__ import annotations
+
+import numpy as np
+from imgui_bundle import imgui
+
+
+def handle_input(app, actions):
+    io = imgui.get_io()
+    if not io.want_capture_mouse:
+        cam = app.camera
+        if imgui.is_mouse_dragging(imgui.MouseButton_.left):
+            d = io.mouse_delta
+            cam.yaw -= d.x * 0.4
+            cam.pitch = float(np.clip(cam.pitch + d.y * 0.4, -89.0, 89.0))
+        if imgui.is_mouse_dragging(imgui.MouseButton_.right) or imgui.is_mouse_dragging(imgui.MouseButton_.middle):
+            d = io.mouse_delta
+            view = cam.view()
+            right, up = view[0, :3], view[1, :3]
+            k = cam.distance * 0.0015
+            cam.target = cam.target - right * d.x * k + up * d.y * k
+        if io.mouse_wheel:
+            cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
+            cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
+    key = imgui.Key
+    if io.want_text_input:  # typing into a field: the keys are the field's
+        return
+    view, st = app.view, app.engine.state
+    # Global shortcuts even while the panel has keyboard navigation focus.
+    pressed = {k: imgui.is_key_pressed(k, False) for k in (key.escape, key.f12, key.f, key.r, key.space, key.tab,
+                                                            key.s, key.w, key.g, key.c, key.o)}
+    actions.quit |= pressed[key.escape]
+    actions.screenshot |= pressed[key.f12]
+    actions.frame_camera |= pressed[key.f]
+    actions.reset_camera |= pressed[key.r]
+    actions.open_dialog |= io.key_ctrl and pressed[key.o]
+    if pressed[key.space]:
+        st.playing = not st.playing
+    if pressed[key.tab]:
+        view.show_panel = not view.show_panel
+    if pressed[key.s]:
+        view.skeleton = not view.skeleton
+    if pressed[key.w]:
+        view.wireframe = not view.wireframe
+    if pressed[key.g]:
+        view.grid = not view.grid
+    if pressed[key.c]:
+        view.compare = not view.compare
+    if imgui.is_key_pressed(key.right_arrow):
+        app.step_key(+1)
+    if imgui.is_key_pressed(key.left_arrow):
+        app.step_key(-1)
+
+
+def clicked() -> bool:
+    return imgui.is_mouse_clicked(imgui.MouseButton_.left)
