@@ -5,8 +5,9 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
 # System packages the GL tests need: Mesa's EGL/GL (llvmpipe where there is
-# no GPU), Xvfb for the real-window tests, xdotool to drive that window.
-APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool
+# no GPU), Xvfb for the real-window tests, xdotool to drive that window, and
+# assimp-utils: an independent .x reader the tests compare poses with.
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils
 
 .PHONY: venv run test system-deps lint goldens character demos clean
 
