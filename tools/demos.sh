@@ -15,4 +15,14 @@ $V --clip ride --shake arm-shake --shake-set amplitude=0.8 --frames 60 --yaw -60
 $V --clip ride --bumps 0 --time 6.3 --frames 75 --yaw -60 --out "$OUT/bumps_ride.gif"
 $V --clip idle --noise 0.08 --noise-frequency 2 --frames 60 --out "$OUT/noise_idle.gif"
 $V --clip jump --spring ponytail_01 --frames 60 --yaw 120 --out "$OUT/spring_ponytail_jump.gif"
-echo "wrote $(ls "$OUT" | wc -l) GIFs to $OUT"
+# LBS against DQS on a joint twisted by 180 degrees: the candy wrapper and its cure, side by side
+.venv/bin/python -c "from tests.render.models import twisted_pair; twisted_pair('$OUT/twist.glb')"
+for mode in lbs dqs; do
+  .venv/bin/viewer shot "$OUT/twist.glb" --time 1 --skinning $mode --size 480x360 --yaw 30 --out "$OUT/twist_$mode.png" >/dev/null
+done
+.venv/bin/python -c "
+from PIL import Image
+a, b = Image.open('$OUT/twist_lbs.png'), Image.open('$OUT/twist_dqs.png')
+w = Image.new('RGB', (a.width + b.width, a.height)); w.paste(a, (0, 0)); w.paste(b, (a.width, 0))
+w.save('$OUT/twist_lbs_vs_dqs.png')"
+echo "wrote $(ls "$OUT"/*.gif | wc -l) GIFs and twist_lbs_vs_dqs.png to $OUT"
