@@ -161,3 +161,14 @@ def test_x_files_work_with_shot_and_the_engine(tmp_path):
     assert r.returncode == 0, r.stderr
     r = run_cli("pose", tiny, "--crossfade", "set0", "--at", "0.2", "--out", tmp_path / "p.npz")
     assert r.returncode == 0, r.stderr
+
+
+def test_two_skinned_meshes_on_one_hierarchy(tmp_path):
+    # the arm's mesh twice under root, the second one named differently: two skins, one skeleton
+    body = xwriter.ARM_HEAD + xwriter.arm_mesh("arm") + xwriter.arm_mesh("arm2") + xwriter.ARM_TAIL
+    m = load(write(tmp_path, "two.x", xwriter.text_file(body)))
+    assert len(m.meshes) == 2 and len(m.skins) == 2
+    assert {mesh.skin for mesh in m.meshes} == {0, 1}
+    a = pose_arrays(m, m.clip("raise"), 1.0)
+    half = len(a["positions"]) // 2
+    np.testing.assert_allclose(a["positions"][:half], a["positions"][half:], atol=1e-6)

@@ -83,7 +83,7 @@ def compressed_binary(body: str) -> bytes:
 # A two-bone arm: frames root -> bone (1 m up +y in the file's left-handed space), a quad
 # facing -z (clockwise seen from there, as Direct3D draws front faces) skinned 100% to root
 # at the bottom and 100% to bone at the top, and animation sets with every key type.
-ARM = """
+ARM_HEAD = """
 template SkinWeights { <6f0d123b-bad2-4167-a0d0-80224f25fabb> STRING transformNodeName; DWORD nWeights; }
 AnimTicksPerSecond { 30; }
 Frame root {
@@ -91,7 +91,11 @@ Frame root {
   Frame bone {
     FrameTransformMatrix { 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,1,0,1;; }
   }
-  Mesh arm {
+"""
+
+
+def arm_mesh(name: str = "arm") -> str:
+    return "  Mesh " + name + " {" + """
     4;
     0;0;0;, 1;0;0;, 1;2;0;, 0;2;0;;
     1;
@@ -103,7 +107,10 @@ Frame root {
     SkinWeights { "root"; 2; 0,1; 1.0,1.0; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1;; }
     SkinWeights { "bone"; 2; 2,3; 1.0,1.0; 1,0,0,0, 0,1,0,0, 0,0,1,0, 0,-1,0,1;; }
   }
-}
+"""
+
+
+ARM_TAIL = """}
 AnimationSet raise {
   Animation {
     { bone }
@@ -119,3 +126,5 @@ AnimationSet {
   }
 }
 """
+
+ARM = ARM_HEAD + arm_mesh() + ARM_TAIL
