@@ -108,10 +108,6 @@ class Clip:
         parts = [t.times for t in self.tracks] + [m.times for m in self.morph_channels]
         return np.unique(np.concatenate(parts)) if parts else np.zeros(0)
 
-    def animated_joints(self) -> np.ndarray:
-        parts = [t.targets for t in self.tracks]
-        return np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int32)
-
 
 def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChannel] = ()) -> Clip:
     """Pack channels into tracks grouped by (path, interpolation)."""

@@ -18,7 +18,3 @@ def headless_context() -> moderngl.Context:
             f"cannot create a headless OpenGL context through EGL ({e}); "
             "install Mesa's EGL: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri"
         ) from None
-
-
-def renderer_name(ctx: moderngl.Context) -> str:
-    return f"{ctx.info.get('GL_RENDERER', '?')} (GL {ctx.version_code})"

@@ -31,14 +31,6 @@ class ImGuiLayer:
         imgui.render()
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
 
-    @staticmethod
-    def wants_mouse() -> bool:
-        return imgui.get_io().want_capture_mouse
-
-    @staticmethod
-    def wants_keyboard() -> bool:
-        return imgui.get_io().want_capture_keyboard
-
     def shutdown(self):
         imgui.backends.opengl3_shutdown()
         imgui.backends.glfw_shutdown()
