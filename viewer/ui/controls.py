@@ -38,16 +38,10 @@ def handle_input(app, actions):
     actions.open_dialog |= io.key_ctrl and pressed[key.o]
     if pressed[key.space]:
         st.playing = not st.playing
-    if pressed[key.tab]:
-        view.show_panel = not view.show_panel
-    if pressed[key.s]:
-        view.skeleton = not view.skeleton
-    if pressed[key.w]:
-        view.wireframe = not view.wireframe
-    if pressed[key.g]:
-        view.grid = not view.grid
-    if pressed[key.c]:
-        view.compare = not view.compare
+    toggles = {key.tab: "show_panel", key.s: "skeleton", key.w: "wireframe", key.g: "grid", key.c: "compare"}
+    for k, name in toggles.items():
+        if pressed[k]:
+            setattr(view, name, not getattr(view, name))
     if imgui.is_key_pressed(key.right_arrow):
         app.step_key(+1)
     if imgui.is_key_pressed(key.left_arrow):
