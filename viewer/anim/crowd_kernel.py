@@ -31,13 +31,14 @@ def _find(times, lo, hi, t):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
-def _locate(lstart, lend, lstep, times, t, lk, lu, ldt):
-    """Key interval of every timeline at time t: k0 (single-key: k0 == k1), u in [0, 1], length."""
+def _locate(lstart, lend, lstep, times, bstride, t, lk, lu, ldt):
+    """Per timeline at time t: the key block offset of k0, the step to k1's block (0 for a
+    single key), u in [0, 1] and the key interval."""
     for line in range(lstart.shape[0]):
         lo, hi = lstart[line], lend[line]
         tc = min(max(t, times[lo]), times[hi - 1])
         if hi - lo < 2:
-            lk[line], lu[line], ldt[line] = lo, 0.0, 0.0
+            lk[line, 0], lk[line, 1], lu[line], ldt[line] = 0, 0, 0.0, 0.0
             continue
         step = lstep[line]
         if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
@@ -51,82 +52,95 @@ def _locate(lstart, lend, lstep, times, t, lk, lu, ldt):
             k = _find(times, lo, hi, tc)
         dt = times[k + 1] - times[k]
         u = (tc - times[k]) / dt if dt > 0 else 0.0
-        lk[line], lu[line], ldt[line] = k, min(max(u, 0.0), 1.0), dt
+        lk[line, 0], lk[line, 1] = (k - lo) * bstride[line], bstride[line]
+        lu[line], ldt[line] = min(max(u, 0.0), 1.0), dt
+
+
+STEP, LIN3, LINQ, CUB3, CUBQ = 0, 1, 2, 3, 4  # channel kinds, each sampled by its own tight loop
 
 
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
-def _sample(path, interp, target, line, coff, values, lstart, lend, lvoff, bstride, lk, lu, ldt, pose):
-    """Write every channel into pose (J, 10): translation 0:3, rotation 3:7, scale 7:10."""
-    for c in range(path.shape[0]):
+def _sample(kind_end, target, poff, cbase, line, values, lk, lu, ldt, pose):
+    """Write every channel into pose (J, 10): translation 0:3, rotation 3:7, scale 7:10.
+
+    Channels come sorted by kind; channel c reads key k0 at cbase[c] + lk[line, 0] and k1 one
+    block further (lk[line, 1], 0 for a single key, which then reads as a constant).
+    """
+    c = 0
+    while c < kind_end[STEP]:  # STEP: k0 until the next key's time
         ln = line[c]
-        p, ip, j, st = path[c], interp[c], target[c], bstride[ln]
-        width = 4 if p == 1 else 3
-        vbase = width if ip == 2 else 0  # CUBICSPLINE: the value sits after the in-tangent
-        single = lend[ln] - lstart[ln] < 2
-        kk = lk[ln] - lstart[ln]
+        a = cbase[c] + lk[ln, 0] + (lk[ln, 1] if lu[ln] >= 1.0 else 0)
+        j, o = target[c], poff[c]
+        for d in range(4 if o == 3 else 3):
+            pose[j, o + d] = values[a + d]
+        c += 1
+    while c < kind_end[LIN3]:
+        ln = line[c]
+        a0 = cbase[c] + lk[ln, 0]
+        a1 = a0 + lk[ln, 1]
+        u = lu[ln]
+        j, o = target[c], poff[c]
+        pose[j, o] = values[a0] + (values[a1] - values[a0]) * u
+        pose[j, o + 1] = values[a0 + 1] + (values[a1 + 1] - values[a0 + 1]) * u
+        pose[j, o + 2] = values[a0 + 2] + (values[a1 + 2] - values[a0 + 2]) * u
+        c += 1
+    while c < kind_end[LINQ]:  # slerp on the shortest path
+        ln = line[c]
+        a0 = cbase[c] + lk[ln, 0]
+        a1 = a0 + lk[ln, 1]
+        u = lu[ln]
+        j = target[c]
+        x0, y0, z0, w0 = values[a0], values[a0 + 1], values[a0 + 2], values[a0 + 3]
+        x1, y1, z1, w1 = values[a1], values[a1 + 1], values[a1 + 2], values[a1 + 3]
+        dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
+        sign = 1.0
+        if dot < 0.0:
+            sign, dot = -1.0, -dot
+        if u >= 1.0:
+            pose[j, 3], pose[j, 4], pose[j, 5], pose[j, 6] = x1, y1, z1, w1
+        elif dot > 0.9995:
+            wa, wb = 1.0 - u, u * sign
+            x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
+            inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
+            pose[j, 3], pose[j, 4], pose[j, 5], pose[j, 6] = x * inv, y * inv, z * inv, w * inv
+        else:
+            # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
+            th = math.acos(min(dot, 1.0))
+            s = math.sqrt(1.0 - dot * dot)
+            su, cu = math.sin(u * th), math.cos(u * th)
+            wa = cu - dot * su / s
+            wb = su / s * sign
+            pose[j, 3], pose[j, 4] = wa * x0 + wb * x1, wa * y0 + wb * y1
+            pose[j, 5], pose[j, 6] = wa * z0 + wb * z1, wa * w0 + wb * w1
+        c += 1
+    while c < kind_end[CUBQ]:  # CUBICSPLINE: Hermite, tangents scaled by the key interval
+        ln = line[c]
+        a0 = cbase[c] + lk[ln, 0]
+        a1 = a0 + lk[ln, 1]
         u, dt = lu[ln], ldt[ln]
-        a0 = lvoff[ln] + kk * st + coff[c] + vbase
-        a1 = a0 if single else a0 + st
-        o = 0 if p == 0 else (3 if p == 1 else 7)
-        if ip == 0 or single:  # STEP (or a single key)
-            src = a0 if u < 1.0 else a1
-            for d in range(width):
-                pose[j, o + d] = values[src + d]
-        elif ip == 1:
-            if p == 1:  # slerp on the shortest path
-                dot = 0.0
-                for d in range(4):
-                    dot += values[a0 + d] * values[a1 + d]
-                sign = 1.0
-                if dot < 0.0:
-                    sign, dot = -1.0, -dot
-                if u >= 1.0:
-                    for d in range(4):
-                        pose[j, o + d] = values[a1 + d]
-                elif dot > 0.9995:
-                    n = 0.0
-                    for d in range(4):
-                        v = (1.0 - u) * values[a0 + d] + u * sign * values[a1 + d]
-                        pose[j, o + d] = v
-                        n += v * v
-                    n = math.sqrt(n)
-                    for d in range(4):
-                        pose[j, o + d] /= n
-                else:
-                    # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
-                    th = math.acos(min(dot, 1.0))
-                    s = math.sqrt(1.0 - dot * dot)
-                    su, cu = math.sin(u * th), math.cos(u * th)
-                    wa = cu - dot * su / s
-                    wb = su / s * sign
-                    for d in range(4):
-                        pose[j, o + d] = wa * values[a0 + d] + wb * values[a1 + d]
-            else:
-                for d in range(width):
-                    pose[j, o + d] = values[a0 + d] + (values[a1 + d] - values[a0 + d]) * u
-        else:  # CUBICSPLINE: Hermite, tangents scaled by the key interval
-            u2, u3 = u * u, u * u * u
-            h00, h10 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u
-            h01, h11 = -2 * u3 + 3 * u2, u3 - u2
-            out0 = a0 + width  # out-tangent of k0
-            in1 = a1 - width  # in-tangent of k1
-            n = 0.0
-            for d in range(width):
-                v = (h00 * values[a0 + d] + h10 * dt * values[out0 + d]
-                     + h01 * values[a1 + d] + h11 * dt * values[in1 + d])
-                pose[j, o + d] = v
-                n += v * v
-            if p == 1:
-                n = math.sqrt(n)
-                for d in range(4):
-                    pose[j, o + d] /= n
+        j, o = target[c], poff[c]
+        width = 4 if o == 3 else 3
+        u2, u3 = u * u, u * u * u
+        h00, h10 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u
+        h01, h11 = -2 * u3 + 3 * u2, u3 - u2
+        n = 0.0
+        for d in range(width):
+            v = (h00 * values[a0 + d] + h10 * dt * values[a0 + width + d]
+                 + h01 * values[a1 + d] + h11 * dt * values[a1 - width + d])
+            pose[j, o + d] = v
+            n += v * v
+        if width == 4:
+            inv = 1.0 / math.sqrt(n)
+            for d in range(4):
+                pose[j, o + d] *= inv
+        c += 1
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def crowd_frame(a_path, a_interp, a_target, a_line, a_coff, a_values, a_lstart, a_lend, a_lvoff,
-                a_bstride, a_lstep, a_times, a_lk, a_lu, a_ldt,
-                b_path, b_interp, b_target, b_line, b_coff, b_values, b_lstart, b_lend, b_lvoff,
-                b_bstride, b_lstep, b_times, b_lk, b_lu, b_ldt,
+def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstart, a_lend, a_lstep, a_times,
+                a_bstride, a_lk, a_lu, a_ldt,
+                b_kind_end, b_target, b_poff, b_cbase, b_line, b_values, b_lstart, b_lend, b_lstep, b_times,
+                b_bstride, b_lk, b_lu, b_ldt,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
                 rest, parents, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, local, world, out):
     n_inst = time_a.shape[0]
@@ -139,12 +153,10 @@ def crowd_frame(a_path, a_interp, a_target, a_line, a_coff, a_values, a_lstart, 
     pa[:] = rest
     pb[:] = rest
     for n in range(n_inst):
-        _locate(a_lstart, a_lend, a_lstep, a_times, time_a[n], a_lk, a_lu, a_ldt)
-        _sample(a_path, a_interp, a_target, a_line, a_coff, a_values, a_lstart, a_lend, a_lvoff,
-                a_bstride, a_lk, a_lu, a_ldt, pa)
-        _locate(b_lstart, b_lend, b_lstep, b_times, time_b[n], b_lk, b_lu, b_ldt)
-        _sample(b_path, b_interp, b_target, b_line, b_coff, b_values, b_lstart, b_lend, b_lvoff,
-                b_bstride, b_lk, b_lu, b_ldt, pb)
+        _locate(a_lstart, a_lend, a_lstep, a_times, a_bstride, time_a[n], a_lk, a_lu, a_ldt)
+        _sample(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lk, a_lu, a_ldt, pa)
+        _locate(b_lstart, b_lend, b_lstep, b_times, b_bstride, time_b[n], b_lk, b_lu, b_ldt)
+        _sample(b_kind_end, b_target, b_poff, b_cbase, b_line, b_values, b_lk, b_lu, b_ldt, pb)
         wb = weight_b[n]
         wa = 1.0 - wb
         # the shake's sines and cosines once per distinct modifier (a handful), not per joint
@@ -265,8 +277,19 @@ class CrowdKernel:
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
         def clip_args(c):
             lines = len(c.lstart)
-            return (c.path, c.interp, c.target, c.line, c.coff, c.values, c.lstart, c.lend, c.lvoff,
-                    c.bstride, c.lstep, c.times, np.zeros(lines, np.int64), np.zeros(lines), np.zeros(lines))
+            # channels sorted by kind, so each kind runs as one branch-light loop
+            quat, cubic = c.path == 1, c.interp == 2
+            single = (c.lend - c.lstart)[c.line] < 2
+            kind = np.where((c.interp == 0) | single, STEP,
+                            np.where(cubic, np.where(quat, CUBQ, CUB3), np.where(quat, LINQ, LIN3)))
+            order = np.argsort(kind, kind="stable")
+            width = np.where(quat, 4, 3)
+            cbase = c.lvoff[c.line] + c.coff + np.where(cubic, width, 0)  # CUBICSPLINE: value after in-tangent
+            kind_end = np.searchsorted(kind[order], np.arange(5), side="right").astype(np.int64)
+            poff = np.choose(c.path, [0, 3, 7]).astype(np.int64)
+            return (kind_end, c.target[order], poff[order], cbase[order].astype(np.int64), c.line[order], c.values,
+                    c.lstart, c.lend, c.lstep, c.times, c.bstride, np.zeros((lines, 2), np.int64), np.zeros(lines),
+                    np.zeros(lines))
 
         self.clips = clip_args(packed_a) + clip_args(packed_b)
 
