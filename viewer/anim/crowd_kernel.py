@@ -142,7 +142,7 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
                 b_kind_end, b_target, b_poff, b_cbase, b_line, b_values, b_lstart, b_lend, b_lstep, b_times,
                 b_bstride, b_lk, b_lu, b_ldt,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
-                rest, parents, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, local, world, out):
+                rest, parents, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, world, out):
     n_inst = time_a.shape[0]
     n_joint = parents.shape[0]
     fixed_slot = np.full(n_joint, -1, np.int64)
@@ -187,28 +187,22 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
             sx = wa * pa[j, 7] + wb * pb[j, 7]
             sy = wa * pa[j, 8] + wb * pb[j, 8]
             sz = wa * pa[j, 9] + wb * pb[j, 9]
-            # local = T R S
+            # local = T R S, kept in registers (scalars), not in a scratch matrix
             xx, yy, zz = qx * qx, qy * qy, qz * qz
             xy, xz, yz = qx * qy, qx * qz, qy * qz
             wx, wy, wz = qw * qx, qw * qy, qw * qz
-            m = local
-            m[0, 0] = (1 - 2 * (yy + zz)) * sx
-            m[0, 1] = 2 * (xy - wz) * sy
-            m[0, 2] = 2 * (xz + wy) * sz
-            m[1, 0] = 2 * (xy + wz) * sx
-            m[1, 1] = (1 - 2 * (xx + zz)) * sy
-            m[1, 2] = 2 * (yz - wx) * sz
-            m[2, 0] = 2 * (xz - wy) * sx
-            m[2, 1] = 2 * (yz + wx) * sy
-            m[2, 2] = (1 - 2 * (xx + yy)) * sz
-            m[0, 3] = wa * pa[j, 0] + wb * pb[j, 0]
-            m[1, 3] = wa * pa[j, 1] + wb * pb[j, 1]
-            m[2, 3] = wa * pa[j, 2] + wb * pb[j, 2]
+            m00, m01, m02 = (1 - 2 * (yy + zz)) * sx, 2 * (xy - wz) * sy, 2 * (xz + wy) * sz
+            m10, m11, m12 = 2 * (xy + wz) * sx, (1 - 2 * (xx + zz)) * sy, 2 * (yz - wx) * sz
+            m20, m21, m22 = 2 * (xz - wy) * sx, 2 * (yz + wx) * sy, (1 - 2 * (xx + yy)) * sz
+            m03 = wa * pa[j, 0] + wb * pb[j, 0]
+            m13 = wa * pa[j, 1] + wb * pb[j, 1]
+            m23 = wa * pa[j, 2] + wb * pb[j, 2]
             fs = fixed_slot[j]
-            if fs >= 0:
-                for r in range(3):
-                    for c in range(4):
-                        m[r, c] = fixed_matrix[fs, r, c]
+            if fs >= 0:  # a rest matrix with shear, kept exact
+                fm = fixed_matrix[fs]
+                m00, m01, m02, m03 = fm[0, 0], fm[0, 1], fm[0, 2], fm[0, 3]
+                m10, m11, m12, m13 = fm[1, 0], fm[1, 1], fm[1, 2], fm[1, 3]
+                m20, m21, m22, m23 = fm[2, 0], fm[2, 1], fm[2, 2], fm[2, 3]
             # the shake: local @ T(trans f u) @ Rz Ry Rx
             lv = mod_level[j]
             f = shake[n] * mod_values[lv]
@@ -219,24 +213,25 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
                 o10, o11, o12 = snz * cy, snz * sny * snx + cz * cx, snz * sny * cx - cz * snx
                 o20, o21, o22 = -sny, cy * snx, cy * cx
                 o03, o13, o23 = trans[0] * f * unit, trans[1] * f * unit, trans[2] * f * unit
-                for r in range(3):
-                    r0, r1, r2, r3 = m[r, 0], m[r, 1], m[r, 2], m[r, 3]
-                    m[r, 0] = r0 * o00 + r1 * o10 + r2 * o20
-                    m[r, 1] = r0 * o01 + r1 * o11 + r2 * o21
-                    m[r, 2] = r0 * o02 + r1 * o12 + r2 * o22
-                    m[r, 3] = r0 * o03 + r1 * o13 + r2 * o23 + r3
+                m00, m01, m02, m03 = (m00 * o00 + m01 * o10 + m02 * o20, m00 * o01 + m01 * o11 + m02 * o21,
+                                      m00 * o02 + m01 * o12 + m02 * o22, m00 * o03 + m01 * o13 + m02 * o23 + m03)
+                m10, m11, m12, m13 = (m10 * o00 + m11 * o10 + m12 * o20, m10 * o01 + m11 * o11 + m12 * o21,
+                                      m10 * o02 + m11 * o12 + m12 * o22, m10 * o03 + m11 * o13 + m12 * o23 + m13)
+                m20, m21, m22, m23 = (m20 * o00 + m21 * o10 + m22 * o20, m20 * o01 + m21 * o11 + m22 * o21,
+                                      m20 * o02 + m21 * o12 + m22 * o22, m20 * o03 + m21 * o13 + m22 * o23 + m23)
             # world = world[parent] @ local (affine 3x4)
             p = parents[j]
             if p < 0:
-                for r in range(3):
-                    for c in range(4):
-                        world[j, r, c] = m[r, c]
+                world[j, 0, 0], world[j, 0, 1], world[j, 0, 2], world[j, 0, 3] = m00, m01, m02, m03
+                world[j, 1, 0], world[j, 1, 1], world[j, 1, 2], world[j, 1, 3] = m10, m11, m12, m13
+                world[j, 2, 0], world[j, 2, 1], world[j, 2, 2], world[j, 2, 3] = m20, m21, m22, m23
             else:
                 for r in range(3):
-                    w0, w1, w2 = world[p, r, 0], world[p, r, 1], world[p, r, 2]
-                    for c in range(3):
-                        world[j, r, c] = w0 * m[0, c] + w1 * m[1, c] + w2 * m[2, c]
-                    world[j, r, 3] = w0 * m[0, 3] + w1 * m[1, 3] + w2 * m[2, 3] + world[p, r, 3]
+                    w0, w1, w2, w3 = world[p, r, 0], world[p, r, 1], world[p, r, 2], world[p, r, 3]
+                    world[j, r, 0] = w0 * m00 + w1 * m10 + w2 * m20
+                    world[j, r, 1] = w0 * m01 + w1 * m11 + w2 * m21
+                    world[j, r, 2] = w0 * m02 + w1 * m12 + w2 * m22
+                    world[j, r, 3] = w0 * m03 + w1 * m13 + w2 * m23 + w3
         # palette = world[joint] @ inverse_bind, float32
         for k in range(joints.shape[0]):
             jj = joints[k]
@@ -266,7 +261,7 @@ class CrowdKernel:
         self.a = packed_a
         self.b = packed_b
         j = sk.joint_count
-        self.scratch = [np.empty((j, 10)), np.empty((j, 10)), np.zeros((4, 4)), np.zeros((j, 4, 4))]
+        self.scratch = [np.empty((j, 10)), np.empty((j, 10)), np.zeros((j, 4, 4))]
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
                        np.zeros((len(mod_values), 6)), pipeline.trans, pipeline.rot, pipeline.unit,
