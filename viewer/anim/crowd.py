@@ -40,8 +40,8 @@ class PackedClip:
     of ``bstride[l]`` floats at lvoff[l] + k * bstride[l] holding every channel
     of that timeline (channel c at ``coff[c]``, 3 * D floats for CUBICSPLINE's
     in / value / out, D otherwise). Sampling a time then reads two adjacent
-    blocks instead of two keys scattered per channel. float32, as glTF stores
-    them: the same numbers as the float64 reference, half the cache.
+    blocks instead of two keys scattered per channel. float64, like the
+    reference (float32 storage measured 7% slower: a conversion per load).
     """
 
     path: np.ndarray
@@ -96,7 +96,7 @@ class PackedClip:
         ints = lambda v: np.asarray(v, np.int64)  # noqa: E731
         return cls(path=ints([c[0] for c in chans]), interp=ints([c[1] for c in chans]),
                    target=ints([c[2] for c in chans]), line=ints([c[3] for c in chans]), coff=coff,
-                   values=np.concatenate(blocks).astype(np.float32) if blocks else np.zeros(0, np.float32),
+                   values=np.concatenate(blocks).astype(np.float64) if blocks else np.zeros(0, np.float64),
                    lstart=ints(lstart), lend=ints(lstart) + ints(counts), lstep=np.asarray(steps, np.float64),
                    lvoff=ints(lvoff), bstride=ints(bstride),
                    times=np.concatenate(lines) if lines else np.zeros(0))

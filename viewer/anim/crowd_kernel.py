@@ -181,7 +181,8 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
             qw = wa * pa[j, 6] + wb * sgn * pb[j, 6]
             qn = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
             if qn > 1e-12:
-                qx, qy, qz, qw = qx / qn, qy / qn, qz / qn, qw / qn
+                inv = 1.0 / qn
+                qx, qy, qz, qw = qx * inv, qy * inv, qz * inv, qw * inv
             else:
                 qx, qy, qz, qw = 0.0, 0.0, 0.0, 1.0
             sx = wa * pa[j, 7] + wb * pb[j, 7]
