@@ -142,7 +142,7 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
                 b_kind_end, b_target, b_poff, b_cbase, b_line, b_values, b_lstart, b_lend, b_lstep, b_times,
                 b_bstride, b_lk, b_lu, b_ldt,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
-                rest, parents, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, world, out):
+                rest, parents, needed, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, world, out):
     n_inst = time_a.shape[0]
     n_joint = parents.shape[0]
     fixed_slot = np.full(n_joint, -1, np.int64)
@@ -172,6 +172,8 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
             if rot[2] != 0.0:
                 trig[lv, 4], trig[lv, 5] = math.cos(rot[2] * f), math.sin(rot[2] * f)
         for j in range(n_joint):
+            if not needed[j]:  # no skin joint below: nothing depends on it
+                continue
             # blend in TRS space, B brought to A's hemisphere, then normalised
             dot = pa[j, 3] * pb[j, 3] + pa[j, 4] * pb[j, 4] + pa[j, 5] * pb[j, 5] + pa[j, 6] * pb[j, 6]
             sgn = -1.0 if dot < 0.0 else 1.0
@@ -253,6 +255,16 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
     return out
 
 
+def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
+    """(J,) bool: the skin joints and their ancestors, all the palettes depend on."""
+    need = np.zeros(len(parents), np.bool_)
+    for j in joints:  # set-up time only
+        while j >= 0 and not need[j]:
+            need[j] = True
+            j = parents[j]
+    return need
+
+
 class CrowdKernel:
     """Holds the packed clips and scratch buffers; called like CrowdPipeline.evaluate."""
 
@@ -267,7 +279,7 @@ class CrowdKernel:
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
                        np.zeros((len(mod_values), 6)), pipeline.trans, pipeline.rot, pipeline.unit,
                        np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1),
-                       sk.parents.astype(np.int64),
+                       sk.parents.astype(np.int64), _needed(sk.parents, skin.joints),
                        sk.fixed_local_index.astype(np.int64), sk.fixed_local_matrix,
                        skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
