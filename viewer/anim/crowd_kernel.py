@@ -1,12 +1,14 @@
 """The crowd frame as one compiled numba kernel (cached on disk after the first run).
 
-It does exactly what CrowdPipeline.reference does, instance by instance and
-joint by joint inside compiled code: sample both clips (binary search per
-channel; STEP / LINEAR with shortest-path slerp / CUBICSPLINE), blend in TRS
-with the rest pose under unanimated channels and quaternion signs aligned to
-the first clip, compose T @ R @ S, post-multiply the shake offset
-T(trans f u) Rz Ry Rx, walk the topologically ordered parents, and write
-world @ inverse_bind as float32. numpy stays the reference; this must agree.
+It does what CrowdPipeline.reference does, instance by instance inside
+compiled code: sample both clips (one key search per timeline, then each
+channel kind over a contiguous run of the key blocks: STEP, LINEAR with
+shortest-path slerp, CUBICSPLINE), blend in TRS with the rest pose under
+unanimated channels and quaternion signs aligned to the first clip, compose
+T @ R @ S, post-multiply the shake offset T(trans f u) Rz Ry Rx, walk the
+topologically ordered parents (skipping nodes no skin joint needs), and write
+world @ inverse_bind as float32. numpy stays the reference; this must agree
+(tests/anim/test_crowd.py).
 """
 
 from __future__ import annotations
@@ -31,116 +33,92 @@ def _find(times, lo, hi, t):
 
 
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
-def _locate(lstart, lend, lstep, times, bstride, t, lk, lu, ldt):
-    """Per timeline at time t: the key block offset of k0, the step to k1's block (0 for a
-    single key), u in [0, 1] and the key interval."""
+def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t, out):
+    """Sample every channel of a clip at time t into ``out`` (its sampled-block layout).
+
+    Per timeline: find the key interval once, then run each channel kind over its contiguous
+    range of the key blocks (STEP copies, LIN3 lerps element-wise, LINQ slerps quaternion by
+    quaternion, CUB3 / CUBQ evaluate Hermite on (in, value, out) triples). A single-key
+    timeline reads key 0 twice with u = 0, which every kind turns into that key.
+    """
     for line in range(lstart.shape[0]):
         lo, hi = lstart[line], lend[line]
+        st = bstride[line]
         tc = min(max(t, times[lo]), times[hi - 1])
         if hi - lo < 2:
-            lk[line, 0], lk[line, 1], lu[line], ldt[line] = 0, 0, 0.0, 0.0
-            continue
-        step = lstep[line]
-        if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
-            k = lo + int((tc - times[lo]) / step)
-            k = min(max(k, lo), hi - 2)
-            while k < hi - 2 and times[k + 1] <= tc:
-                k += 1
-            while k > lo and times[k] > tc:
-                k -= 1
+            b0 = lvoff[line]
+            b1, u, dt = b0, 0.0, 0.0
         else:
-            k = _find(times, lo, hi, tc)
-        dt = times[k + 1] - times[k]
-        u = (tc - times[k]) / dt if dt > 0 else 0.0
-        lk[line, 0], lk[line, 1] = (k - lo) * bstride[line], bstride[line]
-        lu[line], ldt[line] = min(max(u, 0.0), 1.0), dt
-
-
-STEP, LIN3, LINQ, CUB3, CUBQ = 0, 1, 2, 3, 4  # channel kinds, each sampled by its own tight loop
-
-
-@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
-def _sample(kind_end, target, poff, cbase, line, values, lk, lu, ldt, pose):
-    """Write every channel into pose (J, 10): translation 0:3, rotation 3:7, scale 7:10.
-
-    Channels come sorted by kind; channel c reads key k0 at cbase[c] + lk[line, 0] and k1 one
-    block further (lk[line, 1], 0 for a single key, which then reads as a constant).
-    """
-    c = 0
-    while c < kind_end[STEP]:  # STEP: k0 until the next key's time
-        ln = line[c]
-        a = cbase[c] + lk[ln, 0] + (lk[ln, 1] if lu[ln] >= 1.0 else 0)
-        j, o = target[c], poff[c]
-        for d in range(4 if o == 3 else 3):
-            pose[j, o + d] = values[a + d]
-        c += 1
-    while c < kind_end[LIN3]:
-        ln = line[c]
-        a0 = cbase[c] + lk[ln, 0]
-        a1 = a0 + lk[ln, 1]
-        u = lu[ln]
-        j, o = target[c], poff[c]
-        pose[j, o] = values[a0] + (values[a1] - values[a0]) * u
-        pose[j, o + 1] = values[a0 + 1] + (values[a1 + 1] - values[a0 + 1]) * u
-        pose[j, o + 2] = values[a0 + 2] + (values[a1 + 2] - values[a0 + 2]) * u
-        c += 1
-    while c < kind_end[LINQ]:  # slerp on the shortest path
-        ln = line[c]
-        a0 = cbase[c] + lk[ln, 0]
-        a1 = a0 + lk[ln, 1]
-        u = lu[ln]
-        j = target[c]
-        x0, y0, z0, w0 = values[a0], values[a0 + 1], values[a0 + 2], values[a0 + 3]
-        x1, y1, z1, w1 = values[a1], values[a1 + 1], values[a1 + 2], values[a1 + 3]
-        dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
-        sign = 1.0
-        if dot < 0.0:
-            sign, dot = -1.0, -dot
-        if u >= 1.0:
-            pose[j, 3], pose[j, 4], pose[j, 5], pose[j, 6] = x1, y1, z1, w1
-        elif dot > 0.9995:
-            wa, wb = 1.0 - u, u * sign
-            x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
-            inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
-            pose[j, 3], pose[j, 4], pose[j, 5], pose[j, 6] = x * inv, y * inv, z * inv, w * inv
-        else:
-            # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
-            th = math.acos(min(dot, 1.0))
-            s = math.sqrt(1.0 - dot * dot)
-            su, cu = math.sin(u * th), math.cos(u * th)
-            wa = cu - dot * su / s
-            wb = su / s * sign
-            pose[j, 3], pose[j, 4] = wa * x0 + wb * x1, wa * y0 + wb * y1
-            pose[j, 5], pose[j, 6] = wa * z0 + wb * z1, wa * w0 + wb * w1
-        c += 1
-    while c < kind_end[CUBQ]:  # CUBICSPLINE: Hermite, tangents scaled by the key interval
-        ln = line[c]
-        a0 = cbase[c] + lk[ln, 0]
-        a1 = a0 + lk[ln, 1]
-        u, dt = lu[ln], ldt[ln]
-        j, o = target[c], poff[c]
-        width = 4 if o == 3 else 3
+            step = lstep[line]
+            if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
+                k = lo + int((tc - times[lo]) / step)
+                k = min(max(k, lo), hi - 2)
+                while k < hi - 2 and times[k + 1] <= tc:
+                    k += 1
+                while k > lo and times[k] > tc:
+                    k -= 1
+            else:
+                k = _find(times, lo, hi, tc)
+            dt = times[k + 1] - times[k]
+            u = (tc - times[k]) / dt if dt > 0 else 0.0
+            u = min(max(u, 0.0), 1.0)
+            b0 = lvoff[line] + (k - lo) * st
+            b1 = b0 + st
+        so = sbase[line]
+        e0, e1, e2, e3, e4, e5 = kinds[line, 0], kinds[line, 1], kinds[line, 2], kinds[line, 3], \
+            kinds[line, 4], kinds[line, 5]
+        src = b0 if u < 1.0 else b1
+        for i in range(e0, e1):  # STEP
+            out[so + i] = values[src + i]
+        for i in range(e1, e2):  # LINEAR translation / scale: element-wise
+            out[so + i] = values[b0 + i] + (values[b1 + i] - values[b0 + i]) * u
+        for i in range(e2, e3, 4):  # LINEAR rotation: slerp on the shortest path
+            x0, y0, z0, w0 = values[b0 + i], values[b0 + i + 1], values[b0 + i + 2], values[b0 + i + 3]
+            x1, y1, z1, w1 = values[b1 + i], values[b1 + i + 1], values[b1 + i + 2], values[b1 + i + 3]
+            dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
+            sign = 1.0
+            if dot < 0.0:
+                sign, dot = -1.0, -dot
+            if u >= 1.0:
+                wa, wb = 0.0, 1.0
+            elif dot > 0.9995:
+                wa, wb = 1.0 - u, u * sign
+                x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
+                inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
+                wa, wb = wa * inv, wb * inv
+            else:
+                # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
+                th = math.acos(min(dot, 1.0))
+                sn = math.sqrt(1.0 - dot * dot)
+                su, cu = math.sin(u * th), math.cos(u * th)
+                wa = cu - dot * su / sn
+                wb = su / sn * sign
+            out[so + i] = wa * x0 + wb * x1
+            out[so + i + 1] = wa * y0 + wb * y1
+            out[so + i + 2] = wa * z0 + wb * z1
+            out[so + i + 3] = wa * w0 + wb * w1
         u2, u3 = u * u, u * u * u
-        h00, h10 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u
-        h01, h11 = -2 * u3 + 3 * u2, u3 - u2
-        n = 0.0
-        for d in range(width):
-            v = (h00 * values[a0 + d] + h10 * dt * values[a0 + width + d]
-                 + h01 * values[a1 + d] + h11 * dt * values[a1 - width + d])
-            pose[j, o + d] = v
-            n += v * v
-        if width == 4:
-            inv = 1.0 / math.sqrt(n)
+        h00, h10 = 2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * dt
+        h01, h11 = -2 * u3 + 3 * u2, (u3 - u2) * dt
+        for i in range(e3, e4, 9):  # CUBICSPLINE vec3: (in, value, out) per key; value slot out
+            for d in range(3):
+                out[so + i + 3 + d] = (h00 * values[b0 + i + 3 + d] + h10 * values[b0 + i + 6 + d]
+                                       + h01 * values[b1 + i + 3 + d] + h11 * values[b1 + i + d])
+        for i in range(e4, e5, 12):  # CUBICSPLINE rotation, normalised after
+            n2 = 0.0
             for d in range(4):
-                pose[j, o + d] *= inv
-        c += 1
+                v = (h00 * values[b0 + i + 4 + d] + h10 * values[b0 + i + 8 + d]
+                     + h01 * values[b1 + i + 4 + d] + h11 * values[b1 + i + d])
+                out[so + i + 4 + d] = v
+                n2 += v * v
+            inv = 1.0 / math.sqrt(n2)
+            for d in range(4):
+                out[so + i + 4 + d] *= inv
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstart, a_lend, a_lstep, a_times,
-                a_bstride, a_lk, a_lu, a_ldt,
-                b_kind_end, b_target, b_poff, b_cbase, b_line, b_values, b_lstart, b_lend, b_lstep, b_times,
-                b_bstride, b_lk, b_lu, b_ldt,
+def crowd_frame(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+                b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
                 rest, parents, needed, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, world, out):
     n_inst = time_a.shape[0]
@@ -148,15 +126,15 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
     fixed_slot = np.full(n_joint, -1, np.int64)
     for i in range(fixed_index.shape[0]):
         fixed_slot[fixed_index[i]] = i
-    # Unanimated channels keep the rest pose: set once, since sampling only ever writes the
-    # slots of animated channels (the same slots for every instance).
-    pa[:] = rest
-    pb[:] = rest
+    # The sampled buffers end with the rest pose: unanimated channels map there, set once.
+    tail_a, tail_b = pa.shape[0] - 10 * n_joint, pb.shape[0] - 10 * n_joint
+    for j in range(n_joint):
+        for c in range(10):
+            pa[tail_a + 10 * j + c] = rest[j, c]
+            pb[tail_b + 10 * j + c] = rest[j, c]
     for n in range(n_inst):
-        _locate(a_lstart, a_lend, a_lstep, a_times, a_bstride, time_a[n], a_lk, a_lu, a_ldt)
-        _sample(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lk, a_lu, a_ldt, pa)
-        _locate(b_lstart, b_lend, b_lstep, b_times, b_bstride, time_b[n], b_lk, b_lu, b_ldt)
-        _sample(b_kind_end, b_target, b_poff, b_cbase, b_line, b_values, b_lk, b_lu, b_ldt, pb)
+        _sample(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, time_a[n], pa)
+        _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, time_b[n], pb)
         wb = weight_b[n]
         wa = 1.0 - wb
         # the shake's sines and cosines once per distinct modifier (a handful), not per joint
@@ -175,21 +153,23 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
             if not needed[j]:  # no skin joint below: nothing depends on it
                 continue
             # blend in TRS space, B brought to A's hemisphere, then normalised
-            dot = pa[j, 3] * pb[j, 3] + pa[j, 4] * pb[j, 4] + pa[j, 5] * pb[j, 5] + pa[j, 6] * pb[j, 6]
+            at, ar, as_ = a_map[j, 0], a_map[j, 1], a_map[j, 2]
+            bt, br, bs = b_map[j, 0], b_map[j, 1], b_map[j, 2]
+            dot = pa[ar] * pb[br] + pa[ar + 1] * pb[br + 1] + pa[ar + 2] * pb[br + 2] + pa[ar + 3] * pb[br + 3]
             sgn = -1.0 if dot < 0.0 else 1.0
-            qx = wa * pa[j, 3] + wb * sgn * pb[j, 3]
-            qy = wa * pa[j, 4] + wb * sgn * pb[j, 4]
-            qz = wa * pa[j, 5] + wb * sgn * pb[j, 5]
-            qw = wa * pa[j, 6] + wb * sgn * pb[j, 6]
+            qx = wa * pa[ar] + wb * sgn * pb[br]
+            qy = wa * pa[ar + 1] + wb * sgn * pb[br + 1]
+            qz = wa * pa[ar + 2] + wb * sgn * pb[br + 2]
+            qw = wa * pa[ar + 3] + wb * sgn * pb[br + 3]
             qn = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
             if qn > 1e-12:
                 inv = 1.0 / qn
                 qx, qy, qz, qw = qx * inv, qy * inv, qz * inv, qw * inv
             else:
                 qx, qy, qz, qw = 0.0, 0.0, 0.0, 1.0
-            sx = wa * pa[j, 7] + wb * pb[j, 7]
-            sy = wa * pa[j, 8] + wb * pb[j, 8]
-            sz = wa * pa[j, 9] + wb * pb[j, 9]
+            sx = wa * pa[as_] + wb * pb[bs]
+            sy = wa * pa[as_ + 1] + wb * pb[bs + 1]
+            sz = wa * pa[as_ + 2] + wb * pb[bs + 2]
             # local = T R S, kept in registers (scalars), not in a scratch matrix
             xx, yy, zz = qx * qx, qy * qy, qz * qz
             xy, xz, yz = qx * qy, qx * qz, qy * qz
@@ -197,9 +177,9 @@ def crowd_frame(a_kind_end, a_target, a_poff, a_cbase, a_line, a_values, a_lstar
             m00, m01, m02 = (1 - 2 * (yy + zz)) * sx, 2 * (xy - wz) * sy, 2 * (xz + wy) * sz
             m10, m11, m12 = 2 * (xy + wz) * sx, (1 - 2 * (xx + zz)) * sy, 2 * (yz - wx) * sz
             m20, m21, m22 = 2 * (xz - wy) * sx, 2 * (yz + wx) * sy, (1 - 2 * (xx + yy)) * sz
-            m03 = wa * pa[j, 0] + wb * pb[j, 0]
-            m13 = wa * pa[j, 1] + wb * pb[j, 1]
-            m23 = wa * pa[j, 2] + wb * pb[j, 2]
+            m03 = wa * pa[at] + wb * pb[bt]
+            m13 = wa * pa[at + 1] + wb * pb[bt + 1]
+            m23 = wa * pa[at + 2] + wb * pb[bt + 2]
             fs = fixed_slot[j]
             if fs >= 0:  # a rest matrix with shear, kept exact
                 fm = fixed_matrix[fs]
@@ -265,6 +245,54 @@ def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
     return need
 
 
+STEP, LIN3, LINQ, CUB3, CUBQ = 0, 1, 2, 3, 4  # channel kinds, each a contiguous run of a block
+PATH_OFFSET = (0, 3, 7)
+
+
+def _block_layout(c, n_joint: int):
+    """Re-lay a PackedClip's key blocks with each timeline's channels grouped by kind, and map
+    every joint's translation / rotation / scale to where its sampled value lands (or to the rest
+    pose stored after the sampled blocks). Returns the kernel's clip arguments and the size of
+    the sampled buffer."""
+    quat = c.path == 1
+    cubic = c.interp == 2
+    kind = np.where(c.interp == 0, STEP, np.where(cubic, np.where(quat, CUBQ, CUB3), np.where(quat, LINQ, LIN3)))
+    width = np.where(quat, 4, 3) * np.where(cubic, 3, 1)
+    n_lines = len(c.lstart)
+    kinds = np.zeros((n_lines, 6), np.int64)
+    blocks, lvoff, sbase, bstride = [], [], [], []
+    vpos = spos = 0
+    joint_map = np.tile(np.array([0, 3, 7], np.int64), (n_joint, 1))  # filled below
+    rest_at = np.full((n_joint, 3), -1, np.int64)
+    for line in range(n_lines):
+        members = np.flatnonzero(c.line == line)
+        members = members[np.argsort(kind[members], kind="stable")]
+        keys = c.lend[line] - c.lstart[line]
+        old = c.values[c.lvoff[line]:c.lvoff[line] + keys * c.bstride[line]].reshape(keys, c.bstride[line])
+        cols, pos = [], 0
+        for m in members:
+            cols.append(old[:, c.coff[m]:c.coff[m] + width[m]])
+            value = pos + (width[m] // 3 if cubic[m] else 0)  # CUBICSPLINE: the value after the in-tangent
+            rest_at[c.target[m], c.path[m]] = spos + value
+            pos += width[m]
+        kinds[line, 1:] = np.cumsum([width[members][kind[members] == k].sum() for k in range(5)])
+        block = np.concatenate(cols, axis=1) if cols else np.zeros((keys, 0))
+        blocks.append(block.reshape(-1))
+        lvoff.append(vpos)
+        sbase.append(spos)
+        bstride.append(pos)
+        vpos += block.size
+        spos += pos
+    tail = spos
+    for jj in range(n_joint):
+        for p in range(3):
+            joint_map[jj, p] = rest_at[jj, p] if rest_at[jj, p] >= 0 else tail + 10 * jj + PATH_OFFSET[p]
+    ints = lambda v: np.asarray(v, np.int64)  # noqa: E731
+    values = np.concatenate(blocks).astype(np.float64) if blocks else np.zeros(0)
+    return (c.lstart, c.lend, c.lstep, c.times, ints(bstride), ints(lvoff), ints(sbase), kinds, values, joint_map,
+            tail + 10 * n_joint)
+
+
 class CrowdKernel:
     """Holds the packed clips and scratch buffers; called like CrowdPipeline.evaluate."""
 
@@ -274,7 +302,7 @@ class CrowdKernel:
         self.a = packed_a
         self.b = packed_b
         j = sk.joint_count
-        self.scratch = [np.empty((j, 10)), np.empty((j, 10)), np.zeros((j, 4, 4))]
+        self.scratch = []
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
                        np.zeros((len(mod_values), 6)), pipeline.trans, pipeline.rot, pipeline.unit,
@@ -284,22 +312,10 @@ class CrowdKernel:
                        skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
         def clip_args(c):
-            lines = len(c.lstart)
-            # channels sorted by kind, so each kind runs as one branch-light loop
-            quat, cubic = c.path == 1, c.interp == 2
-            single = (c.lend - c.lstart)[c.line] < 2
-            kind = np.where((c.interp == 0) | single, STEP,
-                            np.where(cubic, np.where(quat, CUBQ, CUB3), np.where(quat, LINQ, LIN3)))
-            order = np.argsort(kind, kind="stable")
-            width = np.where(quat, 4, 3)
-            cbase = c.lvoff[c.line] + c.coff + np.where(cubic, width, 0)  # CUBICSPLINE: value after in-tangent
-            kind_end = np.searchsorted(kind[order], np.arange(5), side="right").astype(np.int64)
-            poff = np.choose(c.path, [0, 3, 7]).astype(np.int64)
-            return (kind_end, c.target[order], poff[order], cbase[order].astype(np.int64), c.line[order], c.values,
-                    c.lstart, c.lend, c.lstep, c.times, c.bstride, np.zeros((lines, 2), np.int64), np.zeros(lines),
-                    np.zeros(lines))
+            return _block_layout(c, j)
 
-        self.clips = clip_args(packed_a) + clip_args(packed_b)
+        self.clips = clip_args(packed_a)[:-1] + clip_args(packed_b)[:-1]
+        self.scratch = [np.zeros(clip_args(packed_a)[-1]), np.zeros(clip_args(packed_b)[-1]), np.zeros((j, 4, 4))]
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
