@@ -9,6 +9,7 @@ instances. --render: pose evaluation, palette upload and the draw at 1280x720.
 from __future__ import annotations
 
 import json
+import math
 import time
 
 from . import UsageError
@@ -121,13 +122,22 @@ def run_cpu(args) -> int:
     out = np.empty((n, len(skin.joints), 4, 4), np.float32)
     dt = 1.0 / args.fps
 
+    strength = shake.amplitude * (1.0 - shake.fade)
+    ta, tb, w, f = (np.empty(n) for _ in range(4))
+
     def frame(k):
-        t = args.time + k * dt + idx * 0.137  # staggered per instance
-        ta = clip_a.start + np.mod(t, len_a)
-        tb = clip_b.start + np.mod(t + offset_b, len_b)
-        w = 0.5 + 0.5 * np.sin(0.8 * t + idx)  # each at its own moment of the cross-fade
-        f = np.cos(t * shake.speed) * shake.amplitude * (1.0 - shake.fade)
-        return pipe.evaluate(ta, tb, w, f, out)
+        now = args.time + k * dt
+        if n <= 16:  # a few characters: scalar clocks, not numpy calls of a few elements each
+            for i in range(n):
+                t = now + i * 0.137  # staggered per instance
+                ta[i] = clip_a.start + t % len_a
+                tb[i] = clip_b.start + (t + offset_b) % len_b
+                w[i] = 0.5 + 0.5 * math.sin(0.8 * t + i)  # each at its own moment of the cross-fade
+                f[i] = math.cos(t * shake.speed) * strength
+            return pipe.evaluate(ta, tb, w, f, out)
+        t = now + idx * 0.137
+        return pipe.evaluate(clip_a.start + np.mod(t, len_a), clip_b.start + np.mod(t + offset_b, len_b),
+                             0.5 + 0.5 * np.sin(0.8 * t + idx), np.cos(t * shake.speed) * strength, out)
 
     for k in range(max(args.warmup, 3)):  # compiles (or loads) the kernel, warms caches
         frame(k)
