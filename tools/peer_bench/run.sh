@@ -12,7 +12,7 @@ mkdir -p "$WORK"
 .venv/bin/python tools/peer_bench/export_rig.py "$MODEL" "$WORK/rig.json"
 cp tools/peer_bench/three_bench.mjs "$WORK/"
 for n in 1 1000; do
-  frames=$([ "$n" = 1 ] && echo 2000 || echo 100)
+  frames=$([ "$n" = 1 ] && echo 3000 || echo 300)
   .venv/bin/viewer bench "$MODEL" --instances "$n" --frames "$frames" --json
   .venv/bin/viewer bench "$MODEL" --instances "$n" --frames "$((frames / 4))" --backend numpy --json
   (cd "$WORK" && node three_bench.mjs rig.json "$n" "$((frames / 2))")
