@@ -84,6 +84,6 @@ def test_cesiumman_matches_the_reference():
 
 def test_packing_shares_timelines_and_detects_even_keys():
     model = load(resources.bundled_character())
-    packed = PackedClip.pack(model.clip("walk"))
+    packed = PackedClip.pack(model.clip("walk"), model.skeleton.joint_count)
     assert len(packed.lstart) == 1  # every channel keyed at the same 30 fps times
     assert packed.lstep[0] == pytest.approx(1 / 30)

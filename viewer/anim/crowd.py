@@ -23,66 +23,73 @@ from .skeleton import Skeleton
 from .skinning import palette
 
 PATH_ID = {"translation": 0, "rotation": 1, "scale": 2}
-INTERP_ID = {"STEP": 0, "LINEAR": 1, "CUBICSPLINE": 2}
+PATH_OFFSET = (0, 3, 7)  # where translation, rotation and scale sit in a joint's 10 rest values
+STEP, LIN3, LINQ, CUB3, CUBQ = 0, 1, 2, 3, 4  # channel kinds, each one contiguous run of a key block
 
 
 @dataclass(frozen=True)
 class PackedClip:
-    """Every channel of a clip as flat arrays, for the compiled kernel.
+    """Every channel of a clip as flat float64 / int64 arrays, laid out for the compiled kernel.
 
-    Channel c animates joint ``target[c]`` along ``path[c]``; its key times are
-    timeline ``line[c]``: times[lstart[l]:lend[l]]. Channels with identical key
-    times share one timeline (exported clips usually key every channel alike),
-    so a frame does one key search per timeline, not per channel, and none at
-    all where the keys are evenly spaced (``lstep[l]`` > 0).
-
-    Values are stored key-major per timeline: key k of timeline l is one block
-    of ``bstride[l]`` floats at lvoff[l] + k * bstride[l] holding every channel
-    of that timeline (channel c at ``coff[c]``, 3 * D floats for CUBICSPLINE's
-    in / value / out, D otherwise). Sampling a time then reads two adjacent
-    blocks instead of two keys scattered per channel. float64, like the
-    reference (float32 storage measured 7% slower: a conversion per load).
+    Channels with identical key times share a timeline l: keys times[lstart[l]:lend[l]],
+    one search per frame (none at all where they are evenly spaced, ``lstep[l]`` > 0).
+    Key k of timeline l is one block of ``bstride[l]`` floats at lvoff[l] + k * bstride[l]
+    holding every channel of that timeline, grouped by kind: block offsets
+    kinds[l, i]:kinds[l, i+1] are kind i (STEP, LIN3, LINQ, CUB3, CUBQ; a CUBICSPLINE
+    channel is its in / value / out triple). Sampling writes a same-shaped block at
+    sbase[l] of a sampled buffer, which ends with the rest pose (10 values per joint);
+    ``joint_map[j]`` gives where joint j's translation, rotation and scale are read from,
+    sampled or rest. float64 like the reference (float32 storage measured 7% slower).
     """
 
-    path: np.ndarray
-    interp: np.ndarray
-    target: np.ndarray
-    line: np.ndarray
-    coff: np.ndarray
-    values: np.ndarray
     lstart: np.ndarray
     lend: np.ndarray
-    lstep: np.ndarray  # key spacing of an evenly keyed timeline, else 0
-    lvoff: np.ndarray
-    bstride: np.ndarray
+    lstep: np.ndarray
     times: np.ndarray
+    bstride: np.ndarray
+    lvoff: np.ndarray
+    sbase: np.ndarray
+    kinds: np.ndarray  # (L, 6) int64
+    values: np.ndarray
+    joint_map: np.ndarray  # (J, 3) int64
+    sampled_size: int  # the sampled buffer's length, rest pose included
 
     @classmethod
-    def pack(cls, clip: Clip) -> PackedClip:
-        chans, lines, line_of = [], [], {}
+    def pack(cls, clip: Clip, joint_count: int) -> PackedClip:
+        lines, line_of, members = [], {}, []
         for tr in clip.tracks:
+            kind = {("STEP", False): STEP, ("STEP", True): STEP, ("LINEAR", False): LIN3, ("LINEAR", True): LINQ,
+                    ("CUBICSPLINE", False): CUB3, ("CUBICSPLINE", True): CUBQ}[(tr.interpolation,
+                                                                                 tr.path == "rotation")]
             for c, target in enumerate(tr.targets):
                 a, b = tr.offsets[c], tr.offsets[c + 1]
                 key = tr.times[a:b].tobytes()
                 if key not in line_of:
                     line_of[key] = len(lines)
                     lines.append(tr.times[a:b])
+                    members.append([])
                 vals = tr.values[a:b].reshape(b - a, -1)  # (K, D) or (K, 3 * D)
-                chans.append((PATH_ID[tr.path], INTERP_ID[tr.interpolation], int(target), line_of[key], vals))
-        coff = np.zeros(len(chans), np.int64)
-        blocks, bstride, lvoff = [], [], []
-        pos = 0
-        for li in range(len(lines)):
-            members = [i for i, ch in enumerate(chans) if ch[3] == li]
-            width = 0
-            for i in members:
-                coff[i] = width
-                width += chans[i][4].shape[1]
-            block = np.concatenate([chans[i][4] for i in members], axis=1)  # (K, width)
+                value_at = vals.shape[1] // 3 if tr.interpolation == "CUBICSPLINE" else 0
+                members[line_of[key]].append((kind, int(target), PATH_ID[tr.path], value_at, vals))
+        kinds = np.zeros((len(lines), 6), np.int64)
+        rest_at = np.full((joint_count, 3), -1, np.int64)
+        blocks, lvoff, sbase, bstride = [], [], [], []
+        vpos = spos = 0
+        for li, chans in enumerate(members):
+            chans.sort(key=lambda ch: ch[0])  # stable: file order within a kind
+            pos = 0
+            for kind, target, path, value_at, vals in chans:
+                rest_at[target, path] = spos + pos + value_at
+                pos += vals.shape[1]
+                kinds[li, kind + 1:] = pos
+            block = np.concatenate([ch[4] for ch in chans], axis=1)  # (K, width)
             blocks.append(block.reshape(-1))
-            bstride.append(width)
-            lvoff.append(pos)
-            pos += block.size
+            lvoff.append(vpos)
+            sbase.append(spos)
+            bstride.append(pos)
+            vpos += block.size
+            spos += pos
+        rest = spos + 10 * np.arange(joint_count)[:, None] + np.array(PATH_OFFSET)
         counts = [len(t) for t in lines]
         lstart = np.concatenate([[0], np.cumsum(counts)[:-1]]) if lines else np.zeros(0)
         steps = []
@@ -94,12 +101,11 @@ class PackedClip:
             even = step > 0 and np.abs(t - grid).max() < 0.25 * step
             steps.append(float(step) if even else 0.0)
         ints = lambda v: np.asarray(v, np.int64)  # noqa: E731
-        return cls(path=ints([c[0] for c in chans]), interp=ints([c[1] for c in chans]),
-                   target=ints([c[2] for c in chans]), line=ints([c[3] for c in chans]), coff=coff,
-                   values=np.concatenate(blocks).astype(np.float64) if blocks else np.zeros(0, np.float64),
-                   lstart=ints(lstart), lend=ints(lstart) + ints(counts), lstep=np.asarray(steps, np.float64),
-                   lvoff=ints(lvoff), bstride=ints(bstride),
-                   times=np.concatenate(lines) if lines else np.zeros(0))
+        return cls(lstart=ints(lstart), lend=ints(lstart) + ints(counts), lstep=np.asarray(steps, np.float64),
+                   times=np.concatenate(lines) if lines else np.zeros(0), bstride=ints(bstride), lvoff=ints(lvoff),
+                   sbase=ints(sbase), kinds=kinds,
+                   values=np.concatenate(blocks).astype(np.float64) if blocks else np.zeros(0),
+                   joint_map=np.where(rest_at >= 0, rest_at, rest), sampled_size=spos + 10 * joint_count)
 
 
 class CrowdPipeline:
@@ -119,7 +125,8 @@ class CrowdPipeline:
                 if backend == "numba":
                     raise
             else:
-                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a), PackedClip.pack(clip_b))
+                j = skeleton.joint_count
+                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a, j), PackedClip.pack(clip_b, j))
         self.backend = "numba" if self.kernel is not None else "numpy"
 
     def evaluate(self, time_a: np.ndarray, time_b: np.ndarray, weight_b: np.ndarray,

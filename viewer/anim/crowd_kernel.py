@@ -245,64 +245,12 @@ def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
     return need
 
 
-STEP, LIN3, LINQ, CUB3, CUBQ = 0, 1, 2, 3, 4  # channel kinds, each a contiguous run of a block
-PATH_OFFSET = (0, 3, 7)
-
-
-def _block_layout(c, n_joint: int):
-    """Re-lay a PackedClip's key blocks with each timeline's channels grouped by kind, and map
-    every joint's translation / rotation / scale to where its sampled value lands (or to the rest
-    pose stored after the sampled blocks). Returns the kernel's clip arguments and the size of
-    the sampled buffer."""
-    quat = c.path == 1
-    cubic = c.interp == 2
-    kind = np.where(c.interp == 0, STEP, np.where(cubic, np.where(quat, CUBQ, CUB3), np.where(quat, LINQ, LIN3)))
-    width = np.where(quat, 4, 3) * np.where(cubic, 3, 1)
-    n_lines = len(c.lstart)
-    kinds = np.zeros((n_lines, 6), np.int64)
-    blocks, lvoff, sbase, bstride = [], [], [], []
-    vpos = spos = 0
-    joint_map = np.tile(np.array([0, 3, 7], np.int64), (n_joint, 1))  # filled below
-    rest_at = np.full((n_joint, 3), -1, np.int64)
-    for line in range(n_lines):
-        members = np.flatnonzero(c.line == line)
-        members = members[np.argsort(kind[members], kind="stable")]
-        keys = c.lend[line] - c.lstart[line]
-        old = c.values[c.lvoff[line]:c.lvoff[line] + keys * c.bstride[line]].reshape(keys, c.bstride[line])
-        cols, pos = [], 0
-        for m in members:
-            cols.append(old[:, c.coff[m]:c.coff[m] + width[m]])
-            value = pos + (width[m] // 3 if cubic[m] else 0)  # CUBICSPLINE: the value after the in-tangent
-            rest_at[c.target[m], c.path[m]] = spos + value
-            pos += width[m]
-        kinds[line, 1:] = np.cumsum([width[members][kind[members] == k].sum() for k in range(5)])
-        block = np.concatenate(cols, axis=1) if cols else np.zeros((keys, 0))
-        blocks.append(block.reshape(-1))
-        lvoff.append(vpos)
-        sbase.append(spos)
-        bstride.append(pos)
-        vpos += block.size
-        spos += pos
-    tail = spos
-    for jj in range(n_joint):
-        for p in range(3):
-            joint_map[jj, p] = rest_at[jj, p] if rest_at[jj, p] >= 0 else tail + 10 * jj + PATH_OFFSET[p]
-    ints = lambda v: np.asarray(v, np.int64)  # noqa: E731
-    values = np.concatenate(blocks).astype(np.float64) if blocks else np.zeros(0)
-    return (c.lstart, c.lend, c.lstep, c.times, ints(bstride), ints(lvoff), ints(sbase), kinds, values, joint_map,
-            tail + 10 * n_joint)
-
-
 class CrowdKernel:
     """Holds the packed clips and scratch buffers; called like CrowdPipeline.evaluate."""
 
     def __init__(self, pipeline, packed_a, packed_b):
         sk, skin = pipeline.skeleton, pipeline.skin
         self.p = pipeline
-        self.a = packed_a
-        self.b = packed_b
-        j = sk.joint_count
-        self.scratch = []
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
                        np.zeros((len(mod_values), 6)), pipeline.trans, pipeline.rot, pipeline.unit,
@@ -311,11 +259,10 @@ class CrowdKernel:
                        sk.fixed_local_index.astype(np.int64), sk.fixed_local_matrix,
                        skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
-        def clip_args(c):
-            return _block_layout(c, j)
-
-        self.clips = clip_args(packed_a)[:-1] + clip_args(packed_b)[:-1]
-        self.scratch = [np.zeros(clip_args(packed_a)[-1]), np.zeros(clip_args(packed_b)[-1]), np.zeros((j, 4, 4))]
+        self.clips = tuple(x for c in (packed_a, packed_b) for x in (
+            c.lstart, c.lend, c.lstep, c.times, c.bstride, c.lvoff, c.sbase, c.kinds, c.values, c.joint_map))
+        self.scratch = (np.zeros(packed_a.sampled_size), np.zeros(packed_b.sampled_size),
+                        np.zeros((sk.joint_count, 4, 4)))
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
