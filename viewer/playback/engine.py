@@ -287,8 +287,7 @@ class Engine:
                 tk = k * SPRING_FRAME
                 w = local_to_world(self.model.skeleton, self.local_matrices(tk))
                 chain.update(w, SPRING_FRAME if k else 0.0)
-            world = local_to_world(self.model.skeleton, self.local_matrices(t, pose))
-            chain.update(world, t - steps * SPRING_FRAME)
+            chain.update(world, t - steps * SPRING_FRAME)  # the last part-frame, bending `world`
         return Pose(local=pose, world=world, palettes=self._palettes(world))
 
     def advance(self, dt: float) -> Pose:
