@@ -45,7 +45,8 @@ def add_animation_arguments(p):
     g.add_argument("--spring-gravity", type=float, default=0.0)
 
 
-def _split_weight(text: str, what: str) -> tuple[str, float | None]:
+def _split_weight(text: str) -> tuple[str, float | None]:
+    """("name", weight) from "name:weight"; weight None when the text has no numeric suffix."""
     head, sep, tail = text.rpartition(":")
     if sep:
         try:
@@ -70,7 +71,7 @@ def state_from_args(args, default_mode: str = "once"):
     st = AnimState(clip=args.clip, time=args.time, interp=args.interp,
                    speed=args.speed, mode=args.loop or default_mode)
     if args.blend:
-        name, w = _split_weight(args.blend, "--blend")
+        name, w = _split_weight(args.blend)
         if w is None:
             raise UsageError(f"--blend {args.blend!r}: expected CLIP_B:WEIGHT")
         st.blend_clip, st.blend_weight = name, w
@@ -84,13 +85,13 @@ def state_from_args(args, default_mode: str = "once"):
         if args.duration < 0:
             raise UsageError("--duration must be >= 0")
     for spec in args.layer:
-        rest, w = _split_weight(spec, "--layer")
+        rest, w = _split_weight(spec)
         clip, sep, subtree = rest.partition(":")
         if not sep or not subtree:
             raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
         st.layers.append(Layer(clip=clip, subtree=subtree, weight=1.0 if w is None else w))
     for spec in args.additive:
-        clip, w = _split_weight(spec, "--additive")
+        clip, w = _split_weight(spec)
         st.layers.append(Layer(clip=clip, weight=1.0 if w is None else w, additive=True))
     if args.shake or args.shake_set:
         st.shake_enabled = True
