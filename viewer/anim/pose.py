@@ -24,15 +24,9 @@ class Pose:
     palettes: list[np.ndarray]  # per skin (N, K, 4, 4) float32
 
 
-def evaluate(skeleton: Skeleton, skins: list[Skin], clip: Clip | None, times, mode: str = "auto",
-             local: LocalPose | None = None) -> Pose:
-    """Pose at ``times`` of ``clip`` (None: the rest pose); ``local`` overrides sampling."""
-    if local is None:
-        local = sample(clip, skeleton, times, mode)
-    return pose_from_local(skeleton, skins, local)
-
-
-def pose_from_local(skeleton: Skeleton, skins: list[Skin], local: LocalPose) -> Pose:
+def evaluate(skeleton: Skeleton, skins: list[Skin], clip: Clip | None, times, mode: str = "auto") -> Pose:
+    """Pose at ``times`` of ``clip`` (None: the rest pose)."""
+    local = sample(clip, skeleton, times, mode)
     mats = local_matrices(skeleton, local.translation, local.rotation, local.scale)
     world = local_to_world(skeleton, mats)
     return Pose(local=local, world=world,

@@ -43,18 +43,12 @@ class LocalPose:
         return {"translation": self.translation, "rotation": self.rotation, "scale": self.scale}[path]
 
 
-def sample(clip: Clip | None, skeleton: Skeleton, times, mode: str = "auto",
-           out: LocalPose | None = None) -> LocalPose:
+def sample(clip: Clip | None, skeleton: Skeleton, times, mode: str = "auto") -> LocalPose:
     """Local pose of every joint at each time in ``times`` (scalar or (N,)); unanimated joints rest."""
     if mode not in MODES:
         raise ValueError(f"interpolation mode {mode!r}: expected one of {', '.join(MODES)}")
     t = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    if out is None:
-        out = LocalPose.rest(skeleton, len(t))
-    else:
-        out.translation[:] = skeleton.rest_translation
-        out.rotation[:] = skeleton.rest_rotation
-        out.scale[:] = skeleton.rest_scale
+    out = LocalPose.rest(skeleton, len(t))
     if clip is not None:
         for track in clip.tracks:  # at most 9 tracks: one per (path, interpolation)
             out.field(track.path)[:, track.targets] = sample_track(track, t, mode)

@@ -13,12 +13,10 @@ import numpy as np
 from . import quat
 
 
-def compose(t: np.ndarray, r: np.ndarray, s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+def compose(t: np.ndarray, r: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Local matrices (..., 4, 4) = T @ R @ S from t (..., 3), r (..., 4 xyzw), s (..., 3)."""
     t = np.asarray(t)
-    shape = t.shape[:-1]
-    if out is None:
-        out = np.empty(shape + (4, 4))
+    out = np.empty(t.shape[:-1] + (4, 4))
     out[..., :3, :3] = quat.to_matrix(r) * np.asarray(s)[..., None, :]
     out[..., :3, 3] = t
     out[..., 3, :3] = 0.0
