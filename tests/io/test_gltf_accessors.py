@@ -169,5 +169,5 @@ def test_sheared_matrix_is_kept_exactly(tmp_path):
 def test_reader_errors_are_model_errors(tmp_path):
     w = GltfWriter()
     w.doc.accessors.append(g.Accessor(bufferView=0, componentType=g.FLOAT, count=1, type=g.VEC3))
-    with pytest.raises(ModelError, match="bufferView 0, which does not exist"):
+    with pytest.raises(ModelError, match="bufferView is 0, but there are 0 bufferViews"):
         reader_for(w, tmp_path).read(0)

@@ -8,7 +8,10 @@ stderr and exit status 2, never a traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import warnings
+from pathlib import Path
 
 from ..errors import ModelError
 
@@ -47,13 +50,31 @@ def main(argv: list[str] | None = None) -> int:
     )
     module.add_arguments(parser)
     args = parser.parse_args(rest)
-    try:
-        return int(module.run(args) or 0)
-    except ModelError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except UsageError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        return 130
+    # Python warnings (numpy's RuntimeWarnings, say) become `warning:` lines, printed once the command
+    # has succeeded: a failing command prints its one error line and nothing else. The window prints
+    # them as they come.
+    with warnings.catch_warnings(record=name != "open") as caught:
+        if name == "open":
+            warnings.showwarning = _show_warning
+        try:
+            status = int(module.run(args) or 0)
+        except (ModelError, UsageError) as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            return 130
+        except Exception as e:  # a bug, not bad input; still one line, naming the file being worked on
+            if os.environ.get("VIEWER_DEBUG"):
+                raise
+            subject = getattr(args, "model", None)
+            where = f"{Path(subject).name}: " if subject else ""
+            print(f"error: {where}internal error ({type(e).__name__}: {e}); VIEWER_DEBUG=1 shows the traceback",
+                  file=sys.stderr)
+            return 2
+    for message in dict.fromkeys(str(w.message) for w in caught or []):
+        print(f"warning: {message}", file=sys.stderr)
+    return status
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"warning: {message}", file=sys.stderr)

@@ -174,11 +174,11 @@ def run_parse(args) -> int:
 
     from .common import load_model
 
-    model = load_model(args.model)  # warm the imports and the file cache
+    model = load_model(args.model, report_warnings=False)  # warm the imports and the file cache
     totals = []
     for _ in range(args.frames):
         start = time.perf_counter()
-        load_model(args.model)
+        load_model(args.model, report_warnings=False)
         totals.append(time.perf_counter() - start)
     result = {"model": model.path.name, "bytes": model.path.stat().st_size, "repeats": args.frames,
               "load_s_median": round(float(np.median(totals)), 4)}

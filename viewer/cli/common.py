@@ -7,10 +7,17 @@ from pathlib import Path
 from ..errors import ModelError
 
 
-def load_model(path: str):
+def load_model(path: str, report_warnings: bool = True):
+    """The model at ``path``; its load warnings go to stderr as ``warning: FILE: ...`` lines."""
+    import sys
+
     from ..io import load
 
-    return load(Path(path))
+    model = load(Path(path))
+    if report_warnings:
+        for w in model.warnings:
+            print(f"warning: {model.path.name}: {w}", file=sys.stderr)
+    return model
 
 
 def resolve_clip(model, key):

@@ -50,7 +50,7 @@ def summarize(model) -> dict:
 
 
 def run(args) -> int:
-    model = load_model(args.model)
+    model = load_model(args.model, report_warnings=False)
     info = summarize(model)
     if args.json:
         print(json.dumps(info, indent=2))

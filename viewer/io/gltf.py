@@ -21,8 +21,10 @@ from ..anim.transform import compose, decompose
 from ..errors import ModelError
 from ..model import Material, Model
 from . import geometry
+from .budget import Budget
 from .gltf_accessors import AccessorReader
 from .gltf_document import Document, read_document, read_uri
+from .reader_common import InfluenceStats, f32, read_only, unique_names
 
 MODES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES",
          5: "TRIANGLE_STRIP", 6: "TRIANGLE_FAN"}
@@ -30,12 +32,8 @@ INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
 
 
 def load_gltf(path: str | Path) -> Model:
-    doc = read_document(path)
-    try:
-        return _Builder(doc).build()
-    except (TypeError, AttributeError, KeyError, IndexError, ValueError) as e:
-        # A member of the wrong JSON type somewhere the checks above do not look.
-        raise ModelError(doc.path, f"malformed glTF document ({type(e).__name__}: {e})") from None
+    budget = Budget(Path(path))
+    return _Builder(read_document(path, budget), budget).build()
 
 
 def _matrix_from_list(values) -> np.ndarray:
@@ -44,11 +42,14 @@ def _matrix_from_list(values) -> np.ndarray:
 
 
 class _Builder:
-    def __init__(self, doc: Document):
+    def __init__(self, doc: Document, budget: Budget):
         self.doc = doc
         self.g = doc.gltf
         self.path = doc.path
-        self.acc = AccessorReader(doc)
+        self.budget = budget
+        self.acc = AccessorReader(doc, budget)
+        self._images: dict[int, np.ndarray | None] = {}
+        self._mesh_primitives: dict[tuple[int, int], list[Primitive]] = {}
         self.warnings: list[str] = []
         self.nodes = self.g.nodes or []
 
@@ -64,20 +65,10 @@ class _Builder:
         scene_nodes = self._scene_nodes(parents_doc)
         skins = [self._skin(i, s) for i, s in enumerate(self.g.skins or [])]
         materials = [self._material(i, m) for i, m in enumerate(self.g.materials or [])]
-        self.influence_stats = {"max_influences": 0, "reduced_vertices": 0,
-                                "renormalized_vertices": 0, "unweighted_vertices": 0}
+        self.influence_stats = InfluenceStats()
         meshes = self._meshes(skins, scene_nodes, len(materials))
         clips = self._clips()
-        stats = self.influence_stats
-        if stats["reduced_vertices"]:
-            self.warnings.append(f"{stats['reduced_vertices']} vertices had more than 4 influences; "
-                                 "kept the 4 largest, renormalised")
-        if stats["renormalized_vertices"]:
-            self.warnings.append(f"{stats['renormalized_vertices']} vertices had weights not summing "
-                                 "to 1; renormalised")
-        if stats["unweighted_vertices"]:
-            self.warnings.append(f"{stats['unweighted_vertices']} skinned vertices had no weight; "
-                                 "bound to their skin's first joint")
+        self.warnings.extend(self.influence_stats.warnings())
         scenes = self.g.scenes or []
         source = {
             "scenes": [{"name": s.name or f"scene{i}", "root_nodes": list(s.nodes or [])}
@@ -85,8 +76,8 @@ class _Builder:
             "default_scene": self._default_scene_index(),
             "node_count": len(self.nodes),
             "mesh_count": len(self.g.meshes or []),
-            "morph_targets": any(p.targets for m in (self.g.meshes or []) for p in m.primitives),
-            **stats,
+            "morph_targets": any(p.targets for m in (self.g.meshes or []) for p in (m.primitives or [])),
+            **self.influence_stats.as_dict(),
         }
         return Model(path=self.path, format="glb" if self.doc.is_glb else "gltf", skeleton=skeleton,
                      skins=skins, meshes=meshes, materials=materials, clips=clips,
@@ -127,7 +118,7 @@ class _Builder:
         fixed_idx, fixed_mat, names = [], [], []
         for j, i in enumerate(order):
             node = self.nodes[i]
-            names.append(node.name if node.name else f"node{i}")
+            names.append(node.name or f"node{i}")
             if node.matrix is not None:
                 m = self._vector(node.matrix, 16, f"node {i} matrix")
                 mat = _matrix_from_list(m)
@@ -241,17 +232,23 @@ class _Builder:
             return None
         if not isinstance(src, int) or not 0 <= src < len(images):
             self.fail(f"texture {tex_index} uses image {src!r}, which does not exist")
-        img = images[src]
+        if src not in self._images:  # decoded once, however many textures and materials share it
+            self._images[src] = self._decode_image(src, images[src])
+        return self._images[src]
+
+    def _decode_image(self, src: int, img) -> np.ndarray | None:
         from .images import decode_image
 
         try:
             if img.uri is not None:
                 data = read_uri(self.path, self.g, img.uri, f"image {src}")
+                if not img.uri.startswith("data:"):
+                    self.budget.add_input(len(data))
             elif img.bufferView is not None:
                 data = self._buffer_view_bytes(img.bufferView, f"image {src}")
             else:
                 raise ValueError("it has neither uri nor bufferView")
-            return decode_image(data)
+            return decode_image(data, self.budget, f"image {src}")
         except ModelError as e:  # a missing or refused image file: draw without it
             self.warnings.append(f"image {src} not loaded: {e.problem}; drawn untextured")
         except ValueError as e:
@@ -278,12 +275,7 @@ class _Builder:
                 self.fail(f"node {i} uses skin {skin_index!r}, which does not exist")
             mesh = meshes[node.mesh]
             joint_count = len(skins[skin_index].joints) if skin_index is not None else 0
-            prims = []
-            for pi, prim in enumerate(mesh.primitives or []):
-                what = f"mesh {node.mesh} primitive {pi}"
-                p = self._primitive(prim, what, joint_count, material_count)
-                if p is not None:
-                    prims.append(p)
+            prims = self._primitives(node.mesh, mesh, joint_count, material_count)
             if any(p.skinned for p in prims) and skin_index is None:
                 self.warnings.append(f"node {i} has a skinned mesh but no skin; drawn rigidly")
                 prims = [Primitive(**{**p.__dict__, "joints": None, "weights": None}) for p in prims]
@@ -296,6 +288,18 @@ class _Builder:
                                    in_scene=bool(in_scene[i]), source_node=i))
         return out
 
+    def _primitives(self, mesh_index: int, mesh, joint_count: int, material_count: int) -> list[Primitive]:
+        """The mesh's primitives, decoded once per (mesh, skin size) however many nodes draw it."""
+        key = (mesh_index, joint_count)
+        if key not in self._mesh_primitives:
+            prims = []
+            for pi, prim in enumerate(mesh.primitives or []):
+                p = self._primitive(prim, f"mesh {mesh_index} primitive {pi}", joint_count, material_count)
+                if p is not None:
+                    prims.append(p)
+            self._mesh_primitives[key] = prims
+        return self._mesh_primitives[key]
+
     def _attribute(self, attrs, name: str):
         return getattr(attrs, name, None)
 
@@ -306,6 +310,8 @@ class _Builder:
                                  "drawn, skipped")
             return None
         attrs = prim.attributes
+        if attrs is None:
+            self.fail(f"{what} has no attributes")
         pos_index = self._attribute(attrs, "POSITION")
         if pos_index is None:
             self.fail(f"{what} has no POSITION attribute")
@@ -342,11 +348,11 @@ class _Builder:
         if material is not None and (not isinstance(material, int) or not 0 <= material < material_count):
             self.fail(f"{what} uses material {material!r}, which does not exist")
         return Primitive(
-            positions=_f32(positions), normals=_f32(normals), indices=_ro(indices.astype(np.uint32)),
-            texcoords=None if texcoords is None else _f32(texcoords),
-            colors=None if colors is None else _f32(colors),
-            joints=None if joints is None else _ro(joints.astype(np.uint16)),
-            weights=None if weights is None else _f32(weights), material=material,
+            positions=f32(positions), normals=f32(normals), indices=read_only(indices.astype(np.uint32)),
+            texcoords=None if texcoords is None else f32(texcoords),
+            colors=None if colors is None else f32(colors),
+            joints=None if joints is None else read_only(joints.astype(np.uint16)),
+            weights=None if weights is None else f32(weights), material=material,
         )
 
     def _float_attr(self, index, width, what, count=None) -> np.ndarray:
@@ -371,7 +377,12 @@ class _Builder:
             w = self._float_attr(wi, 4, f"{what} WEIGHTS_{n}", v)
             if len(j) != v:
                 self.fail(f"{what} JOINTS_{n} has {len(j)} elements, POSITION has {v}")
-            j_parts.append(j.astype(np.int64))
+            j = j.astype(np.int64)
+            if j.min(initial=0) < 0:  # signed components (the spec says unsigned): -1 is no joint
+                if np.any((j < 0) & (w > 0)):
+                    self.fail(f"{what} JOINTS_{n} holds negative joint index {int(j.min())} with a weight")
+                j = np.maximum(j, 0)
+            j_parts.append(j)
             w_parts.append(w)
         if not j_parts:
             return None, None
@@ -385,26 +396,16 @@ class _Builder:
                 worst = int(joints[bad].max())
                 self.fail(f"{what} joint index {worst} >= the skin's joint count {joint_count}")
         joints = np.where(joints >= max(joint_count, 1), 0, joints)  # unweighted slots
-        stats = self.influence_stats
-        nonzero = (weights > 0).sum(axis=1)
-        stats["max_influences"] = max(stats["max_influences"], int(nonzero.max(initial=0)))
-        stats["reduced_vertices"] += int((nonzero > 4).sum())
-        joints, weights, fixed, empty = geometry.top4_normalized(joints, weights)
-        stats["renormalized_vertices"] += fixed
-        stats["unweighted_vertices"] += empty
-        return joints, weights
+        return self.influence_stats.reduce(joints, weights)
 
     # -- animations ---------------------------------------------------------------
 
     def _clips(self) -> list[Clip]:
-        clips, names = [], set()
-        for ai, anim in enumerate(self.g.animations or []):
-            name = anim.name or f"animation{ai}"
-            base, k = name, 1
-            while name in names:
-                k += 1
-                name = f"{base}.{k}"
-            names.add(name)
+        animations = self.g.animations or []
+        names = unique_names(anim.name or f"animation{ai}" for ai, anim in enumerate(animations))
+        clips = []
+        for ai, anim in enumerate(animations):
+            name = names[ai]
             channels, morph = [], []
             samplers = anim.samplers or []
             for ci, ch in enumerate(anim.channels or []):
@@ -465,13 +466,3 @@ class _Builder:
                 if np.any(norms < 1e-8):
                     self.fail(f"{what}: rotation key {int(np.argmax(norms < 1e-8))} is a zero quaternion")
         return times, values
-
-
-def _ro(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
-def _f32(a: np.ndarray) -> np.ndarray:
-    return _ro(np.asarray(a, dtype=np.float32))

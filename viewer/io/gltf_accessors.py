@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
+from .budget import Budget
 from .gltf_document import Document
 
 COMPONENT_DTYPES = {
@@ -20,8 +21,6 @@ COMPONENT_DTYPES = {
 }
 TYPE_SHAPES = {"SCALAR": (1,), "VEC2": (2,), "VEC3": (3,), "VEC4": (4,),
                "MAT2": (2, 2), "MAT3": (3, 3), "MAT4": (4, 4)}
-# Accessors without a bufferView are all zeros: refuse to allocate absurd counts for them.
-MAX_ZERO_ACCESSOR_BYTES = 256 << 20
 
 
 def _int(value, what: str, model, minimum: int = 0) -> int:
@@ -33,9 +32,10 @@ def _int(value, what: str, model, minimum: int = 0) -> int:
 class AccessorReader:
     """Decodes accessors of one document, caching each result (read-only arrays)."""
 
-    def __init__(self, doc: Document):
+    def __init__(self, doc: Document, budget: Budget | None = None):
         self.doc = doc
         self.path = doc.path
+        self.budget = budget if budget is not None else Budget(doc.path)
         self._cache: dict[tuple[int, bool], np.ndarray] = {}
 
     def count(self) -> int:
@@ -76,10 +76,7 @@ class AccessorReader:
             raise ModelError(self.path, f"{name} has unknown type {acc.type!r}")
         count = _int(acc.count, f"{name} count", self.path, 1)
         if acc.bufferView is None:
-            nbytes = count * int(np.prod(shape)) * dtype.itemsize
-            if nbytes > MAX_ZERO_ACCESSOR_BYTES:
-                raise ModelError(self.path, f"{name} has no bufferView and a count of {count} "
-                                            f"({nbytes} bytes of zeros); refusing")
+            self._charge(name, count, shape, dtype)
             data = np.zeros((count,) + shape, dtype)
         else:
             data = self._strided(name, acc.bufferView, acc.byteOffset or 0, count, shape, dtype)
@@ -96,6 +93,11 @@ class AccessorReader:
         elif as_float and acc.normalized:
             data = _normalize(data, dtype)
         return np.ascontiguousarray(data)
+
+    def _charge(self, name: str, count: int, shape: tuple, dtype: np.dtype) -> None:
+        # Before allocating: an accessor without a bufferView is `count` zeros for free, and any
+        # number of accessors may read one bufferView, so file size alone bounds nothing.
+        self.budget.charge(count * int(np.prod(shape)) * max(dtype.itemsize, 4), name)
 
     def _view(self, name: str, view_index) -> tuple[bytes, int, int, int | None]:
         views = self.doc.gltf.bufferViews or []
@@ -140,6 +142,7 @@ class AccessorReader:
                 f"{name} reads past bufferView {view_index} (needs {need} bytes, has {view_length})",
             )
         start = view_offset + byte_offset
+        self._charge(name, count, shape, dtype)
         if len(shape) == 2:
             arr = np.ndarray((count, cols, rows), dtype=dtype, buffer=buf, offset=start,
                              strides=(stride, col_stride, comp))

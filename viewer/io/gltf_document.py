@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ModelError
+from .budget import Budget
 from .files import read_file, resolve_inside
 
 GLB_MAGIC = b"glTF"
@@ -64,9 +65,11 @@ class Document:
     is_glb: bool
 
 
-def read_document(path: str | Path) -> Document:
+def read_document(path: str | Path, budget: Budget | None = None) -> Document:
     path = Path(path)
     data = read_file(path, path)
+    if budget is not None:
+        budget.add_input(len(data))
     is_glb = data[:4] == GLB_MAGIC
     if is_glb:
         text, blob = _split_glb(path, data)
@@ -79,7 +82,10 @@ def read_document(path: str | Path) -> Document:
         except UnicodeDecodeError as e:
             raise ModelError(path, f"not UTF-8 JSON text ({e.reason} at byte {e.start})") from None
     gltf = _parse_json(path, text)
+    _check_required_extensions(path, gltf)
     buffers = [_load_buffer(path, gltf, i, blob) for i in range(len(gltf.buffers or []))]
+    if budget is not None:
+        budget.add_input(sum(len(b) for b in buffers if b is not blob))
     return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb)
 
 
@@ -120,25 +126,42 @@ def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
 
 def _parse_json(path: Path, text: str) -> JsonObject:
     try:
-        obj = json.loads(text, object_hook=JsonObject)
-    except json.JSONDecodeError as e:
+        obj = json.loads(text, object_hook=JsonObject, parse_constant=_not_json)
+    except ValueError as e:
+        if not isinstance(e, json.JSONDecodeError):
+            raise ModelError(path, f"invalid JSON: {e}") from None
         raise ModelError(path, f"invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
     except RecursionError:
         raise ModelError(path, "invalid JSON: nested too deeply") from None
     if not isinstance(obj, JsonObject):
         raise ModelError(path, "invalid glTF: the JSON document is not an object")
+    from .gltf_schema import validate
+
+    validate(path, obj)
     asset = obj.asset
-    version = str(asset.version or "") if isinstance(asset, JsonObject) else ""
+    version = (asset.version or "") if isinstance(asset, JsonObject) else ""
     if not version.startswith("2"):
         raise ModelError(path, f"glTF asset version {version or '(missing)'} is not supported (only 2.x)")
-    for key in ("nodes", "meshes", "accessors", "bufferViews", "buffers", "skins", "animations",
-                "scenes", "materials", "textures", "images"):
-        if key in obj and not isinstance(obj[key], list):
-            raise ModelError(path, f"invalid glTF: '{key}' is not an array")
-        for i, item in enumerate(obj.get(key) or []):
-            if not isinstance(item, JsonObject):
-                raise ModelError(path, f"invalid glTF: {key}[{i}] is not an object")
     return obj
+
+
+# Required extensions the reader honours: quantized attributes are plain accessors to it (any
+# component type, normalized or not, with the node transform doing the dequantisation).
+SUPPORTED_REQUIRED_EXTENSIONS = frozenset({"KHR_mesh_quantization"})
+
+
+def _check_required_extensions(path: Path, gltf: JsonObject) -> None:
+    required = gltf.extensionsRequired or []
+    if not isinstance(required, list) or not all(isinstance(e, str) for e in required):
+        raise ModelError(path, "invalid glTF: extensionsRequired is not an array of strings")
+    missing = [e for e in required if e not in SUPPORTED_REQUIRED_EXTENSIONS]
+    if missing:
+        raise ModelError(path, f"requires glTF extension{'s' if len(missing) > 1 else ''} {', '.join(missing)}, "
+                               "not supported by this viewer")
+
+
+def _not_json(name: str):
+    raise ValueError(f"{name} is not a JSON number")
 
 
 def resolve_uri(model: Path, uri: str, what: str) -> Path:

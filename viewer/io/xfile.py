@@ -27,7 +27,10 @@ from ..anim.transform import compose, decompose
 from ..errors import ModelError
 from ..model import Material, Model
 from . import geometry
-from .files import read_file, resolve_inside
+from .budget import Budget
+from .files import find_case_insensitive, read_file, resolve_inside
+from .model_checks import invertible
+from .reader_common import InfluenceStats, f32, read_only, unique_names
 from .xfile_objects import XObject, XRef, parse_objects
 from .xfile_tokens import tokenize
 
@@ -40,12 +43,11 @@ KNOWN_MESH_CHILDREN = {"MeshNormals", "MeshTextureCoords", "MeshVertexColors", "
 def load_xfile(path: str | Path) -> Model:
     path = Path(path)
     data = read_file(path, path)
+    budget = Budget(path)
+    budget.add_input(len(data))
     items, info = tokenize(path, data)
     roots = parse_objects(path, items)
-    try:
-        return _Builder(path, roots, info).build()
-    except (IndexError, ValueError, TypeError) as e:
-        raise ModelError(path, f"malformed .x data ({type(e).__name__}: {e})") from None
+    return _Builder(path, roots, info, budget).build()
 
 
 def to_viewer_matrix(rows: np.ndarray) -> np.ndarray:
@@ -55,8 +57,9 @@ def to_viewer_matrix(rows: np.ndarray) -> np.ndarray:
 
 
 class _Builder:
-    def __init__(self, path: Path, roots: list, info: dict):
-        self.path, self.info = path, info
+    def __init__(self, path: Path, roots: list, info: dict, budget: Budget):
+        self.path, self.info, self.budget = path, info, budget
+        self._textures: dict[Path, np.ndarray | None] = {}
         self.roots = [r for r in roots if r.type != "template"]
         self.warnings: list[str] = []
         self._warned: set[str] = set()
@@ -68,6 +71,14 @@ class _Builder:
         if key not in self._warned:
             self._warned.add(key)
             self.warnings.append(text)
+
+    def indices(self, values: np.ndarray, upper: int, what: str) -> np.ndarray:
+        """Numbers used as indices: whole and in [0, upper), checked before the cast to integers."""
+        values = np.asarray(values)
+        bad = (values < 0) | (values >= upper) | (values != np.floor(values))
+        if bad.any():
+            self.fail(f"{what} {values[bad][0]:g} is out of range (0 to {upper - 1})")
+        return values.astype(np.int64)
 
     def count(self, value, what: str, limit: int) -> int:
         if not np.isfinite(value) or value != int(value) or value < 0:
@@ -102,7 +113,8 @@ class _Builder:
                 self.warn_once(f"top:{r.type}", f"skipped unknown data object {r.type!r}")
         source = {"x_version": self.info["version"], "x_encoding": self.info["format"],
                   "float_bits": self.info["float_bits"], "ticks_per_second": ticks,
-                  "node_count": skeleton.joint_count, "scenes": [], "default_scene": None, **self.stats}
+                  "node_count": skeleton.joint_count, "scenes": [], "default_scene": None, **self.stats.as_dict()}
+        self.warnings.extend(self.stats.warnings())
         return Model(path=self.path, format="x", skeleton=skeleton, skins=skins, meshes=meshes,
                      materials=self.materials, clips=[c for c in clips if c is not None], warnings=self.warnings,
                      source=source)
@@ -111,16 +123,9 @@ class _Builder:
 
     def _frames(self):
         self.names, self.parents, self.locals, self.mesh_objects = [], [], [], []
-        self.stats = {"max_influences": 0, "reduced_vertices": 0, "renormalized_vertices": 0,
-                      "unweighted_vertices": 0}
-        seen: dict[str, int] = {}
+        self.stats = InfluenceStats(unweighted_binding="their mesh's frame")
 
         def add(name: str, parent: int, matrix: np.ndarray) -> int:
-            base, k = name, 1
-            while name in seen:  # duplicate frame names: keep both, the second renamed
-                k += 1
-                name = f"{base}.{k}"
-            seen[name] = len(self.names)
             self.names.append(name)
             self.parents.append(parent)
             self.locals.append(matrix)
@@ -153,6 +158,7 @@ class _Builder:
                 elif isinstance(child, XObject) and child.type != "FrameTransformMatrix":
                     self.warn_once(f"frame:{child.type}", f"skipped unknown data object {child.type!r} in a frame")
             stack.extend(reversed(kids))
+        self.names = unique_names(self.names)  # duplicate frame names: keep both, the later renamed
 
     def _skeleton(self) -> Skeleton:
         mats = np.array(self.locals).reshape(-1, 4, 4)
@@ -173,18 +179,19 @@ class _Builder:
             return np.zeros(0, np.int64), np.zeros(0, np.int64), start
         if start + 4 * count <= len(nums) and np.all(nums[start:start + 4 * count:4] == 3):
             block = nums[start:start + 4 * count].reshape(count, 4)  # all triangles: no scan needed
-            return np.full(count, 3, np.int64), block[:, 1:].reshape(-1).astype(np.int64), start + 4 * count
+            return np.full(count, 3, np.int64), block[:, 1:].reshape(-1), start + 4 * count
         counts, flat, pos = np.empty(count, np.int64), [], start
         for f in range(count):  # mixed polygons: one step per face, not per number
             if pos >= len(nums):
                 self.fail(f"{what}: face {f} of {count} is missing")
-            k = int(nums[pos])
-            if k < 3 or pos + 1 + k > len(nums):
-                self.fail(f"{what}: face {f} has {k} indices")
+            k = nums[pos]
+            if k < 3 or k != int(k) or pos + 1 + k > len(nums):
+                self.fail(f"{what}: face {f} has {k:g} indices")
+            k = int(k)
             counts[f] = k
             flat.append(nums[pos + 1:pos + 1 + k])
             pos += 1 + k
-        return counts, np.concatenate(flat).astype(np.int64), pos
+        return counts, np.concatenate(flat), pos
 
     def _mesh(self, node: int, mesh: XObject, skins: list) -> SkinnedMesh | None:
         nums = mesh.nums
@@ -194,9 +201,9 @@ class _Builder:
         nv = self.count(nums[0], f"{what} vertex count", (len(nums) - 1) // 3)
         positions = nums[1:1 + 3 * nv].reshape(nv, 3)
         nf = self.count(nums[1 + 3 * nv], f"{what} face count", len(nums))
+        self.budget.charge(nv * 200 + nf * 64, what)  # its share of the decoded arrays
         counts, flat, _ = self._faces(nums, 2 + 3 * nv, nf, what)
-        if len(flat) and (flat.min() < 0 or flat.max() >= nv):
-            self.fail(f"{what}: a face uses vertex {int(flat.max())} of {nv}")
+        flat = self.indices(flat, nv, f"{what}: face vertex")
         # triangulate (fans) and remember each corner's position within its face
         face_start = np.concatenate([[0], np.cumsum(counts)[:-1]])
         tri_face = np.repeat(np.arange(nf), counts - 2)
@@ -218,10 +225,8 @@ class _Builder:
             if nfn != nf or not np.array_equal(ncounts, counts):
                 self.warn_once("normals:faces", f"{what}: MeshNormals faces do not match the mesh; normals recomputed")
                 normals_src = None
-            elif len(nflat) and (nflat.min() < 0 or nflat.max() >= nn):
-                self.fail(f"{what}: MeshNormals uses normal {int(nflat.max())} of {nn}")
             else:
-                normal_idx = nflat[corners]
+                normal_idx = self.indices(nflat, nn, f"{what}: MeshNormals normal")[corners]
         uv_src = None
         for tc in mesh.objects("MeshTextureCoords")[:1]:
             n = self.count(tc.nums[0], f"{what} texture coordinate count", (len(tc.nums) - 1) // 2)
@@ -234,9 +239,7 @@ class _Builder:
             n = self.count(vc.nums[0], f"{what} vertex colour count", (len(vc.nums) - 1) // 5)
             rows = vc.nums[1:1 + 5 * n].reshape(n, 5)
             color_src = np.ones((nv, 4))
-            idx = rows[:, 0].astype(np.int64)
-            if len(idx) and (idx.min() < 0 or idx.max() >= nv):
-                self.fail(f"{what}: MeshVertexColors names vertex {int(idx.max())} of {nv}")
+            idx = self.indices(rows[:, 0], nv, f"{what}: MeshVertexColors vertex")
             color_src[idx] = rows[:, 1:]
         face_material, materials = self._material_list(mesh, nf, what)
         # one vertex per distinct (position, normal) pair: split where normals differ per face
@@ -264,12 +267,12 @@ class _Builder:
                 continue
             used, local = np.unique(tris.reshape(-1), return_inverse=True)
             prims.append(Primitive(
-                positions=_f32(out_pos[used]), normals=_f32(out_nrm[used]),
-                indices=_ro(local.astype(np.uint32)),
-                texcoords=None if out_uv is None else _f32(out_uv[used]),
-                colors=None if out_col is None else _f32(out_col[used]),
-                joints=None if joints is None else _ro(joints[used].astype(np.uint16)),
-                weights=None if weights is None else _f32(weights[used]), material=mat))
+                positions=f32(out_pos[used]), normals=f32(out_nrm[used]),
+                indices=read_only(local.astype(np.uint32)),
+                texcoords=None if out_uv is None else f32(out_uv[used]),
+                colors=None if out_col is None else f32(out_col[used]),
+                joints=None if joints is None else read_only(joints[used].astype(np.uint16)),
+                weights=None if weights is None else f32(weights[used]), material=mat))
         if not prims:
             return None
         return SkinnedMesh(name=mesh.name or self.names[node], node=node, primitives=tuple(prims), skin=skin_index,
@@ -284,7 +287,7 @@ class _Builder:
         n = ml.nums
         nmat = self.count(n[0], f"{what} material count", 1 << 16)
         nidx = self.count(n[1], f"{what} material face count", len(n) - 2)
-        slots = n[2:2 + nidx].astype(np.int64)
+        slots = n[2:2 + nidx]
         if nidx == 1 or nidx < nf:  # one index for every face, or too few: repeat the last
             slots = np.concatenate([slots, np.full(nf - nidx, slots[-1] if nidx else 0)])[:nf]
         slots = slots[:nf]
@@ -301,9 +304,7 @@ class _Builder:
                     mats.append(self._material(ref))
         while len(mats) < max(nmat, 1):
             mats.append(self._default_material())
-        if len(slots) and (slots.min() < 0 or slots.max() >= len(mats)):
-            self.fail(f"{what}: a face uses material {int(slots.max())} of {len(mats)}")
-        return slots, mats
+        return self.indices(slots, len(mats), f"{what}: face material"), mats
 
     def _default_material(self) -> int:
         key = -1
@@ -328,19 +329,33 @@ class _Builder:
         return self._material_index[key]
 
     def _texture(self, name: str):
+        """The image a TextureFilename names, decoded once however many materials share it.
+
+        Found as DirectX tools find it: the path as written (any case, per folder), else the bare
+        file name next to the model (``tiny\\Tiny_skin.dds`` beside tiny_4anim.x). Not found or not
+        decodable: a warning, and the material is drawn untextured.
+        """
         from .images import decode_image
 
         try:
-            target = resolve_inside(self.path, name, "texture")
-            if not target.exists():  # exporters often get the case wrong
-                lower = target.name.lower()
-                match = [p for p in target.parent.iterdir() if p.name.lower() == lower]
-                target = match[0] if match else target
-            return decode_image(read_file(target, self.path))
+            written = resolve_inside(self.path, name, "texture")
+            folder = Path(self.path).resolve().parent
+            rel = written.relative_to(folder).as_posix()
+            target = find_case_insensitive(folder, rel) or find_case_insensitive(folder, written.name)
+            if target is None or not target.is_file():
+                self.warn_once(f"tex:{name}", f"texture {name!r} not found next to the model or where it says; "
+                                              "drawn untextured")
+                return None
+            if target not in self._textures:
+                self._textures[target] = None
+                data = read_file(target, self.path)
+                self.budget.add_input(len(data))
+                self._textures[target] = decode_image(data, self.budget, f"texture {name!r}")
+            return self._textures[target]
         except ModelError as e:
-            self.warnings.append(f"texture {name!r} not loaded: {e.problem}; drawn untextured")
+            self.warn_once(f"tex:{name}", f"texture {name!r} not loaded: {e.problem}; drawn untextured")
         except ValueError as e:
-            self.warnings.append(f"texture {name!r} could not be decoded ({e}); drawn untextured")
+            self.warn_once(f"tex:{name}", f"texture {name!r} could not be decoded ({e}); drawn untextured")
         return None
 
     # -- skins ------------------------------------------------------------------------
@@ -358,11 +373,10 @@ class _Builder:
             if not len(n):
                 self.fail(f"{label} has no data")
             count = self.count(n[0], f"{label} weight count", (len(n) - 17) // 2)
-            idx = n[1:1 + count].astype(np.int64)
+            idx = self.indices(n[1:1 + count], nv, f"{label}: vertex index ({what} has {nv} vertices)")
             w = n[1 + count:1 + 2 * count]
-            if len(idx) and (idx.min() < 0 or idx.max() >= nv):
-                bad = int(idx[(idx < 0) | (idx >= nv)][0])
-                self.fail(f"{label}: vertex index {bad} is out of range ({what} has {nv} vertices)")
+            if np.any(w < 0):
+                self.fail(f"{label} has negative weights")
             if name not in index:
                 self.warn_once(f"bone:{name}", f"{label} names frame {name!r}, which does not exist; ignored")
                 continue
@@ -394,12 +408,8 @@ class _Builder:
             ibms.append(None)
             dense_j[empty, 0] = slot
             dense_w[empty, 0] = 1.0
-        joints, weights, fixed, _ = geometry.top4_normalized(dense_j[vpos], dense_w[vpos])
-        st = self.stats
-        st["max_influences"] = max(st["max_influences"], int(nonzero.max(initial=0)))
-        st["reduced_vertices"] += int((nonzero[vpos] > 4).sum())
-        st["renormalized_vertices"] += fixed
-        st["unweighted_vertices"] += int(empty[vpos].sum())
+        joints, weights = self.stats.reduce(dense_j[vpos], dense_w[vpos])
+        self.stats.unweighted_vertices += int(empty[vpos].sum())
         ibm = np.stack([m if m is not None else self._inverse_rest_world(node) for m in ibms])
         skins.append(Skin(name=mesh.name or self.names[node], joints=np.array(bones, np.int32), inverse_bind=ibm))
         return len(skins) - 1, joints, weights
@@ -410,7 +420,7 @@ class _Builder:
         while j >= 0:
             m = self.locals[j] @ m
             j = self.parents[j]
-        return np.linalg.inv(m)
+        return np.linalg.inv(m) if invertible(m[None])[0] else np.eye(4)
 
     # -- animation sets ---------------------------------------------------------------
 
@@ -440,10 +450,10 @@ class _Builder:
         n = key.nums
         if len(n) < 2:
             self.fail(f"{what} has no keys")
-        ktype = int(n[0])
+        ktype = n[0]
         width = {0: 4, 1: 3, 2: 3, 3: 16, 4: 16}.get(ktype)
         if width is None:
-            self.fail(f"{what}: unknown key type {ktype}")
+            self.fail(f"{what}: unknown key type {ktype:g}")
         count = self.count(n[1], f"{what} key count", (len(n) - 2) // (2 + width))
         block = n[2:2 + count * (2 + width)].reshape(count, 2 + width)
         if not np.all(block[:, 1] == width):
@@ -482,13 +492,3 @@ def _continuous(q: np.ndarray) -> np.ndarray:
     flips = np.sum(q[1:] * q[:-1], axis=1) < 0
     sign = np.concatenate([[1.0], np.cumprod(np.where(flips, -1.0, 1.0))])
     return q * sign[:, None]
-
-
-def _ro(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
-def _f32(a):
-    return _ro(np.asarray(a, np.float32))

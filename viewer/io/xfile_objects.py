@@ -14,6 +14,9 @@ import numpy as np
 
 from ..errors import ModelError
 
+MAX_NESTING = 4096  # frames nest as deep as the skeleton; nothing legitimate comes near this
+MAX_OBJECTS = 1 << 18  # each data object costs ~1 KB of Python objects
+
 
 @dataclass
 class XRef:
@@ -45,7 +48,7 @@ class XObject:
 def parse_objects(path, items: list) -> list[XObject]:
     roots: list[XObject] = []
     stack: list[XObject] = []
-    i, n = 0, len(items)
+    i, n, count = 0, len(items), 0
     while i < n:
         item = items[i]
         kind = item[0]
@@ -62,6 +65,10 @@ def parse_objects(path, items: list) -> list[XObject]:
                 continue
             (stack[-1].children if stack else roots).append(obj)
             stack.append(obj)
+            count += 1
+            if len(stack) > MAX_NESTING or count > MAX_OBJECTS:
+                raise ModelError(path, f"{obj.label()}: more than {MAX_NESTING} nested or {MAX_OBJECTS} data "
+                                       "objects in all")
             continue
         if not stack:
             raise ModelError(path, f"unexpected {_show(item)} outside any data object")

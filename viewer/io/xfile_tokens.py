@@ -22,10 +22,13 @@ import zlib
 import numpy as np
 
 from ..errors import ModelError
+from .budget import inflate_limit, mib
 
 HEADER = 16
-TEXT_TOKEN = re.compile(r'"[^"]*"|<[^>]*>|[{}]|[^\s;,{}"<>]+')
-COMMENT = re.compile(r"(//|#)[^\n]*")
+# One pass, linear on any input: every alternative that opens (a string, a GUID, a comment) runs to
+# its close or to the end, so no position is scanned twice; comments are tokens, so '#' or '//'
+# inside a string stays part of the string.
+TEXT_TOKEN = re.compile(r'"[^"]*"?|<[^>]*>?|//[^\n]*|#[^\n]*|[{}]|(?:[^\s;,{}"<>#/]|/(?!/))+')
 MAX_DECOMPRESSED = 1 << 30
 
 
@@ -58,6 +61,10 @@ def _mszip(path, data: bytes) -> bytes:
     total = struct.unpack_from("<I", data, HEADER)[0] - HEADER
     if not 0 <= total <= MAX_DECOMPRESSED:
         raise ModelError(path, f"compressed .x file claims {total} bytes uncompressed")
+    limit = min(MAX_DECOMPRESSED, inflate_limit(len(data)))
+    if total > limit:
+        raise ModelError(path, f"compressed .x file claims {mib(total)} uncompressed from {mib(len(data))}, "
+                               f"more than the {mib(limit)} allowed (a decompression bomb?)")
     out, prev, pos = bytearray(), b"", HEADER + 4
     while len(out) < total:
         if pos + 4 > len(data):
@@ -70,7 +77,7 @@ def _mszip(path, data: bytes) -> bytes:
             raise ModelError(path, "corrupt MSZIP chunk in compressed .x file")
         try:
             d = zlib.decompressobj(-15, zdict=prev) if prev else zlib.decompressobj(-15)
-            block = d.decompress(chunk[2:], usize) + d.flush()
+            block = d.decompress(chunk[2:], usize)  # bounded: no flush(), which inflates the rest
         except zlib.error as e:
             raise ModelError(path, f"corrupt MSZIP chunk in compressed .x file ({e})") from None
         if len(block) != usize:
@@ -84,9 +91,9 @@ def _mszip(path, data: bytes) -> bytes:
 
 def _text_items(path, body: bytes) -> list:
     text = body.decode("latin-1")
-    if "//" in text or "#" in text:
-        text = COMMENT.sub("", text)
     tokens = TEXT_TOKEN.findall(text)
+    if "//" in text or "#" in text:
+        tokens = [t for t in tokens if t[0] != "#" and not t.startswith("//")]
     if not tokens:
         return []
     first = np.frombuffer("".join(t[0] for t in tokens).encode("latin-1"), np.uint8)
@@ -97,6 +104,10 @@ def _text_items(path, body: bytes) -> list:
     except ValueError:
         bad = next(tokens[i] for i in num_idx if not _is_number(tokens[i]))
         raise ModelError(path, f"bad number {bad[:40]!r}") from None
+    finite = np.isfinite(numbers)
+    if not finite.all():
+        bad = tokens[num_idx[int(np.argmin(finite))]]
+        raise ModelError(path, f"number {bad[:40]!r} is not finite (NaN or out of range)")
     items = []
     k = 0  # next unconsumed position in num_idx
     for s in np.flatnonzero(~numeric).tolist() + [len(tokens)]:
@@ -111,9 +122,13 @@ def _text_items(path, body: bytes) -> list:
         if c == "{" or c == "}":
             items.append((c,))
         elif c == '"':
+            if len(tok) < 2 or tok[-1] != '"':
+                raise ModelError(path, f"truncated .x file: a string is never closed ({tok[:40]!r})")
             items.append(("string", tok[1:-1]))
         elif c == "<":
-            continue  # a GUID
+            if tok[-1] != ">":
+                raise ModelError(path, f"truncated .x file: a GUID is never closed ({tok[:40]!r})")
+            continue
         else:
             items.append(("name", tok))
     return items
@@ -175,7 +190,10 @@ def _binary_items(path, body: bytes, float_bytes: int) -> list:
             size = count * (4 if tok == INT_LIST else float_bytes)
             need(size)
             dtype = np.dtype("<u4") if tok == INT_LIST else fdtype
-            items.append(("nums", np.frombuffer(body, dtype, count, pos).astype(np.float64)))
+            nums = np.frombuffer(body, dtype, count, pos).astype(np.float64)
+            if not np.all(np.isfinite(nums)):
+                raise ModelError(path, f"binary .x: a float list at byte {HEADER + pos} holds NaN or infinity")
+            items.append(("nums", nums))
             pos += size
         elif tok == OBRACE:
             items.append(("{",))

@@ -1,0 +1,210 @@
+"""The contract between the readers and the runtime, checked once for every format.
+
+Whatever a reader built (glTF, .x, or any later format), the runtime may then trust it: every array
+finite, every index in range, the hierarchy small and shallow enough to evaluate per frame, every
+inverse bind matrix invertible, and no pose the clips can reach overflowing float32 (the palette's
+type). A model that breaks the contract is refused with one line naming the part; a singular
+inverse bind matrix is the one repair (the joint's rest pose is used instead, with a warning), since
+users would rather see the model.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ..anim.hierarchy import local_matrices, local_to_world
+from ..errors import ModelError
+
+MAX_NODES = 1 << 17  # every node is evaluated every frame
+MAX_DEPTH = 4096  # local-to-world takes one batched step per depth level
+MAX_EXTENT = 1e10  # model units: any pose, vertex or matrix entry beyond this cannot be drawn in float32
+MAX_TIME = 1e7  # seconds (115 days): key times beyond this are garbage, not animation
+# Each mesh a node draws is uploaded and skinned on its own, even when nodes share its data.
+MAX_DRAWN_VERTICES = 1 << 23
+
+
+def check_model(model) -> None:
+    """Raise ModelError if ``model`` breaks the runtime's contract; repair singular bind matrices."""
+    fail = _failer(model)
+    _check_skeleton(model.skeleton, fail)
+    _check_clips(model, fail)
+    vertex_bound = _check_meshes(model, fail)
+    scale_bound, translation_bound = _world_bounds(model)
+    reach = translation_bound + scale_bound * max(vertex_bound, 1.0)
+    if not np.all(reach <= MAX_EXTENT):  # also catches NaN and inf
+        worst = int(np.argmax(np.nan_to_num(reach, nan=np.inf)))
+        fail(f"node {model.skeleton.names[worst]!r}: its transforms (rest pose or animation keys) can place "
+             f"it beyond {MAX_EXTENT:g} units; the model cannot be drawn")
+    _check_skins(model, fail)
+
+
+def _failer(model):
+    def fail(problem: str):
+        raise ModelError(model.path, problem)
+
+    return fail
+
+
+def _finite(a, what: str, fail) -> None:
+    a = np.asarray(a)
+    if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+        fail(f"{what} contains NaN or infinite values")
+
+
+def _check_skeleton(skel, fail) -> None:
+    j = skel.joint_count
+    if j == 0:
+        fail("no nodes: nothing to show")
+    if j > MAX_NODES:
+        fail(f"{j} nodes, more than the {MAX_NODES} this viewer evaluates per frame")
+    if len(skel.levels) > MAX_DEPTH:
+        fail(f"the node hierarchy is {len(skel.levels)} levels deep, more than {MAX_DEPTH}")
+    bad = [n for n in skel.names if not isinstance(n, str)]
+    if bad:
+        fail(f"node name {bad[0]!r} is not a string")
+    for name in ("rest_translation", "rest_rotation", "rest_scale"):
+        bad = ~np.isfinite(getattr(skel, name)).all(axis=1)
+        if bad.any():
+            fail(f"node {skel.names[int(np.argmax(bad))]!r}: its rest transform is not finite (overflow or NaN)")
+    _finite(skel.fixed_local_matrix, "the rest pose", fail)
+
+
+def _check_clips(model, fail) -> None:
+    j = model.skeleton.joint_count
+    for clip in model.clips:
+        what = f"clip {clip.name!r}"
+        if not isinstance(clip.name, str):
+            fail(f"clip name {clip.name!r} is not a string")
+        if not (np.isfinite(clip.start) and np.isfinite(clip.duration)) or \
+                max(abs(clip.start), abs(clip.duration)) > MAX_TIME:
+            fail(f"{what}: key times beyond {MAX_TIME:g} s")
+        for track in clip.tracks:
+            _finite(track.values, f"{what} {track.path} keys", fail)
+            _finite(track.search, f"{what} {track.path} key times", fail)
+            if len(track.targets) and (track.targets.min() < 0 or track.targets.max() >= j):
+                fail(f"{what} animates node {int(track.targets.max())}, which does not exist")
+        for morph in clip.morph_channels:
+            _finite(morph.values, f"{what} morph weights", fail)
+            if not 0 <= morph.target < j:
+                fail(f"{what} animates the weights of node {morph.target}, which does not exist")
+
+
+def _check_skins(model, fail) -> None:
+    skel = model.skeleton
+    rest_world = None
+    for si, skin in enumerate(model.skins):
+        what = f"skin {skin.name!r}"
+        joints, ibm = np.asarray(skin.joints), np.asarray(skin.inverse_bind)
+        if len(joints) == 0:
+            fail(f"{what} has no joints")
+        if joints.min() < 0 or joints.max() >= skel.joint_count:
+            fail(f"{what} names joint {int(joints.max())}, which does not exist")
+        if ibm.shape != (len(joints), 4, 4):
+            fail(f"{what}: {ibm.shape} inverse bind matrices for {len(joints)} joints")
+        finite = np.isfinite(ibm).all(axis=(1, 2))
+        if not finite.all():
+            k = int(np.argmin(finite))
+            fail(f"{what}: the inverse bind matrix of joint {skel.names[joints[k]]!r} is not finite")
+        if np.abs(ibm).max() > MAX_EXTENT:
+            k = int(np.argmax(np.abs(ibm).max(axis=(1, 2))))
+            fail(f"{what}: the inverse bind matrix of joint {skel.names[joints[k]]!r} has entries beyond "
+                 f"{MAX_EXTENT:g}")
+        singular = ~invertible(ibm)
+        if singular.any():
+            if rest_world is None:
+                rest_world = local_to_world(skel, local_matrices(
+                    skel, skel.rest_translation, skel.rest_rotation, skel.rest_scale))
+            fixed = np.array(ibm)
+            rest = rest_world[joints[singular]]
+            ok = invertible(rest)
+            fixed[np.flatnonzero(singular)[ok]] = np.linalg.inv(rest[ok])
+            fixed[np.flatnonzero(singular)[~ok]] = np.eye(4)
+            fixed.setflags(write=False)
+            names = [skel.names[j] for j in joints[singular]]
+            shown = ", ".join(repr(n) for n in names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+            model.warnings.append(f"{what}: singular inverse bind matrix for joint {shown}; bound at the "
+                                  "rest pose instead")
+            model.skins[si] = dataclasses.replace(skin, inverse_bind=fixed)
+
+
+def invertible(m: np.ndarray) -> np.ndarray:
+    """(N,) whether each 4x4 affine matrix is safely invertible: its 3x3 part's determinant against the
+    product of its row lengths (1 for a rotation, 0 for a collapsed axis) and a proper last row."""
+    lin = m[:, :3, :3]
+    norms = np.linalg.norm(lin, axis=2).prod(axis=1)
+    with np.errstate(all="ignore"):
+        det = np.abs(np.linalg.det(lin))
+        ratio = np.where(norms > 0, det / np.where(norms > 0, norms, 1.0), 0.0)
+    affine = np.allclose(m[:, 3, :3], 0.0, atol=1e-9) & np.isclose(m[:, 3, 3], 1.0)
+    return (ratio > 1e-9) & affine if m.ndim == 3 and len(m) else np.zeros(len(m), bool)
+
+
+def _check_meshes(model, fail) -> float:
+    """Check every primitive; return the largest vertex coordinate magnitude."""
+    j = model.skeleton.joint_count
+    drawn = sum(m.vertex_count for m in model.meshes)
+    if drawn > MAX_DRAWN_VERTICES:
+        fail(f"its {len(model.meshes)} drawn meshes have {drawn} vertices in all, more than the "
+             f"{MAX_DRAWN_VERTICES} this viewer draws")
+    bound = 0.0
+    for mesh in model.meshes:
+        what = f"mesh {mesh.name!r}"
+        if not 0 <= mesh.node < j:
+            fail(f"{what} is drawn by node {mesh.node}, which does not exist")
+        if mesh.skin is not None and not 0 <= mesh.skin < len(model.skins):
+            fail(f"{what} uses skin {mesh.skin}, which does not exist")
+        skin_joints = len(model.skins[mesh.skin].joints) if mesh.skin is not None else 0
+        for pi, prim in enumerate(mesh.primitives):
+            bound = max(bound, _check_primitive(prim, f"{what} primitive {pi}", skin_joints,
+                                                len(model.materials), mesh.skin is not None, fail))
+    return bound
+
+
+def _check_primitive(prim, what: str, skin_joints: int, material_count: int, skinned: bool, fail) -> float:
+    v = prim.vertex_count
+    for name in ("positions", "normals", "texcoords", "colors", "weights"):
+        a = getattr(prim, name)
+        if a is not None:
+            if len(a) != v:
+                fail(f"{what}: {len(a)} {name} for {v} vertices")
+            _finite(a, f"{what} {name}", fail)
+    if len(prim.indices) % 3:
+        fail(f"{what} has {len(prim.indices)} indices, not a multiple of 3")
+    if len(prim.indices) and int(prim.indices.max()) >= v:
+        fail(f"{what} index {int(prim.indices.max())} is out of range ({v} vertices)")
+    if prim.joints is not None and skinned and len(prim.joints) and int(prim.joints.max()) >= skin_joints:
+        fail(f"{what} joint index {int(prim.joints.max())} >= the skin's joint count {skin_joints}")
+    if prim.material is not None and not 0 <= prim.material < material_count:
+        fail(f"{what} uses material {prim.material}, which does not exist")
+    return float(np.abs(prim.positions).max(initial=0.0))
+
+
+def _world_bounds(model) -> tuple[np.ndarray, np.ndarray]:
+    """Per joint, bounds on the world scale and the world translation's size over the rest pose and
+    every key of every clip: ``|t_world(j)| <= T(parent) + S(parent) |t(j)|``, ``S(j) = S(parent) s(j)``
+    (rotations keep lengths; a cubic key may overshoot, hence the factor 2)."""
+    skel = model.skeleton
+    t = np.linalg.norm(skel.rest_translation, axis=1)
+    s = np.abs(skel.rest_scale).max(axis=1)
+    if len(skel.fixed_local_index):
+        fm = skel.fixed_local_matrix
+        t[skel.fixed_local_index] = np.linalg.norm(fm[:, :3, 3], axis=1)
+        s[skel.fixed_local_index] = np.linalg.norm(fm[:, :3, :3], axis=(1, 2))
+    for clip in model.clips:
+        for track in clip.tracks:
+            if track.path == "rotation" or not len(track.values):
+                continue
+            vals = track.values.reshape(len(track.values), -1, 3)
+            mags = np.linalg.norm(vals, axis=2).max(axis=1) if track.path == "translation" \
+                else np.abs(vals).max(axis=(1, 2))
+            per_channel = np.maximum.reduceat(mags, track.offsets[:-1]) if len(track.targets) else mags[:0]
+            target = t if track.path == "translation" else s
+            np.maximum.at(target, track.targets, 2.0 * per_channel)
+    with np.errstate(all="ignore"):
+        world_t, world_s = t.copy(), s.copy()
+        for idx, par in skel.levels:
+            world_t[idx] = world_t[par] + world_s[par] * t[idx]
+            world_s[idx] = world_s[par] * s[idx]
+    return world_s, world_t

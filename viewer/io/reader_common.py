@@ -1,0 +1,84 @@
+"""Helpers every reader shares: read-only arrays, unique names, influence statistics."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from . import geometry
+
+
+def read_only(a, dtype=None) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=dtype)
+    a.setflags(write=False)
+    return a
+
+
+def f32(a) -> np.ndarray:
+    return read_only(np.asarray(a, np.float32))
+
+
+def unique_names(names: Iterable[str]) -> list[str]:
+    """Names made unique by suffixing ``.2``, ``.3``...; linear however many repeat.
+
+    A counter per base name only grows, so each clash costs amortised O(1) probes even for
+    20,000 copies of one name or adversarial names like 'a.2' beside 'a'.
+    """
+    taken: set[str] = set()
+    next_suffix: dict[str, int] = {}
+    out = []
+    for name in names:
+        unique = name
+        if unique in taken:
+            k = next_suffix.get(name, 2)
+            while f"{name}.{k}" in taken:
+                k += 1
+            unique = f"{name}.{k}"
+            next_suffix[name] = k + 1
+        taken.add(unique)
+        out.append(unique)
+    return out
+
+
+class InfluenceStats:
+    """Per-model counts of how skin influences were reduced to four, and the warnings they give."""
+
+    def __init__(self, unweighted_binding: str = "their skin's first joint"):
+        self.unweighted_binding = unweighted_binding
+        self.max_influences = 0
+        self.reduced_vertices = 0
+        self.renormalized_vertices = 0
+        self.unweighted_vertices = 0
+
+    def reduce(self, joints: np.ndarray, weights: np.ndarray, counted: np.ndarray | None = None):
+        """(V, N) influences -> the 4 largest, renormalised (``geometry.top4_normalized``), counted.
+
+        ``counted`` selects the rows that count in the statistics (default: all).
+        """
+        nonzero = (weights > 0).sum(axis=1)
+        if counted is not None:
+            nonzero = nonzero[counted]
+        self.max_influences = max(self.max_influences, int(nonzero.max(initial=0)))
+        self.reduced_vertices += int((nonzero > 4).sum())
+        j, w, fixed, empty = geometry.top4_normalized(joints, weights)
+        self.renormalized_vertices += fixed
+        self.unweighted_vertices += empty
+        return j, w
+
+    def as_dict(self) -> dict:
+        return {"max_influences": self.max_influences, "reduced_vertices": self.reduced_vertices,
+                "renormalized_vertices": self.renormalized_vertices,
+                "unweighted_vertices": self.unweighted_vertices}
+
+    def warnings(self) -> list[str]:
+        out = []
+        if self.reduced_vertices:
+            out.append(f"{self.reduced_vertices} vertices had more than 4 influences; kept the 4 largest, "
+                       "renormalised")
+        if self.renormalized_vertices:
+            out.append(f"{self.renormalized_vertices} vertices had weights not summing to 1; renormalised")
+        if self.unweighted_vertices:
+            out.append(f"{self.unweighted_vertices} skinned vertices had no weight; bound to "
+                       f"{self.unweighted_binding}")
+        return out
