@@ -15,7 +15,8 @@ from ..errors import ModelError
 
 FLOOR = 64 << 20
 RATIO = 8
-# An MSZIP .x may inflate to this much more than its compressed size (text .x compresses 4-8x; each inflated byte costs ~30 in tokens).
+# An MSZIP .x may inflate to this much more than its compressed size (text .x compresses 4-8x;
+# each inflated byte costs ~30 in tokens).
 INFLATE_FLOOR = 16 << 20
 INFLATE_RATIO = 8
 

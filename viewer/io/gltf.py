@@ -9,6 +9,7 @@ triples. All validation happens here; the runtime trusts what it gets.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -51,10 +52,16 @@ class _Builder:
         self._images: dict[int, np.ndarray | None] = {}
         self._mesh_primitives: dict[tuple[int, int], list[Primitive]] = {}
         self.warnings: list[str] = []
+        self._warned: set[str] = set()
         self.nodes = self.g.nodes or []
 
     def fail(self, problem: str):
         raise ModelError(self.path, problem)
+
+    def warn_once(self, key: str, text: str):
+        if key not in self._warned:
+            self._warned.add(key)
+            self.warnings.append(text)
 
     def build(self) -> Model:
         order, parents_doc = self._node_order()
@@ -277,8 +284,9 @@ class _Builder:
             joint_count = len(skins[skin_index].joints) if skin_index is not None else 0
             prims = self._primitives(node.mesh, mesh, joint_count, material_count)
             if any(p.skinned for p in prims) and skin_index is None:
-                self.warnings.append(f"node {i} has a skinned mesh but no skin; drawn rigidly")
-                prims = [Primitive(**{**p.__dict__, "joints": None, "weights": None}) for p in prims]
+                self.warn_once(f"rigid:{node.mesh}", f"mesh {node.mesh} is skinned but drawn by node {i} without a "
+                                                     "skin; drawn rigidly")
+                prims = self._primitives(node.mesh, mesh, joint_count, material_count, rigid=True)
             if skin_index is not None and not any(p.skinned for p in prims):
                 self.warnings.append(f"node {i} has a skin but its mesh has no JOINTS_0/WEIGHTS_0; "
                                      "drawn rigidly")
@@ -288,15 +296,20 @@ class _Builder:
                                    in_scene=bool(in_scene[i]), source_node=i))
         return out
 
-    def _primitives(self, mesh_index: int, mesh, joint_count: int, material_count: int) -> list[Primitive]:
+    def _primitives(self, mesh_index: int, mesh, joint_count: int, material_count: int,
+                    rigid: bool = False) -> list[Primitive]:
         """The mesh's primitives, decoded once per (mesh, skin size) however many nodes draw it."""
-        key = (mesh_index, joint_count)
+        key = (mesh_index, joint_count, rigid)
         if key not in self._mesh_primitives:
-            prims = []
-            for pi, prim in enumerate(mesh.primitives or []):
-                p = self._primitive(prim, f"mesh {mesh_index} primitive {pi}", joint_count, material_count)
-                if p is not None:
-                    prims.append(p)
+            if rigid:
+                prims = [dataclasses.replace(p, joints=None, weights=None)
+                         for p in self._primitives(mesh_index, mesh, joint_count, material_count)]
+            else:
+                prims = []
+                for pi, prim in enumerate(mesh.primitives or []):
+                    p = self._primitive(prim, f"mesh {mesh_index} primitive {pi}", joint_count, material_count)
+                    if p is not None:
+                        prims.append(p)
             self._mesh_primitives[key] = prims
         return self._mesh_primitives[key]
 

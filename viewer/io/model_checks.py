@@ -69,6 +69,11 @@ def _check_skeleton(skel, fail) -> None:
         if bad.any():
             fail(f"node {skel.names[int(np.argmax(bad))]!r}: its rest transform is not finite (overflow or NaN)")
     _finite(skel.fixed_local_matrix, "the rest pose", fail)
+    fixed = skel.fixed_local_matrix
+    projective = ~np.all(np.abs(fixed[:, 3, :] - [0.0, 0.0, 0.0, 1.0]) <= 1e-6, axis=1)
+    if projective.any():  # decomposition ignores the last row, the evaluation would not
+        k = int(skel.fixed_local_index[np.argmax(projective)])
+        fail(f"node {skel.names[k]!r}: its matrix is not affine (last row {fixed[np.argmax(projective), 3].tolist()})")
 
 
 def _check_clips(model, fail) -> None:
