@@ -15,7 +15,6 @@ import numpy as np
 
 PATHS = ("translation", "rotation", "scale")
 INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
-WIDTH = {"translation": 3, "rotation": 4, "scale": 3}
 
 
 def _ro(a, dtype=None) -> np.ndarray:

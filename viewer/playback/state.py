@@ -90,9 +90,6 @@ class AnimState:
     noise: NoiseParams = field(default_factory=NoiseParams)
     spring: SpringSettings = field(default_factory=SpringSettings)
 
-    def to_dict(self) -> dict:
-        return asdict(self)
-
 
 # -- shake presets -------------------------------------------------------------------------
 

@@ -115,7 +115,7 @@ class ModelRenderer:
                 self._cpu_dirty = False
         prepass = options.skin_pass == "prepass" and not options.cpu_skinning
         if prepass:
-            self._skinning_pass(options, index)
+            self._skinning_pass(options)
         programs = {"static": self.program(skinning, False),
                     "skinned": self.programs.passthrough() if prepass else self.program(skinning, True)}
         for prog in programs.values():
@@ -205,7 +205,7 @@ class ModelRenderer:
 
     # -- capture for tests -----------------------------------------------------------
 
-    def _skinning_pass(self, options: RenderOptions, index: int = 0):
+    def _skinning_pass(self, options: RenderOptions):
         """Skin every vertex of every skinned primitive once, into its GPU buffer."""
         prog = self.program(options.skinning, True, capture=True)
         _set(prog, "u_max_influences", int(options.max_influences))
@@ -222,7 +222,7 @@ class ModelRenderer:
     def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
         """World positions the vertex shaders compute, per drawn primitive (transform feedback)."""
         self.upload_palettes(pose, options.skinning, index)
-        self._skinning_pass(options, index)
+        self._skinning_pass(options)
         static = self.program(options.skinning, False, capture=True)
         out = []
         for mesh, prims in self.meshes:

@@ -73,10 +73,6 @@ class Window:
     def poll():
         glfw.poll_events()
 
-    @staticmethod
-    def time() -> float:
-        return glfw.get_time()
-
     def destroy(self):
         self.ctx.release()
         glfw.destroy_window(self.handle)

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from imgui_bundle import imgui, implot
 
+from .files import ini_path
+
 
 class ImGuiLayer:
     def __init__(self, window_address: int, content_scale: float = 1.0):
         imgui.create_context()
         implot.create_context()
         io = imgui.get_io()
-        io.set_ini_filename("")  # no imgui.ini in the user's folder: the layout is the program's
+        io.set_ini_filename(ini_path())  # in ~/.config/viewer, never the working folder
         io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
         imgui.style_colors_dark()
         style = imgui.get_style()

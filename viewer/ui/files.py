@@ -10,9 +10,22 @@ RECENT_MAX = 10
 FILTERS = ["Models", "*.glb *.gltf *.x", "All files", "*"]
 
 
+def config_dir() -> Path:
+    """$XDG_CONFIG_HOME/viewer (~/.config/viewer): the recent files and ImGui's window settings."""
+    return Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config")) / "viewer"
+
+
 def recent_path() -> Path:
-    base = Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))
-    return base / "viewer" / "recent.json"
+    return config_dir() / "recent.json"
+
+
+def ini_path() -> str:
+    """Where ImGui keeps its settings; "" (none kept) when the folder cannot be made."""
+    try:
+        config_dir().mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return ""
+    return str(config_dir() / "imgui.ini")
 
 
 def load_recent() -> list[str]:

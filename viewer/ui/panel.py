@@ -6,7 +6,7 @@ file, take a screenshot); it holds no animation logic and makes no GL calls.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from imgui_bundle import imgui
@@ -47,7 +47,6 @@ class PanelMemory:
     layer_weight: float = 1.0
     layer_additive: bool = False
     warp: bool = False
-    plot_history: list = field(default_factory=list)
 
 
 def _clip_names(model) -> list[str]:
