@@ -1,6 +1,7 @@
-"""The interactive viewer: one frame loop, in DESIGN.md's order.
+"""The interactive viewer: one frame loop, in ARCHITECTURE.md's order.
 
-    input -> fixed-step animation clock -> engine (mixer, procedural, springs)
+    input -> the clock (playback.controller.Clock, fixed steps) -> engine.evaluate
+          (mixer, procedural, springs; the compiled kernel where it can)
           -> renderer (palettes to the GPU, draw) -> overlays and the ImGui panel -> swap
 
 The animation advances in fixed steps (ViewState.fixed_dt) however fast the
@@ -17,7 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ModelError
+from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
+from .playback.schedule import play
 from .view_state import ViewState
 
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
@@ -68,6 +71,7 @@ class App:
         self.shake_history: deque = deque(maxlen=600)
         self.camera = OrbitCamera()
         self.engine = Engine(model, state)
+        self.clock = Clock(self.engine)
         self.compare_engines: list[Engine] = []
         self._setup_model(model)
         if getattr(args, "select", None):
@@ -89,8 +93,7 @@ class App:
         from .render.renderer import ModelRenderer
 
         self.renderer = ModelRenderer(self.ctx, model)
-        clip = self.engine.clip(self.engine.state.clip)
-        self.bounds = animated_bounds(model, clip)
+        self.bounds = animated_bounds(model, self.engine.current_clip())
         self.frame_camera()
         self.view.selected_joint = None
         self.window.set_title(f"viewer - {model.path.name}")
@@ -108,8 +111,8 @@ class App:
             print(self.view.error, flush=True)
             return
         old = self.renderer
-        state = dataclasses.replace(self.engine.state, clip=None, then_clip=None, crossfade_clip=None,
-                                    blend_clip=None, layers=[], time=0.0)
+        # the settings carry over; what names the old model's clips and joints does not
+        state = dataclasses.replace(self.engine.state, actions=play(None), time=0.0)
         state.spring = dataclasses.replace(state.spring, chain=None, enabled=False)
         state.shake = dataclasses.replace(state.shake, bone=None) if state.shake.type == "custom" \
             else state.shake
@@ -119,6 +122,8 @@ class App:
             self.engine.validate()
         except EngineError:
             self.engine = Engine(model)
+        self.clock = Clock(self.engine)
+        self.compare_engines = []
         self._setup_model(model)
         old.release()
         self.view.error = None
@@ -135,22 +140,26 @@ class App:
         self.camera.yaw, self.camera.pitch = 25.0, 12.0
         self.frame_camera()
 
-    def restart_springs(self):
-        self.engine._spring = None
+    def seek(self, t: float):
+        """Jump the playback time; every view's springs restart."""
+        self.clock.seek(t)
         for e in self.compare_engines:
-            e._spring = None
+            e.restart_springs()
 
     def step_key(self, direction: int):
-        from .playback.controller import Playback
+        self.clock.step_key(direction)
+        for e in self.compare_engines:
+            e.restart_springs()
 
-        st = self.engine.state
-        clip = self.engine.clip(st.clip)
-        if clip is None:
-            return
-        pb = Playback(start=clip.start, end=clip.duration, time=st.time, mode=st.mode)
-        st.time = pb.step_key(clip.key_times, direction)
-        st.playing = False
-        self.restart_springs()
+    def host(self):
+        """What the panel and the input handling see of the app (ui.host.Host)."""
+        from .ui.host import Host
+
+        engine = self.engine
+        return Host(model=self.model, view=self.view, state=engine.state,
+                    current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
+                    step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
+                    stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale)
 
     # -- the loop ------------------------------------------------------------------
 
@@ -202,10 +211,11 @@ class App:
         t2 = time.perf_counter()
         self.ui.new_frame()
         actions = Actions()
-        handle_input(self, actions)
-        draw_menu(self, actions, self.mem)
-        draw_panel(self, actions, self.mem)
-        self._overlays(poses)
+        host = self.host()
+        handle_input(host, actions)
+        draw_menu(host, actions)
+        draw_panel(host, actions, self.mem)
+        self._overlays()
         self.ui.render()
         t3 = time.perf_counter()
         self._handle(actions)
@@ -227,21 +237,15 @@ class App:
 
     def _advance(self, steps: int):
         """Step the clock `steps` times; returns the pose(s) to draw (three in compare mode)."""
-        dt = self.view.fixed_dt
         engines = [self.engine]
         if self.view.compare:
             self._sync_compare_engines()
             engines = self.compare_engines
-        poses = []
-        for e in engines:
-            pose = None
-            for _ in range(max(steps, 0)):
-                pose = e.advance(dt)
-            if pose is None:
-                pose = e.advance(0.0)
-            poses.append(pose)
-        if self.view.compare:
-            self.engine.state.time = self.compare_engines[2].state.time
+        poses = None
+        for _ in range(max(steps, 0)):
+            poses = self.clock.tick_all(self.view.fixed_dt, engines, draw_only=True)
+        if poses is None:
+            poses = self.clock.tick_all(0.0, engines, draw_only=True)
         return poses
 
     def _sync_compare_engines(self):
@@ -250,8 +254,7 @@ class App:
         baked = dataclasses.replace(st, shake_enabled=False, triggers=[],
                                     noise=dataclasses.replace(st.noise, enabled=False),
                                     spring=dataclasses.replace(st.spring, enabled=False))
-        procedural = dataclasses.replace(st, clip="none", then_clip=None, crossfade_clip=None,
-                                         blend_clip=None, layers=[])
+        procedural = dataclasses.replace(st, actions=[])
         if len(self.compare_engines) != 3 or self.compare_engines[2] is not self.engine:
             self.compare_engines = [Engine(self.model, baked), Engine(self.model, procedural), self.engine]
         else:
@@ -259,8 +262,6 @@ class App:
                 spring, chain_key = e._spring, e._spring_key
                 e.state = s
                 e._spring, e._spring_key = spring, chain_key
-        for e in self.compare_engines[:2]:
-            e.state.time = st.time
 
     def _record_shake(self):
         from .anim.procedural import shake_factor
@@ -324,7 +325,7 @@ class App:
         pal = [np.broadcast_to(np.eye(4, dtype=np.float32), p.shape).copy() for p in pose.palettes]
         return Pose(local=pose.local, world=world, palettes=pal)
 
-    def _overlays(self, poses):
+    def _overlays(self):
         from .ui import overlay
         from .ui.controls import clicked
 
@@ -356,8 +357,6 @@ class App:
             self.frame_camera()
         if actions.reset_camera:
             self.reset_camera()
-        if actions.scrubbed:
-            self.restart_springs()
         if actions.open_path:
             self.open(actions.open_path)
         if actions.open_dialog and self.dialog is None:

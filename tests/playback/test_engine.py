@@ -9,8 +9,15 @@ from viewer.anim.skeleton import Skeleton
 from viewer.anim.transform import compose
 from viewer.io import load
 from viewer.model import Model
+from viewer.playback import schedule
+from viewer.playback.controller import Clock
 from viewer.playback.engine import Engine, EngineError, envelope
 from viewer.playback.state import AnimState, ShakeParams, Trigger, load_shake, save_shake, shake_from_preset
+
+
+def clip_state(clip, **kw) -> AnimState:
+    """An AnimState playing ``clip`` ("none": the rest pose)."""
+    return AnimState(actions=schedule.play(clip), **kw)
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +63,7 @@ def test_shake_matches_the_formula_on_a_3_level_chain(attenuation, modifiers, t)
     model = chain_model()
     params = ShakeParams(speed=40, amplitude=0.3, attenuation=attenuation, trans=(0.2, 1.0, -0.5),
                          rot=(0.05, 0.1, -0.2), fade=0.25, bone="base")
-    engine = Engine(model, AnimState(clip="none", shake_enabled=True, shake=params))
+    engine = Engine(model, clip_state("none", shake_enabled=True, shake=params))
     got = engine.local_matrices(t)[0]
     unit = 0.01 * 2.0  # 1% of the 2 m bind-pose height
     factor = np.cos(t * 40) * 0.3
@@ -71,18 +78,18 @@ def test_shake_matches_the_formula_on_a_3_level_chain(attenuation, modifiers, t)
 
 
 def test_fade_one_gives_the_unshaken_pose_exactly(skater):
-    plain = Engine(skater, AnimState(clip="walk")).local_matrices(0.37)
+    plain = Engine(skater, clip_state("walk")).local_matrices(0.37)
     shaken = shake_from_preset("arm-shake")
     shaken.fade = 1.0
-    faded = Engine(skater, AnimState(clip="walk", shake_enabled=True, shake=shaken)).local_matrices(0.37)
+    faded = Engine(skater, clip_state("walk", shake_enabled=True, shake=shaken)).local_matrices(0.37)
     np.testing.assert_array_equal(plain, faded)
     shaken.fade = 0.0
-    live = Engine(skater, AnimState(clip="walk", shake_enabled=True, shake=shaken)).local_matrices(0.37)
+    live = Engine(skater, clip_state("walk", shake_enabled=True, shake=shaken)).local_matrices(0.37)
     assert np.abs(live - plain).max() > 1e-4
 
 
 def test_transition_timing_is_exact(skater):
-    e = Engine(skater, AnimState(clip="walk", then_clip="wave", transition=0.4))
+    e = Engine(skater, AnimState(actions=schedule.then(skater, "walk", "wave", 0.4)))
     len_a, len_b = skater.clip("walk").duration, skater.clip("wave").duration
     start_b = len_a - 0.4
     layers = e.base_layers(0.5)
@@ -102,8 +109,7 @@ def test_transition_timing_is_exact(skater):
 
 @pytest.mark.parametrize("warp", [False, True])
 def test_crossfade_weights_sum_to_one(skater, warp):
-    e = Engine(skater, AnimState(clip="walk", crossfade_clip="ride", crossfade_at=0.3, crossfade_duration=0.6,
-                                 crossfade_warp=warp))
+    e = Engine(skater, AnimState(actions=schedule.crossfade(skater, schedule.play("walk"), "ride", 0.3, 0.6, warp)))
     for t in np.linspace(0, 2, 41):
         layers = e.base_layers(float(t))
         assert sum(x.weight for x in layers) == pytest.approx(1.0)
@@ -115,17 +121,15 @@ def test_crossfade_weights_sum_to_one(skater, warp):
 
 
 def test_blend_option_mixes_at_the_same_time(skater):
-    e = Engine(skater, AnimState(clip="walk", blend_clip="idle", blend_weight=0.3, time=0.5))
+    e = Engine(skater, AnimState(actions=schedule.blend(schedule.play("walk"), "idle", 0.3), time=0.5))
     layers = e.base_layers(0.5)
     assert [(x.clip.name, round(x.weight, 6), x.time) for x in layers] == [("walk", 0.7, 0.5),
                                                                           ("idle", 0.3, 0.5)]
 
 
 def test_masked_layer_moves_only_its_subtree(skater):
-    base = Engine(skater, AnimState(clip="idle")).local_pose(1.0)
-    from viewer.playback.state import Layer
-
-    state = AnimState(clip="idle", layers=[Layer("wave", subtree="clavicle_r")])
+    base = Engine(skater, clip_state("idle")).local_pose(1.0)
+    state = AnimState(actions=schedule.play("idle") + [schedule.override_layer("wave", "clavicle_r")])
     layered = Engine(skater, state).local_pose(1.0)
     sk = skater.skeleton
     inside = sk.subtree_mask(sk.index("clavicle_r"))
@@ -137,20 +141,20 @@ def test_triggers_envelope_and_overlap(skater):
     assert envelope(-0.1, 1.0) == 0.0 and envelope(1.1, 1.0) == 0.0
     assert envelope(0.5, 1.0) == pytest.approx(1.0)
     assert 0.0 < envelope(0.05, 1.0) < 1.0
-    plain = Engine(skater, AnimState(clip="ride")).local_matrices(1.0)
-    one = Engine(skater, AnimState(clip="ride", triggers=[Trigger("arm-shake", 0.8)])).local_matrices(1.0)
-    two = Engine(skater, AnimState(clip="ride", triggers=[Trigger("arm-shake", 0.8),
+    plain = Engine(skater, clip_state("ride")).local_matrices(1.0)
+    one = Engine(skater, clip_state("ride", triggers=[Trigger("arm-shake", 0.8)])).local_matrices(1.0)
+    two = Engine(skater, clip_state("ride", triggers=[Trigger("arm-shake", 0.8),
                                                            Trigger("hit-react", 0.9)])).local_matrices(1.0)
-    before = Engine(skater, AnimState(clip="ride", triggers=[Trigger("arm-shake", 1.5)])).local_matrices(1.0)
+    before = Engine(skater, clip_state("ride", triggers=[Trigger("arm-shake", 1.5)])).local_matrices(1.0)
     np.testing.assert_array_equal(before, plain)
     assert np.abs(one - plain).max() > 1e-4 and np.abs(two - one).max() > 1e-4
 
 
 def test_spring_settles_onto_the_animation(skater):
-    st = AnimState(clip="jump", mode="once")
+    st = clip_state("jump", mode="once")
     st.spring.enabled, st.spring.chain = True, "ponytail_01"
     sprung = Engine(skater, st)
-    plain = Engine(skater, AnimState(clip="jump", mode="once"))
+    plain = Engine(skater, clip_state("jump", mode="once"))
     tip = skater.skeleton.index("ponytail_04")
     mid = sprung.pose_at(0.75).world[0, tip, :3, 3]
     assert np.linalg.norm(mid - plain.pose_at(0.75).world[0, tip, :3, 3]) > 0.01  # it lags in the air
@@ -164,13 +168,14 @@ def test_spring_is_frame_rate_independent(skater):
     tip = skater.skeleton.index("ponytail_04")
 
     def run(fps):
-        st = AnimState(clip="jump", mode="once")
+        st = clip_state("jump", mode="once")
         st.spring.enabled, st.spring.chain = True, "ponytail_01"
         e = Engine(skater, st)
         e.pose_at(0.0)
+        clock = Clock(e)
         out = {}
         for k in range(1, int(1.2 * fps) + 1):
-            p = e.advance(1.0 / fps)
+            p = clock.tick(1.0 / fps)
             out[round(k / fps, 6)] = p.world[0, tip, :3, 3]
         return out
 
@@ -209,4 +214,7 @@ def test_presets_round_trip_as_json(tmp_path):
 
 def test_unknown_names_are_engine_errors(skater):
     with pytest.raises(EngineError, match="no clip named 'moonwalk'"):
-        Engine(skater, AnimState(clip="walk", crossfade_clip="moonwalk")).validate()
+        Engine(skater, AnimState(actions=schedule.crossfade(skater, schedule.play("walk"), "moonwalk", 0, 0.5)))
+    state = AnimState(actions=schedule.play("walk") + [schedule.additive_layer("moonwalk")])
+    with pytest.raises(EngineError, match="no clip named 'moonwalk'"):
+        Engine(skater, state).validate()

@@ -11,9 +11,12 @@ from imgui_bundle import imgui, implot
 from tests.conftest import shared_model
 from viewer import resources
 from viewer.io import load
+from viewer.playback.controller import Clock
 from viewer.playback.engine import Engine
+from viewer.playback.schedule import play
 from viewer.playback.state import AnimState, shake_from_preset
 from viewer.ui import panel, plots
+from viewer.ui.host import Host
 from viewer.view_state import ViewState
 
 
@@ -33,31 +36,32 @@ def gui(monkeypatch):
 
 
 def fake_app(model, state):
+    """The panel's whole view of the application: a Host around an engine (no window, no App)."""
     engine = Engine(model, state)
-    app = SimpleNamespace(model=model, engine=engine, view=ViewState(), ui_scale=1.0,
-                          stats=SimpleNamespace(fps=60.0, frame_ms=1.0, pose_ms=0.1, draw_ms=0.5, ui_ms=0.2),
-                          shake_history=deque([(0.1 * k, 0.01 * k) for k in range(50)]), curves=plots.CurveCache())
-    app.step_key = lambda d: None
-    app.restart_springs = lambda: None
-    return app
+    host = Host.around(engine, ViewState(), stats=SimpleNamespace(fps=60.0, frame_ms=1.0, pose_ms=0.1, draw_ms=0.5,
+                                                                  ui_ms=0.2),
+                       shake_history=deque([(0.1 * k, 0.01 * k) for k in range(50)]), curves=plots.CurveCache())
+    host.engine = engine  # for the test's own clock only
+    return host
 
 
 def frames(app, n=3):
     actions = None
+    clock = Clock(app.engine)
     for _ in range(n):
         imgui.new_frame()
         actions = panel.Actions()
-        panel.draw_menu(app, actions, panel.PanelMemory())
+        panel.draw_menu(app, actions)
         panel.draw_panel(app, actions, panel.PanelMemory())
         imgui.render()
-        app.engine.advance(1 / 60)
+        clock.tick(1 / 60)
     return actions
 
 
 @pytest.mark.parametrize("select", [None, "chest"])
 def test_every_section_on_the_bundled_character(gui, select):
     model = load(resources.bundled_character())
-    state = AnimState(clip="walk", shake_enabled=True, shake=shake_from_preset("arm-shake"))
+    state = AnimState(actions=play("walk"), shake_enabled=True, shake=shake_from_preset("arm-shake"))
     state.spring.enabled = True
     state.noise.enabled = True
     app = fake_app(model, state)
@@ -84,3 +88,26 @@ def test_every_section_on_models_without_skins_or_clips(gui, tmp_path):
         app = fake_app(model, AnimState())
         app.view.selected_joint = 0
         frames(app, 2)
+
+
+def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
+    model = load(resources.bundled_character())
+    app = fake_app(model, AnimState(actions=play("walk")))
+    shown = []
+    combo = panel._combo
+
+    def spy(label, current, items):
+        if label == "clip":
+            shown.append(items[current])
+        return combo(label, current, items)
+
+    monkeypatch.setattr(panel, "_combo", spy)
+    mem = panel.PanelMemory(target_clip=2, fade_duration=0.25)  # ride
+    monkeypatch.setattr(panel, "_button", lambda label: label == "Cross-fade now")
+    imgui.new_frame()
+    panel.draw_panel(app, panel.Actions(), mem)  # "Cross-fade now" pressed at t = 0
+    imgui.render()
+    monkeypatch.setattr(panel, "_button", lambda label: False)
+    frames(app, 30)  # half a second: the fade is over
+    assert shown[0] == "walk" and shown[-1] == "ride"
+    assert [x.clip.name for x in app.engine.base_layers(app.state.time)] == ["ride"]

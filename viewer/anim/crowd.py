@@ -15,12 +15,11 @@ import numpy as np
 
 from .blending import mix
 from .clip import Clip
-from .hierarchy import local_matrices, local_to_world
 from .mesh import Skin
+from .pose import pose_from_local
 from .procedural import apply_offsets
 from .sampling import sample
 from .skeleton import Skeleton
-from .skinning import palette
 
 PATH_ID = {"translation": 0, "rotation": 1, "scale": 2}
 PATH_OFFSET = (0, 3, 7)  # where translation, rotation and scale sit in a joint's 10 rest values
@@ -141,12 +140,10 @@ class CrowdPipeline:
         return self.reference(time_a, time_b, weight_b, shake)
 
     def reference(self, time_a, time_b, weight_b, shake) -> np.ndarray:
-        """The pure-numpy path: the single-character functions with a leading N axis."""
+        """The pure-numpy path: the single-character pipeline (anim.pose) with a leading N axis."""
         sk = self.skeleton
         w = np.asarray(weight_b, np.float64)[:, None]
-        pose = mix([sample(self.clip_a, sk, time_a), sample(self.clip_b, sk, time_b)], [1.0 - w, w], sk)
-        local = local_matrices(sk, pose.translation, pose.rotation, pose.scale)
+        local = mix([sample(self.clip_a, sk, time_a), sample(self.clip_b, sk, time_b)], [1.0 - w, w], sk)
         f = np.asarray(shake, np.float64)[:, None] * self.modifiers[None, :]
-        apply_offsets(local, f, self.trans, self.rot, self.unit)
-        world = local_to_world(sk, local)
-        return palette(world, self.skin.joints, self.skin.inverse_bind)
+        return pose_from_local(sk, [self.skin], local,
+                               on_local=lambda m: apply_offsets(m, f, self.trans, self.rot, self.unit)).palettes[0]

@@ -56,79 +56,14 @@ def _split_weight(text: str) -> tuple[str, float | None]:
     return text, None
 
 
-def state_from_args(args, default_mode: str = "once"):
-    """An AnimState from parsed options (names are checked against the model by the Engine)."""
-    from ..playback.state import (
-        AnimState,
-        Layer,
-        Trigger,
-        load_shake,
-        preset_names,
-        set_shake_param,
-        shake_from_preset,
-    )
+def state_from_args(args, model, default_mode: str = "once"):
+    """An AnimState from parsed options; every clip and joint name is checked by ``engine_for``."""
+    from ..playback.state import AnimState
 
-    st = AnimState(clip=args.clip, time=args.time, interp=args.interp,
-                   speed=args.speed, mode=args.loop or default_mode)
-    if args.blend:
-        name, w = _split_weight(args.blend)
-        if w is None:
-            raise UsageError(f"--blend {args.blend!r}: expected CLIP_B:WEIGHT")
-        st.blend_clip, st.blend_weight = name, w
-    if args.then:
-        st.then_clip, st.transition = args.then, args.transition
-        if args.transition < 0:
-            raise UsageError("--transition must be >= 0")
-    if args.crossfade:
-        st.crossfade_clip, st.crossfade_at, st.crossfade_duration = args.crossfade, args.at, args.duration
-        st.crossfade_warp = args.warp
-        if args.duration < 0:
-            raise UsageError("--duration must be >= 0")
-    for spec in args.layer:
-        rest, w = _split_weight(spec)
-        clip, sep, subtree = rest.partition(":")
-        if not sep or not subtree:
-            raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
-        st.layers.append(Layer(clip=clip, subtree=subtree, weight=1.0 if w is None else w))
-    for spec in args.additive:
-        clip, w = _split_weight(spec)
-        st.layers.append(Layer(clip=clip, weight=1.0 if w is None else w, additive=True))
-    if args.shake or args.shake_set:
-        st.shake_enabled = True
-        if args.shake:
-            try:
-                if args.shake in preset_names():
-                    st.shake = shake_from_preset(args.shake)
-                elif args.shake.endswith(".json") or Path(args.shake).exists():
-                    st.shake = load_shake(args.shake)
-                else:
-                    raise UsageError(f"--shake {args.shake!r}: not a preset ({', '.join(preset_names())}) "
-                                     "or a JSON file")
-            except ValueError as e:
-                raise UsageError(f"--shake: {e}") from None
-        for kv in args.shake_set:
-            key, sep, value = kv.partition("=")
-            if not sep:
-                raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
-            try:
-                set_shake_param(st.shake, key.strip(), value.strip(), "--shake-set")
-            except ValueError as e:
-                raise UsageError(str(e)) from None
-    for spec in args.trigger:
-        preset, sep, rest = spec.partition("@")
-        parts = rest.split(":") if sep else []
-        try:
-            vals = [float(v) for v in parts]
-        except ValueError:
-            vals = []
-        if not sep or not 1 <= len(vals) <= 3 or preset not in preset_names():
-            raise UsageError(f"--trigger {spec!r}: expected PRESET@T0[:STRENGTH[:DURATION]] with PRESET "
-                             f"one of {', '.join(preset_names())}")
-        st.triggers.append(Trigger(preset, *vals))
-    if args.bumps is not None:
-        from ..playback.events import rough_terrain_triggers
-
-        st.triggers += rough_terrain_triggers(seed=args.bumps, duration=max(args.time, 10.0) + 10.0)
+    st = AnimState(time=args.time, interp=args.interp, speed=args.speed, mode=args.loop or default_mode)
+    st.actions = _actions(args, model)
+    _shake_options(args, st)
+    _trigger_options(args, st)
     if args.noise is not None:
         st.noise.enabled = True
         st.noise.amplitude = args.noise
@@ -144,13 +79,92 @@ def state_from_args(args, default_mode: str = "once"):
     return st
 
 
+def _actions(args, model) -> list:
+    """The mixer schedule for --clip, --then, --crossfade, --blend, --layer and --additive."""
+    from ..playback import schedule
+
+    if args.then and args.transition < 0:
+        raise UsageError("--transition must be >= 0")
+    if args.crossfade and args.duration < 0:
+        raise UsageError("--duration must be >= 0")
+    blend_clip = None
+    if args.blend:
+        blend_clip, w = _split_weight(args.blend)
+        if w is None:
+            raise UsageError(f"--blend {args.blend!r}: expected CLIP_B:WEIGHT")
+    actions = schedule.play(args.clip)
+    if args.then:
+        actions = schedule.then(model, args.clip, args.then, args.transition)
+    if args.crossfade:
+        actions = schedule.crossfade(model, actions, args.crossfade, args.at, args.duration, args.warp)
+    if blend_clip is not None:
+        actions = schedule.blend(actions, blend_clip, w)
+    for spec in args.layer:
+        rest, w = _split_weight(spec)
+        clip, sep, subtree = rest.partition(":")
+        if not sep or not subtree:
+            raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
+        actions.append(schedule.override_layer(clip, subtree, 1.0 if w is None else w))
+    for spec in args.additive:
+        clip, w = _split_weight(spec)
+        actions.append(schedule.additive_layer(clip, 1.0 if w is None else w))
+    return actions
+
+
+def _shake_options(args, st):
+    from ..playback.state import load_shake, preset_names, set_shake_param, shake_from_preset
+
+    if not (args.shake or args.shake_set):
+        return
+    st.shake_enabled = True
+    if args.shake:
+        try:
+            if args.shake in preset_names():
+                st.shake = shake_from_preset(args.shake)
+            elif args.shake.endswith(".json") or Path(args.shake).exists():
+                st.shake = load_shake(args.shake)
+            else:
+                raise UsageError(f"--shake {args.shake!r}: not a preset ({', '.join(preset_names())}) "
+                                 "or a JSON file")
+        except ValueError as e:
+            raise UsageError(f"--shake: {e}") from None
+    for kv in args.shake_set:
+        key, sep, value = kv.partition("=")
+        if not sep:
+            raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
+        try:
+            set_shake_param(st.shake, key.strip(), value.strip(), "--shake-set")
+        except ValueError as e:
+            raise UsageError(str(e)) from None
+
+
+def _trigger_options(args, st):
+    from ..playback.state import Trigger, preset_names
+
+    for spec in args.trigger:
+        preset, sep, rest = spec.partition("@")
+        parts = rest.split(":") if sep else []
+        try:
+            vals = [float(v) for v in parts]
+        except ValueError:
+            vals = []
+        if not sep or not 1 <= len(vals) <= 3 or preset not in preset_names():
+            raise UsageError(f"--trigger {spec!r}: expected PRESET@T0[:STRENGTH[:DURATION]] with PRESET "
+                             f"one of {', '.join(preset_names())}")
+        st.triggers.append(Trigger(preset, *vals))
+    if args.bumps is not None:
+        from ..playback.events import rough_terrain_triggers
+
+        st.triggers += rough_terrain_triggers(seed=args.bumps, duration=max(args.time, 10.0) + 10.0)
+
+
 def engine_for(model, args, default_mode: str = "once"):
     """An Engine for the options, with every clip and joint name checked now (one-line errors)."""
     from ..errors import ModelError
     from ..playback.engine import Engine, EngineError
 
-    engine = Engine(model, state_from_args(args, default_mode))
     try:
+        engine = Engine(model, state_from_args(args, model, default_mode))
         engine.validate()
     except EngineError as e:
         raise ModelError(model.path, str(e)) from None

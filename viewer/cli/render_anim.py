@@ -19,6 +19,7 @@ def run(args) -> int:
     import numpy as np
     from PIL import Image
 
+    from ..playback.controller import Clock
     from .anim_options import engine_for
 
     if args.frames < 1 or args.fps <= 0:
@@ -31,13 +32,13 @@ def run(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
     view = open_view(model, size, args)
     dt = 1.0 / args.fps
-    # the first frame settles springs from 0 like `pose`; then real-time steps of 1/fps
-    pose = engine.pose_at(args.time)
-    engine.state.time = args.time
+    # the first frame settles springs from 0 like `pose`; then the clock's real-time steps of 1/fps
+    clock = Clock(engine)
+    pose = engine.evaluate(engine.state.time)
     images = []
     for k in range(args.frames):
         if k:
-            pose = engine.advance(dt)
+            pose = clock.tick(dt)
         rgb = view.render(pose, camera, options, ground=ground)
         if gif:
             images.append(Image.fromarray(np.ascontiguousarray(rgb)))

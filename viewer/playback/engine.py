@@ -1,27 +1,26 @@
-"""The animation engine: an AnimState and a model in, poses out.
+"""The animation engine: an AnimState and a model in, the pose at a playback time out.
 
-Per evaluation, in DESIGN.md's order:
-  base layers (clip / blend / transition / cross-fade weights, closed form in time)
-  -> sampling.sample -> blending.mix -> masked and additive layers
-  -> transform.compose -> procedural (shake, triggered shakes, noise) on local matrices
-  -> hierarchy.local_to_world -> springs on chains -> skinning.palette
+Per evaluation, in ARCHITECTURE.md's order:
+  the mixer (AnimState.actions resolved: base actions mixed, override / add layers on top)
+  -> anim.pose.pose_from_local: local matrices -> procedural (shake, triggered shakes, noise)
+  -> world -> springs on chains -> palettes
 
-Everything is a function of (model, state, time) except springs, which carry
-velocity; ``pose_at`` therefore simulates them from 0 with a fixed step, so a
-pose at time T is deterministic, while ``advance`` steps them in real time.
+``evaluate`` is the one entry: every caller (window, CLI, API, tests) goes through it.
+It never moves the playback time (controller.Clock does). Everything is a function
+of (model, state, t) except springs, which carry velocity: ``spring_dt=None``
+simulates them from 0 with a fixed step (deterministic), a number steps them by
+that much (real time). Where only drawing needs the pose, the compiled kernel
+evaluates it when the state uses nothing the kernel lacks (kernel_path.py decides).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from ..anim.blending import add, mix, override
 from ..anim.clip import Clip
-from ..anim.hierarchy import local_matrices, local_to_world
 from ..anim.masks import joint_mask, resolve_joint
-from ..anim.pose import Pose
+from ..anim.mixer import Mixer, Weighted
+from ..anim.pose import Pose, pose_from_local
 from ..anim.procedural import (
     NoiseShake,
     apply_offsets,
@@ -30,24 +29,15 @@ from ..anim.procedural import (
     shake_factor,
     shake_modifiers,
 )
-from ..anim.sampling import LocalPose, sample
-from ..anim.skinning import palette
+from ..anim.sampling import LocalPose
 from ..anim.springs import SpringChain, SpringParams, chain_from
-from .controller import wrap_time
-from .state import PRESETS, AnimState, ShakeParams, preset_bone_candidates, shake_from_preset
+from .kernel_path import KernelPath
+from .schedule import clip_of, resolve
+from .state import PRESETS, AnimState, EngineError, ShakeParams, preset_bone_candidates, shake_from_preset
 
-SPRING_FRAME = 1.0 / 60.0  # the frame step `pose_at` simulates springs with
+__all__ = ["Engine", "EngineError", "envelope", "SPRING_FRAME"]
 
-
-class EngineError(ValueError):
-    """A state that does not fit the model (unknown clip or joint); one line."""
-
-
-@dataclass
-class BaseLayer:
-    clip: Clip
-    time: float
-    weight: float
+SPRING_FRAME = 1.0 / 60.0  # the frame step deterministic evaluation simulates springs with
 
 
 def envelope(u: float, duration: float) -> float:
@@ -79,16 +69,13 @@ class Engine:
         self.warnings: list[str] = []
         self._spring: SpringChain | None = None
         self._spring_key = None
+        self.kernel = KernelPath(model)
+        self.path = "numpy"  # which path the last evaluation took, and why (the panel shows it)
 
     # -- lookups --------------------------------------------------------------------
 
-    def clip(self, key) -> Clip | None:
-        if key is None:
-            return self.model.clips[0] if self.model.clips else None
-        try:
-            return self.model.clip(key)
-        except KeyError as e:
-            raise EngineError(e.args[0]) from None
+    def clip(self, key: str | None) -> Clip | None:
+        return clip_of(self.model, key)
 
     def joint(self, name: str) -> int:
         try:
@@ -96,7 +83,7 @@ class Engine:
         except KeyError as e:
             raise EngineError(e.args[0]) from None
 
-    def modifiers(self, bone: str | None, attenuation: float, candidates: list[str] | None = None):
+    def modifiers(self, bone: str | None, attenuation: float, candidates: list[str] | None = None) -> np.ndarray:
         key = (bone, attenuation, tuple(candidates or ()))
         if key not in self._modifiers:
             root = None
@@ -115,9 +102,9 @@ class Engine:
             self._modifiers[key] = shake_modifiers(self.model.skeleton, root, attenuation)
         return self._modifiers[key]
 
-    def mask(self, spec: str | None) -> np.ndarray:
+    def mask(self, spec: str | None) -> np.ndarray | None:
         if spec is None:
-            return np.ones(self.model.skeleton.joint_count)
+            return None
         if spec not in self._masks:
             try:
                 self._masks[spec] = joint_mask(self.model.skeleton, spec)
@@ -128,10 +115,7 @@ class Engine:
     def validate(self):
         """Resolve every clip, joint and mask the state names; EngineError on the first miss."""
         st = self.state
-        self.base_layers(st.time)
-        for layer in st.layers:
-            self.clip(layer.clip)
-            self.mask(layer.subtree)
+        self.mixer()
         if st.shake_enabled:
             self.shake_modifiers(st.shake)
         for trig in st.triggers:
@@ -140,108 +124,63 @@ class Engine:
             self.modifiers(st.noise.bone, st.noise.attenuation)
         self._spring_chain()
 
-    # -- base layers ----------------------------------------------------------------
+    # -- the mixer ------------------------------------------------------------------
 
-    def base_layers(self, t: float) -> list[BaseLayer]:
-        """Clips with their own times and weights at playback time t (weights sum to 1)."""
-        st = self.state
-        a = self.clip(st.clip)
-        if a is None:
-            return []
-        if st.then_clip is not None:
-            return self._transition(a, self.clip(st.then_clip), t)
-        layers = [BaseLayer(a, wrap_time(t, a.start, a.duration, st.mode), 1.0)]
-        if st.crossfade_clip is not None:
-            layers = self._crossfade(a, self.clip(st.crossfade_clip), t, layers[0].time)
-        if st.blend_clip is not None and st.blend_weight > 0:
-            b = self.clip(st.blend_clip)
-            w = float(np.clip(st.blend_weight, 0.0, 1.0))
-            layers = [BaseLayer(x.clip, x.time, x.weight * (1 - w)) for x in layers]
-            layers.append(BaseLayer(b, wrap_time(t, b.start, b.duration, st.mode), w))
-        return layers
+    def mixer(self) -> Mixer:
+        """The state's actions with their clips and masks resolved."""
+        resolved = (resolve(self.model, a, self.state.mode, self.mask(a.mask)) for a in self.state.actions)
+        return Mixer([m for m in resolved if m is not None])
 
-    def _transition(self, a: Clip, b: Clip, t: float) -> list[BaseLayer]:
-        """A then B: the last D seconds of A blend into the first D of B (B from its time 0)."""
-        len_a, len_b = a.duration - a.start, b.duration - b.start
-        d = float(np.clip(self.state.transition, 0.0, min(len_a, len_b)))
-        b_starts = len_a - d  # on the combined timeline, which lasts len_a + len_b - d
-        if t < b_starts:
-            return [BaseLayer(a, a.start + max(t, 0.0), 1.0)]
-        tb = b.start + (t - b_starts)
-        if t < len_a and d > 0:
-            w = (t - b_starts) / d
-            return [BaseLayer(a, a.start + t, 1.0 - w), BaseLayer(b, tb, w)]
-        return [BaseLayer(b, wrap_time(tb, b.start, b.duration, self.state.mode), 1.0)]
+    def base_layers(self, t: float) -> list[Weighted]:
+        """The base clips with their own times and weights at playback time t."""
+        return self.mixer().base(t)
 
-    def _crossfade(self, a: Clip, b: Clip, t: float, ta: float) -> list[BaseLayer]:
-        st = self.state
-        t0, d = st.crossfade_at, max(st.crossfade_duration, 0.0)
-        if t < t0:
-            return [BaseLayer(a, ta, 1.0)]
-        w = 1.0 if d == 0 else float(np.clip((t - t0) / d, 0.0, 1.0))
-        len_a, len_b = a.duration - a.start, b.duration - b.start
-        if st.crossfade_warp and len_a > 0 and len_b > 0:
-            # phase sync: B runs at A's phase during the fade, then on at its own rate
-            def phase(time):
-                return (wrap_time(time, a.start, a.duration, "loop") - a.start) / len_a
+    def current_clip(self, t: float | None = None) -> Clip | None:
+        """What is playing at t (default: now): the base clip that weighs most."""
+        action = self.mixer().current(self.state.time if t is None else t)
+        return action.clip if action is not None else None
 
-            if t <= t0 + d:
-                tb = b.start + phase(t) * len_b
-            else:
-                tb = b.start + phase(t0 + d) * len_b + (t - t0 - d)
-        else:
-            tb = b.start + (t - t0)
-        tb = wrap_time(tb, b.start, b.duration, st.mode)
-        layers = [BaseLayer(b, tb, w)]
-        if w < 1.0:
-            layers.insert(0, BaseLayer(a, ta, 1.0 - w))
-        return layers
+    def span(self) -> tuple[float, float]:
+        """The playback times over which the schedule plays through once (for the clock)."""
+        return self.mixer().span()
 
     # -- evaluation -----------------------------------------------------------------
 
     def local_pose(self, t: float) -> LocalPose:
-        st, skel = self.state, self.model.skeleton
-        layers = self.base_layers(t)
-        if layers:
-            poses = [sample(x.clip, skel, [x.time], st.interp) for x in layers]
-            pose = mix(poses, [x.weight for x in layers], skel)
-        else:
-            pose = sample(None, skel, [0.0])
-        for layer in st.layers:
-            clip = self.clip(layer.clip)
-            lt = wrap_time(t, clip.start, clip.duration, "loop")
-            lp = sample(clip, skel, [lt], st.interp)
-            weight = self.mask(layer.subtree) * layer.weight
-            if layer.additive:
-                ref = sample(clip, skel, [clip.start], st.interp)
-                pose = add(pose, lp, ref, weight)
-            else:
-                pose = override(pose, lp, weight)
-        return pose
+        return self.mixer().local_pose(self.model.skeleton, t, self.state.interp)
 
     def local_matrices(self, t: float, pose: LocalPose | None = None) -> np.ndarray:
         """(1, J, 4, 4) local matrices with the shake, triggered shakes and noise applied."""
-        st, skel = self.state, self.model.skeleton
-        if pose is None:
-            pose = self.local_pose(t)
-        local = local_matrices(skel, pose.translation, pose.rotation, pose.scale)
-        if st.shake_enabled:
-            self._apply_shake(local, st.shake, t, 1.0 - st.shake.fade)
-        for trig in st.triggers:
-            e = envelope(t - trig.start, trig.duration)
-            if e > 0:
-                params = shake_from_preset(trig.preset)
-                params.amplitude *= trig.strength
-                self._apply_shake(local, params, t - trig.start, e)
-        if st.noise.enabled:
-            n = st.noise
-            key = (n.seed, n.frequency)
-            if key not in self._noise:
-                self._noise[key] = NoiseShake(skel.joint_count, seed=n.seed, frequency=n.frequency)
-            mods = self.modifiers(n.bone, n.attenuation)
-            angles = self._noise[key].angles([t]) * (n.amplitude * mods)[None, :, None]
-            local[...] = local @ rotation_offsets(angles)
+        from ..anim.hierarchy import local_matrices
+
+        pose = self.local_pose(t) if pose is None else pose
+        local = local_matrices(self.model.skeleton, pose.translation, pose.rotation, pose.scale)
+        self.procedural(t)(local)
         return local
+
+    def procedural(self, t: float):
+        """The procedural layers at t, as an in-place edit of (1, J, 4, 4) local matrices."""
+        st, skel = self.state, self.model.skeleton
+
+        def apply(local: np.ndarray):
+            if st.shake_enabled:
+                self._apply_shake(local, st.shake, t, 1.0 - st.shake.fade)
+            for trig in st.triggers:
+                e = envelope(t - trig.start, trig.duration)
+                if e > 0:
+                    params = shake_from_preset(trig.preset)
+                    params.amplitude *= trig.strength
+                    self._apply_shake(local, params, t - trig.start, e)
+            if st.noise.enabled:
+                n = st.noise
+                key = (n.seed, n.frequency)
+                if key not in self._noise:
+                    self._noise[key] = NoiseShake(skel.joint_count, seed=n.seed, frequency=n.frequency)
+                mods = self.modifiers(n.bone, n.attenuation)
+                angles = self._noise[key].angles([t]) * (n.amplitude * mods)[None, :, None]
+                local[...] = local @ rotation_offsets(angles)
+
+        return apply
 
     def shake_modifiers(self, params: ShakeParams) -> np.ndarray:
         # A preset's bone is a list of usual names; an edited bone is taken literally.
@@ -253,12 +192,6 @@ class Engine:
         mods = self.shake_modifiers(params)
         f = shake_factor(t, params.speed, params.amplitude) * mods * strength
         apply_offsets(local, f[None], params.trans, params.rot, self.unit)
-
-    def world(self, t: float) -> np.ndarray:
-        return local_to_world(self.model.skeleton, self.local_matrices(t))
-
-    def _palettes(self, world: np.ndarray) -> list[np.ndarray]:
-        return [palette(world, s.joints, s.inverse_bind) for s in self.model.skins]
 
     def _spring_chain(self) -> SpringChain | None:
         sp = self.state.spring
@@ -275,30 +208,51 @@ class Engine:
         self._spring.params = SpringParams(sp.stiffness, sp.damping, sp.gravity)
         return self._spring
 
-    def pose_at(self, t: float) -> Pose:
-        """The pose at playback time t, deterministically (springs simulated from 0)."""
-        pose = self.local_pose(t)
-        world = local_to_world(self.model.skeleton, self.local_matrices(t, pose))
+    def restart_springs(self):
+        """Forget the springs' motion (after a jump in time): they start again at rest."""
+        self._spring = None
+
+    def _springs(self, t: float, spring_dt: float | None):
+        """The spring chain as an in-place edit of world matrices, or None when off."""
         chain = self._spring_chain()
-        if chain is not None:
+        if chain is None:
+            return None
+        if spring_dt is not None:
+            return lambda world: chain.update(world, spring_dt)
+        skel = self.model.skeleton
+
+        def simulate_from_zero(world: np.ndarray):
+            from ..anim.hierarchy import local_to_world
+
             chain.reset()
             steps = int(np.floor(t / SPRING_FRAME + 1e-9))
             for k in range(steps + 1):
                 tk = k * SPRING_FRAME
-                w = local_to_world(self.model.skeleton, self.local_matrices(tk))
-                chain.update(w, SPRING_FRAME if k else 0.0)
+                chain.update(local_to_world(skel, self.local_matrices(tk)), SPRING_FRAME if k else 0.0)
             chain.update(world, t - steps * SPRING_FRAME)  # the last part-frame, bending `world`
-        return Pose(local=pose, world=world, palettes=self._palettes(world))
 
-    def advance(self, dt: float) -> Pose:
-        """Real-time stepping: move the playback clock by dt * speed and step springs by dt."""
-        st = self.state
-        if st.playing:
-            st.time += dt * st.speed
-        pose = self.local_pose(st.time)
-        world = local_to_world(self.model.skeleton, self.local_matrices(st.time, pose))
-        chain = self._spring_chain()
-        if chain is not None:
-            chain.update(world, dt if st.playing else 0.0)
-        return Pose(local=pose, world=world, palettes=self._palettes(world))
+        return simulate_from_zero
 
+    def evaluate(self, t: float, spring_dt: float | None = None, draw_only: bool = False) -> Pose:
+        """The pose at playback time t: the one evaluation path.
+
+        spring_dt: None simulates springs from 0 (deterministic); a number steps them by it.
+        draw_only: only what drawing needs is asked for (the palettes, the world matrices of
+        skin joints; ``local`` may be None and other nodes' world NaN), so the compiled
+        kernel may run; it does when the state uses nothing it lacks.
+        """
+        if draw_only:
+            reason = self.kernel.unsupported(self, t)
+            if reason is None:
+                self.path = "kernel"
+                return self.kernel.evaluate(self, t)
+            self.path = f"numpy ({reason})"
+        else:
+            self.path = "numpy"
+        local = self.local_pose(t)
+        return pose_from_local(self.model.skeleton, self.model.skins, local, on_local=self.procedural(t),
+                               on_world=self._springs(t, spring_dt))
+
+    def pose_at(self, t: float) -> Pose:
+        """The exact pose at playback time t, deterministically (springs simulated from 0)."""
+        return self.evaluate(t)

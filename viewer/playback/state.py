@@ -14,6 +14,10 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 
+class EngineError(ValueError):
+    """A state that does not fit the model (an unknown clip or joint); one line."""
+
+
 @dataclass
 class ShakeParams:
     """The paper's shake: factor = cos(t * speed) * amplitude, per-bone modifiers, fade."""
@@ -58,32 +62,36 @@ class SpringSettings:
 
 
 @dataclass
-class Layer:
-    """A clip on top of the base: masked override, or additive (clip minus its first frame)."""
+class Action:
+    """A clip in the mixer, as plain data (names, not objects): what the panel edits and JSON saves.
 
-    clip: str
+    viewer.anim.mixer defines what each field means; the Engine resolves the names.
+    """
+
+    clip: str | None = None  # name, index as text, or None for the model's first clip
     weight: float = 1.0
-    subtree: str | None = None  # mask spec "Spine" or "Spine:1,LeftArm:0.5"; None: all joints
-    additive: bool = False
+    start: float = 0.0  # the playback time at which the clip's time 0 plays
+    speed: float = 1.0
+    loop: str | None = None  # loop | once | pingpong; None: the state's mode
+    fade_in: tuple[float, float] | None = None  # (start, duration): the weight ramps up from 0
+    fade_out: tuple[float, float] | None = None  # (start, duration): the weight ramps down to 0
+    mask: str | None = None  # subtree spec "Spine" or "Spine:1,LeftArm:0.5"; None: all joints
+    blend: str = "mix"  # mix (the base pose) | override | add
+    sync: Action | None = None  # phase-locked to this action during the fade-in (warp)
+
+
+def _first_clip() -> list[Action]:
+    return [Action()]
 
 
 @dataclass
 class AnimState:
-    clip: str | None = None  # base clip: name, index as text, or None for the first clip
-    time: float = 0.0  # playback time in seconds (on the combined timeline for `then`)
+    time: float = 0.0  # the playback time in seconds; the clock (controller.Clock) moves it
     interp: str = "auto"  # auto | nearest | linear | cubic
     speed: float = 1.0
     mode: str = "loop"  # loop | once | pingpong
     playing: bool = True
-    blend_clip: str | None = None  # a second clip mixed at blend_weight, both at the same time
-    blend_weight: float = 0.0
-    then_clip: str | None = None  # plays after the base clip, blending over `transition` s
-    transition: float = 0.3
-    crossfade_clip: str | None = None  # fades in over crossfade_duration from crossfade_at
-    crossfade_at: float = 0.0
-    crossfade_duration: float = 0.5
-    crossfade_warp: bool = False  # phase-lock the incoming clip to the outgoing one
-    layers: list[Layer] = field(default_factory=list)
+    actions: list[Action] = field(default_factory=_first_clip)  # none: the rest pose
     shake_enabled: bool = False
     shake: ShakeParams = field(default_factory=ShakeParams)
     triggers: list[Trigger] = field(default_factory=list)
@@ -146,7 +154,6 @@ def shake_from_dict(data: dict, source: str = "shake") -> ShakeParams:
 def set_shake_param(params: ShakeParams, key: str, value, source: str = "shake"):
     """Set one parameter from a JSON value or a CLI string (vectors as 'x,y,z')."""
     if key not in SHAKE_KEYS:
-        known = ", ".join(sorted(SHAKE_KEYS))
         known = ", ".join(sorted(SHAKE_KEYS))
         raise ValueError(f"{source}: unknown shake parameter {key!r} (known: {known})")
     try:

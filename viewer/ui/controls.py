@@ -7,10 +7,10 @@ import numpy as np
 from imgui_bundle import imgui
 
 
-def handle_input(app, actions):
+def handle_input(host, actions):
     io = imgui.get_io()
     if not io.want_capture_mouse:
-        cam = app.camera
+        cam = host.camera
         if imgui.is_mouse_dragging(imgui.MouseButton_.left):
             d = io.mouse_delta
             cam.yaw -= d.x * 0.4
@@ -27,7 +27,7 @@ def handle_input(app, actions):
     key = imgui.Key
     if io.want_text_input:  # typing into a field: the keys are the field's
         return
-    view, st = app.view, app.engine.state
+    view, st = host.view, host.state
     # Global shortcuts even while the panel has keyboard navigation focus.
     pressed = {k: imgui.is_key_pressed(k, False) for k in (key.escape, key.f12, key.f, key.r, key.space, key.tab,
                                                             key.s, key.w, key.g, key.c, key.o)}
@@ -43,9 +43,9 @@ def handle_input(app, actions):
         if pressed[k]:
             setattr(view, name, not getattr(view, name))
     if imgui.is_key_pressed(key.right_arrow):
-        app.step_key(+1)
+        host.step_key(+1)
     if imgui.is_key_pressed(key.left_arrow):
-        app.step_key(-1)
+        host.step_key(-1)
 
 
 def clicked() -> bool:

@@ -1,18 +1,23 @@
-"""The ImGui panel: every playback, blending, procedural and view parameter, edited in place.
+"""The ImGui panel: every playback, mixing, procedural and view parameter, edited in place.
 
-It edits the AnimState and the ViewState and asks the app for actions (open a
-file, take a screenshot); it holds no animation logic and makes no GL calls.
+It sees the application only through a ui.host.Host: it edits the AnimState and
+the ViewState, builds mixer schedules with playback.schedule, and asks for
+actions (open a file, take a screenshot); it holds no animation logic and makes
+no GL calls.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from imgui_bundle import imgui
 
-from ..playback.state import Layer, Trigger, preset_names, shake_from_preset
+from ..playback import schedule
+from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout
+from .host import Host
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
@@ -29,7 +34,6 @@ class Actions:
     quit: bool = False
     save_preset: str | None = None
     load_preset: str | None = None
-    scrubbed: bool = False  # time jumped: springs restart
 
 
 @dataclass
@@ -43,6 +47,7 @@ class PanelMemory:
     trigger_duration: float = 0.8
     target_clip: int = 1
     fade_duration: float = 0.5
+    blend_weight: float = 0.5
     layer_clip: int = 0
     layer_weight: float = 1.0
     layer_additive: bool = False
@@ -80,8 +85,8 @@ def _button(label: str) -> bool:
     return pressed
 
 
-def draw_menu(app, actions: Actions, mem: PanelMemory):
-    view = app.view
+def draw_menu(host: Host, actions: Actions):
+    view = host.view
     if imgui.begin_main_menu_bar():
         if imgui.begin_menu("File"):
             if imgui.menu_item("Open...", "Ctrl+O", False)[0]:
@@ -111,16 +116,16 @@ def draw_menu(app, actions: Actions, mem: PanelMemory):
         imgui.end_main_menu_bar()
 
 
-def draw_panel(app, actions: Actions, mem: PanelMemory):
-    view, model = app.view, app.model
+def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
+    view, model = host.view, host.model
     if not view.show_panel:
         return
     height = imgui.get_io().display_size.y
     imgui.set_next_window_pos((0, 20), imgui.Cond_.always)
-    imgui.set_next_window_size((PANEL_WIDTH * app.ui_scale, height - 20), imgui.Cond_.always)
+    imgui.set_next_window_size((PANEL_WIDTH * host.ui_scale, height - 20), imgui.Cond_.always)
     flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
     imgui.begin("viewer", None, flags)
-    imgui.push_item_width(-150 * app.ui_scale)
+    imgui.push_item_width(-150 * host.ui_scale)
     imgui.text(f"{model.path.name}: {model.skeleton.joint_count} joints, "
                f"{sum(m.vertex_count for m in model.meshes)} vertices")
     if view.error:
@@ -132,40 +137,39 @@ def draw_panel(app, actions: Actions, mem: PanelMemory):
     layout.mark("open path")
     if changed and mem.open_text.strip():
         actions.open_path = mem.open_text.strip()
-    _playback(app, actions, mem)
-    _blending(app, actions, mem)
-    _shake(app, actions, mem)
-    _secondary(app, mem)
-    _view_options(app)
-    _bones(app)
+    _playback(host)
+    _mixer(host, mem)
+    _shake(host, actions, mem)
+    _secondary(host)
+    _view_options(host)
+    _bones(host)
     from .plots import draw_plots
 
-    draw_plots(app, mem)
-    _stats(app)
+    draw_plots(host)
+    _stats(host)
     imgui.pop_item_width()
     imgui.end()
 
 
-def _playback(app, actions: Actions, mem: PanelMemory):
-    st, model = app.engine.state, app.model
+def _playback(host: Host):
+    st, model = host.state, host.model
     if not imgui.collapsing_header("Playback", imgui.TreeNodeFlags_.default_open):
         return
     names = _clip_names(model)
-    current = app.engine.clip(st.clip)
-    idx = names.index(current.name) if current is not None else 0
+    current = host.current()
+    idx = model.clips.index(current.clip) if current is not None else 0
     changed, idx = _combo("clip", idx, names)
-    if changed:
-        st.clip = names[idx]
-        st.then_clip = st.crossfade_clip = st.blend_clip = None
-        actions.scrubbed = True
+    if changed:  # play this clip alone from here (layers stay)
+        st.actions = schedule.play(str(idx)) + schedule.layer_actions(st.actions)
+        host.seek(st.time)
     if _button("Pause" if st.playing else "Play"):
         st.playing = not st.playing
     imgui.same_line()
     if _button("<|"):
-        app.step_key(-1)
+        host.step_key(-1)
     imgui.same_line()
     if _button("|>"):
-        app.step_key(+1)
+        host.step_key(+1)
     imgui.same_line()
     imgui.text(f"t = {st.time:.3f} s")
     changed, st.speed = _slider("speed", st.speed, -2.0, 2.0, "%.2f")
@@ -175,17 +179,14 @@ def _playback(app, actions: Actions, mem: PanelMemory):
         if imgui.radio_button(mode, st.mode == mode):
             st.mode = mode
         layout.mark(mode)
-    clip = current
-    if clip is not None:
+    if current is not None:
+        clip = current.clip
         length = max(clip.duration, 1e-6)
-        from ..playback.controller import wrap_time
-
-        shown = wrap_time(st.time, clip.start, clip.duration, st.mode)
+        shown = current.time_at(st.time)
         changed, value = _slider("time", shown, clip.start, length, "%.3f s")
         _key_ticks(clip, length)
-        if changed:
-            st.time = value
-            actions.scrubbed = True
+        if changed:  # the same shift on the playback time, whatever the action's mapping
+            host.seek(st.time + (value - shown) / (current.speed or 1.0))
     imgui.text("keys")
     imgui.same_line()
     for i, name in enumerate(INTERPS):
@@ -210,8 +211,8 @@ def _key_ticks(clip, length: float):
         draw.add_line((x, hi.y - 4), (x, hi.y), col)
 
 
-def _blending(app, actions: Actions, mem: PanelMemory):
-    st, model = app.engine.state, app.model
+def _mixer(host: Host, mem: PanelMemory):
+    st, model = host.state, host.model
     if not imgui.collapsing_header("Transitions and layers"):
         return
     names = _clip_names(model)
@@ -220,57 +221,79 @@ def _blending(app, actions: Actions, mem: PanelMemory):
     _, mem.target_clip = _combo("target", mem.target_clip, names)
     _, mem.fade_duration = _slider("duration", mem.fade_duration, 0.0, 2.0, "%.2f s")
     _, mem.warp = _check("phase sync (warp)", mem.warp)
+    target = str(min(mem.target_clip, len(names) - 1))
     if _button("Cross-fade now"):
-        st.crossfade_clip = names[mem.target_clip]
-        st.crossfade_at = st.time
-        st.crossfade_duration = mem.fade_duration
-        st.crossfade_warp = mem.warp
-        st.then_clip = None
+        st.actions = schedule.crossfade(model, st.actions, target, st.time, mem.fade_duration, mem.warp)
     imgui.same_line()
-    if _button("Play after clip"):
-        # A then B on a combined timeline from 0
-        st.then_clip = names[mem.target_clip]
-        st.transition = mem.fade_duration
-        st.crossfade_clip = None
-        st.time = 0.0
-        actions.scrubbed = True
-    if st.crossfade_clip or st.then_clip:
-        imgui.text(f"-> {st.crossfade_clip or st.then_clip}")
-        imgui.same_line()
-        if _button("Clear"):
-            if st.crossfade_clip:  # keep playing the clip we faded to
-                st.clip = st.crossfade_clip
-            st.crossfade_clip = st.then_clip = None
-    bl = names.index(st.blend_clip) if st.blend_clip in names else 0
-    changed, bl = _combo("blend clip", bl, names)
-    if changed:
-        st.blend_clip = names[bl]
-    _, st.blend_weight = _slider("blend weight", st.blend_weight, 0.0, 1.0)
-    if st.blend_weight > 0 and st.blend_clip is None:
-        st.blend_clip = names[bl]
+    if _button("Play after clip"):  # the current clip from 0, then the target, on one timeline
+        current = host.current()
+        first = str(model.clips.index(current.clip)) if current is not None else None
+        st.actions = schedule.then(model, first, target, mem.fade_duration) + schedule.layer_actions(st.actions)
+        host.seek(0.0)
+    _, mem.blend_weight = _slider("blend weight", mem.blend_weight, 0.0, 1.0)
+    if _button("Blend in target"):
+        st.actions = schedule.blend(st.actions, target, mem.blend_weight)
+    _base_actions(host)
     imgui.separator_text("layers")
+    _layers(host, mem)
+
+
+def _base_actions(host: Host):
+    """Every base action: its clip, its weight now (with its fades), an editable weight."""
+    st, model = host.state, host.model
+    base = schedule.base_actions(st.actions)
+    if len(base) < 2:
+        return
+    imgui.separator_text("mix")
+    from ..anim.mixer import weight_at
+
+    for i, a in enumerate(st.actions):
+        if a.blend != "mix":
+            continue
+        imgui.push_id(f"base{i}")
+        clip = schedule.clip_of(model, a.clip)
+        now = weight_at(a.weight, a.fade_in, a.fade_out, st.time)
+        _, weight = imgui.slider_float(f"{clip.name if clip else 'rest'} ({now:.2f} now)", a.weight, 0.0, 1.0)
+        if weight != a.weight:
+            st.actions[i] = dataclasses.replace(a, weight=weight)
+        imgui.pop_id()
+    if _button("Keep what plays"):  # drop the faded-out actions and the finished ramps
+        st.actions = schedule.settle(model, st.actions, st.time, st.mode)
+
+
+def _layers(host: Host, mem: PanelMemory):
+    st, model = host.state, host.model
+    names = _clip_names(model)
     _, mem.layer_clip = _combo("layer clip", mem.layer_clip, names)
     _, mem.layer_weight = _slider("layer weight", mem.layer_weight, 0.0, 1.0)
     _, mem.layer_additive = _check("additive", mem.layer_additive)
-    bone = app.view.selected_joint
+    bone = host.view.selected_joint
     label = "Add layer" + ("" if mem.layer_additive else
                            f" on {model.skeleton.names[bone]}" if bone is not None else " (select a bone)")
+    clip = str(min(mem.layer_clip, len(names) - 1))
     if _button(label) and (mem.layer_additive or bone is not None):
-        st.layers.append(Layer(clip=names[mem.layer_clip], weight=mem.layer_weight,
-                               subtree=None if mem.layer_additive else model.skeleton.names[bone],
-                               additive=mem.layer_additive))
-    for i, layer in enumerate(list(st.layers)):
+        st.actions.append(schedule.additive_layer(clip, mem.layer_weight) if mem.layer_additive else
+                          schedule.override_layer(clip, model.skeleton.names[bone], mem.layer_weight))
+    removed = None
+    for i, layer in enumerate(st.actions):
+        if layer.blend == "mix":
+            continue
         imgui.push_id(i)
-        kind = "add" if layer.additive else (layer.subtree or "all")
-        _, layer.weight = imgui.slider_float(f"{layer.clip} [{kind}]", layer.weight, 0.0, 1.0)
+        kind = "add" if layer.blend == "add" else (layer.mask or "all")
+        name = schedule.clip_of(model, layer.clip)
+        _, weight = imgui.slider_float(f"{name.name if name else '?'} [{kind}]", layer.weight, 0.0, 1.0)
+        if weight != layer.weight:
+            st.actions[i] = layer = dataclasses.replace(layer, weight=weight)
         imgui.same_line()
         if imgui.small_button("x"):
-            st.layers.remove(layer)
+            removed = i
         imgui.pop_id()
+    if removed is not None:
+        del st.actions[removed]
 
 
-def _joint_combo(app, label: str, current: str | None, allow_none: str | None = None) -> tuple[bool, str | None]:
-    names = list(app.model.skeleton.names)
+def _joint_combo(host: Host, label: str, current: str | None, allow_none: str | None = None) -> tuple[bool, str | None]:
+    names = list(host.model.skeleton.names)
     items = ([allow_none] if allow_none else []) + names
     idx = 0 if current is None and allow_none else (items.index(current) if current in items else 0)
     changed, idx = _combo(label, idx, items)
@@ -279,8 +302,8 @@ def _joint_combo(app, label: str, current: str | None, allow_none: str | None = 
     return True, None if (allow_none and idx == 0) else items[idx]
 
 
-def _shake(app, actions: Actions, mem: PanelMemory):
-    st = app.engine.state
+def _shake(host: Host, actions: Actions, mem: PanelMemory):
+    st = host.state
     if not imgui.collapsing_header("Procedural shake", imgui.TreeNodeFlags_.default_open):
         return
     sh = st.shake
@@ -304,10 +327,10 @@ def _shake(app, actions: Actions, mem: PanelMemory):
     layout.mark("rot (rad)")
     sh.rot = tuple(v)
     _, sh.fade = _slider("fade", sh.fade, 0.0, 1.0)
-    changed, bone = _joint_combo(app, "bone", sh.bone, "(whole skeleton)")
+    changed, bone = _joint_combo(host, "bone", sh.bone, "(whole skeleton)")
     if changed:
         sh.bone = bone
-        app.engine.warnings.clear()
+        host.warnings.clear()
     imgui.separator_text("event trigger")
     _, mem.trigger_preset = _combo("preset", mem.trigger_preset, presets)
     _, mem.trigger_strength = _slider("strength", mem.trigger_strength, 0.0, 3.0)
@@ -331,12 +354,12 @@ def _shake(app, actions: Actions, mem: PanelMemory):
     imgui.same_line()
     if _button("Load preset"):
         actions.load_preset = mem.preset_path
-    for w in app.engine.warnings[-2:]:
+    for w in host.warnings[-2:]:
         imgui.text_colored((1.0, 0.8, 0.4, 1.0), w)
 
 
-def _secondary(app, mem: PanelMemory):
-    st = app.engine.state
+def _secondary(host: Host):
+    st = host.state
     if not imgui.collapsing_header("Noise and springs"):
         return
     n = st.noise
@@ -347,29 +370,29 @@ def _secondary(app, mem: PanelMemory):
     changed, seed = imgui.input_int("noise seed", n.seed)
     if changed:
         n.seed = max(0, seed)
-    changed, bone = _joint_combo(app, "noise bone", n.bone, "(whole skeleton)")
+    changed, bone = _joint_combo(host, "noise bone", n.bone, "(whole skeleton)")
     if changed:
         n.bone = bone
     sp = st.spring
     imgui.separator_text("spring chain")
     _, sp.enabled = _check("spring", sp.enabled)
-    changed, chain = _joint_combo(app, "chain root", sp.chain)
+    changed, chain = _joint_combo(host, "chain root", sp.chain)
     if changed:
         sp.chain = chain
     if sp.enabled and sp.chain is None:
-        for name in app.model.skeleton.names:
+        for name in host.model.skeleton.names:
             if "ponytail" in name.lower() or "tail" in name.lower() or "hair" in name.lower():
                 sp.chain = name
                 break
         else:
-            sp.chain = app.model.skeleton.names[-1]
+            sp.chain = host.model.skeleton.names[-1]
     _, sp.stiffness = _slider("stiffness", sp.stiffness, 5.0, 600.0, "%.0f")
     _, sp.damping = _slider("damping", sp.damping, 0.0, 40.0, "%.1f")
     _, sp.gravity = _slider("gravity", sp.gravity, 0.0, 20.0, "%.1f")
 
 
-def _view_options(app):
-    view = app.view
+def _view_options(host: Host):
+    view = host.view
     if not imgui.collapsing_header("View", imgui.TreeNodeFlags_.default_open):
         return
     for i, mode in enumerate(("lbs", "dqs")):
@@ -395,15 +418,15 @@ def _view_options(app):
     _, view.compare = _check("compare: baked | shake only | both", view.compare)
 
 
-def _bones(app):
-    view, skel = app.view, app.model.skeleton
+def _bones(host: Host):
+    view, skel = host.view, host.model.skeleton
     if not imgui.collapsing_header("Bones"):
         return
     children = [[] for _ in range(skel.joint_count)]
     for j, p in enumerate(skel.parents):
         if p >= 0:
             children[p].append(j)
-    imgui.begin_child("bone tree", (0, 220 * app.ui_scale), imgui.ChildFlags_.borders)
+    imgui.begin_child("bone tree", (0, 220 * host.ui_scale), imgui.ChildFlags_.borders)
 
     def node(j):
         flags = imgui.TreeNodeFlags_.open_on_arrow | imgui.TreeNodeFlags_.default_open
@@ -424,13 +447,14 @@ def _bones(app):
     imgui.end_child()
 
 
-def _stats(app):
+def _stats(host: Host):
     if not imgui.collapsing_header("Stats", imgui.TreeNodeFlags_.default_open):
         return
-    s = app.stats
+    s = host.stats
     imgui.text(f"{s.fps:5.1f} fps   frame {s.frame_ms:5.2f} ms")
     imgui.text(f"pose (CPU) {s.pose_ms:5.2f} ms   draw {s.draw_ms:5.2f} ms   ui {s.ui_ms:5.2f} ms")
-    m = app.model
+    imgui.text_wrapped(f"pose path: {host.path}")
+    m = host.model
     verts = sum(x.vertex_count for x in m.meshes)
     imgui.text(f"{m.skeleton.joint_count} joints, {len(m.skins)} skins, {verts} vertices, "
                f"max {m.source.get('max_influences', 0)} influences")

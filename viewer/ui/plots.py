@@ -16,13 +16,13 @@ class CurveCache:
         self.key = None
         self.t = self.rot = self.trans = None
 
-    def get(self, engine, clip, joint: int, interp: str):
+    def get(self, skeleton, clip, joint: int, interp: str):
         key = (id(clip), clip.name, joint, interp)
         if key != self.key:
             from ..anim.sampling import sample
 
             t = np.linspace(clip.start, clip.duration, 240)
-            pose = sample(clip, engine.model.skeleton, t, interp)
+            pose = sample(clip, skeleton, t, interp)
             q = pose.rotation[:, joint]
             q = q * np.where(q[:, 3:4] < 0, -1.0, 1.0)
             # rotation as a rotation vector (axis * angle, radians): continuous and readable
@@ -33,36 +33,33 @@ class CurveCache:
         return self.t, self.rot, self.trans
 
 
-def draw_plots(app, mem):
+def draw_plots(host):
     if not imgui.collapsing_header("Plots"):
         return
-    hist = app.shake_history
+    hist = host.shake_history
     if len(hist):
         h = np.asarray(hist)
-        if implot.begin_plot("shake factor", (-1, 140 * app.ui_scale)):
+        if implot.begin_plot("shake factor", (-1, 140 * host.ui_scale)):
             implot.setup_axes("s", "f")
             implot.setup_axis_limits(implot.ImAxis_.x1, float(h[-1, 0] - HISTORY_SECONDS), float(h[-1, 0]),
                                      imgui.Cond_.always)
             implot.plot_line("f", np.ascontiguousarray(h[:, 0]), np.ascontiguousarray(h[:, 1]))
             implot.end_plot()
-    engine = app.engine
-    clip = engine.clip(engine.state.clip)
-    joint = app.view.selected_joint
-    if clip is None or joint is None:
+    current = host.current()
+    joint = host.view.selected_joint
+    if current is None or joint is None:
         imgui.text_disabled("select a bone to plot its curves")
         return
-    t, rot, trans = app.curves.get(engine, clip, joint, engine.state.interp)
-    from ..playback.controller import wrap_time
-
-    now = wrap_time(engine.state.time, clip.start, clip.duration, engine.state.mode)
+    st = host.state
+    t, rot, trans = host.curves.get(host.model.skeleton, current.clip, joint, st.interp)
+    now = current.time_at(st.time)
     for title, ys, labels in (("local rotation (rad)", rot, "xyz"), ("local translation", trans, "xyz")):
-        if implot.begin_plot(f"{title}##{joint}", (-1, 150 * app.ui_scale)):
+        if implot.begin_plot(f"{title}##{joint}", (-1, 150 * host.ui_scale)):
             implot.setup_axes("clip time (s)", "")
             for k in range(3):
                 implot.plot_line(labels[k], t, np.ascontiguousarray(ys[:, k]))
             changed, x, *_ = implot.drag_line_x(0, float(now), (1.0, 0.8, 0.2, 1.0), 2.0)
             if changed:  # drag the playhead to scrub
-                engine.state.time = x
-                engine.state.playing = False
-                app.restart_springs()
+                st.playing = False
+                host.seek(st.time + (x - now) / (current.speed or 1.0))
             implot.end_plot()

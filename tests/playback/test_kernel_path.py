@@ -1,0 +1,65 @@
+"""The window's fast path: the compiled kernel where the state allows, the reference otherwise,
+decided in one place (playback/kernel_path.py) and equal to the reference where it runs."""
+
+import numpy as np
+import pytest
+
+from viewer import resources
+from viewer.io import load
+from viewer.playback import schedule
+from viewer.playback.engine import Engine
+from viewer.playback.state import AnimState, Trigger, shake_from_preset
+
+pytest.importorskip("numba", reason="numba is not installed: the window uses the numpy reference")
+
+
+@pytest.fixture(scope="module")
+def skater():
+    return load(resources.bundled_character())
+
+
+def states(model):
+    yield AnimState(actions=schedule.play("walk"))
+    yield AnimState(actions=schedule.play("ride"), shake_enabled=True, shake=shake_from_preset("arm-shake"))
+    yield AnimState(actions=schedule.crossfade(model, schedule.play("walk"), "ride", 0.2, 0.6, warp=True),
+                    shake_enabled=True, shake=shake_from_preset("shiver"))
+    yield AnimState(actions=schedule.blend(schedule.play("idle"), "wave", 0.35), mode="pingpong")
+    yield AnimState(actions=schedule.then(model, "walk", "jump", 0.3), mode="once")
+
+
+@pytest.mark.parametrize("t", [0.0, 0.45, 0.93, 2.7])
+def test_the_kernel_draws_what_the_reference_computes(skater, t):
+    for state in states(skater):
+        e = Engine(skater, state)
+        fast = e.evaluate(t, draw_only=True)
+        assert e.path == "kernel", e.path
+        ref = e.evaluate(t)
+        np.testing.assert_allclose(fast.palettes[0], ref.palettes[0], atol=2e-6)
+        joints = skater.skins[0].joints
+        np.testing.assert_allclose(fast.world[0, joints], ref.world[0, joints], atol=1e-5)
+
+
+@pytest.mark.parametrize("edit,reason", [
+    (lambda st: setattr(st.spring, "enabled", True) or setattr(st.spring, "chain", "ponytail_01"), "springs"),
+    (lambda st: setattr(st.noise, "enabled", True), "noise"),
+    (lambda st: setattr(st, "interp", "cubic"), "interpolation forced to cubic"),
+    (lambda st: st.triggers.append(Trigger("arm-shake", 0.4)), "a triggered shake"),
+    (lambda st: st.actions.append(schedule.override_layer("wave", "clavicle_r")), "a masked or additive layer"),
+    (lambda st: setattr(st, "actions", []), "the rest pose"),
+    (lambda st: setattr(st, "actions", schedule.blend(schedule.blend(st.actions, "idle", 0.3), "ride", 0.3)),
+     "3 clips mixed"),
+])
+def test_what_the_kernel_lacks_falls_back_to_the_reference(skater, edit, reason):
+    state = AnimState(actions=schedule.play("walk"))
+    edit(state)
+    e = Engine(skater, state)
+    got = e.evaluate(0.5, spring_dt=1 / 60, draw_only=True)
+    assert e.path == f"numpy ({reason})"
+    want = Engine(skater, state).evaluate(0.5, spring_dt=1 / 60)
+    np.testing.assert_array_equal(got.palettes[0], want.palettes[0])
+
+
+def test_exact_evaluation_never_takes_the_kernel(skater):
+    e = Engine(skater, AnimState(actions=schedule.play("walk")))
+    pose = e.evaluate(0.3)
+    assert e.path == "numpy" and pose.local is not None and np.isfinite(pose.world).all()

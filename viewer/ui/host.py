@@ -1,0 +1,47 @@
+"""What the panel, the plots and the input handling may use of the application: this, and no more.
+
+The window (viewer.app) builds one per frame; the tests build one around an Engine.
+Edits go to ``state`` / ``view`` (plain data) or through the three callables.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+from typing import Any
+
+from ..anim.mixer import Action as MixerAction
+from ..playback.controller import Clock
+from ..playback.state import AnimState
+from ..view_state import ViewState
+
+
+@dataclass
+class Host:
+    model: Any  # viewer.model.Model: read only
+    view: ViewState
+    state: AnimState
+    current: Callable[[], MixerAction | None]  # what plays now (its clip, its clip time)
+    seek: Callable[[float], None]  # jump the playback time (springs restart)
+    step_key: Callable[[int], None]  # pause on the next (+1) / previous (-1) key
+    warnings: list[str] = field(default_factory=list)
+    path: str = "numpy"  # the evaluation path of the last frame, with its reason
+    camera: Any = None  # viewer.render.camera.OrbitCamera: the mouse orbits / pans / zooms it
+    stats: Any = field(default_factory=lambda: SimpleNamespace(fps=0.0, frame_ms=0.0, pose_ms=0.0, draw_ms=0.0,
+                                                               ui_ms=0.0))
+    shake_history: deque = field(default_factory=deque)
+    curves: Any = None  # plots.CurveCache, kept by the app across frames
+    ui_scale: float = 1.0
+
+    @classmethod
+    def around(cls, engine, view: ViewState, **kw) -> Host:
+        """A host over an engine and its clock (what the app does each frame)."""
+        clock = Clock(engine)
+
+        def current():
+            return engine.mixer().current(engine.state.time)
+
+        return cls(model=engine.model, view=view, state=engine.state, current=current, seek=clock.seek,
+                   step_key=clock.step_key, warnings=engine.warnings, path=engine.path, **kw)
