@@ -31,8 +31,9 @@ ALLOWED = {
     "view_state": set(),
     "ui": {"anim", "playback", "view_state"},
     "app": {"anim", "errors", "io", "playback", "render", "ui", "view_state", "model"},
-    "api": {"anim", "errors", "io", "model", "playback", "render", "resources"},
-    "cli": {"anim", "api", "app", "errors", "io", "model", "playback", "render", "resources"},
+    "options": {"errors", "playback"},
+    "api": {"anim", "errors", "io", "model", "options", "playback", "render", "resources"},
+    "cli": {"anim", "api", "app", "errors", "io", "model", "options", "playback", "render", "resources"},
     "__init__": {"api", "errors", "model"},
     "__main__": {"cli"},
 }

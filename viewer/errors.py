@@ -5,6 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 
+class UsageError(Exception):
+    """A bad option value (command line or API); printed as one line."""
+
+
 class ModelError(Exception):
     """A model file that cannot be loaded; ``str()`` is the one-line message the CLI prints."""
 

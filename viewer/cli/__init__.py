@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import ModelError
+from ..errors import ModelError, UsageError
 
 COMMANDS = {
     "info": "viewer.cli.info",
@@ -19,10 +19,6 @@ COMMANDS = {
     "bench": "viewer.cli.bench",
     "render-anim": "viewer.cli.render_anim",
 }
-
-
-class UsageError(Exception):
-    """A bad option value; printed as one line."""
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -69,6 +69,8 @@ def run(args) -> int:
 
 
 def _headless(args) -> int:
+    import argparse
+
     from . import shot
 
     if args.out is None:
@@ -76,9 +78,10 @@ def _headless(args) -> int:
         out.mkdir(exist_ok=True)
         args.out = str(out / (Path(args.model).stem + ".png"))
     print("no display: rendering headless instead (run under a desktop or xvfb-run for the window)")
-    for name, value in (("yaw", 25.0), ("pitch", 12.0), ("distance", None), ("background", "0.15,0.16,0.19"),
-                        ("skeleton", False), ("no_grid", False), ("max_influences", 4), ("cpu_skinning", False),
-                        ("msaa", 4), ("palette", "auto"), ("skin_pass", "prepass")):
-        setattr(args, name, getattr(args, name, value))
-    args.skinning = args.skinning or "lbs"
+    # every option the window lacks at shot's own default: one source of defaults
+    parser = argparse.ArgumentParser()
+    shot.add_arguments(parser)
+    for name, value in vars(parser.parse_args([args.model])).items():
+        if getattr(args, name, None) is None:
+            setattr(args, name, value)
     return shot.run(args)

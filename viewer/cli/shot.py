@@ -64,22 +64,15 @@ def add_arguments(p):
 
 def prepare(args):
     """Model, clip, camera, options and ground shared by shot, bench and render-anim."""
-    import numpy as np
-
-    from ..anim.bounds import animated_bounds
-    from ..render.camera import OrbitCamera
+    from ..api import camera_for
     from ..render.renderer import RenderOptions
 
     size = parse_size(args.size)
     model = load_model(args.model)
     clip = resolve_clip(model, args.clip)
-    lo, hi = animated_bounds(model, clip, mode=args.interp)
-    camera = OrbitCamera(yaw=args.yaw, pitch=args.pitch).frame(lo, hi, size[0] / size[1])
-    if args.distance is not None:
-        if args.distance <= 0:
-            raise UsageError("--distance must be positive")
-        camera.distance = args.distance
-        camera.near, camera.far = args.distance * 0.01, args.distance * 10 + float(np.ptp(hi - lo)) * 4
+    if args.distance is not None and args.distance <= 0:
+        raise UsageError("--distance must be positive")
+    camera, (lo, hi) = camera_for(model, clip, size, args.yaw, args.pitch, args.distance, args.interp)
     options = RenderOptions(skinning=args.skinning, max_influences=args.max_influences,
                             cpu_skinning=args.cpu_skinning, skeleton=args.skeleton, skin_pass=args.skin_pass,
                             grid=not args.no_grid, background=parse_rgb(args.background))
@@ -101,14 +94,17 @@ def open_view(model, size, args):
 
 
 def run(args) -> int:
-    from ..render.offscreen import save_png
-    from .anim_options import engine_for
+    import dataclasses
 
-    model, clip, size, camera, options, ground = prepare(args)
-    engine = engine_for(model, args)
-    pose = engine.pose_at(args.time)
-    view = open_view(model, size, args)
-    rgb = view.render(pose, camera, options, ground=ground)
+    from .. import api
+    from ..render.offscreen import save_png
+
+    model, clip, size, camera, options, ground = prepare(args)  # checks the options first
+    character = api.Character(model)
+    anim = {k: v for k, v in vars(args).items() if k in vars(api.animation_defaults()) and k not in ("clip", "time")}
+    pose = character.pose(args.clip, args.time, **anim)
+    rgb = api.render(character, pose, size, args.yaw, args.pitch, args.distance, msaa=args.msaa,
+                     palette=args.palette, **dataclasses.asdict(options))
     try:
         save_png(rgb, args.out)
     except OSError as e:

@@ -1,0 +1,230 @@
+"""The Python API: load a character, pose it with the command line's options, render it headless.
+
+    import viewer
+    model = viewer.load("CesiumMan.glb")
+    pose = model.pose(clip=0, time=0.5, shake={"amplitude": 0.3})
+    image = viewer.render(model, pose, size=(640, 480))   # (480, 640, 3) uint8
+
+``viewer pose`` and ``viewer shot`` are thin layers over ``Character.pose`` and
+``render``. Everything heavy (the GL context, numba) loads on first use.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ModelError, UsageError
+
+__all__ = ["Character", "PoseResult", "load", "render"]
+
+POSE_ARRAYS = ("joint_names", "parents", "local_translation", "local_rotation", "local_scale", "world", "palette",
+               "node_world", "positions", "normals", "counts")
+
+
+def load(path: str | Path) -> Character:
+    """Any supported model file (.glb, .gltf, .x); ModelError with a one-line message otherwise."""
+    from .io import load as read
+
+    return Character(read(Path(path)))
+
+
+def _option_value(key: str, value):
+    """An API value as the command line would spell it (lists stay lists for repeatable options)."""
+    if key == "shake" and isinstance(value, dict):
+        return None  # handled by the caller as --shake-set pairs
+    if key == "blend" and isinstance(value, (tuple, list)):
+        return f"{value[0]}:{value[1]}"
+    if key in ("layer", "additive", "trigger", "shake_set") and isinstance(value, str):
+        return [value]
+    return value
+
+
+def animation_defaults() -> argparse.Namespace:
+    """Every animation option (clip, time, interp, speed, loop, blend, ...) at its CLI default."""
+    from .options import defaults
+
+    return defaults()
+
+
+def _namespace(clip, time: float, options: dict) -> argparse.Namespace:
+    ns = animation_defaults()
+    known = set(vars(ns))
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise UsageError(f"unknown option(s) {', '.join(unknown)} (known: {', '.join(sorted(known))})")
+    ns.clip = None if clip is None else str(clip)
+    ns.time = float(time)
+    for key, value in options.items():
+        setattr(ns, key, _option_value(key, value))
+    shake = options.get("shake")
+    if isinstance(shake, dict):  # {"amplitude": 0.3, "trans": (0, 1, 0)}: --shake-set per key
+        ns.shake_set = list(ns.shake_set) + [
+            f"{k}={','.join(map(str, v)) if isinstance(v, (tuple, list)) else v}" for k, v in shake.items()]
+    return ns
+
+
+@dataclass
+class Character:
+    """A loaded model: its skeleton, skins, meshes and clips (``model``), posed on request."""
+
+    model: object  # viewer.model.Model
+    _views: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def clips(self) -> list:
+        """The clips (each with .name, .start, .duration in seconds)."""
+        return self.model.clips
+
+    @property
+    def joint_names(self) -> list[str]:
+        return list(self.model.skeleton.names)
+
+    def engine(self, clip=None, time: float = 0.0, **options):
+        """The playback Engine for these options, every name checked (UsageError / ModelError)."""
+        from .options import engine_for
+
+        return engine_for(self.model, _namespace(clip, time, options))
+
+    def pose(self, clip: int | str | None = None, time: float = 0.0, **options) -> PoseResult:
+        """The pose at ``time`` with the command line's animation options as keywords: interp, speed,
+        loop, blend=("idle", 0.3), then / transition, crossfade / at / duration / warp, layer,
+        additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
+        spring.... ``clip``: index, name or "none" (default: the first clip)."""
+        try:
+            base = self.model.clip(clip) if clip is not None else (self.clips[0] if self.clips else None)
+        except KeyError as e:
+            raise ModelError(self.model.path, e.args[0]) from None
+        engine = self.engine(clip, time, **options)
+        pose = engine.pose_at(float(time))
+        return PoseResult(self, pose_arrays(self.model, pose), pose, float(time), base)
+
+
+@dataclass
+class PoseResult:
+    """One evaluated pose: the arrays ``viewer pose`` writes, as attributes (world, palette,
+    positions, ...; see the README); ``_repr_png_`` renders it in a notebook."""
+
+    character: Character
+    arrays: dict
+    raw: object  # viewer.anim.pose.Pose, what the renderer draws
+    time: float
+    clip: object = None  # the base clip asked for (the camera frames its animated bounds)
+
+    def __getattr__(self, name: str):
+        arrays = self.__dict__.get("arrays", {})
+        if name in arrays:
+            return arrays[name]
+        raise AttributeError(name)
+
+    def _repr_png_(self) -> bytes:
+        import io
+
+        from PIL import Image
+
+        buf = io.BytesIO()
+        Image.fromarray(render(self.character, self)).save(buf, format="PNG")
+        return buf.getvalue()
+
+
+def pose_arrays(model, pose) -> dict:
+    """The arrays of ``viewer pose`` for an evaluated Pose (README: "viewer pose writes")."""
+    from .anim.skinning import cpu_skin
+
+    skel = model.skeleton
+    world = pose.world[0]
+    # Joint space: the first skin's joints in the file's order (all nodes if no skin).
+    if model.skins:
+        joints = model.skins[0].joints
+        pal = pose.palettes[0][0]
+    else:
+        joints = np.argsort(skel.source_index).astype(np.int32)
+        pal = world[joints].astype(np.float32)
+    position = {int(j): k for k, j in enumerate(joints)}
+    parents = np.full(len(joints), -1, np.int32)
+    for k, j in enumerate(joints):  # nearest ancestor that is also a joint of this space
+        p = skel.parents[j]
+        while p >= 0 and int(p) not in position:
+            p = skel.parents[p]
+        parents[k] = position[int(p)] if p >= 0 else -1
+    node_world = np.empty((len(skel.parents), 4, 4))
+    node_world[skel.source_index] = world
+    positions, normals, counts = [], [], []
+    for mesh in sorted(model.meshes, key=lambda m: m.source_node):
+        if mesh.skin is None:
+            continue
+        palette = pose.palettes[mesh.skin][0]
+        for prim in mesh.primitives:
+            p, n = cpu_skin(prim.positions, prim.joints, prim.weights, palette, prim.normals)
+            positions.append(p)
+            normals.append(n)
+            counts.append(len(p))
+    loc = pose.local
+
+    def stacked(parts):
+        return np.concatenate(parts).astype(np.float32) if parts else np.zeros((0, 3), np.float32)
+
+    return {
+        "joint_names": np.array([skel.names[j] for j in joints]),
+        "parents": parents,
+        "local_translation": loc.translation[0, joints],
+        "local_rotation": loc.rotation[0, joints],
+        "local_scale": loc.scale[0, joints],
+        "world": world[joints],
+        "palette": pal,
+        "node_world": node_world,
+        "positions": stacked(positions),
+        "normals": stacked(normals),
+        "counts": np.asarray(counts, np.int64),
+    }
+
+
+def camera_for(model, clip, size: tuple[int, int], yaw: float = 25.0, pitch: float = 12.0,
+               distance: float | None = None, interp: str = "auto"):
+    """The orbit camera ``viewer shot`` uses: framing the clip's animated bounds; and those bounds."""
+    from .anim.bounds import animated_bounds
+    from .render.camera import OrbitCamera
+
+    lo, hi = animated_bounds(model, clip, mode=interp)
+    camera = OrbitCamera(yaw=yaw, pitch=pitch).frame(lo, hi, size[0] / size[1])
+    if distance is not None:
+        if distance <= 0:
+            raise UsageError("distance must be positive")
+        camera.distance = distance
+        camera.near, camera.far = distance * 0.01, distance * 10 + float(np.ptp(hi - lo)) * 4
+    return camera, (lo, hi)
+
+
+def render(character: Character, pose: PoseResult, size: tuple[int, int] = (640, 480), yaw: float = 25.0,
+           pitch: float = 12.0, distance: float | None = None, msaa: int = 4, palette: str = "auto",
+           **options) -> np.ndarray:
+    """The pose drawn headless (EGL; llvmpipe without a GPU): (height, width, 3) uint8.
+
+    ``options``: RenderOptions fields (skinning="dqs", skeleton=True, grid=False,
+    background=(r, g, b), max_influences, cpu_skinning, skin_pass).
+    """
+    from .render.context import ContextError
+    from .render.headless import HeadlessView
+    from .render.renderer import RenderOptions
+
+    size = (int(size[0]), int(size[1]))
+    if not (16 <= size[0] <= 8192 and 16 <= size[1] <= 8192):
+        raise UsageError(f"size {size}: each side must be 16 to 8192 pixels")
+    model = character.model
+    camera, ground = camera_for(model, pose.clip, size, yaw, pitch, distance)
+    key = (size, msaa, palette)
+    view = character._views.get(key)
+    if view is None:
+        try:
+            # textures no larger than the image: one frame of a whole character cannot show more
+            view = HeadlessView(model, size, samples=msaa, palette=palette,
+                                max_texture_size=max(256, 1 << (max(size) - 1).bit_length() - 1))
+        except ContextError as e:
+            raise UsageError(str(e)) from None
+        except ValueError as e:
+            raise ModelError(model.path, str(e)) from None
+        character._views[key] = view
+    return view.render(pose.raw, camera, RenderOptions(**options), ground=ground)

@@ -1,0 +1,183 @@
+"""The animation options, one definition for the command line (pose, shot, render-anim, bench,
+the window) and the Python API (viewer.api), which both turn them into an AnimState here."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .errors import UsageError
+
+
+def add_animation_arguments(p):
+    g = p.add_argument_group("animation")
+    g.add_argument("--speed", type=float, default=1.0, help="playback speed (negative: backwards)")
+    g.add_argument("--loop", default=None, choices=["loop", "once", "pingpong"],
+                   help="loop mode (default: once for pose and shot, so a time past the end holds the last "
+                        "frame; loop for render-anim and the window)")
+    g.add_argument("--blend", metavar="CLIP_B:W", help="mix CLIP_B at weight W, --clip at 1 - W")
+    g.add_argument("--then", metavar="CLIP_B", help="CLIP_B follows --clip (time on the combined timeline)")
+    g.add_argument("--transition", type=float, default=0.3, metavar="D",
+                   help="seconds of A blending into B for --then (default 0.3)")
+    g.add_argument("--crossfade", metavar="CLIP_B", help="cross-fade from --clip to CLIP_B")
+    g.add_argument("--at", type=float, default=0.0, metavar="T0", help="cross-fade start time")
+    g.add_argument("--duration", type=float, default=0.5, metavar="D", help="cross-fade length")
+    g.add_argument("--warp", action="store_true", help="phase-sync the cross-fade (walk/run in step)")
+    g.add_argument("--layer", action="append", default=[], metavar="CLIP:SUBTREE[:W]",
+                   help="override the subtree with CLIP at weight W (repeatable)")
+    g.add_argument("--additive", action="append", default=[], metavar="CLIP[:W]",
+                   help="add CLIP minus its first frame, at weight W (repeatable)")
+    g.add_argument("--shake", metavar="PRESET|FILE.json",
+                   help="the procedural shake: arm-shake, shiver, head-bob, hit-react or a JSON file")
+    g.add_argument("--shake-set", action="append", default=[], metavar="KEY=VALUE",
+                   help="set a shake parameter (speed, amplitude, attenuation, trans, rot, fade, bone); "
+                        "vectors as x,y,z")
+    g.add_argument("--trigger", action="append", default=[], metavar="PRESET@T0[:STRENGTH[:DURATION]]",
+                   help="an event-triggered shake starting at T0 (repeatable)")
+    g.add_argument("--bumps", type=int, default=None, metavar="SEED",
+                   help="trigger shakes from a ride over rough terrain (seeded)")
+    g.add_argument("--noise", type=float, default=None, metavar="AMPLITUDE",
+                   help="band-limited noise shake, radians at the subtree root")
+    g.add_argument("--noise-frequency", type=float, default=1.5)
+    g.add_argument("--noise-seed", type=int, default=0)
+    g.add_argument("--noise-bone", default=None)
+    g.add_argument("--spring", metavar="CHAIN_ROOT", help="damped-spring secondary motion on a chain")
+    g.add_argument("--spring-stiffness", type=float, default=120.0)
+    g.add_argument("--spring-damping", type=float, default=8.0)
+    g.add_argument("--spring-gravity", type=float, default=0.0)
+
+
+def defaults() -> argparse.Namespace:
+    """Every animation option at its command-line default (the API starts from these)."""
+    p = argparse.ArgumentParser(add_help=False)
+    p.add_argument("--clip", default=None)
+    p.add_argument("--time", type=float, default=0.0)
+    p.add_argument("--interp", default="auto", choices=["auto", "nearest", "linear", "cubic"])
+    add_animation_arguments(p)
+    return p.parse_args([])
+
+
+def _split_weight(text: str) -> tuple[str, float | None]:
+    """("name", weight) from "name:weight"; weight None when the text has no numeric suffix."""
+    head, sep, tail = text.rpartition(":")
+    if sep:
+        try:
+            return head, float(tail)
+        except ValueError:
+            pass
+    return text, None
+
+
+def state_from_args(args, model, default_mode: str = "once"):
+    """An AnimState from parsed options; every clip and joint name is checked by ``engine_for``."""
+    from .playback.state import AnimState
+
+    st = AnimState(time=args.time, interp=args.interp, speed=args.speed, mode=args.loop or default_mode)
+    st.actions = _actions(args, model)
+    _shake_options(args, st)
+    _trigger_options(args, st)
+    if args.noise is not None:
+        st.noise.enabled = True
+        st.noise.amplitude = args.noise
+        st.noise.frequency = args.noise_frequency
+        st.noise.seed = args.noise_seed
+        st.noise.bone = args.noise_bone
+    if args.spring:
+        st.spring.enabled = True
+        st.spring.chain = args.spring
+        st.spring.stiffness = args.spring_stiffness
+        st.spring.damping = args.spring_damping
+        st.spring.gravity = args.spring_gravity
+    return st
+
+
+def _actions(args, model) -> list:
+    """The mixer schedule for --clip, --then, --crossfade, --blend, --layer and --additive."""
+    from .playback import schedule
+
+    if args.then and args.transition < 0:
+        raise UsageError("--transition must be >= 0")
+    if args.crossfade and args.duration < 0:
+        raise UsageError("--duration must be >= 0")
+    blend_clip = None
+    if args.blend:
+        blend_clip, w = _split_weight(args.blend)
+        if w is None:
+            raise UsageError(f"--blend {args.blend!r}: expected CLIP_B:WEIGHT")
+    actions = schedule.play(args.clip)
+    if args.then:
+        actions = schedule.then(model, args.clip, args.then, args.transition)
+    if args.crossfade:
+        actions = schedule.crossfade(model, actions, args.crossfade, args.at, args.duration, args.warp)
+    if blend_clip is not None:
+        actions = schedule.blend(actions, blend_clip, w)
+    for spec in args.layer:
+        rest, w = _split_weight(spec)
+        clip, sep, subtree = rest.partition(":")
+        if not sep or not subtree:
+            raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
+        actions.append(schedule.override_layer(clip, subtree, 1.0 if w is None else w))
+    for spec in args.additive:
+        clip, w = _split_weight(spec)
+        actions.append(schedule.additive_layer(clip, 1.0 if w is None else w))
+    return actions
+
+
+def _shake_options(args, st):
+    from .playback.state import load_shake, preset_names, set_shake_param, shake_from_preset
+
+    if not (args.shake or args.shake_set):
+        return
+    st.shake_enabled = True
+    if args.shake:
+        try:
+            if args.shake in preset_names():
+                st.shake = shake_from_preset(args.shake)
+            elif args.shake.endswith(".json") or Path(args.shake).exists():
+                st.shake = load_shake(args.shake)
+            else:
+                raise UsageError(f"--shake {args.shake!r}: not a preset ({', '.join(preset_names())}) "
+                                 "or a JSON file")
+        except ValueError as e:
+            raise UsageError(f"--shake: {e}") from None
+    for kv in args.shake_set:
+        key, sep, value = kv.partition("=")
+        if not sep:
+            raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
+        try:
+            set_shake_param(st.shake, key.strip(), value.strip(), "--shake-set")
+        except ValueError as e:
+            raise UsageError(str(e)) from None
+
+
+def _trigger_options(args, st):
+    from .playback.state import Trigger, preset_names
+
+    for spec in args.trigger:
+        preset, sep, rest = spec.partition("@")
+        parts = rest.split(":") if sep else []
+        try:
+            vals = [float(v) for v in parts]
+        except ValueError:
+            vals = []
+        if not sep or not 1 <= len(vals) <= 3 or preset not in preset_names():
+            raise UsageError(f"--trigger {spec!r}: expected PRESET@T0[:STRENGTH[:DURATION]] with PRESET "
+                             f"one of {', '.join(preset_names())}")
+        st.triggers.append(Trigger(preset, *vals))
+    if args.bumps is not None:
+        from .playback.events import rough_terrain_triggers
+
+        st.triggers += rough_terrain_triggers(seed=args.bumps, duration=max(args.time, 10.0) + 10.0)
+
+
+def engine_for(model, args, default_mode: str = "once"):
+    """An Engine for the options, with every clip and joint name checked now (one-line errors)."""
+    from .errors import ModelError
+    from .playback.engine import Engine, EngineError
+
+    try:
+        engine = Engine(model, state_from_args(args, model, default_mode))
+        engine.validate()
+    except EngineError as e:
+        raise ModelError(model.path, str(e)) from None
+    return engine
