@@ -10,10 +10,15 @@ engine's schedule, and is what the window, render-anim and the API step.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..anim.mixer import MODES, wrap_time
+
+if TYPE_CHECKING:
+    from ..anim.pose import Pose
+    from .engine import Engine
 
 __all__ = ["MODES", "Clock", "Playback", "advance_time", "next_key", "wrap_time"]
 
@@ -58,7 +63,7 @@ class Playback:
         self.time = advance_time(self.time, dt, self.speed, self.mode, self.start, self.end, self.playing)
         return self.clip_time()
 
-    def scrub(self, t: float):
+    def scrub(self, t: float) -> None:
         self.time = float(t)
 
     def step_key(self, key_times: np.ndarray, direction: int = 1) -> float:
@@ -71,7 +76,7 @@ class Playback:
 class Clock:
     """The playback clock of an engine's AnimState (time, speed, mode, playing live there)."""
 
-    def __init__(self, engine):
+    def __init__(self, engine: Engine):
         self.engine = engine
 
     def advance(self, dt: float) -> float:
@@ -81,23 +86,23 @@ class Clock:
         st.time = advance_time(st.time, dt, st.speed, st.mode, start, end, st.playing)
         return st.time
 
-    def tick(self, dt: float, draw_only: bool = False):
+    def tick(self, dt: float, draw_only: bool = False) -> Pose:
         """One real-time frame: advance, then the pose at the new time, springs stepped by dt."""
         return self.tick_all(dt, [self.engine], draw_only)[0]
 
-    def tick_all(self, dt: float, engines: list, draw_only: bool = False) -> list:
+    def tick_all(self, dt: float, engines: list[Engine], draw_only: bool = False) -> list[Pose]:
         """``tick`` for several engines on this one clock (the window's compare views): each
         evaluates at the clock's time; springs move by dt of real time while playing."""
         spring_dt = dt if self.engine.state.playing else 0.0
         t = self.advance(dt)
         return [e.evaluate(t, spring_dt, draw_only) for e in engines]
 
-    def seek(self, t: float):
+    def seek(self, t: float) -> None:
         """Jump to playback time t; springs restart from rest."""
         self.engine.state.time = float(t)
         self.engine.restart_springs()
 
-    def step_key(self, direction: int):
+    def step_key(self, direction: int) -> None:
         """Pause on the next / previous key of the clip that is playing."""
         e = self.engine
         st = e.state

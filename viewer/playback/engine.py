@@ -15,6 +15,8 @@ evaluates it when the state uses nothing the kernel lacks (kernel_path.py decide
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from ..anim.clip import Clip
@@ -31,6 +33,7 @@ from ..anim.procedural import (
 )
 from ..anim.sampling import LocalPose
 from ..anim.springs import SpringChain, SpringParams, chain_from
+from ..model import Model
 from .kernel_path import KernelPath
 from .schedule import clip_of, resolve
 from .state import PRESETS, AnimState, EngineError, ShakeParams, preset_bone_candidates, shake_from_preset
@@ -55,7 +58,7 @@ def envelope(u: float, duration: float) -> float:
 
 
 class Engine:
-    def __init__(self, model, state: AnimState | None = None):
+    def __init__(self, model: Model, state: AnimState | None = None):
         self.model = model
         self.state = state if state is not None else AnimState()
         skel = model.skeleton
@@ -112,7 +115,7 @@ class Engine:
                 raise EngineError(e.args[0]) from None
         return self._masks[spec]
 
-    def validate(self):
+    def validate(self) -> None:
         """Resolve every clip, joint and mask the state names; EngineError on the first miss."""
         st = self.state
         self.mixer()
@@ -158,7 +161,7 @@ class Engine:
         self.procedural(t)(local)
         return local
 
-    def procedural(self, t: float):
+    def procedural(self, t: float) -> Callable[[np.ndarray], None]:
         """The procedural layers at t, as an in-place edit of (1, J, 4, 4) local matrices."""
         st, skel = self.state, self.model.skeleton
 
@@ -188,7 +191,7 @@ class Engine:
         candidates = preset if preset and params.bone == preset[0] else None
         return self.modifiers(params.bone, params.attenuation, candidates)
 
-    def _apply_shake(self, local, params: ShakeParams, t: float, strength: float):
+    def _apply_shake(self, local: np.ndarray, params: ShakeParams, t: float, strength: float) -> None:
         mods = self.shake_modifiers(params)
         f = shake_factor(t, params.speed, params.amplitude) * mods * strength
         apply_offsets(local, f[None], params.trans, params.rot, self.unit)
@@ -208,11 +211,11 @@ class Engine:
         self._spring.params = SpringParams(sp.stiffness, sp.damping, sp.gravity)
         return self._spring
 
-    def restart_springs(self):
+    def restart_springs(self) -> None:
         """Forget the springs' motion (after a jump in time): they start again at rest."""
         self._spring = None
 
-    def _springs(self, t: float, spring_dt: float | None):
+    def _springs(self, t: float, spring_dt: float | None) -> Callable[[np.ndarray], None] | None:
         """The spring chain as an in-place edit of world matrices, or None when off."""
         chain = self._spring_chain()
         if chain is None:

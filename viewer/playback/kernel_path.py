@@ -10,9 +10,15 @@ the reference, with the reason the panel shows.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..anim.pose import Pose
+from ..model import Model
+
+if TYPE_CHECKING:
+    from .engine import Engine
 
 _UNAVAILABLE: list[str] = []  # why numba cannot load, once per process
 
@@ -30,7 +36,7 @@ def _pipeline_class():
 
 
 class KernelPath:
-    def __init__(self, model):
+    def __init__(self, model: Model):
         self.model = model
         self._pipe = None
         self._key = None
@@ -38,7 +44,7 @@ class KernelPath:
         self.static = self._model_reason(model)
 
     @staticmethod
-    def _model_reason(model) -> str | None:
+    def _model_reason(model: Model) -> str | None:
         if len(model.skins) != 1:
             return f"{len(model.skins)} skins"
         if any(m.in_scene and m.skin != 0 for m in model.meshes):
@@ -49,7 +55,7 @@ class KernelPath:
             return "a singular inverse bind matrix"
         return None
 
-    def unsupported(self, engine, t: float) -> str | None:
+    def unsupported(self, engine: Engine, t: float) -> str | None:
         """None where the kernel computes this frame exactly as the reference would; else why not."""
         from .engine import envelope
 
@@ -97,7 +103,7 @@ class KernelPath:
             self._key = key
         return self._pipe
 
-    def evaluate(self, engine, t: float) -> Pose:
+    def evaluate(self, engine: Engine, t: float) -> Pose:
         from ..anim.procedural import shake_factor
 
         st = engine.state

@@ -14,10 +14,11 @@ import numpy as np
 from ..anim.clip import Clip
 from ..anim.mixer import Action as MixerAction
 from ..anim.mixer import weight_at
+from ..model import Model
 from .state import Action, EngineError
 
 
-def clip_of(model, key: str | None) -> Clip | None:
+def clip_of(model: Model, key: str | None) -> Clip | None:
     """The clip for a name / index text; None (the first clip) or "none" (the rest pose)."""
     if key is None:
         return model.clips[0] if model.clips else None
@@ -47,7 +48,7 @@ def blend(actions: list[Action], clip: str, weight: float) -> list[Action]:
     return base + [Action(clip, weight=w)] + layer_actions(actions)
 
 
-def then(model, first: str | None, second: str, transition: float) -> list[Action]:
+def then(model: Model, first: str | None, second: str, transition: float) -> list[Action]:
     """``first`` once from time 0, then ``second`` from its first frame, the last ``transition``
     seconds of the one blending into the start of the other (clamped to both lengths)."""
     a, b = clip_of(model, first), clip_of(model, second)
@@ -70,7 +71,7 @@ def current(actions: list[Action], t: float) -> Action | None:
     return best
 
 
-def crossfade(model, actions: list[Action], clip: str, at: float, duration: float,
+def crossfade(model: Model, actions: list[Action], clip: str, at: float, duration: float,
               warp: bool = False) -> list[Action]:
     """Fade every base action out and ``clip`` in over [at, at + duration]; ``clip`` starts from its
     first frame at ``at`` or, with ``warp``, at the phase of what is playing (walk / run in step)."""
@@ -101,7 +102,7 @@ def additive_layer(clip: str, weight: float = 1.0) -> Action:
     return Action(clip, weight=weight, blend="add", loop="loop")
 
 
-def resolve(model, a: Action, mode: str, mask: np.ndarray | None = None) -> MixerAction | None:
+def resolve(model: Model, a: Action, mode: str, mask: np.ndarray | None = None) -> MixerAction | None:
     """The mixer's action for plain ``a`` (None for the rest pose); ``mask``: its resolved mask."""
     clip = clip_of(model, a.clip)
     if clip is None:
@@ -111,7 +112,7 @@ def resolve(model, a: Action, mode: str, mask: np.ndarray | None = None) -> Mixe
                        fade_in=a.fade_in, fade_out=a.fade_out, mask=mask, blend=a.blend, sync=sync)
 
 
-def settle(model, actions: list[Action], t: float, mode: str) -> list[Action]:
+def settle(model: Model, actions: list[Action], t: float, mode: str) -> list[Action]:
     """Keep only what plays at t, on its own: no fades, no phase lock, the same clip time at t."""
     a = current(actions, t)
     if a is None:

@@ -151,7 +151,7 @@ def shake_from_dict(data: dict, source: str = "shake") -> ShakeParams:
     return params
 
 
-def set_shake_param(params: ShakeParams, key: str, value, source: str = "shake"):
+def set_shake_param(params: ShakeParams, key: str, value: object, source: str = "shake") -> None:
     """Set one parameter from a JSON value or a CLI string (vectors as 'x,y,z')."""
     if key not in SHAKE_KEYS:
         known = ", ".join(sorted(SHAKE_KEYS))
@@ -175,7 +175,7 @@ def set_shake_param(params: ShakeParams, key: str, value, source: str = "shake")
     setattr(params, key, value)
 
 
-def save_shake(params: ShakeParams, path: str | Path):
+def save_shake(params: ShakeParams, path: str | Path) -> None:
     """Write a shake preset as JSON atomically (a temp file renamed over the target)."""
     path = Path(path)
     data = json.dumps(asdict(params), indent=2)
