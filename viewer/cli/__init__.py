@@ -13,7 +13,7 @@ import sys
 import warnings
 from pathlib import Path
 
-from ..errors import ModelError
+from ..errors import ModelError, UsageError
 
 COMMANDS = {
     "info": "viewer.cli.info",
@@ -22,14 +22,6 @@ COMMANDS = {
     "bench": "viewer.cli.bench",
     "render-anim": "viewer.cli.render_anim",
 }
-
-
-class UsageError(Exception):
-    """A bad option value; printed as one line."""
-
-
-def _parser(prog: str) -> argparse.ArgumentParser:
-    return argparse.ArgumentParser(prog=prog)
 
 
 def main(argv: list[str] | None = None) -> int:
