@@ -68,5 +68,5 @@ def main(argv: list[str] | None = None) -> int:
     return status
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
+def _show_warning(message, *_details):
     print(f"warning: {message}", file=sys.stderr)
