@@ -7,8 +7,6 @@ from tests.conftest import ROOT
 
 LIMIT = 60
 EXEMPT = {"viewer/anim/crowd_kernel.py"}  # compiled: splitting it would cost the speed it exists for
-# TEMPORARY: being split by concept (issue 14, item 4); remove the entries as the split lands.
-TEMPORARY = {"viewer/io/gltf.py", "viewer/io/xfile.py"}
 # TEMPORARY: the bench's CPU run is being rewritten by its owner in the same round (issue 14, item 6).
 TEMPORARY_FUNCTIONS = {("viewer/cli/bench.py", "run_cpu")}
 
@@ -17,7 +15,7 @@ def long_functions():
     for folder in ("viewer", "tools"):
         for path in sorted((ROOT / folder).rglob("*.py")):
             rel = path.relative_to(ROOT).as_posix()
-            if rel in EXEMPT | TEMPORARY:
+            if rel in EXEMPT:
                 continue
             for node in ast.walk(ast.parse(path.read_text())):
                 if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
@@ -32,5 +30,5 @@ def test_no_function_is_longer_than_60_lines():
 
 
 def test_the_allow_lists_name_real_files():
-    for rel in EXEMPT | TEMPORARY | {f for f, _ in TEMPORARY_FUNCTIONS}:
+    for rel in EXEMPT | {f for f, _ in TEMPORARY_FUNCTIONS}:
         assert (ROOT / rel).exists(), f"{rel} is gone: drop it from the allow-list"

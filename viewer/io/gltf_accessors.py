@@ -59,10 +59,6 @@ class AccessorReader:
             self._cache[key] = arr
         return self._cache[key]
 
-    def accessor_type(self, index: int) -> tuple[str, int, bool]:
-        acc = self.doc.gltf.accessors[index]
-        return acc.type, acc.componentType, bool(acc.normalized)
-
     # -- decoding -----------------------------------------------------------------
 
     def _decode(self, index: int, as_float: bool) -> np.ndarray:

@@ -169,7 +169,7 @@ def resolve_uri(model: Path, uri: str, what: str) -> Path:
     return resolve_inside(model, urllib.parse.unquote(uri), f"{what} URI", shown=uri)
 
 
-def read_uri(model: Path, gltf: JsonObject, uri: str, what: str) -> bytes:
+def read_uri(model: Path, uri: str, what: str) -> bytes:
     """Bytes of a data: URI or of a file next to the model."""
     if uri.startswith("data:"):
         if ";base64," not in uri[:200]:
@@ -203,7 +203,7 @@ def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) 
         data = blob
         source = "the GLB binary chunk"
     else:
-        data = read_uri(model, gltf, buf.uri, f"buffer {index}")
+        data = read_uri(model, buf.uri, f"buffer {index}")
         source = "its data" if buf.uri.startswith("data:") else repr(buf.uri)
     if len(data) < length:
         raise ModelError(model, f"buffer {index} is truncated: byteLength {length}, "

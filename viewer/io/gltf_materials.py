@@ -43,7 +43,7 @@ def _decode_image(ctx, src: int, img) -> np.ndarray | None:
 
     try:
         if img.uri is not None:
-            data = read_uri(ctx.path, ctx.g, img.uri, f"image {src}")
+            data = read_uri(ctx.path, img.uri, f"image {src}")
             if not img.uri.startswith("data:"):
                 ctx.budget.add_input(len(data))
         elif img.bufferView is not None:
