@@ -112,6 +112,7 @@ class Viewer:
     def open_path(self, path):
         """Type a path into the panel's "open path" field and press Enter."""
         self.click("open path")
+        self.xdo("key", "ctrl+a")  # replace what an earlier open left in the field
         self.xdo("type", str(path))
         self.xdo("key", "Return")
         self.xdo("mousemove", "900", "400")
@@ -170,6 +171,11 @@ def test_a_broken_file_leaves_the_window_and_the_model(display, tmp_path):
         v.wait(lambda: "error: broken.glb: truncated GLB" in v.output(), 20, "the error message")
         after = v.screenshot()
         np.testing.assert_array_equal(scene(before), scene(after))  # still the skater, same frame
+        fifo = tmp_path / "pipe.x"  # hostile input (issue 9): reading it would block the window forever
+        os.mkfifo(fifo)
+        v.open_path(fifo)
+        v.wait(lambda: "error: pipe.x: " in v.output() and "not a regular file" in v.output(), 20, "the FIFO's error")
+        np.testing.assert_array_equal(scene(before), scene(v.screenshot()))
         assert v.proc.poll() is None
         assert v.quit() == 0
     finally:
