@@ -45,6 +45,7 @@ def summarize(model) -> dict:
         "clips": [{"name": c.name, "duration": c.duration, "channels": c.channel_count,
                    "interpolations": list(c.interpolations), "keys": int(len(c.key_times))}
                   for c in model.clips],
+        "extensions": src.get("extensions", {"used": [], "required": [], "supported": []}),
         "warnings": list(model.warnings),
     }
 
@@ -63,6 +64,10 @@ def run(args) -> int:
         src = model.source
         print(f"  .x {src['x_version']} {src['x_encoding']} ({src['float_bits']}-bit floats), "
               f"{src['ticks_per_second']:g} ticks per second")
+    ext = info["extensions"]
+    if ext["used"]:
+        shown = ", ".join(e + ("" if e in ext["supported"] else " (not supported)") for e in ext["used"])
+        print(f"  extensions: {shown}")
     print(f"  nodes: {info['nodes']}")
     for i, s in enumerate(info["skins"]):
         print(f"  skin {i} {s['name']!r}: {s['joints']} joints")

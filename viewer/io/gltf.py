@@ -17,7 +17,7 @@ from ..model import Model
 from .budget import Budget
 from .gltf_animations import read_clips
 from .gltf_context import GltfContext
-from .gltf_document import read_document
+from .gltf_document import SUPPORTED_EXTENSIONS, read_document
 from .gltf_materials import read_material
 from .gltf_meshes import read_meshes
 from .gltf_nodes import default_scene_index, node_order, read_skeleton, scene_nodes
@@ -44,6 +44,8 @@ def load_gltf(path: str | Path) -> Model:
         "node_count": len(ctx.nodes),
         "mesh_count": len(g.meshes or []),
         "morph_targets": any(p.targets for m in (g.meshes or []) for p in (m.primitives or [])),
+        "extensions": {"used": list(g.extensionsUsed or []), "required": list(g.extensionsRequired or []),
+                       "supported": sorted(SUPPORTED_EXTENSIONS & set(g.extensionsUsed or []))},
         **ctx.influence_stats.as_dict(),
     }
     return Model(path=ctx.path, format="glb" if ctx.doc.is_glb else "gltf", skeleton=skeleton, skins=skins,

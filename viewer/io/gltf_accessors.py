@@ -37,6 +37,24 @@ class AccessorReader:
         self.path = doc.path
         self.budget = budget if budget is not None else Budget(doc.path)
         self._cache: dict[tuple[int, bool], np.ndarray] = {}
+        # Accessors whose data comes from elsewhere (KHR_draco_mesh_compression): index -> raw elements
+        self._substitutes: dict[int, np.ndarray] = {}
+
+    def substitute(self, index: int, data: np.ndarray) -> None:
+        """Decoded data for an accessor that has none in the file: it must match the accessor's count and
+        type, and is then read (normalized, checked) as if it had been there."""
+        acc = self.doc.gltf.accessors[index]
+        dtype, shape = COMPONENT_DTYPES.get(acc.componentType), TYPE_SHAPES.get(acc.type)
+        if dtype is None or shape is None or len(shape) != 1:
+            raise ModelError(self.path, f"accessor {index}: type {acc.type!r} / componentType {acc.componentType!r} "
+                                        "cannot hold decoded Draco data")
+        data = np.asarray(data).reshape(len(data), -1)
+        if data.shape != (acc.count, shape[0]):
+            raise ModelError(self.path, f"accessor {index}: the decoded data has shape {data.shape}, the accessor "
+                                        f"says ({acc.count}, {shape[0]})")
+        self._substitutes[index] = data.astype(dtype) if dtype.kind != "f" or data.dtype.kind != "f" else data
+        self._cache.pop((index, True), None)
+        self._cache.pop((index, False), None)
 
     def count(self) -> int:
         return len(self.doc.gltf.accessors or [])
@@ -71,7 +89,9 @@ class AccessorReader:
         if shape is None:
             raise ModelError(self.path, f"{name} has unknown type {acc.type!r}")
         count = _int(acc.count, f"{name} count", self.path, 1)
-        if acc.bufferView is None:
+        if index in self._substitutes:
+            data = self._substitutes[index]
+        elif acc.bufferView is None:
             self._charge(name, count, shape, dtype)
             data = np.zeros((count,) + shape, dtype)
         else:
@@ -102,6 +122,9 @@ class AccessorReader:
             raise ModelError(self.path, f"{name} uses bufferView {view_index!r}, which does not exist")
         view = views[view_index]
         vname = f"bufferView {view_index}"
+        if view_index in self.doc.decoded_views:  # EXT_meshopt_compression, decoded at load
+            data = self.doc.decoded_views[view_index]
+            return data, 0, len(data), view.byteStride
         buf_index = view.buffer
         if not isinstance(buf_index, int) or not 0 <= buf_index < len(self.doc.buffers):
             raise ModelError(self.path, f"{vname} uses buffer {buf_index!r}, which does not exist")

@@ -27,6 +27,7 @@ class GltfContext:
         self._warned: set[str] = set()
         self.images: dict[int, np.ndarray | None] = {}
         self.mesh_primitives: dict[tuple, list] = {}
+        self.draco: dict[int, tuple] = {}  # bufferView -> (faces, {unique id: attribute}) decoded
 
     def fail(self, problem: str):
         raise ModelError(self.path, problem)

@@ -17,7 +17,7 @@ import binascii
 import json
 import struct
 import urllib.parse
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ModelError
@@ -63,6 +63,8 @@ class Document:
     gltf: JsonObject
     buffers: list[bytes]
     is_glb: bool
+    # bufferViews stored compressed (EXT_meshopt_compression), decoded: view index -> bytes
+    decoded_views: dict[int, bytes] = field(default_factory=dict)
 
 
 def read_document(path: str | Path, budget: Budget | None = None) -> Document:
@@ -86,7 +88,10 @@ def read_document(path: str | Path, budget: Budget | None = None) -> Document:
     buffers = [_load_buffer(path, gltf, i, blob) for i in range(len(gltf.buffers or []))]
     if budget is not None:
         budget.add_input(sum(len(b) for b in buffers if b is not blob))
-    return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb)
+    from .gltf_meshopt import decode_views
+
+    return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb,
+                    decoded_views=decode_views(path, gltf, buffers, budget))
 
 
 def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
@@ -145,16 +150,19 @@ def _parse_json(path: Path, text: str) -> JsonObject:
     return obj
 
 
-# Required extensions the reader honours: quantized attributes are plain accessors to it (any
-# component type, normalized or not, with the node transform doing the dequantisation).
-SUPPORTED_REQUIRED_EXTENSIONS = frozenset({"KHR_mesh_quantization"})
+# Extensions the reader honours: quantized attributes are plain accessors to it (any component type,
+# normalized or not, the node transform dequantising); meshopt and Draco are decoded at load
+# (gltf_meshopt, gltf_draco); texture transforms are applied to the base colour's UVs; KTX2 images
+# are transcoded (ktx2).
+SUPPORTED_EXTENSIONS = frozenset({"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_draco_mesh_compression",
+                                  "KHR_texture_transform", "KHR_texture_basisu"})
 
 
 def _check_required_extensions(path: Path, gltf: JsonObject) -> None:
     required = gltf.extensionsRequired or []
     if not isinstance(required, list) or not all(isinstance(e, str) for e in required):
         raise ModelError(path, "invalid glTF: extensionsRequired is not an array of strings")
-    missing = [e for e in required if e not in SUPPORTED_REQUIRED_EXTENSIONS]
+    missing = [e for e in required if e not in SUPPORTED_EXTENSIONS]
     if missing:
         raise ModelError(path, f"requires glTF extension{'s' if len(missing) > 1 else ''} {', '.join(missing)}, "
                                "not supported by this viewer")
@@ -197,6 +205,10 @@ def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) 
     length = buf.byteLength
     if not isinstance(length, int) or isinstance(length, bool) or length < 0:
         raise ModelError(model, f"buffer {index} has no valid byteLength ({length!r})")
+    from .gltf_meshopt import is_fallback_buffer
+
+    if is_fallback_buffer(buf):  # only the placeholder of meshopt-compressed views: never read
+        return b""
     if buf.uri is None:
         if blob is None:
             raise ModelError(model, f"buffer {index} has no uri and the file has no GLB binary chunk")

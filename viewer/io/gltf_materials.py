@@ -27,7 +27,9 @@ def _texture_image(ctx, tex_index, what: str) -> np.ndarray | None:
     textures = ctx.g.textures or []
     if not isinstance(tex_index, int) or not 0 <= tex_index < len(textures):
         ctx.fail(f"{what} uses texture {tex_index!r}, which does not exist")
-    src = textures[tex_index].source
+    texture = textures[tex_index]
+    basisu = texture.extensions.get("KHR_texture_basisu") if texture.extensions is not None else None
+    src = basisu.source if basisu is not None else texture.source  # KTX2 first, its fallback else
     images = ctx.g.images or []
     if src is None:
         return None

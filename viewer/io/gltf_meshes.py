@@ -11,6 +11,7 @@ import numpy as np
 
 from ..anim.mesh import Primitive, Skin, SkinnedMesh
 from . import geometry
+from .gltf_draco import decode_primitive, draco_extension
 from .reader_common import f32, read_only
 
 MODES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES",
@@ -77,6 +78,8 @@ def _primitive(ctx, prim, what: str, joint_count: int, material_count: int) -> P
     attrs = prim.attributes
     if attrs is None:
         ctx.fail(f"{what} has no attributes")
+    if draco_extension(prim) is not None:
+        decode_primitive(ctx, prim, what)
     pos_index = _attribute(attrs, "POSITION")
     if pos_index is None:
         ctx.fail(f"{what} has no POSITION attribute")
@@ -99,9 +102,7 @@ def _primitive(ctx, prim, what: str, joint_count: int, material_count: int) -> P
         normals = geometry.unit(_float_attr(ctx, normal_index, 3, f"{what} NORMAL", v))
     else:
         normals = geometry.smooth_normals(positions, indices)
-    texcoords = None
-    if _attribute(attrs, "TEXCOORD_0") is not None:
-        texcoords = _float_attr(ctx, attrs.TEXCOORD_0, 2, f"{what} TEXCOORD_0", v)
+    texcoords = _base_color_texcoords(ctx, attrs, prim.material, what, v)
     colors = None
     if _attribute(attrs, "COLOR_0") is not None:
         c = _float_attr(ctx, attrs.COLOR_0, None, f"{what} COLOR_0", v)
@@ -164,3 +165,31 @@ def _influences(ctx, attrs, what: str, v: int, joint_count: int):
             ctx.fail(f"{what} joint index {worst} >= the skin's joint count {joint_count}")
     joints = np.where(joints >= max(joint_count, 1), 0, joints)  # unweighted slots
     return ctx.influence_stats.reduce(joints, weights)
+
+
+def _base_color_texcoords(ctx, attrs, material, what: str, v: int) -> np.ndarray | None:
+    """The texture coordinates the base colour texture reads (its ``texCoord`` set), with its
+    KHR_texture_transform applied: quantized files (gltfpack) keep integer UVs and put the scale there."""
+    info = _base_color_info(ctx, material)
+    ext = info.extensions.get("KHR_texture_transform") if info is not None and info.extensions is not None else None
+    index = (ext.texCoord if ext is not None and ext.texCoord is not None else info.texCoord or 0) if info else 0
+    accessor = _attribute(attrs, f"TEXCOORD_{index}")
+    if accessor is None:
+        return None
+    uv = _float_attr(ctx, accessor, 2, f"{what} TEXCOORD_{index}", v)
+    if ext is None:
+        return uv
+    offset = np.asarray(ext.offset if ext.offset is not None else [0.0, 0.0])
+    scale = np.asarray(ext.scale if ext.scale is not None else [1.0, 1.0])
+    c, s = np.cos(ext.rotation or 0.0), np.sin(ext.rotation or 0.0)
+    scaled = uv * scale
+    # the spec's T * R * S with R = [[c, s], [-s, c]]
+    return np.stack([c * scaled[:, 0] + s * scaled[:, 1], -s * scaled[:, 0] + c * scaled[:, 1]], axis=1) + offset
+
+
+def _base_color_info(ctx, material):
+    if material is None or not 0 <= material < len(ctx.g.materials or []):
+        return None
+    pbr = ctx.g.materials[material].pbrMetallicRoughness
+    return pbr.baseColorTexture if pbr is not None else None
+

@@ -45,9 +45,13 @@ class MapOf:
 
 INT, STR, BOOL, NUM = "integer", "string", "boolean", "number"
 
-TEXTURE_INFO = {"index": Ref("textures"), "texCoord": INT}
+TEXTURE_TRANSFORM = {"offset": Vec(2), "rotation": NUM, "scale": Vec(2), "texCoord": INT}
+TEXTURE_INFO = {"index": Ref("textures"), "texCoord": INT,
+                "extensions": {"KHR_texture_transform": TEXTURE_TRANSFORM}}
 SCHEMA = {
     "asset": {"version": STR},
+    "extensionsUsed": ListOf(STR),
+    "extensionsRequired": ListOf(STR),
     "scene": Ref("scenes"),
     "scenes": ListOf({"name": STR, "nodes": ListOf(Ref("nodes"))}),
     "nodes": ListOf({
@@ -58,7 +62,9 @@ SCHEMA = {
         "name": STR, "weights": Vec(),
         "primitives": ListOf({"attributes": MapOf(Ref("accessors")), "indices": Ref("accessors"),
                               "material": Ref("materials"), "mode": INT,
-                              "targets": ListOf(MapOf(Ref("accessors")))}),
+                              "targets": ListOf(MapOf(Ref("accessors"))),
+                              "extensions": {"KHR_draco_mesh_compression": {
+                                  "bufferView": Ref("bufferViews"), "attributes": MapOf(INT)}}}),
     }),
     "accessors": ListOf({
         "bufferView": Ref("bufferViews"), "byteOffset": INT, "componentType": INT, "normalized": BOOL,
@@ -67,8 +73,14 @@ SCHEMA = {
                    "indices": {"bufferView": Ref("bufferViews"), "byteOffset": INT, "componentType": INT},
                    "values": {"bufferView": Ref("bufferViews"), "byteOffset": INT}},
     }),
-    "bufferViews": ListOf({"buffer": Ref("buffers"), "byteOffset": INT, "byteLength": INT, "byteStride": INT}),
-    "buffers": ListOf({"uri": STR, "byteLength": INT}),
+    "bufferViews": ListOf({
+        "buffer": Ref("buffers"), "byteOffset": INT, "byteLength": INT, "byteStride": INT,
+        "extensions": {"EXT_meshopt_compression": {
+            "buffer": Ref("buffers"), "byteOffset": INT, "byteLength": INT, "byteStride": INT, "count": INT,
+            "mode": STR, "filter": STR}},
+    }),
+    "buffers": ListOf({"uri": STR, "byteLength": INT,
+                       "extensions": {"EXT_meshopt_compression": {"fallback": BOOL}}}),
     "skins": ListOf({"name": STR, "joints": ListOf(Ref("nodes")), "inverseBindMatrices": Ref("accessors"),
                      "skeleton": Ref("nodes")}),
     "animations": ListOf({
@@ -79,8 +91,10 @@ SCHEMA = {
     "materials": ListOf({
         "name": STR, "doubleSided": BOOL,
         "pbrMetallicRoughness": {"baseColorFactor": Vec(4), "baseColorTexture": TEXTURE_INFO},
+        "extensions": {"KHR_materials_unlit": {}, "KHR_materials_emissive_strength": {"emissiveStrength": NUM}},
     }),
-    "textures": ListOf({"source": Ref("images")}),
+    "textures": ListOf({"source": Ref("images"),
+                        "extensions": {"KHR_texture_basisu": {"source": Ref("images")}}}),
     "images": ListOf({"uri": STR, "bufferView": Ref("bufferViews"), "mimeType": STR}),
 }
 
