@@ -101,7 +101,7 @@ def run_cpu(args) -> int:
 
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")
-    model = load_model(args.model)
+    model = load_model(args.model, args)
     if not model.clips or not model.skins:
         raise ModelError(model.path, "the CPU bench needs a skinned model with at least one clip")
     clip_a = model.clips[0]
@@ -174,11 +174,11 @@ def run_parse(args) -> int:
 
     from .common import load_model
 
-    model = load_model(args.model)  # warm the imports and the file cache
+    model = load_model(args.model, args)  # warm the imports and the file cache
     totals = []
     for _ in range(args.frames):
         start = time.perf_counter()
-        load_model(args.model)
+        load_model(args.model, args)
         totals.append(time.perf_counter() - start)
     result = {"model": model.path.name, "bytes": model.path.stat().st_size, "repeats": args.frames,
               "load_s_median": round(float(np.median(totals)), 4)}

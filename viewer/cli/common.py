@@ -7,10 +7,22 @@ from pathlib import Path
 from ..errors import ModelError
 
 
-def load_model(path: str):
+def add_load_arguments(p):
+    """--up and --units: how a model is turned and scaled as it loads (every command and the window)."""
+    p.add_argument("--up", default="auto", choices=["auto", "y", "z", "x"],
+                   help="the model's up axis (auto: the file's axis metadata, else a rest-pose guess)")
+    p.add_argument("--units", default="auto", metavar="auto|m|cm|mm|in|cmu|FACTOR",
+                   help="BVH: the file's unit (auto: guessed from the skeleton's height)")
+
+
+def load_options(args) -> dict:
+    return {"up": getattr(args, "up", "auto"), "units": getattr(args, "units", "auto")}
+
+
+def load_model(path: str, args=None):
     from ..io import load
 
-    return load(Path(path))
+    return load(Path(path), **load_options(args))
 
 
 def resolve_clip(model, key):

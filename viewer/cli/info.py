@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 
-from .common import load_model
+from .common import add_load_arguments, load_model
 
 
 def add_arguments(p):
     p.add_argument("model", help="a .gltf / .glb file")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_load_arguments(p)
 
 
 def summarize(model) -> dict:
@@ -46,23 +47,28 @@ def summarize(model) -> dict:
                    "interpolations": list(c.interpolations), "keys": int(len(c.key_times))}
                   for c in model.clips],
         "warnings": list(model.warnings),
+        "up": src.get("up"),
+        "summary": src.get("summary"),
     }
 
 
 def run(args) -> int:
-    model = load_model(args.model)
+    model = load_model(args.model, args)
     info = summarize(model)
     if args.json:
         print(json.dumps(info, indent=2))
         return 0
     print(f"{info['file']} ({info['format']})")
     scenes = info["scenes"]
-    if model.format != "x":
+    if model.format in ("gltf", "glb"):
         print(f"  scenes: {len(scenes)}" + (f", default {info['default_scene']}" if scenes else ""))
-    else:
+    elif model.format == "x":
         src = model.source
         print(f"  .x {src['x_version']} {src['x_encoding']} ({src['float_bits']}-bit floats), "
               f"{src['ticks_per_second']:g} ticks per second")
+    if info["summary"]:
+        print(f"  {info['summary']}")
+    print(f"  up: {info['up']}")
     print(f"  nodes: {info['nodes']}")
     for i, s in enumerate(info["skins"]):
         print(f"  skin {i} {s['name']!r}: {s['joints']} joints")

@@ -16,6 +16,7 @@ def add_arguments(p):
     import argparse
 
     from .anim_options import add_animation_arguments
+    from .common import add_load_arguments
 
     p.add_argument("model", nargs="?", default=None, help="a .glb / .gltf file (default: the bundled character)")
     p.add_argument("--clip", default=None)
@@ -37,6 +38,7 @@ def add_arguments(p):
     p.add_argument("--layout-dump", metavar="FILE", help=argparse.SUPPRESS)  # widget rects, for the tests
     p.add_argument("--out", default=None, help="headless fallback: PNG path (default: out/<model>.png)")
     add_animation_arguments(p)
+    add_load_arguments(p)
 
 
 def has_display() -> bool:
@@ -54,7 +56,7 @@ def run(args) -> int:
     if not has_display():
         return _headless(args)
     args.window_size = parse_size(args.size)
-    model = load_model(args.model)
+    model = load_model(args.model, args)
     engine = engine_for(model, args, default_mode="loop")
     engine.state.playing = not args.paused
     from ..render.window import WindowError

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import UsageError
-from .common import load_model, resolve_clip
+from .common import add_load_arguments, load_model, resolve_clip
 
 
 def add_arguments(p):
@@ -18,6 +18,7 @@ def add_arguments(p):
     p.add_argument("--interp", default="auto", choices=["auto", "nearest", "linear", "cubic"])
     p.add_argument("--out", required=True, help="the .npz file to write")
     add_animation_arguments(p)
+    add_load_arguments(p)
 
 
 def pose_arrays(model, clip, time: float, mode: str = "auto") -> dict:
@@ -79,7 +80,7 @@ def arrays_from_pose(model, pose) -> dict:
 def run(args) -> int:
     from .anim_options import engine_for
 
-    model = load_model(args.model)
+    model = load_model(args.model, args)
     clip = resolve_clip(model, args.clip)
     engine = engine_for(model, args)
     arrays = arrays_from_pose(model, engine.pose_at(args.time))

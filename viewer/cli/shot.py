@@ -53,8 +53,10 @@ def add_view_arguments(p):
     p.add_argument("--skin-pass", default="prepass", choices=["prepass", "direct"],
                    help="skin once per vertex into a buffer, then draw (default), or in the draw")
     from .anim_options import add_animation_arguments
+    from .common import add_load_arguments
 
     add_animation_arguments(p)
+    add_load_arguments(p)
 
 
 def add_arguments(p):
@@ -71,7 +73,7 @@ def prepare(args):
     from ..render.renderer import RenderOptions
 
     size = parse_size(args.size)
-    model = load_model(args.model)
+    model = load_model(args.model, args)
     clip = resolve_clip(model, args.clip)
     lo, hi = animated_bounds(model, clip, mode=args.interp)
     camera = OrbitCamera(yaw=args.yaw, pitch=args.pitch).frame(lo, hi, size[0] / size[1])

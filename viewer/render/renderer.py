@@ -12,8 +12,10 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from ..anim.mesh import SkinnedMesh
 from ..anim.pose import Pose
 from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
+from .bone_figure import bone_figure
 from .camera import OrbitCamera
 from .gpu_mesh import GpuPrimitive, interleave, upload_primitive, upload_texture
 from .overlays import LineBatch, bone_lines, bone_pairs, grid_lines
@@ -54,14 +56,21 @@ class ModelRenderer:
                  programs: Programs | None = None, max_texture_size: int | None = None):
         self.ctx, self.model = ctx, model
         self.programs = programs or Programs(ctx)
-        max_joints = max((len(s.joints) for s in model.skins), default=1)
-        self.storage = choose_storage(ctx, max_joints, palette)
-        capacity = ubo_capacity(max_joints)
-        self.palettes = [PaletteStore(ctx, len(s.joints), self.storage, capacity) for s in model.skins]
         self.meshes: list[tuple[object, list[GpuPrimitive]]] = [
             (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
             for m in model.meshes if m.in_scene
         ]
+        skins = list(model.skins)
+        self.figure_skin = None
+        if not self.meshes:  # a bare skeleton (BVH): draw it as solid bones, skinned like any mesh
+            prim, self.figure_skin = bone_figure(model.skeleton)
+            figure = SkinnedMesh(name="bone figure", node=0, primitives=(prim,), skin=len(skins))
+            self.meshes.append((figure, [upload_primitive(ctx, prim, dynamic=True)]))
+            skins.append(self.figure_skin)
+        max_joints = max((len(s.joints) for s in skins), default=1)
+        self.storage = choose_storage(ctx, max_joints, palette)
+        capacity = ubo_capacity(max_joints)
+        self.palettes = [PaletteStore(ctx, len(s.joints), self.storage, capacity) for s in skins]
         self.textures = [None if m.base_color_texture is None
                          else upload_texture(ctx, m.base_color_texture, max_texture_size) for m in model.materials]
         lines = self.programs.lines()
@@ -90,9 +99,16 @@ class ModelRenderer:
     def program(self, skinning: str, skinned: bool = True, capture: bool = False) -> moderngl.Program:
         return self.programs.mesh(self.palette_defines(skinning), skinning, skinned, capture)
 
+    def skin_palettes(self, pose: Pose, index: int = 0) -> list[np.ndarray]:
+        """(K, 4, 4) float32 palettes of entry ``index``: the model's skins, then the bone figure's."""
+        pals = [p[index] for p in pose.palettes]
+        if self.figure_skin is not None:
+            pals.append((pose.world[index] @ self.figure_skin.inverse_bind).astype(np.float32))
+        return pals
+
     def upload_palettes(self, pose: Pose, skinning: str, index: int = 0):
-        for store, pal in zip(self.palettes, pose.palettes, strict=True):
-            store.upload(dual_quaternions(pal[index]) if skinning == "dqs" else lbs_rows(pal[index]))
+        for store, pal in zip(self.palettes, self.skin_palettes(pose, index), strict=True):
+            store.upload(dual_quaternions(pal) if skinning == "dqs" else lbs_rows(pal))
 
     def draw(self, pose: Pose, camera: OrbitCamera, aspect: float, options: RenderOptions,
              ground: tuple[np.ndarray, np.ndarray] | None = None, index: int = 0):
@@ -152,7 +168,8 @@ class ModelRenderer:
 
     def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
         """The CPU reference path: skin on the CPU and draw the result as static geometry."""
-        dq = [dual_quaternions(p[index]) for p in pose.palettes] if options.skinning == "dqs" else None
+        pals = self.skin_palettes(pose, index)
+        dq = [dual_quaternions(p) for p in pals] if options.skinning == "dqs" else None
         for mesh, prims in self.meshes:
             if mesh.skin is None:
                 continue
@@ -162,8 +179,7 @@ class ModelRenderer:
                 if dq is not None:
                     p, n = cpu_skin_dqs(src.positions, joints, weights, dq[mesh.skin], src.normals)
                 else:
-                    p, n = cpu_skin(src.positions, joints, weights, pose.palettes[mesh.skin][index],
-                                    src.normals)
+                    p, n = cpu_skin(src.positions, joints, weights, pals[mesh.skin], src.normals)
                 gp.vbo.write(interleave(src, positions=p, normals=n).tobytes())
         self._cpu_dirty = True
 

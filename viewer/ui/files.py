@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 
 RECENT_MAX = 10
-FILTERS = ["Models", "*.glb *.gltf *.x", "All files", "*"]
+FILTERS = ["Models", "*.glb *.gltf *.x *.fbx *.bvh", "All files", "*"]
 
 
 def recent_path() -> Path:
