@@ -33,7 +33,8 @@ def guess_up(model) -> tuple[str, str]:
     """(axis, why) for ``auto``."""
     declared = model.source.get("up_axis")
     if declared in TO_Y_UP:
-        return declared, f"the file declares {declared.upper()} up"
+        shown = model.source.get("declared_up", declared.upper())
+        return declared, f"the file declares {shown} up" + (", converted by the reader" if shown != "+Y" else "")
     if model.format in ("gltf", "glb"):
         return "y", "glTF is Y up"
     lo, hi = rest_extent(model)

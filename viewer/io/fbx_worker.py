@@ -1,0 +1,293 @@
+"""The FBX parse, run as a child process: ufbx reads the file, this writes plain arrays to stdout.
+
+`python -m viewer.io.fbx_worker FILE` prints one .npz (no pickles) holding a JSON ``meta`` entry
+and numbered arrays; viewer.io.fbx builds and validates the runtime model from it. ufbx's Python
+bindings (ufbx 0.0.5) are young: some access patterns read freed memory and crash the process,
+so the parse lives here, every intermediate object is held until the end, and the process
+leaves through os._exit (their teardown at interpreter exit has crashed too). A failure prints
+one line on stderr and exits 3; a crash is a signal the parent reports.
+
+ufbx does the FBX semantics: binary and ASCII 6.x-7.x, the full transform chain (pre/post
+rotation, pivots and offsets, rotation order) as each node's local TRS, inherit types
+compensated (helper nodes where scale cannot be), axis system and unit converted to Y up,
+right-handed, metres (into the geometry too, so no node carries the unit scale), and each
+animation stack baked: linear keys kept where they are, curves resampled at the file's rate.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import sys
+
+import numpy as np
+
+
+class Extract:
+    def __init__(self, scene):
+        self.scene = scene
+        self.hold: list = [scene]  # every binding object stays alive until the process exits
+        self.arrays: dict[str, np.ndarray] = {}
+        self.meta: dict = {"warnings": []}
+
+    def keep(self, obj):
+        self.hold.append(obj)
+        return obj
+
+    def put(self, name: str, a) -> str:
+        self.arrays[name] = np.ascontiguousarray(a)
+        return name
+
+    def run(self) -> None:
+        self.file_info()
+        self.nodes()
+        self.materials()
+        self.meshes()
+        self.animations()
+
+    # -- the file and its nodes ---------------------------------------------------------
+
+    def file_info(self):
+        md, st = self.keep(self.scene.metadata), self.keep(self.scene.settings)
+        self.meta["file"] = {"version": int(md.version), "ascii": bool(md.ascii), "creator": str(md.creator),
+                             "fps": float(st.frames_per_second), "unit_m": float(st.original_unit_meters),
+                             "axes": [int(a) for a in tuple(st.axes)]}
+        for w in self.keep(md.warnings):
+            self.meta["warnings"].append(str(w.description))
+
+    def nodes(self):
+        nodes = self.keep(self.scene.nodes)
+        names, parents, t, r, s, inherit = [], [], [], [], [], []
+        parent_of = {}
+        for i in range(len(nodes)):
+            node = self.keep(nodes[i])
+            children = self.keep(node.children)
+            for k in range(len(children)):
+                child = self.keep(children[k])
+                parent_of[int(child.typed_id)] = int(node.typed_id)
+        for i in range(len(nodes)):
+            node = self.keep(nodes[i])
+            names.append(str(node.name))
+            parents.append(parent_of.get(int(node.typed_id), -1))
+            lt = node.local_transform
+            t.append(tuple(lt.translation))
+            r.append(tuple(lt.rotation))
+            s.append(tuple(lt.scale))
+            inherit.append(int(node.inherit_mode))
+        self.meta["nodes"] = {"names": names, "parents": parents, "inherit": inherit}
+        self.put("node_t", np.array(t, np.float64).reshape(-1, 3))
+        self.put("node_r", np.array(r, np.float64).reshape(-1, 4))
+        self.put("node_s", np.array(s, np.float64).reshape(-1, 3))
+        self.node_list = nodes
+
+    # -- materials and textures ---------------------------------------------------------
+
+    def materials(self):
+        out, self.textures = [], {}
+        mats = self.keep(self.scene.materials)
+        for i in range(len(mats)):
+            mat = self.keep(mats[i])
+            pbr = self.keep(mat.pbr)
+            base = self.keep(pbr.base_color)
+            factor = self.keep(pbr.base_factor)
+            color = list(base.value_vec4) if base.has_value else [0.8, 0.8, 0.8, 1.0]
+            f = float(factor.value_vec4.x) if factor.has_value else 1.0
+            color = [c * f for c in color[:3]] + [color[3]]
+            opacity = self.keep(pbr.opacity)
+            if opacity.has_value:
+                color[3] = float(opacity.value_vec4.x)
+            tex = self.keep(base.texture) if base.texture is not None else None
+            out.append({"name": str(mat.name), "color": color, "texture": self.texture(tex)})
+        self.meta["materials"] = out
+        self.material_index = {int(self.keep(mats[i]).typed_id): i for i in range(len(mats))}
+
+    def texture(self, tex) -> int | None:
+        if tex is None:
+            return None
+        key = int(tex.typed_id)
+        if key not in self.textures:
+            content = tex.content
+            k = len(self.textures)
+            entry = {"name": str(tex.name), "relative": str(tex.relative_filename),
+                     "absolute": str(tex.absolute_filename), "content": None}
+            if content is not None and len(content):
+                entry["content"] = self.put(f"tex{k}", np.frombuffer(bytes(content), np.uint8))
+            self.textures[key] = k
+            self.meta.setdefault("textures", []).append(entry)
+        return self.textures[key]
+
+    # -- meshes -------------------------------------------------------------------------
+
+    def meshes(self):
+        out = []
+        meshes = self.keep(self.scene.meshes)
+        for i in range(len(meshes)):
+            mesh = self.keep(meshes[i])
+            instances = self.keep(mesh.instances)
+            nodes = [int(self.keep(instances[k]).typed_id) for k in range(len(instances))]
+            if not nodes:
+                continue
+            out.append(self.mesh(len(out), mesh, nodes))
+        self.meta["meshes"] = out
+
+    def attribute(self, k: int, name: str, attr, width: int) -> str | None:
+        attr = self.keep(attr)
+        if not attr.exists:
+            return None
+        values = self.keep(attr.values)
+        indices = self.keep(attr.indices)
+        self.put(f"m{k}_{name}", np.asarray(values, np.float64).reshape(-1, width))
+        self.put(f"m{k}_{name}_idx", np.fromiter(indices, np.int64, len(indices)))
+        return name
+
+    def mesh(self, k: int, mesh, nodes: list[int]) -> dict:
+        faces = self.keep(mesh.faces)
+        face = np.array([(f.index_begin, f.num_indices) for f in faces], np.int64).reshape(-1, 2)
+        self.put(f"m{k}_faces", face)
+        fm = self.keep(mesh.face_material)
+        self.put(f"m{k}_face_mat", np.fromiter(fm, np.int64, len(fm)))
+        mats = self.keep(mesh.materials)
+        info = {"name": str(mesh.name), "nodes": nodes,
+                "materials": [self.material_index.get(int(self.keep(mats[j]).typed_id)) for j in range(len(mats))],
+                "attributes": [a for a in (
+                    self.attribute(k, "pos", mesh.vertex_position, 3),
+                    self.attribute(k, "nrm", mesh.vertex_normal, 3),
+                    self.attribute(k, "uv", mesh.vertex_uv, 2),
+                    self.attribute(k, "col", mesh.vertex_color, 4)) if a]}
+        skins = self.keep(mesh.skin_deformers)
+        if len(skins):
+            if len(skins) > 1:
+                self.meta["warnings"].append(f"mesh {mesh.name!r} has {len(skins)} skin deformers; "
+                                             "the first is used")
+            info["skin"] = self.skin(k, self.keep(skins[0]))
+        info["blend_shapes"] = self.blend_shapes(k, mesh)
+        return info
+
+    def skin(self, k: int, skin) -> dict:
+        clusters = self.keep(skin.clusters)
+        bones, ibm, verts, weights, slot = [], [], [], [], []
+        for c in range(len(clusters)):
+            cl = self.keep(clusters[c])
+            bone = cl.bone_node
+            if bone is None:
+                continue
+            bone = self.keep(bone)
+            v, w = self.keep(cl.vertices), self.keep(cl.weights)
+            verts.append(np.fromiter(v, np.int64, len(v)))
+            weights.append(np.fromiter(w, np.float64, len(w)))
+            slot.append(np.full(len(verts[-1]), len(bones)))
+            bones.append(int(bone.typed_id))
+            ibm.append(_matrix(cl.geometry_to_bone))
+        self.put(f"m{k}_skin_v", _cat(verts, np.int64))
+        self.put(f"m{k}_skin_w", _cat(weights, np.float64))
+        self.put(f"m{k}_skin_c", _cat(slot, np.int64))
+        self.put(f"m{k}_skin_ibm", np.array(ibm, np.float64).reshape(-1, 4, 4))
+        return {"name": str(skin.name), "bones": bones}
+
+    def blend_shapes(self, k: int, mesh) -> list[dict]:
+        out = []
+        deformers = self.keep(mesh.blend_deformers)
+        for d in range(len(deformers)):
+            channels = self.keep(self.keep(deformers[d]).channels)
+            for c in range(len(channels)):
+                ch = self.keep(channels[c])
+                shape = ch.target_shape
+                if shape is None:
+                    continue
+                shape = self.keep(shape)
+                b = len(out)
+                v, p = self.keep(shape.offset_vertices), self.keep(shape.position_offsets)
+                self.put(f"m{k}_bs{b}_v", np.fromiter(v, np.int64, len(v)))
+                self.put(f"m{k}_bs{b}_p", np.asarray(p, np.float64).reshape(-1, 3))
+                out.append({"name": str(ch.name), "weight": float(ch.weight)})
+        return out
+
+    # -- animation stacks -----------------------------------------------------------------
+
+    def animations(self):
+        import ufbx
+
+        stacks = self.keep(self.scene.anim_stacks)
+        fps = self.meta["file"]["fps"] or 30.0
+        clips = []
+        for i in range(len(stacks)):
+            stack = self.keep(stacks[i])
+            bake = self.keep(ufbx.bake_anim(self.scene, self.keep(stack.anim), resample_rate=fps,
+                                            maximum_sample_rate=max(fps, 1.0)))
+            baked = self.keep(bake.nodes)
+            entry = {"name": str(stack.name), "begin": float(stack.time_begin), "end": float(stack.time_end),
+                     "nodes": []}
+            for path, attr in (("t", "translation_keys"), ("r", "rotation_keys"), ("s", "scale_keys")):
+                targets, counts, rows = [], [], []
+                for b in range(len(baked)):
+                    node = self.keep(baked[b])
+                    keys = self.keep(getattr(node, attr))
+                    rows += [(kf.time, *kf.value) for kf in keys]
+                    targets.append(int(node.typed_id))
+                    counts.append(len(keys))
+                width = 5 if path == "r" else 4
+                self.put(f"c{len(clips)}_{path}", np.array(rows, np.float64).reshape(-1, width))
+                self.put(f"c{len(clips)}_{path}_targets", np.array(targets, np.int64))
+                self.put(f"c{len(clips)}_{path}_counts", np.array(counts, np.int64))
+            entry["nodes"] = len(baked)
+            clips.append(entry)
+        self.meta["clips"] = clips
+
+    def write(self, stream) -> None:
+        buf = io.BytesIO()
+        meta = np.frombuffer(json.dumps(self.meta).encode(), np.uint8)
+        np.savez(buf, meta=meta, **self.arrays)
+        stream.write(buf.getvalue())
+        stream.flush()
+
+
+def _cat(parts: list, dtype) -> np.ndarray:
+    return np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
+
+
+def _matrix(m) -> np.ndarray:
+    """ufbx's affine matrix (four column vectors) as a 4x4 for column vectors."""
+    out = np.eye(4)
+    out[:3, :4] = np.array([tuple(m.c0), tuple(m.c1), tuple(m.c2), tuple(m.c3)], np.float64).T
+    return out
+
+
+def load_options(ufbx) -> dict:
+    return {
+        "target_axes": ufbx.axes_right_handed_y_up,
+        "target_unit_meters": 1.0,
+        "space_conversion": ufbx.SpaceConversion.MODIFY_GEOMETRY,
+        "geometry_transform_handling": ufbx.GeometryTransformHandling.MODIFY_GEOMETRY,
+        "inherit_mode_handling": ufbx.InheritModeHandling.COMPENSATE,
+        "generate_missing_normals": True,
+        "clean_skin_weights": False,
+    }
+
+
+def main(argv: list[str]) -> int:
+    """Exits the process itself on success (see the module doc); returns the failure status."""
+    if len(argv) != 1:
+        print("usage: python -m viewer.io.fbx_worker FILE", file=sys.stderr)
+        return 3
+    try:
+        import ufbx
+    except ImportError:
+        print("the ufbx package is not installed (pip install ufbx)", file=sys.stderr)
+        return 3
+    try:
+        scene = ufbx.load_file(argv[0], **load_options(ufbx))
+        ex = Extract(scene)
+        ex.run()
+    except Exception as e:  # the library's errors and the bindings' own: one line for the parent
+        text = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        print(f"{type(e).__name__}: {text}"[:300], file=sys.stderr)
+        return 3
+    ex.write(sys.stdout.buffer)
+    os._exit(0)  # now, while the scene and every object taken from it are still alive
+
+
+if __name__ == "__main__":
+    code = main(sys.argv[1:])
+    sys.stderr.flush()
+    os._exit(code)
