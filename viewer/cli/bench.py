@@ -194,6 +194,15 @@ def run_parse(args) -> int:
             parse_objects(model.path, items)
             parse.append(time.perf_counter() - start)
         result["tokenize_and_parse_s_median"] = round(float(np.median(parse)), 4)
+    if model.format == "fbx":  # the ufbx child process alone: start, parse, arrays back
+        from ..io.fbx import parse_in_worker
+
+        parse = []
+        for _ in range(args.frames):
+            start = time.perf_counter()
+            parse_in_worker(model.path)
+            parse.append(time.perf_counter() - start)
+        result["worker_parse_s_median"] = round(float(np.median(parse)), 4)
     print(json.dumps(result) if args.json else
           ", ".join(f"{k} {v}" for k, v in result.items()))
     return 0
