@@ -46,6 +46,7 @@ class App:
         from .ui.plots import CurveCache
 
         self.args = args
+        self.up_axis = getattr(args, "up", "auto")
         self.model = model
         self.view = ViewState(recent_files=load_recent())
         if args.skinning:
@@ -361,6 +362,9 @@ class App:
             self.restart_springs()
         if actions.open_path:
             self.open(actions.open_path)
+        if actions.up_axis and actions.up_axis != self.up_axis:  # the panel's --up: reload turned
+            self.args.up = self.up_axis = actions.up_axis
+            self.open(str(self.model.path))
         if actions.open_dialog and self.dialog is None:
             try:
                 from .ui.files import OpenDialog

@@ -30,6 +30,7 @@ class Actions:
     save_preset: str | None = None
     load_preset: str | None = None
     scrubbed: bool = False  # time jumped: springs restart
+    up_axis: str | None = None  # reload the model with this --up
 
 
 @dataclass
@@ -133,6 +134,7 @@ def draw_panel(app, actions: Actions, mem: PanelMemory):
     layout.mark("open path")
     if changed and mem.open_text.strip():
         actions.open_path = mem.open_text.strip()
+    _up_axis(app, actions)
     _playback(app, actions, mem)
     _blending(app, actions, mem)
     _shake(app, actions, mem)
@@ -145,6 +147,19 @@ def draw_panel(app, actions: Actions, mem: PanelMemory):
     _stats(app)
     imgui.pop_item_width()
     imgui.end()
+
+
+UP_AXES = ["auto", "y", "z", "x"]
+
+
+def _up_axis(app, actions: Actions):
+    """--up for the open model: changing it reloads the file turned that way."""
+    current = getattr(app, "up_axis", "auto")
+    changed, idx = _combo("up axis", UP_AXES.index(current) if current in UP_AXES else 0, UP_AXES)
+    if imgui.is_item_hovered():
+        imgui.set_tooltip(f"the model's up axis; now: {app.model.source.get('up', 'Y')}")
+    if changed:
+        actions.up_axis = UP_AXES[idx]
 
 
 def _playback(app, actions: Actions, mem: PanelMemory):
