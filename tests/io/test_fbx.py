@@ -78,7 +78,8 @@ def test_poses_agree_with_ufbx_evaluation(tmp_path, name, times, tolerance):
         pose = evaluate(model.skeleton, model.skins, clip, [t])
         world = ref[f"world{k}"]
         size = np.ptp(world[:, :3, 3], axis=0).max()
-        assert np.abs(pose.world[0, index, :3, :] - world[:, :3, :]).max() <= (1e-9 if tolerance <= 1e-4 else tolerance) * max(size, 1)
+        world_tolerance = 1e-9 if tolerance <= 1e-4 else tolerance
+        assert np.abs(pose.world[0, index, :3, :] - world[:, :3, :]).max() <= world_tolerance * max(size, 1)
         ours = our_vertices(model, clip, t)[model.skeleton.names[mesh.node]][1]
         theirs = ref[f"skinned{k}"]
         err = np.linalg.norm(ours[np.maximum(cand, 0)] - theirs[:, None], axis=2)
