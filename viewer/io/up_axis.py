@@ -25,6 +25,7 @@ CHOICES = ("auto", "y", "z", "x")
 _S = np.sqrt(0.5)
 TO_Y_UP = {"y": np.array([0.0, 0.0, 0.0, 1.0]),
            "z": np.array([-_S, 0.0, 0.0, _S]),  # -90 deg about X: +Z -> +Y
+           "-z": np.array([_S, 0.0, 0.0, _S]),  # +90 deg about X: -Z -> +Y (auto only)
            "x": np.array([0.0, 0.0, _S, _S])}  # +90 deg about Z: +X -> +Y
 TALLER = 1.5  # Z must exceed Y by this factor for auto to call a model Z-up
 
@@ -37,17 +38,45 @@ def guess_up(model) -> tuple[str, str]:
         return declared, f"the file declares {shown} up" + (", converted by the reader" if shown != "+Y" else "")
     if model.format in ("gltf", "glb"):
         return "y", "glTF is Y up"
-    lo, hi = rest_extent(model)
+    pts = rest_points(model)
+    if len(pts) < 2:
+        return "y", "nothing to measure"
+    lo, hi = pts.min(0), pts.max(0)
     ext = hi - lo
     if ext[2] > TALLER * ext[1]:
-        return "z", f"the rest pose is {ext[2] / max(ext[1], 1e-12):.2g} times taller along Z than along Y"
-    return "y", "the rest pose stands along Y"
+        # Which end is the head: a figure has more of itself (vertices, or joints) above its middle.
+        head_low = np.median(pts[:, 2]) < (lo[2] + hi[2]) / 2
+        axis = "-z" if head_low else "z"
+        return axis, (f"the first pose is {ext[2] / max(ext[1], 1e-12):.2g} times taller along Z than along Y, "
+                      f"its bulk toward {'-' if head_low else '+'}Z")
+    return "y", "the first pose stands along Y"
 
 
-def rest_extent(model) -> tuple[np.ndarray, np.ndarray]:
-    from ..anim.bounds import animated_bounds
+def rest_points(model, limit: int = 4000) -> np.ndarray:
+    """Drawn vertices (subsampled), or the joints when there is no mesh, in the pose first shown:
+    the first clip's first frame where there is one (animation keys often override the rest
+    transforms of the roots, as in tiny.x), else the rest pose."""
+    from ..anim.pose import evaluate
+    from ..anim.skinning import cpu_skin
+    from ..anim.transform import transform_points
 
-    return animated_bounds(model, None)
+    clip = model.clips[0] if model.clips else None
+    pose = evaluate(model.skeleton, model.skins, clip, [clip.start if clip else 0.0])
+    parts = []
+    for mesh in model.meshes:
+        if not mesh.in_scene:
+            continue
+        for prim in mesh.primitives:
+            step = max(1, prim.vertex_count // limit)
+            pos = prim.positions[::step]
+            if mesh.skin is not None and prim.skinned:
+                p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin][0])
+            else:
+                p = transform_points(pose.world[0, mesh.node], pos)
+            parts.append(np.asarray(p, np.float64).reshape(-1, 3))
+    if not parts:
+        parts = [pose.world[0, :, :3, 3]]
+    return np.concatenate(parts)
 
 
 def apply_up(model, up: str = "auto"):
