@@ -102,11 +102,17 @@ def run_cpu(args) -> int:
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")
     model = load_model(args.model, args)
-    if not model.clips or not model.skins:
-        raise ModelError(model.path, "the CPU bench needs a skinned model with at least one clip")
+    if not model.clips:
+        raise ModelError(model.path, "the CPU bench needs a model with at least one clip")
     clip_a = model.clips[0]
     clip_b = model.clips[1] if len(model.clips) > 1 else model.clips[0]
-    skel, skin = model.skeleton, model.skins[0]
+    skel = model.skeleton
+    if model.skins:
+        skin = model.skins[0]
+    else:  # a bare skeleton (BVH): the palette its bone figure is drawn with
+        from ..render.bone_figure import skeleton_skin
+
+        skin = skeleton_skin(skel)
     shake = shake_from_preset("arm-shake")  # on every joint: the whole skeleton from its roots
     mods = shake_modifiers(skel, None, shake.attenuation)
     unit = Engine(model).unit

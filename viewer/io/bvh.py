@@ -82,7 +82,9 @@ class _Reader:
         clips = [self._clip(values, frame_time, scale)] if frames else []
         source = {"node_count": len(self.names), "frames": frames, "frame_time": frame_time,
                   "channels": int(sum(len(c) for c in self.channels)), "unit_m": scale, "units": how,
-                  "scenes": [], "default_scene": None}
+                  "scenes": [], "default_scene": None,
+                  "summary": f"BVH, {frames} frames at {1 / frame_time:.4g} fps, "
+                             f"{sum(len(c) for c in self.channels)} channels, units {how}"}
         return Model(path=self.path, format="bvh", skeleton=skeleton, skins=[], meshes=[], materials=[],
                      clips=clips, warnings=self.warnings, source=source)
 

@@ -45,9 +45,15 @@ def bone_figure(skeleton) -> tuple[Primitive, Skin]:
                      colors=_ro(np.tile(np.float32(COLOR), (len(p), 1))),
                      joints=_ro(np.stack([j, j, j, j], 1).astype(np.uint16)),
                      weights=_ro(np.tile(np.float32([1, 0, 0, 0]), (len(p), 1))))
-    skin = Skin(name="bone figure", joints=np.arange(skeleton.joint_count, dtype=np.int32),
-                inverse_bind=np.linalg.inv(world))
-    return prim, skin
+    return prim, skeleton_skin(skeleton, world)
+
+
+def skeleton_skin(skeleton, rest_world: np.ndarray | None = None) -> Skin:
+    """A skin over every joint, bound in the rest pose: the figure's palette is world @ inverse(rest)."""
+    if rest_world is None:
+        rest_world = evaluate(skeleton, [], None, [0.0]).world[0]
+    return Skin(name="bone figure", joints=np.arange(skeleton.joint_count, dtype=np.int32),
+                inverse_bind=np.linalg.inv(rest_world))
 
 
 def _frames(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
