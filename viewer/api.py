@@ -25,11 +25,12 @@ POSE_ARRAYS = ("joint_names", "parents", "local_translation", "local_rotation", 
                "node_world", "positions", "normals", "counts")
 
 
-def load(path: str | Path) -> Character:
-    """Any supported model file (.glb, .gltf, .x); ModelError with a one-line message otherwise."""
+def load(path: str | Path, up: str = "auto", units: str | float = "auto") -> Character:
+    """Any supported model file (.glb, .gltf, .x, .fbx, .bvh), turned Y up (``up``: auto|y|z|x; ``units``
+    for BVH); ModelError with a one-line message otherwise."""
     from .io import load as read
 
-    return Character(read(Path(path)))
+    return Character(read(Path(path), up=up, units=units))
 
 
 def _option_value(key: str, value):

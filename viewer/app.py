@@ -49,6 +49,7 @@ class App:
         from .ui.plots import CurveCache
 
         self.args = args
+        self.up_axis = getattr(args, "up", "auto")
         self.model = model
         self.view = ViewState(recent_files=load_recent())
         if args.skinning:
@@ -100,10 +101,11 @@ class App:
 
     def open(self, path: str):
         """Load a model; a bad file leaves the current one on screen with the error in the panel."""
+        from .cli.common import load_options
         from .io import load
 
         try:
-            model = load(Path(path))
+            model = load(Path(path), **load_options(self.args))
             if not model.meshes and not model.clips:
                 raise ModelError(path, "nothing to show (no meshes, no animations)")
         except ModelError as e:
@@ -159,7 +161,8 @@ class App:
         return Host(model=self.model, view=self.view, state=engine.state,
                     current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
                     step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
-                    stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale)
+                    stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale,
+                    up_axis=self.up_axis)
 
     # -- the loop ------------------------------------------------------------------
 
@@ -359,6 +362,9 @@ class App:
             self.reset_camera()
         if actions.open_path:
             self.open(actions.open_path)
+        if actions.up_axis and actions.up_axis != self.up_axis:  # the panel's --up: reload turned
+            self.args.up = self.up_axis = actions.up_axis
+            self.open(str(self.model.path))
         if actions.open_dialog and self.dialog is None:
             try:
                 from .ui.files import OpenDialog

@@ -101,12 +101,18 @@ def run_cpu(args) -> int:
 
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")
-    model = load_model(args.model)
-    if not model.clips or not model.skins:
-        raise ModelError(model.path, "the CPU bench needs a skinned model with at least one clip")
+    model = load_model(args.model, args)
+    if not model.clips:
+        raise ModelError(model.path, "the CPU bench needs a model with at least one clip")
     clip_a = model.clips[0]
     clip_b = model.clips[1] if len(model.clips) > 1 else model.clips[0]
-    skel, skin = model.skeleton, model.skins[0]
+    skel = model.skeleton
+    if model.skins:
+        skin = model.skins[0]
+    else:  # a bare skeleton (BVH): the palette its bone figure is drawn with
+        from ..render.bone_figure import skeleton_skin
+
+        skin = skeleton_skin(skel)
     shake = shake_from_preset("arm-shake")  # on every joint: the whole skeleton from its roots
     mods = shake_modifiers(skel, None, shake.attenuation)
     unit = Engine(model).unit
@@ -174,11 +180,11 @@ def run_parse(args) -> int:
 
     from .common import load_model
 
-    model = load_model(args.model, report_warnings=False)  # warm the imports and the file cache
+    model = load_model(args.model, args, report_warnings=False)  # warm the imports and the file cache
     totals = []
     for _ in range(args.frames):
         start = time.perf_counter()
-        load_model(args.model, report_warnings=False)
+        load_model(args.model, args, report_warnings=False)
         totals.append(time.perf_counter() - start)
     result = {"model": model.path.name, "bytes": model.path.stat().st_size, "repeats": args.frames,
               "load_s_median": round(float(np.median(totals)), 4)}
@@ -194,6 +200,15 @@ def run_parse(args) -> int:
             parse_objects(model.path, items)
             parse.append(time.perf_counter() - start)
         result["tokenize_and_parse_s_median"] = round(float(np.median(parse)), 4)
+    if model.format == "fbx":  # the ufbx child process alone: start, parse, arrays back
+        from ..io.fbx import parse_in_worker
+
+        parse = []
+        for _ in range(args.frames):
+            start = time.perf_counter()
+            parse_in_worker(model.path)
+            parse.append(time.perf_counter() - start)
+        result["worker_parse_s_median"] = round(float(np.median(parse)), 4)
     print(json.dumps(result) if args.json else
           ", ".join(f"{k} {v}" for k, v in result.items()))
     return 0

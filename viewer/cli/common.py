@@ -7,13 +7,25 @@ from pathlib import Path
 from ..errors import ModelError
 
 
-def load_model(path: str, report_warnings: bool = True):
+def add_load_arguments(p):
+    """--up and --units: how a model is turned and scaled as it loads (every command and the window)."""
+    p.add_argument("--up", default="auto", choices=["auto", "y", "z", "x"],
+                   help="the model's up axis (auto: the file's axis metadata, else a rest-pose guess)")
+    p.add_argument("--units", default="auto", metavar="auto|m|cm|mm|in|cmu|FACTOR",
+                   help="BVH: the file's unit (auto: guessed from the skeleton's height)")
+
+
+def load_options(args) -> dict:
+    return {"up": getattr(args, "up", "auto"), "units": getattr(args, "units", "auto")}
+
+
+def load_model(path: str, args=None, report_warnings: bool = True):
     """The model at ``path``; its load warnings go to stderr as ``warning: FILE: ...`` lines."""
     import sys
 
     from ..io import load
 
-    model = load(Path(path))
+    model = load(Path(path), **load_options(args))
     if report_warnings:
         for w in model.warnings:
             print(f"warning: {model.path.name}: {w}", file=sys.stderr)

@@ -53,8 +53,10 @@ def add_view_arguments(p):
     p.add_argument("--skin-pass", default="prepass", choices=["prepass", "direct"],
                    help="skin once per vertex into a buffer, then draw (default), or in the draw")
     from .anim_options import add_animation_arguments
+    from .common import add_load_arguments
 
     add_animation_arguments(p)
+    add_load_arguments(p)
 
 
 def add_arguments(p):
@@ -68,7 +70,7 @@ def prepare(args):
     from ..render.renderer import RenderOptions
 
     size = parse_size(args.size)
-    model = load_model(args.model)
+    model = load_model(args.model, args)
     clip = resolve_clip(model, args.clip)
     if args.distance is not None and args.distance <= 0:
         raise UsageError("--distance must be positive")

@@ -34,6 +34,7 @@ class Host:
     shake_history: deque = field(default_factory=deque)
     curves: Any = None  # plots.CurveCache, kept by the app across frames
     ui_scale: float = 1.0
+    up_axis: str = "auto"  # the --up the open model was loaded with
 
     @classmethod
     def around(cls, engine, view: ViewState, **kw) -> Host:

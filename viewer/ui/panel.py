@@ -34,6 +34,7 @@ class Actions:
     quit: bool = False
     save_preset: str | None = None
     load_preset: str | None = None
+    up_axis: str | None = None  # reload the model with this --up
 
 
 @dataclass
@@ -137,6 +138,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     layout.mark("open path")
     if changed and mem.open_text.strip():
         actions.open_path = mem.open_text.strip()
+    _up_axis(host, actions)
     _playback(host)
     _mixer(host, mem)
     _shake(host, actions, mem)
@@ -149,6 +151,19 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     _stats(host)
     imgui.pop_item_width()
     imgui.end()
+
+
+UP_AXES = ["auto", "y", "z", "x"]
+
+
+def _up_axis(host: Host, actions: Actions):
+    """--up for the open model: changing it reloads the file turned that way."""
+    current = host.up_axis
+    changed, idx = _combo("up axis", UP_AXES.index(current) if current in UP_AXES else 0, UP_AXES)
+    if imgui.is_item_hovered():
+        imgui.set_tooltip(f"the model's up axis; now: {host.model.source.get('up', 'Y')}")
+    if changed:
+        actions.up_axis = UP_AXES[idx]
 
 
 def _playback(host: Host):
