@@ -21,15 +21,19 @@ def load_options(args) -> dict:
 
 def load_model(path: str, args=None, report_warnings: bool = True):
     """The model at ``path``; its load warnings go to stderr as ``warning: FILE: ...`` lines."""
-    import sys
+    import warnings
 
     from ..io import load
 
     model = load(Path(path), **load_options(args))
-    if report_warnings:
+    if report_warnings:  # printed by cli.main as `warning:` lines once the command has succeeded
         for w in model.warnings:
-            print(f"warning: {model.path.name}: {w}", file=sys.stderr)
+            warnings.warn(f"{model.path.name}: {w}", LoadWarning, stacklevel=2)
     return model
+
+
+class LoadWarning(UserWarning):
+    """A model's load warning on its way to the terminal."""
 
 
 def resolve_clip(model, key):

@@ -35,11 +35,12 @@ def arrays_from_pose(model, pose) -> dict:
 
 
 def run(args) -> int:
-    from ..api import Character
+    from ..api import Character, animation_defaults
 
     model = load_model(args.model, args)
     clip = resolve_clip(model, args.clip)
-    options = {k: v for k, v in vars(args).items() if k not in ("model", "clip", "time", "out")}
+    known = vars(animation_defaults())
+    options = {k: v for k, v in vars(args).items() if k in known and k not in ("clip", "time")}
     arrays = dict(Character(model).pose(args.clip, args.time, **options).arrays)
     arrays["time"] = np.float64(args.time)
     arrays["clip"] = np.array(clip.name if clip is not None else "")
