@@ -1,4 +1,4 @@
-"""Property-based fuzzing of the glTF and .x readers (hypothesis).
+"""Property-based fuzzing of the glTF, .x and BVH readers (hypothesis).
 
 Each example mutates a small valid file (bytes flipped, inserted, cut or repeated; a JSON member
 replaced by a hostile value; a .x number replaced by one that cannot be a count or index) and
@@ -32,6 +32,33 @@ FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database
 GLTF_SEED = two_joint_skin()
 GLB_BYTES = GLTF_SEED.glb_bytes()
 X_SEEDS = {"txt": text_file(ARM), "bin": binary_file(ARM), "tzip": compressed_text(ARM)}
+BVH_SEED = b"""HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Head
+    {
+      OFFSET 0 8 1
+      CHANNELS 3 Zrotation Yrotation Xrotation
+      End Site
+      {
+        OFFSET 0 4 0
+      }
+    }
+  }
+}
+MOTION
+Frames: 3
+Frame Time: 0.0333333
+0 90 0 0 0 0 0 0 0 0 0 0
+1 91 0 10 20 30 5 5 5 -10 0 10
+2 92 1 20 40 60 10 10 10 -20 0 20
+"""
 
 HOSTILE_VALUES = st.sampled_from([
     -1, 0, 1, 2, 3, 65535, 2**31, 2**53, 2**64, 1e308, -1e308, 1e-320, 0.5, True, None, "", "a%00b",
@@ -154,3 +181,65 @@ def test_x_byte_mutations_keep_the_promise(tmp_path_factory, seed, ops):
     p = tmp_path_factory.mktemp("xbytes") / "m.x"
     p.write_bytes(data[:16] + _mutate_bytes(data[16:], ops))  # the header stays, so the reader runs
     check_promise(p)
+
+
+BVH_TOKEN_SPANS = [m.span() for m in re.finditer(rb"[^\s{}]+", BVH_SEED)]
+BVH_HOSTILE = st.sampled_from([b"-1", b"0", b"1e308", b"nan", b"inf", b"99999999", b"{", b"}", b"JOINT", b"End",
+                               b"CHANNELS", b"Frames:", b"", b"3.5", b"OFFSET", b"MOTION", b"Xrotation"])
+
+
+@FUZZ
+@given(picks=st.lists(st.tuples(st.integers(0, len(BVH_TOKEN_SPANS) - 1), BVH_HOSTILE), min_size=1, max_size=4),
+       ops=st.lists(st.tuples(st.sampled_from(["flip", "set", "insert", "cut", "repeat"]), st.integers(0, 1 << 20),
+                              st.integers(0, 255), st.integers(1, 64)), max_size=2))
+def test_bvh_mutations_keep_the_promise(tmp_path_factory, picks, ops):
+    body = bytearray(BVH_SEED)
+    for k, value in sorted(picks, reverse=True):
+        a, b = BVH_TOKEN_SPANS[k]
+        body[a:b] = value
+    p = tmp_path_factory.mktemp("bvh") / "m.bvh"
+    p.write_bytes(_mutate_bytes(bytes(body), ops) if ops else bytes(body))
+    check_promise(p)
+
+
+def _compressed_seed() -> bytes:
+    """The seed glTF with its vertex views meshopt-compressed (the decoder then sees the mutations)."""
+    import base64
+
+    import meshopt
+
+    doc = json.loads(json.dumps(GLTF_DOC))
+    blob = base64.b64decode(doc["buffers"][0]["uri"].split(",", 1)[1])
+    packed = bytearray()
+    for acc in doc["accessors"]:
+        view = doc["bufferViews"][acc["bufferView"]]
+        if acc["type"] != "VEC4" or "extensions" in view:
+            continue
+        rows = np.frombuffer(blob, np.uint8, view["byteLength"], view.get("byteOffset", 0)).reshape(acc["count"], -1)
+        data = meshopt.encode_gltf_buffer(np.ascontiguousarray(rows), "ATTRIBUTES")
+        view["extensions"] = {"EXT_meshopt_compression": {
+            "buffer": 1, "byteOffset": len(packed), "byteLength": len(data), "byteStride": rows.shape[1],
+            "mode": "ATTRIBUTES", "count": acc["count"]}}
+        packed += data + b"\0" * (-len(data) % 4)
+    doc["buffers"].append({"byteLength": len(packed), "uri": "data:application/octet-stream;base64,"
+                           + base64.b64encode(bytes(packed)).decode()})
+    return json.dumps(doc).encode()
+
+
+COMPRESSED_SEED = _compressed_seed()
+B64_SPAN = re.search(rb'base64,([A-Za-z0-9+/=]+)"\}\]', COMPRESSED_SEED).span(1)
+
+
+@settings(FUZZ, max_examples=max(EXAMPLES // 10, 20))  # each example forks the decoder's child
+@given(positions=st.lists(st.integers(0, 1 << 20), min_size=1, max_size=4),
+       chars=st.lists(st.sampled_from(b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/"), min_size=4,
+                      max_size=4))
+def test_meshopt_stream_mutations_keep_the_promise(tmp_path_factory, positions, chars):
+    body = bytearray(COMPRESSED_SEED)
+    a, b = B64_SPAN
+    for pos, c in zip(positions, chars):
+        body[a + pos % (b - a)] = c
+    p = tmp_path_factory.mktemp("meshopt") / "m.gltf"
+    p.write_bytes(bytes(body))
+    check_promise(p)
+
