@@ -237,7 +237,7 @@ B64_SPAN = re.search(rb'base64,([A-Za-z0-9+/=]+)"\}\]', COMPRESSED_SEED).span(1)
 def test_meshopt_stream_mutations_keep_the_promise(tmp_path_factory, positions, chars):
     body = bytearray(COMPRESSED_SEED)
     a, b = B64_SPAN
-    for pos, c in zip(positions, chars):
+    for pos, c in zip(positions, chars, strict=False):
         body[a + pos % (b - a)] = c
     p = tmp_path_factory.mktemp("meshopt") / "m.gltf"
     p.write_bytes(bytes(body))
