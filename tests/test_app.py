@@ -112,6 +112,7 @@ class Viewer:
     def open_path(self, path):
         """Type a path into the panel's "open path" field and press Enter."""
         self.click("open path")
+        time.sleep(0.5)  # the field takes the keyboard on the frame after the click
         self.xdo("key", "ctrl+a")  # replace what an earlier open left in the field
         self.xdo("type", str(path))
         self.xdo("key", "Return")

@@ -101,11 +101,10 @@ class App:
 
     def open(self, path: str):
         """Load a model; a bad file leaves the current one on screen with the error in the panel."""
-        from .cli.common import load_options
         from .io import load
 
         try:
-            model = load(Path(path), **load_options(self.args))
+            model = load(Path(path), up=getattr(self.args, "up", "auto"), units=getattr(self.args, "units", "auto"))
             if not model.meshes and not model.clips:
                 raise ModelError(path, "nothing to show (no meshes, no animations)")
         except ModelError as e:

@@ -12,18 +12,12 @@ ALL = shared_gltf_files()
 SKINNED = ["khronos/RiggedSimple.glb", "khronos/RiggedFigure.glb", "khronos/CesiumMan.glb",
            "khronos/SimpleSkin.gltf", "misc/gltf_simple_skin_step.gltf"] + [
     f"asset-generator/Animation_Skin/Animation_Skin_{i:02d}.gltf" for i in range(10)]
-# Files that require glTF extensions the reader does not decode yet (issue 11 adds them).
-NEEDS_UNSUPPORTED_EXTENSION = {"facecap.glb": "EXT_meshopt_compression, KHR_texture_basisu"}
 
 
 @pytest.mark.skipif(not ALL, reason="../shared/models/gltf is absent")
 @pytest.mark.parametrize("path", ALL, ids=lambda p: p.name)
 def test_info_succeeds_on_every_shared_model(path):
     r = run_cli("info", path, "--json")
-    if path.name in NEEDS_UNSUPPORTED_EXTENSION:  # refused cleanly, naming the extension
-        assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
-        assert f"requires glTF extensions {NEEDS_UNSUPPORTED_EXTENSION[path.name]}" in r.stderr, r.stderr
-        return
     assert r.returncode == 0, r.stderr
     assert '"clips"' in r.stdout
 

@@ -23,6 +23,7 @@ from ..anim.skeleton import Skeleton
 from ..errors import ModelError
 from ..model import Model
 from .files import read_file
+from .reader_common import unique_names
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "cmu": 0.0254 / 0.45}
 HUMAN_HEIGHT_M = 1.7  # "auto" picks the unit that makes the rest skeleton closest to this (log scale)
@@ -100,70 +101,17 @@ class _Reader:
         return text[:m.start()], text[m.end():]
 
     def _hierarchy(self, head: bytes):
-        tokens = _TOKEN.findall(head)[1:]  # past HIERARCHY
+        cur = _Cursor(self, _TOKEN.findall(head)[1:])  # past HIERARCHY
         self.names, self.parents, self.offsets, self.channels = [], [], [], []
         self.warnings: list[str] = []
-        seen: set[str] = set()
         stack: list[int] = []  # open joints; -2 marks an End Site
-        pos, n = 0, len(tokens)
-
-        def take(what: str) -> bytes:
-            nonlocal pos
-            if pos >= n:
-                self.fail(f"HIERARCHY ends inside {what}")
-            pos += 1
-            return tokens[pos - 1]
-
-        def number(what: str) -> float:
-            tok = take(what)
-            try:
-                v = float(tok)
-            except ValueError:
-                self.fail(f"{what}: {tok.decode('latin-1')!r} is not a number")
-            if not np.isfinite(v):
-                self.fail(f"{what} is not finite")
-            return v
-
-        while pos < n:
-            tok = take("the hierarchy")
-            word = tok.upper()
-            if word in (b"ROOT", b"JOINT"):
-                if (word == b"JOINT") != bool(stack) or (stack and stack[-1] == -2):
-                    self.fail(f"{tok.decode()} in the wrong place")
-                name = take("a joint name").decode("utf-8", "replace")
-                base, k = name, 1
-                while name in seen:
-                    k += 1
-                    name = f"{base}.{k}"
-                self._open_joint(name, stack[-1] if stack else -1)
-                seen.add(name)
-                if take(f"joint {name!r}") != b"{":
-                    self.fail(f"joint {name!r}: expected '{{'")
-                stack.append(len(self.names) - 1)
-            elif word == b"END":
-                if not stack or stack[-1] == -2:
-                    self.fail("End Site outside a joint")
-                take("End Site")  # "Site"
-                if take("End Site") != b"{":
-                    self.fail("End Site: expected '{'")
-                parent = stack[-1]
-                self._open_joint(f"EndSite_{self.names[parent]}", parent)
-                stack.append(-2)
-            elif word == b"OFFSET":
-                if not stack:
-                    self.fail("OFFSET outside a joint")
-                self.offsets[-1 if stack[-1] == -2 else stack[-1]] = [number("OFFSET") for _ in range(3)]
-            elif word == b"CHANNELS":
-                if not stack or stack[-1] == -2:
-                    self.fail("CHANNELS outside a joint")
-                count = number("CHANNELS count")
-                if count != int(count) or not 0 <= count <= 9:
-                    self.fail(f"CHANNELS count {count:g} is not 0 to 9")
-                names = [take("CHANNELS").decode("latin-1") for _ in range(int(count))]
-                for c in names:
-                    if len(c) < 9 or c[0].upper() not in AXES or c[1:].lower() not in ("position", "rotation"):
-                        self.fail(f"joint {self.names[stack[-1]]!r}: unknown channel {c!r}")
-                self.channels[stack[-1]] = names
+        handlers = {b"ROOT": self._joint, b"JOINT": self._joint, b"END": self._end_site, b"OFFSET": self._offset,
+                    b"CHANNELS": self._channels}
+        while cur.more():
+            tok = cur.take("the hierarchy")
+            handler = handlers.get(tok.upper())
+            if handler is not None:
+                handler(cur, tok, stack)
             elif tok == b"}":
                 if not stack:
                     self.fail("unbalanced '}' in HIERARCHY")
@@ -174,6 +122,43 @@ class _Reader:
             self.fail("HIERARCHY ends with an open joint (missing '}')")
         if not self.names:
             self.fail("HIERARCHY has no ROOT")
+        self.names = unique_names(self.names)  # repeated joint names: the later ones renamed, in linear time
+
+    def _joint(self, cur, tok: bytes, stack: list[int]):
+        if (tok.upper() == b"JOINT") != bool(stack) or (stack and stack[-1] == -2):
+            self.fail(f"{tok.decode('latin-1')} in the wrong place")
+        name = cur.take("a joint name").decode("utf-8", "replace")
+        self._open_joint(name, stack[-1] if stack else -1)
+        if cur.take(f"joint {name!r}") != b"{":
+            self.fail(f"joint {name!r}: expected '{{'")
+        stack.append(len(self.names) - 1)
+
+    def _end_site(self, cur, _tok: bytes, stack: list[int]):
+        if not stack or stack[-1] == -2:
+            self.fail("End Site outside a joint")
+        cur.take("End Site")  # "Site"
+        if cur.take("End Site") != b"{":
+            self.fail("End Site: expected '{'")
+        parent = stack[-1]
+        self._open_joint(f"EndSite_{self.names[parent]}", parent)
+        stack.append(-2)
+
+    def _offset(self, cur, _tok: bytes, stack: list[int]):
+        if not stack:
+            self.fail("OFFSET outside a joint")
+        self.offsets[-1 if stack[-1] == -2 else stack[-1]] = [cur.number("OFFSET") for _ in range(3)]
+
+    def _channels(self, cur, _tok: bytes, stack: list[int]):
+        if not stack or stack[-1] == -2:
+            self.fail("CHANNELS outside a joint")
+        count = cur.number("CHANNELS count")
+        if count != int(count) or not 0 <= count <= 9:
+            self.fail(f"CHANNELS count {count:g} is not 0 to 9")
+        names = [cur.take("CHANNELS").decode("latin-1") for _ in range(int(count))]
+        for c in names:
+            if len(c) < 9 or c[0].upper() not in AXES or c[1:].lower() not in ("position", "rotation"):
+                self.fail(f"joint {self.names[stack[-1]]!r}: unknown channel {c!r}")
+        self.channels[stack[-1]] = names
 
     def _open_joint(self, name: str, parent: int):
         if len(self.names) >= MAX_JOINTS:
@@ -280,3 +265,30 @@ def _continuous(q: np.ndarray) -> np.ndarray:
     flips = np.sum(q[1:] * q[:-1], axis=-1) < 0
     sign = np.concatenate([np.ones((1,) + flips.shape[1:]), np.cumprod(np.where(flips, -1.0, 1.0), axis=0)])
     return q * sign[..., None]
+
+
+class _Cursor:
+    """The HIERARCHY's tokens, taken one at a time; running out is an error naming what was expected."""
+
+    def __init__(self, reader, tokens: list[bytes]):
+        self.reader, self.tokens, self.pos = reader, tokens, 0
+
+    def more(self) -> bool:
+        return self.pos < len(self.tokens)
+
+    def take(self, what: str) -> bytes:
+        if self.pos >= len(self.tokens):
+            self.reader.fail(f"HIERARCHY ends inside {what}")
+        self.pos += 1
+        return self.tokens[self.pos - 1]
+
+    def number(self, what: str) -> float:
+        tok = self.take(what)
+        try:
+            v = float(tok)
+        except ValueError:
+            self.reader.fail(f"{what}: {tok.decode('latin-1')!r} is not a number")
+        if not np.isfinite(v):
+            self.reader.fail(f"{what} is not finite")
+        return v
+
