@@ -87,3 +87,39 @@ def test_packing_shares_timelines_and_detects_even_keys():
     packed = PackedClip.pack(model.clip("walk"), model.skeleton.joint_count)
     assert len(packed.lstart) == 1  # every channel keyed at the same 30 fps times
     assert packed.lstep[0] == pytest.approx(1 / 30)
+
+
+def test_results_are_bitwise_the_same_for_any_thread_count():
+    """Instances split over 1 or all threads (and into different ranges) give identical bits."""
+    import numba
+
+    model = load(resources.bundled_character())
+    sk, skin = model.skeleton, model.skins[0]
+    mods = shake_modifiers(sk, None, 0.3)
+    args = (sk, skin, model.clip("walk"), model.clip("ride"), mods, (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
+    rng = np.random.default_rng(1)
+    n = 301
+    ta, tb, w, f = rng.uniform(0, 2, n), rng.uniform(0, 2, n), rng.uniform(0, 1, n), rng.uniform(-0.4, 0.4, n)
+    results = []
+    limit = numba.config.NUMBA_NUM_THREADS
+    for threads in sorted({1, min(2, limit), limit}):
+        pipe = CrowdPipeline(*args, backend="numba", threads=threads)
+        assert pipe.kernel.threads == threads
+        results.append(pipe.evaluate(ta, tb, w, f))
+        results.append(pipe.evaluate(ta[:97], tb[:97], w[:97], f[:97]))  # other range boundaries
+    for got in results[2::2]:
+        assert np.array_equal(got, results[0])
+    for got in results[1::2]:
+        assert np.array_equal(got, results[0][:97])
+    np.testing.assert_allclose(results[0], CrowdPipeline(*args, backend="numpy").evaluate(ta, tb, w, f), atol=2e-6)
+
+
+def test_thread_count_is_checked():
+    import numba
+
+    model = load(resources.bundled_character())
+    sk, skin = model.skeleton, model.skins[0]
+    clip = model.clip("walk")
+    with pytest.raises(ValueError, match="threads must be 1 to"):
+        CrowdPipeline(sk, skin, clip, clip, np.zeros(sk.joint_count), (0, 0, 0), (0, 0, 0), 1.0,
+                      backend="numba", threads=numba.config.NUMBA_NUM_THREADS + 1)

@@ -110,7 +110,8 @@ class PackedClip:
 
 class CrowdPipeline:
     def __init__(self, skeleton: Skeleton, skin: Skin, clip_a: Clip, clip_b: Clip,
-                 modifiers: np.ndarray, trans, rot, unit: float, backend: str = "auto"):
+                 modifiers: np.ndarray, trans, rot, unit: float, backend: str = "auto",
+                 threads: int | None = None):
         self.skeleton, self.skin = skeleton, skin
         self.clip_a, self.clip_b = clip_a, clip_b
         self.modifiers = np.ascontiguousarray(modifiers, np.float64)
@@ -126,7 +127,8 @@ class CrowdPipeline:
                     raise
             else:
                 j = skeleton.joint_count
-                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a, j), PackedClip.pack(clip_b, j))
+                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a, j), PackedClip.pack(clip_b, j),
+                                                       threads)
         self.backend = "numba" if self.kernel is not None else "numpy"
 
     def evaluate(self, time_a: np.ndarray, time_b: np.ndarray, weight_b: np.ndarray,

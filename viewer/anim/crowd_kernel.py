@@ -14,9 +14,11 @@ world @ inverse_bind as float32. numpy stays the reference; this must agree
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
-from numba import njit
+import numba
+from numba import njit, prange
 
 
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
@@ -117,22 +119,20 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def crowd_frame(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
                 b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
-                time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
-                rest, parents, needed, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, world, out):
-    n_inst = time_a.shape[0]
+                time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
+                rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
+                pa, pb, world, trig, out):
+    """Instances lo..hi-1 into out, with one thread's scratch (pa, pb, world, trig)."""
     n_joint = parents.shape[0]
-    fixed_slot = np.full(n_joint, -1, np.int64)
-    for i in range(fixed_index.shape[0]):
-        fixed_slot[fixed_index[i]] = i
     # The sampled buffers end with the rest pose: unanimated channels map there, set once.
     tail_a, tail_b = pa.shape[0] - 10 * n_joint, pb.shape[0] - 10 * n_joint
     for j in range(n_joint):
         for c in range(10):
             pa[tail_a + 10 * j + c] = rest[j, c]
             pb[tail_b + 10 * j + c] = rest[j, c]
-    for n in range(n_inst):
+    for n in range(lo, hi):
         _sample(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, time_a[n], pa)
         _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, time_b[n], pb)
         wb = weight_b[n]
@@ -232,7 +232,27 @@ def crowd_frame(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase,
                                            + w2 * inverse_bind[k, 2, c] + w3 * inverse_bind[k, 3, c])
             for c in range(4):
                 out[n, k, 3, c] = inverse_bind[k, 3, c] if not affine else (1.0 if c == 3 else 0.0)
-    return out
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def crowd_parallel(chunks, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+                   b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
+                   time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
+                   rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
+                   pa, pb, world, trig, out):
+    """The instances split into ``chunks`` contiguous ranges, one per thread of numba's pool.
+
+    Each range runs crowd_range with its own scratch row; an instance's arithmetic does not
+    depend on which range it falls in, so the result is the same for any thread count.
+    """
+    n = time_a.shape[0]
+    for c in prange(chunks):
+        crowd_range(n * c // chunks, n * (c + 1) // chunks,
+                    a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+                    b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
+                    time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
+                    rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
+                    pa[c], pb[c], world[c], trig[c], out)
 
 
 def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
@@ -245,29 +265,71 @@ def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
     return need
 
 
-class CrowdKernel:
-    """Holds the packed clips and scratch buffers; called like CrowdPipeline.evaluate."""
+def default_threads() -> int:
+    """The cores this process may run on (its affinity mask, not the machine's count)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
 
-    def __init__(self, pipeline, packed_a, packed_b):
+
+def threading_layer() -> str:
+    """The numba threading layer the parallel kernel runs on (omp, tbb or workqueue)."""
+    return numba.threading_layer()
+
+
+# Below this many instances per thread a parallel region costs more than it saves.
+MIN_PER_THREAD = 8
+
+
+class CrowdKernel:
+    """Holds the packed clips and per-thread scratch; called like CrowdPipeline.evaluate.
+
+    ``threads`` instances ranges run in parallel on numba's thread pool (started once, at the
+    first parallel call, then reused every frame); 1 runs the serial kernel with no pool at all.
+    """
+
+    def __init__(self, pipeline, packed_a, packed_b, threads: int | None = None):
         sk, skin = pipeline.skeleton, pipeline.skin
         self.p = pipeline
+        self.threads = threads_in_range(threads)
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
+        fixed_slot = np.full(sk.joint_count, -1, np.int64)
+        fixed_slot[sk.fixed_local_index.astype(np.int64)] = np.arange(len(sk.fixed_local_index))
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
-                       np.zeros((len(mod_values), 6)), pipeline.trans, pipeline.rot, pipeline.unit,
+                       np.asarray(pipeline.trans, np.float64), np.asarray(pipeline.rot, np.float64), pipeline.unit,
                        np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1),
                        sk.parents.astype(np.int64), _needed(sk.parents, skin.joints),
-                       sk.fixed_local_index.astype(np.int64), sk.fixed_local_matrix,
+                       fixed_slot, np.ascontiguousarray(sk.fixed_local_matrix, np.float64),
                        skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
         self.clips = tuple(x for c in (packed_a, packed_b) for x in (
             c.lstart, c.lend, c.lstep, c.times, c.bstride, c.lvoff, c.sbase, c.kinds, c.values, c.joint_map))
-        self.scratch = (np.zeros(packed_a.sampled_size), np.zeros(packed_b.sampled_size),
-                        np.zeros((sk.joint_count, 4, 4)))
+        t = self.threads  # one scratch row per thread, so ranges never share a buffer
+        self.scratch = (np.zeros((t, packed_a.sampled_size)), np.zeros((t, packed_b.sampled_size)),
+                        np.zeros((t, sk.joint_count, 4, 4)), np.zeros((t, len(mod_values), 6)))
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
         if out is None:
             out = np.empty((n, len(self.p.skin.joints), 4, 4), np.float32)
-        return crowd_frame(*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
-                           np.asarray(weight_b, np.float64), np.asarray(shake, np.float64),
-                           *self.static, *self.scratch, out)
+        args = (*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
+                np.asarray(weight_b, np.float64), np.asarray(shake, np.float64), *self.static)
+        chunks = min(self.threads, n // MIN_PER_THREAD)
+        if chunks <= 1:
+            pa, pb, world, trig = self.scratch
+            crowd_range(0, n, *args, pa[0], pb[0], world[0], trig[0], out)
+        else:
+            numba.set_num_threads(chunks)
+            crowd_parallel(chunks, *args, *self.scratch, out)
+        return out
+
+
+def threads_in_range(threads: int | None) -> int:
+    """``threads`` checked against numba's pool size (NUMBA_NUM_THREADS); None: default_threads()."""
+    limit = numba.config.NUMBA_NUM_THREADS
+    if threads is None:
+        return min(default_threads(), limit)
+    if not 1 <= threads <= limit:
+        raise ValueError(f"threads must be 1 to {limit} (NUMBA_NUM_THREADS), not {threads}")
+    return int(threads)

@@ -23,6 +23,8 @@ def add_arguments(p):
     p.add_argument("--instances", type=int, default=1, help="characters per frame (CPU bench)")
     p.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"],
                    help="CPU bench: the compiled kernel (auto: when numba is present) or the numpy reference")
+    p.add_argument("--threads", type=int, default=None,
+                   help="CPU bench: threads of the compiled kernel (default: the cores this process may use)")
     p.add_argument("--frames", type=int, default=200)
     p.add_argument("--warmup", type=int, default=10)
     p.add_argument("--fps", type=float, default=30.0, help="animation time step per frame")
@@ -111,7 +113,10 @@ def run_cpu(args) -> int:
     mods = shake_modifiers(skel, None, shake.attenuation)
     unit = Engine(model).unit
     try:
-        pipe = CrowdPipeline(skel, skin, clip_a, clip_b, mods, shake.trans, shake.rot, unit, args.backend)
+        pipe = CrowdPipeline(skel, skin, clip_a, clip_b, mods, shake.trans, shake.rot, unit, args.backend,
+                            threads=args.threads)
+    except ValueError as e:
+        raise UsageError(f"--threads: {e}") from None
     except ImportError as e:
         raise UsageError(f"--backend numba: numba is not importable ({e})") from None
     n = args.instances
