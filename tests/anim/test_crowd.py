@@ -47,12 +47,12 @@ def mixed_interpolation_model(path):
     return load(path)
 
 
-def compare(model, clip_a, clip_b, n=257, attenuation=0.3):
+def compare(model, clip_a, clip_b, n=257, attenuation=0.3, interp="auto"):
     sk, skin = model.skeleton, model.skins[0]
     mods = shake_modifiers(sk, None, attenuation)
     args = (sk, skin, clip_a, clip_b, mods, (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
-    fast = CrowdPipeline(*args, backend="numba")
-    ref = CrowdPipeline(*args, backend="numpy")
+    fast = CrowdPipeline(*args, backend="numba", interp=interp)
+    ref = CrowdPipeline(*args, backend="numpy", interp=interp)
     assert fast.backend == "numba" and ref.backend == "numpy"
     rng = np.random.default_rng(0)
     span = max(clip_a.duration, clip_b.duration) + 0.5
@@ -66,15 +66,17 @@ def compare(model, clip_a, clip_b, n=257, attenuation=0.3):
     np.testing.assert_allclose(got, want, atol=2e-6)
 
 
-def test_every_interpolation_matches_the_reference(tmp_path):
+@pytest.mark.parametrize("interp", ["auto", "nearest", "linear", "cubic"])
+def test_every_interpolation_matches_the_reference(tmp_path, interp):
     model = mixed_interpolation_model(tmp_path / "mixed.glb")
-    compare(model, model.clip("a"), model.clip("b"))
-    compare(model, model.clip("b"), model.clip("a"), attenuation=-0.4)
+    compare(model, model.clip("a"), model.clip("b"), interp=interp)
+    compare(model, model.clip("b"), model.clip("a"), attenuation=-0.4, interp=interp)
 
 
-def test_bundled_character_matches_the_reference():
+@pytest.mark.parametrize("interp", ["auto", "cubic"])
+def test_bundled_character_matches_the_reference(interp):
     model = load(resources.bundled_character())
-    compare(model, model.clip("walk"), model.clip("ride"))
+    compare(model, model.clip("walk"), model.clip("ride"), interp=interp)
 
 
 def test_cesiumman_matches_the_reference():

@@ -28,3 +28,63 @@ def test_render_and_parse_bench_json():
     r = run_cli("bench", BUNDLED, "--parse", "--frames", "2", "--json")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["load_s_median"] > 0
+
+
+def _dump(tmp_path, name, *options):
+    path = tmp_path / f"{name}.npz"
+    r = run_cli("bench", BUNDLED, "--instances", "24", "--frames", "2", "--warmup", "0", "--json",
+                "--dump", path, *options)
+    assert r.returncode == 0, r.stderr
+    import numpy as np
+
+    return json.loads(r.stdout), dict(np.load(path))
+
+
+def test_cpu_bench_honours_clip_blend_interp_and_shake(tmp_path):
+    import numpy as np
+
+    base, a = _dump(tmp_path, "base", "--backend", "numpy", "--clip", "ride", "--blend", "wave:0.25")
+    assert (base["clip_a"], base["clip_b"], base["weight"]) == ("ride", "wave", "fixed/0.25")
+    assert np.all(a["weight_b"] == 0.25)
+    info, near = _dump(tmp_path, "near", "--backend", "numpy", "--clip", "ride", "--blend", "wave:0.25",
+                       "--interp", "nearest")
+    assert info["interp"] == "nearest" and not np.allclose(near["palettes"], a["palettes"])
+    info, calm = _dump(tmp_path, "calm", "--backend", "numpy", "--clip", "ride", "--blend", "wave:0.25",
+                       "--no-shake")
+    assert info["shake"] == "none" and np.all(calm["shake"] == 0) and not np.allclose(calm["palettes"], a["palettes"])
+    info, shiver = _dump(tmp_path, "shiver", "--backend", "numpy", "--clip", "ride", "--shake", "shiver",
+                         "--shake-set", "amplitude=0.7")
+    assert info["shake"].startswith("shiver")
+    assert np.abs(shiver["shake"]).max() > np.abs(a["shake"]).max()  # arm-shake's amplitude is 0.3
+    info, loop = _dump(tmp_path, "once", "--backend", "numpy", "--clip", "wave", "--loop", "once", "--time", "50")
+    assert info["loop"] == "once" and np.allclose(loop["time_a"], loop["time_a"][0])  # all held at the end
+
+
+@pytest.mark.parametrize("interp", ["auto", "nearest", "cubic"])
+def test_cpu_bench_kernel_matches_numpy_under_options(tmp_path, interp):
+    pytest.importorskip("numba")
+    import numpy as np
+
+    opts = ("--clip", "walk", "--crossfade", "ride", "--at", "0.5", "--interp", interp, "--shake", "head-bob")
+    _, ref = _dump(tmp_path, "ref", "--backend", "numpy", *opts)
+    _, fast = _dump(tmp_path, "fast", "--backend", "numba", "--threads", "2", *opts)
+    np.testing.assert_allclose(fast["palettes"], ref["palettes"], atol=2e-6)
+    assert 0 < fast["weight_b"].max() and fast["weight_b"].min() < 1
+
+
+@pytest.mark.parametrize("option", [("--layer", "wave:spine"), ("--additive", "wave"), ("--then", "ride"),
+                                    ("--spring", "spine"), ("--threads", "0"), ("--clip", "nope"),
+                                    ("--clip", "none"), ("--blend", "ride:0.5", "--crossfade", "wave")])
+def test_cpu_bench_refuses_what_it_cannot_honour(option):
+    r = run_cli("bench", BUNDLED, "--instances", "4", "--frames", "1", *option)
+    assert r.returncode == 2 and r.stderr.startswith("error: ") and len(r.stderr.strip().splitlines()) == 1, \
+        r.stderr
+
+
+def test_render_bench_honours_animation_options():
+    a = run_cli("bench", BUNDLED, "--render", "--frames", "2", "--size", "64x36", "--json", "--clip", "wave",
+                "--shake", "arm-shake")
+    assert a.returncode == 0, a.stderr
+    assert json.loads(a.stdout)["clip"] == "wave"
+    bad = run_cli("bench", BUNDLED, "--render", "--frames", "2", "--size", "64x36", "--layer", "nope:spine")
+    assert bad.returncode == 2 and bad.stderr.startswith("error: ")

@@ -24,7 +24,23 @@ from .skinning import palette
 
 PATH_ID = {"translation": 0, "rotation": 1, "scale": 2}
 PATH_OFFSET = (0, 3, 7)  # where translation, rotation and scale sit in a joint's 10 rest values
-STEP, LIN3, LINQ, CUB3, CUBQ = 0, 1, 2, 3, 4  # channel kinds, each one contiguous run of a key block
+# channel kinds, each one contiguous run of a key block; NEAR and the Catmull-Rom pair CR3 / CRQ
+# only come from an --interp override (sampling._effective)
+STEP, LIN3, LINQ, CUB3, CUBQ, NEAR, CR3, CRQ = range(8)
+
+
+def _kind(interpolation: str, rotation: bool, mode: str) -> tuple[int, bool]:
+    """(kernel kind, whether it reads a CUBICSPLINE track's (in, value, out) triples) for a track."""
+    cubic = interpolation == "CUBICSPLINE"
+    if mode == "nearest":
+        return NEAR, False
+    if mode == "linear" or (mode == "auto" and interpolation == "LINEAR"):
+        return (LINQ if rotation else LIN3), False
+    if cubic:  # auto or cubic on a CUBICSPLINE track: its own tangents
+        return (CUBQ if rotation else CUB3), True
+    if mode == "cubic":
+        return (CRQ if rotation else CR3), False
+    return STEP, False
 
 
 @dataclass(frozen=True)
@@ -35,8 +51,8 @@ class PackedClip:
     one search per frame (none at all where they are evenly spaced, ``lstep[l]`` > 0).
     Key k of timeline l is one block of ``bstride[l]`` floats at lvoff[l] + k * bstride[l]
     holding every channel of that timeline, grouped by kind: block offsets
-    kinds[l, i]:kinds[l, i+1] are kind i (STEP, LIN3, LINQ, CUB3, CUBQ; a CUBICSPLINE
-    channel is its in / value / out triple). Sampling writes a same-shaped block at
+    kinds[l, i]:kinds[l, i+1] are kind i (STEP, LIN3, LINQ, CUB3, CUBQ, NEAR, CR3, CRQ; a
+    CUBICSPLINE channel is its in / value / out triple). Sampling writes a same-shaped block at
     sbase[l] of a sampled buffer, which ends with the rest pose (10 values per joint);
     ``joint_map[j]`` gives where joint j's translation, rotation and scale are read from,
     sampled or rest. float64 like the reference (float32 storage measured 7% slower).
@@ -49,18 +65,17 @@ class PackedClip:
     bstride: np.ndarray
     lvoff: np.ndarray
     sbase: np.ndarray
-    kinds: np.ndarray  # (L, 6) int64
+    kinds: np.ndarray  # (L, 9) int64
     values: np.ndarray
     joint_map: np.ndarray  # (J, 3) int64
     sampled_size: int  # the sampled buffer's length, rest pose included
 
     @classmethod
-    def pack(cls, clip: Clip, joint_count: int) -> PackedClip:
+    def pack(cls, clip: Clip, joint_count: int, mode: str = "auto") -> PackedClip:
+        """``mode``: the --interp override (sampling.MODES), resolved per track at pack time."""
         lines, line_of, members = [], {}, []
         for tr in clip.tracks:
-            kind = {("STEP", False): STEP, ("STEP", True): STEP, ("LINEAR", False): LIN3, ("LINEAR", True): LINQ,
-                    ("CUBICSPLINE", False): CUB3, ("CUBICSPLINE", True): CUBQ}[(tr.interpolation,
-                                                                                 tr.path == "rotation")]
+            kind, triples = _kind(tr.interpolation, tr.path == "rotation", mode)
             for c, target in enumerate(tr.targets):
                 a, b = tr.offsets[c], tr.offsets[c + 1]
                 key = tr.times[a:b].tobytes()
@@ -68,10 +83,13 @@ class PackedClip:
                     line_of[key] = len(lines)
                     lines.append(tr.times[a:b])
                     members.append([])
-                vals = tr.values[a:b].reshape(b - a, -1)  # (K, D) or (K, 3 * D)
-                value_at = vals.shape[1] // 3 if tr.interpolation == "CUBICSPLINE" else 0
+                vals = tr.values[a:b]  # (K, D) or (K, 3, D) for CUBICSPLINE
+                if vals.ndim == 3 and not triples:
+                    vals = vals[:, 1]  # the key values without their tangents
+                vals = vals.reshape(b - a, -1)
+                value_at = vals.shape[1] // 3 if triples else 0
                 members[line_of[key]].append((kind, int(target), PATH_ID[tr.path], value_at, vals))
-        kinds = np.zeros((len(lines), 6), np.int64)
+        kinds = np.zeros((len(lines), 9), np.int64)
         rest_at = np.full((joint_count, 3), -1, np.int64)
         blocks, lvoff, sbase, bstride = [], [], [], []
         vpos = spos = 0
@@ -111,13 +129,14 @@ class PackedClip:
 class CrowdPipeline:
     def __init__(self, skeleton: Skeleton, skin: Skin, clip_a: Clip, clip_b: Clip,
                  modifiers: np.ndarray, trans, rot, unit: float, backend: str = "auto",
-                 threads: int | None = None):
+                 threads: int | None = None, interp: str = "auto"):
         self.skeleton, self.skin = skeleton, skin
         self.clip_a, self.clip_b = clip_a, clip_b
         self.modifiers = np.ascontiguousarray(modifiers, np.float64)
         self.trans = np.asarray(trans, np.float64)
         self.rot = np.asarray(rot, np.float64)
         self.unit = float(unit)
+        self.interp = interp  # sampling.MODES: the file's interpolation or an override
         self.kernel = None
         if backend in ("auto", "numba"):
             try:
@@ -127,7 +146,8 @@ class CrowdPipeline:
                     raise
             else:
                 j = skeleton.joint_count
-                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a, j), PackedClip.pack(clip_b, j),
+                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a, j, interp),
+                                                       PackedClip.pack(clip_b, j, interp),
                                                        threads)
         self.backend = "numba" if self.kernel is not None else "numpy"
 
@@ -146,7 +166,8 @@ class CrowdPipeline:
         """The pure-numpy path: the single-character functions with a leading N axis."""
         sk = self.skeleton
         w = np.asarray(weight_b, np.float64)[:, None]
-        pose = mix([sample(self.clip_a, sk, time_a), sample(self.clip_b, sk, time_b)], [1.0 - w, w], sk)
+        pose = mix([sample(self.clip_a, sk, time_a, self.interp), sample(self.clip_b, sk, time_b, self.interp)],
+                   [1.0 - w, w], sk)
         local = local_matrices(sk, pose.translation, pose.rotation, pose.scale)
         f = np.asarray(shake, np.float64)[:, None] * self.modifiers[None, :]
         apply_offsets(local, f, self.trans, self.rot, self.unit)

@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 import os
 
-import numpy as np
 import numba
+import numpy as np
 from numba import njit, prange
 
 
@@ -47,9 +47,11 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
         lo, hi = lstart[line], lend[line]
         st = bstride[line]
         tc = min(max(t, times[lo]), times[hi - 1])
+        s0 = s1 = 0.0  # Catmull-Rom tangent scales (0 for a single key)
         if hi - lo < 2:
             b0 = lvoff[line]
             b1, u, dt = b0, 0.0, 0.0
+            bm = bp = b0
         else:
             step = lstep[line]
             if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
@@ -66,6 +68,14 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             u = min(max(u, 0.0), 1.0)
             b0 = lvoff[line] + (k - lo) * st
             b1 = b0 + st
+            if kinds[line, 8] > kinds[line, 6]:  # Catmull-Rom channels: the neighbour keys too
+                km, kp = max(k - 1, lo), min(k + 2, hi - 1)
+                bm, bp = lvoff[line] + (km - lo) * st, lvoff[line] + (kp - lo) * st
+                span0, span1 = times[k + 1] - times[km], times[kp] - times[k]
+                s0 = dt / span0 if span0 > 0 else 0.0
+                s1 = dt / span1 if span1 > 0 else 0.0
+            else:
+                bm = bp = b0
         so = sbase[line]
         e0, e1, e2, e3, e4, e5 = kinds[line, 0], kinds[line, 1], kinds[line, 2], kinds[line, 3], \
             kinds[line, 4], kinds[line, 5]
@@ -116,6 +126,45 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             inv = 1.0 / math.sqrt(n2)
             for d in range(4):
                 out[so + i + 4 + d] *= inv
+        near = b0 if u <= 0.5 else b1
+        for i in range(kinds[line, 5], kinds[line, 6]):  # NEAREST (--interp nearest)
+            out[so + i] = values[near + i]
+        _catmull_rom(values, kinds[line, 6], kinds[line, 7], kinds[line, 8], so, bm, b0, b1, bp, u, s0, s1, out)
+
+
+@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
+def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
+    """--interp cubic on keys without tangents: Hermite through the keys with finite-difference
+    tangents (sampling._catmull_rom); rotations with the four keys in one hemisphere."""
+    u2, u3 = u * u, u * u * u
+    h00, h10, h01, h11 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u, -2 * u3 + 3 * u2, u3 - u2
+    for i in range(e6, e7):
+        a, b = values[b0 + i], values[b1 + i]
+        out[so + i] = h00 * a + h10 * (b - values[bm + i]) * s0 + h01 * b + h11 * (values[bp + i] - a) * s1
+    for i in range(e7, e8, 4):
+        if u >= 1.0:
+            for d in range(4):
+                out[so + i + d] = values[b1 + i + d]
+            continue
+        dab = dam = dbp = 0.0
+        for d in range(4):
+            a = values[b0 + i + d]
+            dab += values[b1 + i + d] * a
+            dam += values[bm + i + d] * a
+        sb = -1.0 if dab < 0.0 else 1.0
+        for d in range(4):
+            dbp += values[bp + i + d] * values[b1 + i + d] * sb
+        sm = -1.0 if dam < 0.0 else 1.0
+        sp = -1.0 if dbp < 0.0 else 1.0
+        n2 = 0.0
+        for d in range(4):
+            a, b = values[b0 + i + d], values[b1 + i + d] * sb
+            v = h00 * a + h10 * (b - values[bm + i + d] * sm) * s0 + h01 * b + h11 * (values[bp + i + d] * sp - a) * s1
+            out[so + i + d] = v
+            n2 += v * v
+        inv = 1.0 / math.sqrt(n2)
+        for d in range(4):
+            out[so + i + d] *= inv
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
@@ -240,7 +289,7 @@ def crowd_parallel(chunks, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvof
                    time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
                    rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
                    pa, pb, world, trig, out):
-    """The instances split into ``chunks`` contiguous ranges, one per thread of numba's pool.
+    """The instances split into ``chunks`` contiguous ranges, run by the threads of numba's pool.
 
     Each range runs crowd_range with its own scratch row; an instance's arithmetic does not
     depend on which range it falls in, so the result is the same for any thread count.
@@ -278,8 +327,9 @@ def threading_layer() -> str:
     return numba.threading_layer()
 
 
-# Below this many instances per thread a parallel region costs more than it saves.
-MIN_PER_THREAD = 8
+# Instances per range: ranges are handed to threads as each finishes one (dynamic scheduling),
+# so a core taken by another process slows a frame by one range, not by half the crowd.
+RANGE = 32
 
 
 class CrowdKernel:
@@ -305,9 +355,13 @@ class CrowdKernel:
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
         self.clips = tuple(x for c in (packed_a, packed_b) for x in (
             c.lstart, c.lend, c.lstep, c.times, c.bstride, c.lvoff, c.sbase, c.kinds, c.values, c.joint_map))
-        t = self.threads  # one scratch row per thread, so ranges never share a buffer
-        self.scratch = (np.zeros((t, packed_a.sampled_size)), np.zeros((t, packed_b.sampled_size)),
-                        np.zeros((t, sk.joint_count, 4, 4)), np.zeros((t, len(mod_values), 6)))
+        self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values))
+        self.scratch = self._scratch(1)
+
+    def _scratch(self, ranges: int):
+        """One scratch row per range, so ranges never share a buffer."""
+        a, b, j, m = self.sizes
+        return np.zeros((ranges, a)), np.zeros((ranges, b)), np.zeros((ranges, j, 4, 4)), np.zeros((ranges, m, 6))
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
@@ -315,13 +369,16 @@ class CrowdKernel:
             out = np.empty((n, len(self.p.skin.joints), 4, 4), np.float32)
         args = (*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
                 np.asarray(weight_b, np.float64), np.asarray(shake, np.float64), *self.static)
-        chunks = min(self.threads, n // MIN_PER_THREAD)
-        if chunks <= 1:
+        ranges = -(-n // RANGE)
+        if self.threads == 1 or ranges == 1:
             pa, pb, world, trig = self.scratch
             crowd_range(0, n, *args, pa[0], pb[0], world[0], trig[0], out)
-        else:
-            numba.set_num_threads(chunks)
-            crowd_parallel(chunks, *args, *self.scratch, out)
+            return out
+        if len(self.scratch[0]) < ranges:
+            self.scratch = self._scratch(ranges)
+        numba.set_num_threads(self.threads)
+        with numba.parallel_chunksize(1):
+            crowd_parallel(ranges, *args, *self.scratch, out)
         return out
 
 

@@ -9,7 +9,6 @@ instances. --render: pose evaluation, palette upload and the draw at 1280x720.
 from __future__ import annotations
 
 import json
-import math
 import time
 
 from . import UsageError
@@ -25,11 +24,13 @@ def add_arguments(p):
                    help="CPU bench: the compiled kernel (auto: when numba is present) or the numpy reference")
     p.add_argument("--threads", type=int, default=None,
                    help="CPU bench: threads of the compiled kernel (default: the cores this process may use)")
+    p.add_argument("--no-shake", action="store_true", help="CPU bench: leave the shake out of the task")
     p.add_argument("--frames", type=int, default=200)
     p.add_argument("--warmup", type=int, default=10)
     p.add_argument("--fps", type=float, default=30.0, help="animation time step per frame")
     p.add_argument("--readback", action="store_true", help="also read the pixels back every frame")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--dump", metavar="FILE.npz", help="CPU bench: write the last frame's kernel inputs and palettes")
     p.set_defaults(msaa=0)
 
 
@@ -40,21 +41,27 @@ def run(args) -> int:
         return run_parse(args)
     if not args.render:
         return run_cpu(args)
+    return run_render(args)
+
+
+def run_render(args) -> int:
+    """One character through the engine with every animation option, drawn headless each frame."""
     import numpy as np
 
-    from ..anim.pose import evaluate
     from ..render.headless import HeadlessView
+    from .anim_options import engine_for
 
     model, clip, size, camera, options, ground = prepare(args)
+    engine = engine_for(model, args, default_mode="loop")
     view = HeadlessView(model, size, samples=args.msaa, palette=args.palette)
     ctx = view.ctx
-    times = []
-    pose_ms = []
-    duration = clip.duration if clip is not None else 0.0
+    times, pose_ms = [], []
+    dt = 1.0 / args.fps
+    engine.pose_at(args.time)  # springs settled from 0, as render-anim does
+    engine.state.time = args.time
     for frame in range(args.warmup + args.frames):
-        t = (args.time + frame / args.fps) % duration if duration > 0 else 0.0
         start = time.perf_counter()
-        pose = evaluate(model.skeleton, model.skins, clip, [t], args.interp)
+        pose = engine.advance(dt)
         posed = time.perf_counter()
         view.draw(pose, camera, options, ground)
         if args.readback:
@@ -72,6 +79,7 @@ def run(args) -> int:
         "msaa": view.target.samples,
         "readback": bool(args.readback),
         "skinning": options.skinning,
+        "clip": clip.name if clip is not None else None,
         "frames": args.frames,
         "vertices": sum(m.vertex_count for m in model.meshes if m.in_scene),
         "joints": model.skeleton.joint_count,
@@ -95,54 +103,25 @@ def run_cpu(args) -> int:
     import numpy as np
 
     from ..anim.crowd import CrowdPipeline
-    from ..anim.procedural import shake_modifiers
-    from ..errors import ModelError
-    from ..playback.engine import Engine
-    from ..playback.state import shake_from_preset
-    from .common import load_model
+    from .bench_task import CrowdTask
 
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")
-    model = load_model(args.model)
-    if not model.clips or not model.skins:
-        raise ModelError(model.path, "the CPU bench needs a skinned model with at least one clip")
-    clip_a = model.clips[0]
-    clip_b = model.clips[1] if len(model.clips) > 1 else model.clips[0]
-    skel, skin = model.skeleton, model.skins[0]
-    shake = shake_from_preset("arm-shake")  # on every joint: the whole skeleton from its roots
-    mods = shake_modifiers(skel, None, shake.attenuation)
-    unit = Engine(model).unit
+    task = CrowdTask.from_args(args)
+    skel, skin = task.model.skeleton, task.skin
     try:
-        pipe = CrowdPipeline(skel, skin, clip_a, clip_b, mods, shake.trans, shake.rot, unit, args.backend,
-                            threads=args.threads)
+        pipe = CrowdPipeline(skel, skin, task.clip_a, task.clip_b, task.modifiers, task.shake.trans,
+                             task.shake.rot, task.unit, args.backend, threads=args.threads, interp=args.interp)
     except ValueError as e:
         raise UsageError(f"--threads: {e}") from None
     except ImportError as e:
         raise UsageError(f"--backend numba: numba is not importable ({e})") from None
     n = args.instances
-    idx = np.arange(n)
-    len_a = max(clip_a.duration - clip_a.start, 1e-9)
-    len_b = max(clip_b.duration - clip_b.start, 1e-9)
-    offset_b = 0.5 * len_b if clip_b is clip_a else 0.0
     out = np.empty((n, len(skin.joints), 4, 4), np.float32)
-    dt = 1.0 / args.fps
-
-    strength = shake.amplitude * (1.0 - shake.fade)
-    ta, tb, w, f = (np.empty(n) for _ in range(4))
+    inputs = task.inputs(n)
 
     def frame(k):
-        now = args.time + k * dt
-        if n <= 16:  # a few characters: scalar clocks, not numpy calls of a few elements each
-            for i in range(n):
-                t = now + i * 0.137  # staggered per instance
-                ta[i] = clip_a.start + t % len_a
-                tb[i] = clip_b.start + (t + offset_b) % len_b
-                w[i] = 0.5 + 0.5 * math.sin(0.8 * t + i)  # each at its own moment of the cross-fade
-                f[i] = math.cos(t * shake.speed) * strength
-            return pipe.evaluate(ta, tb, w, f, out)
-        t = now + idx * 0.137
-        return pipe.evaluate(clip_a.start + np.mod(t, len_a), clip_b.start + np.mod(t + offset_b, len_b),
-                             0.5 + 0.5 * np.sin(0.8 * t + idx), np.cos(t * shake.speed) * strength, out)
+        return pipe.evaluate(*inputs(args.time + k * args.speed / args.fps), out)
 
     for k in range(max(args.warmup, 3)):  # compiles (or loads) the kernel, warms caches
         frame(k)
@@ -151,14 +130,21 @@ def run_cpu(args) -> int:
         start = time.perf_counter()
         frame(k)
         times[k] = time.perf_counter() - start
+    if args.dump:
+        ta, tb, w, f = inputs(args.time + (args.frames - 1) * args.speed / args.fps)
+        np.savez(args.dump, time_a=ta, time_b=tb, weight_b=w, shake=f, palettes=frame(args.frames - 1))
     median = float(np.median(times))
     joints = len(skin.joints)
     result = {
-        "model": model.path.name,
+        "model": task.model.path.name,
         "backend": pipe.backend,
+        "threads": pipe.kernel.threads if pipe.kernel is not None else 1,
+        "threading_layer": _threading_layer(pipe),
         "instances": n,
         "joints": joints,
         "nodes": skel.joint_count,
+        **task.describe(),
+        "interp": args.interp,
         "frames": args.frames,
         "ms_per_frame_median": round(median * 1e3, 5),
         "ms_per_frame_min": round(float(times.min()) * 1e3, 5),
@@ -169,8 +155,21 @@ def run_cpu(args) -> int:
     else:
         print(f"{result['model']}: {n} instances x {joints} joints ({skel.joint_count} nodes), "
               f"{result['ms_per_frame_median']:.4f} ms/frame median, {result['ns_per_joint']:.1f} ns/joint "
-              f"[{pipe.backend}]")
+              f"[{pipe.backend}, {result['threads']} thread(s), {result['clip_a']} + {result['clip_b']}, "
+              f"interp {args.interp}, shake {result['shake']}]")
     return 0
+
+
+def _threading_layer(pipe) -> str | None:
+    """numba's layer once a parallel frame has run (None for the serial kernel or numpy)."""
+    if pipe.kernel is None or pipe.kernel.threads < 2:
+        return None
+    try:
+        from ..anim.crowd_kernel import threading_layer
+
+        return threading_layer()
+    except ValueError:  # no parallel region ran (fewer instances than threads need)
+        return None
 
 
 def run_parse(args) -> int:

@@ -1,0 +1,145 @@
+"""The CPU bench's crowd task from the command line's animation options.
+
+Every instance plays --clip (default: the first clip) blended with a second clip at its own
+staggered time, with the shake, down to float32 palettes: the same task as ozz-animation's
+benchmark (tools/peer_bench). The options that task can carry are honoured:
+
+  --clip A            the first clip
+  --blend B:W         B at the fixed weight W (instead of the default oscillating cross-fade)
+  --crossfade B       B fades in over --duration from --at, on each instance's own clock
+  (neither)           the model's second clip, or A itself half a cycle later, with each instance
+                      at its own moment of a slow cross-fade: 0.5 + 0.5 sin(0.8 t + i)
+  --interp, --speed, --loop, --time    as everywhere
+  --shake / --shake-set                the shake (default: arm-shake on every joint); --no-shake
+
+The rest (--then, --layer, --additive, --trigger, --bumps, --noise, --spring, --warp) is not
+part of the batched kernel and is refused with one line rather than silently ignored.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from . import UsageError
+
+STAGGER = 0.137  # seconds between neighbouring instances' clocks
+UNSUPPORTED = (("then", "--then"), ("layer", "--layer"), ("additive", "--additive"), ("trigger", "--trigger"),
+               ("bumps", "--bumps"), ("noise", "--noise"), ("spring", "--spring"), ("warp", "--warp"))
+
+
+def refuse_unsupported(args, command: str = "bench"):
+    for attr, flag in UNSUPPORTED:
+        value = getattr(args, attr, None)
+        if value not in (None, False, []):
+            raise UsageError(f"{command}: {flag} is not part of the batched crowd kernel (two clips blended, "
+                             "then the shake); `viewer shot` and the window evaluate it")
+    if getattr(args, "blend", None) and getattr(args, "crossfade", None):
+        raise UsageError(f"{command}: --blend and --crossfade both choose the second clip: give one")
+
+
+@dataclass
+class CrowdTask:
+    model: object
+    skin: object
+    clip_a: object
+    clip_b: object
+    weight: tuple  # ("oscillate",) | ("fixed", W) | ("crossfade", at, duration)
+    shake: object  # ShakeParams
+    shake_label: str
+    modifiers: np.ndarray
+    unit: float
+    mode: str  # loop | once | pingpong
+
+    @classmethod
+    def from_args(cls, args) -> CrowdTask:
+        from ..playback.state import shake_from_preset
+        from .anim_options import _split_weight, engine_for
+        from .common import load_model, resolve_clip
+
+        refuse_unsupported(args)
+        model = load_model(args.model)
+        if not model.clips or not model.skins:
+            raise ModelError(model.path, "the CPU bench needs a skinned model with at least one clip")
+        clip_a = resolve_clip(model, args.clip)
+        if clip_a is None:
+            raise UsageError("bench: --clip none leaves nothing to sample")
+        engine = engine_for(model, args, default_mode="loop")  # checks clip and bone names
+        if args.blend:
+            name, w = _split_weight(args.blend)
+            clip_b, weight = engine.clip(name), ("fixed", float(w))
+        elif args.crossfade:
+            clip_b, weight = engine.clip(args.crossfade), ("crossfade", args.at, args.duration)
+        else:
+            clip_b = model.clips[1] if len(model.clips) > 1 and clip_a is not model.clips[1] else \
+                (model.clips[0] if clip_a is not model.clips[0] else clip_a)
+            weight = ("oscillate",)
+        st = engine.state
+        if getattr(args, "no_shake", False):
+            shake, label, mods = st.shake, "none", np.zeros(model.skeleton.joint_count)
+        elif st.shake_enabled:
+            shake = st.shake
+            label, mods = f"{shake.type} ({shake.bone or 'every joint'})", engine.shake_modifiers(shake)
+        else:
+            from ..anim.procedural import shake_modifiers
+
+            shake = shake_from_preset("arm-shake")  # the benchmark's task: the whole skeleton
+            label = "arm-shake (every joint)"
+            mods = shake_modifiers(model.skeleton, None, shake.attenuation)
+        return cls(model=model, skin=model.skins[0], clip_a=clip_a, clip_b=clip_b, weight=weight, shake=shake,
+                   shake_label=label, modifiers=mods, unit=engine.unit, mode=args.loop or "loop")
+
+    def describe(self) -> dict:
+        return {"clip_a": self.clip_a.name, "clip_b": self.clip_b.name, "weight": "/".join(map(str, self.weight)),
+                "shake": self.shake_label, "loop": self.mode}
+
+    def inputs(self, n: int):
+        """A function of the crowd's clock giving the kernel's (time_a, time_b, weight_b, shake) for n."""
+        a, b = self.clip_a, self.clip_b
+        offset_b = 0.5 * max(b.duration - b.start, 0.0) if b is a else 0.0
+        strength = 0.0 if self.shake_label == "none" else self.shake.amplitude * (1.0 - self.shake.fade)
+        speed, mode, weight = self.shake.speed, self.mode, self.weight
+        idx = np.arange(n)
+        ta, tb, w, f = (np.empty(n) for _ in range(4))
+
+        def scalar(now):  # a few characters: Python floats, not numpy calls of a few elements each
+            for i in range(n):
+                t = now + i * STAGGER
+                ta[i] = wrap(t, a, mode)
+                tb[i] = wrap(t + offset_b, b, mode)
+                w[i] = weight_at(weight, t, i, math)
+                f[i] = math.cos(t * speed) * strength
+            return ta, tb, w, f
+
+        def batched(now):
+            t = now + idx * STAGGER
+            return (wrap(t, a, mode), wrap(t + offset_b, b, mode), weight_at(weight, t, idx, np),
+                    np.cos(t * speed) * strength)
+
+        return scalar if n <= 16 else batched
+
+
+def wrap(t, clip, mode: str):
+    """Playback time -> clip time for a loop mode; t a float or an array."""
+    start, length = clip.start, max(clip.duration - clip.start, 1e-9)
+    xp = np if isinstance(t, np.ndarray) else math
+    if mode == "once":
+        return min(max(t, start), clip.duration) if xp is math else np.clip(t, start, clip.duration)
+    if mode == "pingpong":
+        p = (t - start) % (2 * length)
+        return start + length - abs(p - length)
+    return start + (t - start) % length
+
+
+def weight_at(weight: tuple, t, i, xp):
+    """Clip B's weight at instance clock t (xp: math for floats, numpy for arrays)."""
+    if weight[0] == "fixed":
+        return weight[1] if xp is math else np.full(np.shape(t), weight[1])
+    if weight[0] == "crossfade":
+        at, duration = weight[1], weight[2]
+        u = (t - at) / duration if duration > 0 else (t >= at) * 1.0
+        return min(max(u, 0.0), 1.0) if xp is math else np.clip(u, 0.0, 1.0)
+    return 0.5 + 0.5 * xp.sin(0.8 * t + i)
