@@ -14,7 +14,6 @@ world @ inverse_bind as float32. numpy stays the reference; this must agree
 from __future__ import annotations
 
 import math
-import os
 
 import numba
 import numpy as np
@@ -315,11 +314,8 @@ def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
 
 
 def default_threads() -> int:
-    """The cores this process may run on (its affinity mask, not the machine's count)."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
+    """The cores this process may run on: numba reads the affinity mask, not the machine's count."""
+    return max(1, numba.config.NUMBA_DEFAULT_NUM_THREADS)
 
 
 def threading_layer() -> str:
