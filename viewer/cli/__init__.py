@@ -18,6 +18,7 @@ COMMANDS = {
     "shot": "viewer.cli.shot",
     "bench": "viewer.cli.bench",
     "render-anim": "viewer.cli.render_anim",
+    "crowd": "viewer.cli.crowd",
 }
 
 

@@ -1,0 +1,121 @@
+"""A crowd from command-line options, shared by `viewer crowd` (window, shot, frames) and
+`viewer bench --render --instances N`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ModelError
+from . import UsageError
+
+
+def add_crowd_arguments(p, clip: bool = True):
+    g = p.add_argument_group("crowd")
+    g.add_argument("--instances", type=int, default=100, help="characters (default 100)")
+    g.add_argument("--seed", type=int, default=0, help="seeds places, clips, phases, speeds and shakes")
+    g.add_argument("--spacing", type=float, default=None, help="grid step in model units (default: from the bounds)")
+    g.add_argument("--scatter", action="store_true", help="scatter over the grid's area instead of a grid")
+    if clip:
+        g.add_argument("--clip", action="append", default=None, metavar="CLIP",
+                       help="a clip the crowd plays (repeatable; default: every clip)")
+    g.add_argument("--no-shake", action="store_true", help="no shake on anyone")
+    g.add_argument("--threads", type=int, default=None, help="pose kernel threads (default: every core)")
+    g.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"])
+
+
+@dataclass
+class Crowd:
+    model: object
+    animation: object  # viewer.anim.crowd_scene.CrowdAnimation
+    centers: np.ndarray  # (N, 3) bounding-sphere centres
+    radius: float
+    lo: np.ndarray  # the crowd's bounds, for the camera and the grid
+    hi: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return len(self.centers)
+
+    def visible(self, view_proj: np.ndarray) -> np.ndarray:
+        from ..anim.crowd_layout import cull
+
+        return cull(view_proj, self.centers, self.radius)
+
+
+def _clips(model, keys) -> list:
+    if isinstance(keys, str):
+        keys = [keys]
+    if not keys:
+        return list(model.clips)
+    try:
+        return [model.clip(k) for k in keys]
+    except KeyError as e:
+        raise ModelError(model.path, e.args[0]) from None
+
+
+def _shake(args, engine):
+    """ShakeParams from --shake / --shake-set (default: arm-shake); None with --no-shake."""
+    from ..playback.state import load_shake, preset_names, set_shake_param, shake_from_preset
+
+    if getattr(args, "no_shake", False):
+        return None
+    name = getattr(args, "shake", None) or "arm-shake"
+    try:
+        if name in preset_names():
+            shake = shake_from_preset(name)
+        elif name.endswith(".json") or Path(name).exists():
+            shake = load_shake(name)
+        else:
+            raise UsageError(f"--shake {name!r}: not a preset ({', '.join(preset_names())}) or a JSON file")
+        for kv in getattr(args, "shake_set", None) or []:
+            key, sep, value = kv.partition("=")
+            if not sep:
+                raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
+            set_shake_param(shake, key.strip(), value.strip(), "--shake-set")
+    except ValueError as e:
+        raise UsageError(f"--shake: {e}") from None
+    return shake
+
+
+def build_crowd(args, model) -> Crowd:
+    from ..anim.bounds import animated_bounds
+    from ..anim.crowd_layout import CrowdLayout, sphere, world_centers
+    from ..anim.crowd_scene import CrowdAnimation, CrowdShake
+    from ..playback.engine import Engine, EngineError
+
+    if not 1 <= args.instances <= 16384:
+        raise UsageError("--instances must be 1 to 16384")
+    if not model.skins or not model.clips:
+        raise ModelError(model.path, "a crowd needs a skinned model with at least one clip")
+    clips = _clips(model, args.clip)
+    engine = Engine(model)
+    shake = _shake(args, engine)
+    try:
+        mods = engine.shake_modifiers(shake) if shake is not None else np.zeros(model.skeleton.joint_count)
+    except EngineError as e:
+        raise ModelError(model.path, str(e)) from None
+    boxes = [animated_bounds(model, c, mode=args.interp) for c in clips]
+    lo, hi = np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+    spacing = args.spacing or 1.4 * float(max(hi[0] - lo[0], hi[2] - lo[2], 0.4 * (hi[1] - lo[1])))
+    if spacing <= 0:
+        raise UsageError("--spacing must be positive")
+    layout = CrowdLayout.seeded(args.instances, len(clips), spacing, args.seed, args.scatter, shake is not None)
+    crowd_shake = CrowdShake(modifiers=mods, trans=shake.trans if shake else (0, 0, 0),
+                             rot=shake.rot if shake else (0, 0, 0), speed=shake.speed if shake else 0.0,
+                             amplitude=shake.amplitude * (1 - shake.fade) if shake else 0.0)
+    try:
+        animation = CrowdAnimation(model.skeleton, model.skins[0], clips, layout, crowd_shake, engine.unit,
+                                   backend=args.backend, threads=args.threads, interp=args.interp)
+    except ValueError as e:
+        raise UsageError(f"--threads: {e}") from None
+    except ImportError as e:
+        raise UsageError(f"--backend numba: numba is not importable ({e})") from None
+    center, radius = sphere(lo, hi)
+    radius *= 1.15  # the shake moves limbs past the baked bounds
+    centers = world_centers(layout, center)
+    ground_lo = np.array([centers[:, 0].min() - radius, lo[1], centers[:, 2].min() - radius])
+    ground_hi = np.array([centers[:, 0].max() + radius, hi[1], centers[:, 2].max() + radius])
+    return Crowd(model=model, animation=animation, centers=centers, radius=radius, lo=ground_lo, hi=ground_hi)

@@ -1,0 +1,138 @@
+"""Drawing a crowd: one palette texture for every visible instance, per primitive one instanced
+skinning pass (transform feedback) and one draw, whatever the number of characters.
+
+Designed for a software rasteriser (llvmpipe) as much as for a GPU: each vertex of each
+instance is skinned exactly once (the draw's index buffer would otherwise re-run the skinning
+per index), and the CPU uploads one texture per frame. Culling happened before: only visible
+instances are in the palette array, packed from row 0.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from .camera import OrbitCamera
+from .renderer import ModelRenderer, RenderOptions, _set, _set_matrix
+
+CAPTURE = ("v_world", "v_normal", "v_uv", "v_color")  # 12 floats per skinned vertex
+CAPTURE_BYTES = 48
+
+
+class CrowdPrimitive:
+    """One skinned primitive's crowd buffers: the capture of up to ``capacity`` instances and the
+    index buffer that draws them all (the triangles repeated, offset by V per instance)."""
+
+    def __init__(self, ctx: moderngl.Context, gp, skin_prog, draw_prog, capacity: int):
+        self.gp, self.capacity = gp, capacity
+        v = gp.vertex_count
+        self.skinned = ctx.buffer(reserve=capacity * v * CAPTURE_BYTES, dynamic=True)
+        idx = np.ascontiguousarray(gp.source.indices, np.uint32)
+        offsets = (np.arange(capacity, dtype=np.uint32) * np.uint32(v))[:, None]
+        self.indices = ctx.buffer((idx[None, :] + offsets).astype(np.uint32).tobytes())
+        self.skin_vao = ctx.vertex_array(skin_prog, [
+            (gp.vbo, "3f 3f 2f 4f 4i 4f", "in_position", "in_normal", "in_uv", "in_color", "in_joints",
+             "in_weights")])
+        self.draw_vao = ctx.vertex_array(draw_prog, [
+            (self.skinned, "3f 3f 2f 4f", "in_position", "in_normal", "in_uv", "in_color")],
+            index_buffer=self.indices, index_element_size=4)
+
+    def skin(self, instances: int):
+        self.skin_vao.transform(self.skinned, moderngl.POINTS, vertices=self.gp.vertex_count, instances=instances)
+
+    def draw(self, instances: int):
+        self.draw_vao.render(moderngl.TRIANGLES, vertices=instances * self.gp.index_count)
+
+    def release(self):
+        for obj in (self.skin_vao, self.draw_vao, self.skinned, self.indices):
+            obj.release()
+
+
+class CrowdRenderer:
+    """Draws (M, K, 4, 4) world-space palettes of one skinned model (linear-blend skinning)."""
+
+    def __init__(self, ctx: moderngl.Context, model, capacity: int, max_texture_size: int | None = None):
+        if not model.skins:
+            raise ValueError("a crowd needs a skinned model")
+        limit = int(ctx.info["GL_MAX_TEXTURE_SIZE"])
+        joints = len(model.skins[0].joints)
+        if capacity > limit or 4 * joints > limit:
+            raise ValueError(f"{capacity} instances of {joints} joints exceed this GL's {limit}-texel textures")
+        self.ctx, self.model, self.capacity, self.joints = ctx, model, capacity, joints
+        # materials, textures, the grid and the lights as the single-character renderer has them
+        self.base = ModelRenderer(ctx, model, max_texture_size=max_texture_size)
+        self.skin_prog = self.base.programs.get("crowd_skin.vert", None, varyings=CAPTURE)
+        self.draw_prog = self.base.programs.get("crowd_draw.vert", "lit.frag")
+        self.palette = ctx.texture((4 * joints, capacity), 4, dtype="f4")
+        self.palette.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.prims = [CrowdPrimitive(ctx, gp, self.skin_prog, self.draw_prog, capacity)
+                      for mesh, prims in self.base.meshes if mesh.skin == 0 for gp in prims]
+
+    def upload(self, palettes: np.ndarray) -> int:
+        """palettes (M, K, 4, 4) float32 -> rows 0..M-1 of the palette texture; returns M."""
+        m = min(len(palettes), self.capacity)
+        if m:
+            cols = np.ascontiguousarray(np.swapaxes(palettes[:m], -1, -2), np.float32)  # columns, for mat4()
+            self.palette.write(cols, viewport=(0, 0, 4 * self.joints, m))
+        return m
+
+    def draw(self, palettes: np.ndarray, camera: OrbitCamera, aspect: float, options: RenderOptions,
+             ground: tuple[np.ndarray, np.ndarray] | None = None):
+        """Clear, the ground grid, then the instances of ``palettes`` into the bound framebuffer."""
+        ctx = self.ctx
+        ctx.clear(*options.background, 1.0)
+        ctx.enable(moderngl.DEPTH_TEST)
+        view_proj = camera.view_projection(aspect)
+        if options.grid and ground is not None:
+            self.base._draw_grid(view_proj, *ground)
+        m = self.upload(palettes)
+        if not m:
+            return
+        self.palette.use(0)
+        self.skin_prog["palette_tex"].value = 0
+        for prim in self.prims:
+            prim.skin(m)
+        prog = self.draw_prog
+        _set_matrix(prog, "u_view_proj", view_proj)
+        _set(prog, "u_eye", tuple(camera.eye()))
+        _set(prog, "u_heat_map", False)
+        self.base._set_lights(prog, camera)
+        ctx.wireframe = options.wireframe
+        for prim in self.prims:
+            self.base._set_material(prog, prim.gp.material)
+            prim.draw(m)
+        ctx.wireframe = False
+        ctx.disable(moderngl.CULL_FACE)
+
+    def release(self):
+        for p in self.prims:
+            p.release()
+        self.palette.release()
+        self.base.release()
+
+
+class HeadlessCrowd:
+    """A crowd renderer on an EGL context and an offscreen target (shots, frames, the bench)."""
+
+    def __init__(self, model, size: tuple[int, int], capacity: int, samples: int = 4,
+                 max_texture_size: int | None = None):
+        from .context import headless_context
+        from .offscreen import Offscreen
+
+        self.ctx = headless_context()
+        self.size = size
+        self.target = Offscreen(self.ctx, size, samples)
+        self.target.use()  # a bound framebuffer also makes transform feedback work on EGL
+        self.renderer = CrowdRenderer(self.ctx, model, capacity, max_texture_size)
+
+    def draw(self, palettes, camera: OrbitCamera, options: RenderOptions, ground=None):
+        self.target.use()
+        self.ctx.viewport = (0, 0, *self.size)
+        self.renderer.draw(palettes, camera, self.size[0] / self.size[1], options, ground)
+
+    def read_rgb(self) -> np.ndarray:
+        return self.target.read_rgb()
+
+    def release(self):
+        self.renderer.release()
+        self.target.release()
