@@ -326,6 +326,9 @@ def threading_layer() -> str:
 # Instances per range: ranges are handed to threads as each finishes one (dynamic scheduling),
 # so a core taken by another process slows a frame by one range, not by half the crowd.
 RANGE = 32
+# Below this many joints per frame (about 0.5 ms on one core) waking the pool costs more than it
+# saves: a worker thread that has gone to sleep can take a scheduler slice to come back.
+MIN_PARALLEL_JOINTS = 6000
 
 
 class CrowdKernel:
@@ -366,7 +369,7 @@ class CrowdKernel:
         args = (*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
                 np.asarray(weight_b, np.float64), np.asarray(shake, np.float64), *self.static)
         ranges = -(-n // RANGE)
-        if self.threads == 1 or ranges == 1:
+        if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
             pa, pb, world, trig = self.scratch
             crowd_range(0, n, *args, pa[0], pb[0], world[0], trig[0], out)
             return out

@@ -24,7 +24,10 @@ def add_arguments(p):
                    help="CPU bench: the compiled kernel (auto: when numba is present) or the numpy reference")
     p.add_argument("--threads", type=int, default=None,
                    help="CPU bench: threads of the compiled kernel (default: the cores this process may use)")
-    p.add_argument("--no-shake", action="store_true", help="CPU bench: leave the shake out of the task")
+    p.add_argument("--no-shake", action="store_true", help="leave the shake out of the task")
+    p.add_argument("--seed", type=int, default=0, help="--render --instances N: the crowd's seed")
+    p.add_argument("--spacing", type=float, default=None, help="--render --instances N: grid step")
+    p.add_argument("--scatter", action="store_true", help="--render --instances N: scattered, not a grid")
     p.add_argument("--frames", type=int, default=200)
     p.add_argument("--warmup", type=int, default=10)
     p.add_argument("--fps", type=float, default=30.0, help="animation time step per frame")
@@ -41,6 +44,8 @@ def run(args) -> int:
         return run_parse(args)
     if not args.render:
         return run_cpu(args)
+    if args.instances > 1:
+        return run_render_crowd(args)
     return run_render(args)
 
 
@@ -96,6 +101,60 @@ def run_render(args) -> int:
               f"({result['ms_per_frame_p95']:.2f} p95), pose {result['pose_ms_median']:.3f} ms, "
               f"{result['size']} msaa {result['msaa']}{' + readback' if args.readback else ''} "
               f"on {result['renderer']}")
+    return 0
+
+
+def run_render_crowd(args) -> int:
+    """A crowd drawn headless per frame: cull, pose the visible, one texture upload, instanced passes."""
+    import numpy as np
+
+    from ..render.crowd_renderer import HeadlessCrowd
+    from .bench_task import refuse_unsupported
+    from .common import load_model
+    from .crowd import camera_for, options_for, pose_visible
+    from .crowd_options import build_crowd
+    from .shot import parse_size
+
+    refuse_unsupported(args, "bench --render --instances")
+    for flag in ("blend", "crossfade"):
+        if getattr(args, flag):
+            raise UsageError(f"bench --render --instances: --{flag} is not part of the crowd (one clip each)")
+    size = parse_size(args.size)
+    crowd = build_crowd(args, load_model(args.model))
+    camera, options = camera_for(args, crowd, size[0] / size[1]), options_for(args)
+    view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa)
+    pose_s, draw_s, visible = [], [], 0
+    for frame in range(args.warmup + args.frames):
+        index, palettes, posed = pose_visible(crowd, camera, size[0] / size[1], args.time + frame * args.speed / args.fps)
+        start = time.perf_counter()
+        view.draw(palettes, camera, options, (crowd.lo, crowd.hi))
+        if args.readback:
+            view.read_rgb()
+        view.ctx.finish()  # llvmpipe renders here: count the whole frame
+        if frame >= args.warmup:
+            pose_s.append(posed)
+            draw_s.append(time.perf_counter() - start)
+            visible = len(index)
+    total = (np.array(pose_s) + np.array(draw_s)) * 1e3
+    prim = crowd.model.skins and view.renderer.prims
+    result = {
+        "model": crowd.model.path.name, "renderer": view.ctx.info.get("GL_RENDERER", "?"),
+        "size": f"{size[0]}x{size[1]}", "msaa": view.target.samples, "readback": bool(args.readback),
+        "instances": crowd.count, "visible": visible, "backend": crowd.animation.backend,
+        "vertices_per_instance": sum(p.gp.vertex_count for p in prim),
+        "triangles_per_instance": sum(p.gp.index_count for p in prim) // 3, "frames": args.frames,
+        "ms_per_frame_median": round(float(np.median(total)), 3),
+        "ms_per_frame_p95": round(float(np.percentile(total, 95)), 3),
+        "pose_ms_median": round(float(np.median(pose_s)) * 1e3, 3),
+        "draw_ms_median": round(float(np.median(draw_s)) * 1e3, 3),
+    }
+    view.release()
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"{result['model']}: {crowd.count} instances ({visible} visible), {result['ms_per_frame_median']:.2f} "
+              f"ms/frame median ({result['ms_per_frame_p95']:.2f} p95): pose {result['pose_ms_median']:.3f} ms, "
+              f"draw {result['draw_ms_median']:.2f} ms, {result['size']} msaa {result['msaa']} on {result['renderer']}")
     return 0
 
 

@@ -31,7 +31,9 @@ def add_arguments(p):
     p.add_argument("--msaa", type=int, default=4)
     p.add_argument("--out", default=None, help="a PNG (one frame), or with --frames a folder or a .gif; "
                                                "none: open a window")
-    p.add_argument("--frames", type=int, default=None, help="frames to write (needs --out)")
+    p.add_argument("--frames", type=int, default=None,
+                   help="frames to write with --out; in the window: run that many (1/60 s steps) and quit")
+    p.add_argument("--snapshot", metavar="PNG", help="window: write its last frame (with --frames)")
     p.add_argument("--fps", type=float, default=30.0)
 
 
@@ -68,14 +70,18 @@ def run(args) -> int:
     from .common import load_model
 
     size = parse_size(args.size)
-    if args.frames is not None and (args.frames < 1 or args.out is None or args.fps <= 0):
-        raise UsageError("--frames needs --out and must be >= 1 (and --fps > 0)")
+    if args.frames is not None and (args.frames < 1 or args.fps <= 0):
+        raise UsageError("--frames must be >= 1 (and --fps > 0)")
     model = load_model(args.model)
     crowd = build_crowd(args, model)
     if args.out is None:
         from ..crowd_app import CrowdApp
+        from ..render.window import WindowError
 
-        return CrowdApp(crowd, args, size, camera_for(args, crowd, size[0] / size[1]), options_for(args)).run()
+        try:
+            return CrowdApp(crowd, args, size, camera_for(args, crowd, size[0] / size[1]), options_for(args)).run()
+        except WindowError as e:
+            raise UsageError(str(e)) from None
     return write_frames(args, crowd, size)
 
 
