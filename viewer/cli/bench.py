@@ -125,7 +125,8 @@ def run_render_crowd(args) -> int:
     view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa)
     pose_s, draw_s, visible = [], [], 0
     for frame in range(args.warmup + args.frames):
-        index, palettes, posed = pose_visible(crowd, camera, size[0] / size[1], args.time + frame * args.speed / args.fps)
+        now = args.time + frame * args.speed / args.fps
+        index, palettes, posed = pose_visible(crowd, camera, size[0] / size[1], now)
         start = time.perf_counter()
         view.draw(palettes, camera, options, (crowd.lo, crowd.hi))
         if args.readback:
