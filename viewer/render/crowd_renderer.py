@@ -115,11 +115,11 @@ class HeadlessCrowd:
     """A crowd renderer on an EGL context and an offscreen target (shots, frames, the bench)."""
 
     def __init__(self, model, size: tuple[int, int], capacity: int, samples: int = 4,
-                 max_texture_size: int | None = None):
+                 max_texture_size: int | None = None, ctx: moderngl.Context | None = None):
         from .context import headless_context
         from .offscreen import Offscreen
 
-        self.ctx = headless_context()
+        self.ctx = ctx or headless_context()
         self.size = size
         self.target = Offscreen(self.ctx, size, samples)
         self.target.use()  # a bound framebuffer also makes transform feedback work on EGL
