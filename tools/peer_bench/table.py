@@ -115,7 +115,8 @@ def main():
     args = ap.parse_args()
     cpu = measure(cpu_programs(args.model), args.repeats, "ns_per_joint")
     out = {"cpu_ns_per_joint": cpu}
-    lines = ["CPU task (sample 2 clips, blend, shake, hierarchy, palettes), ns per joint per frame:", *table(cpu, "ns/joint")]
+    lines = ["CPU task (sample 2 clips, blend, shake, hierarchy, palettes), ns per joint per frame:",
+             *table(cpu, "ns/joint")]
     if not args.skip_render:
         render = measure(render_programs(args.model, args.instances), args.repeats, "ms_per_frame_median")
         out["render_ms_per_frame"] = render
