@@ -33,6 +33,25 @@ def _find(times, lo, hi, t):
     return a
 
 
+# D. Eberly, "A fast and accurate algorithm for computing SLERP" (JGT 2011): the slerp weights
+# sin((1-u) th) / sin th and sin(u th) / sin th as 8-term polynomials in u^2 and cos th - 1.
+_MU = 1.90110745351730037
+_EU = tuple([1.0 / (i * (2 * i + 1)) for i in range(1, 8)] + [_MU / (8 * 17)])
+_EV = tuple([i / (2 * i + 1) for i in range(1, 8)] + [_MU * 8 / 17])
+
+
+@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
+def _slerp_weights(u, dot):
+    """(weight of q0, weight of q1) for cos th = dot, with no acos, sin or division."""
+    xm1, d = dot - 1.0, 1.0 - u
+    u2, d2 = u * u, d * d
+    ct = cd = 1.0
+    for i in range(7, -1, -1):
+        ct = 1.0 + (_EU[i] * u2 - _EV[i]) * xm1 * ct
+        cd = 1.0 + (_EU[i] * d2 - _EV[i]) * xm1 * cd
+    return d * cd, u * ct
+
+
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
 def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t, out):
     """Sample every channel of a clip at time t into ``out`` (its sampled-block layout).
@@ -97,6 +116,9 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
                 x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
                 inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
                 wa, wb = wa * inv, wb * inv
+            elif dot > 0.7:  # up to 91 degrees apart: Eberly's polynomial, within 2e-8 of the weights
+                wa, wb = _slerp_weights(u, dot)
+                wb *= sign
             else:
                 # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
                 th = math.acos(min(dot, 1.0))
