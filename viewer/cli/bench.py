@@ -205,6 +205,7 @@ def run_cpu(args) -> int:
         "nodes": skel.joint_count,
         **task.describe(),
         "interp": args.interp,
+        "clip_bytes": _clip_bytes(task, args.interp),
         "frames": args.frames,
         "ms_per_frame_median": round(median * 1e3, 5),
         "ms_per_frame_min": round(float(times.min()) * 1e3, 5),
@@ -218,6 +219,25 @@ def run_cpu(args) -> int:
               f"[{pipe.backend}, {result['threads']} thread(s), {result['clip_a']} + {result['clip_b']}, "
               f"interp {args.interp}, shake {result['shake']}]")
     return 0
+
+
+def _clip_bytes(task, interp: str) -> dict:
+    """Memory per clip: as loaded (key times and values of every track) and as the kernel packs it."""
+    from dataclasses import fields
+
+    import numpy as np
+
+    from ..anim.crowd import PackedClip
+
+    out = {}
+    for clip in (task.clip_a,) if task.clip_b is task.clip_a else (task.clip_a, task.clip_b):
+        packed = PackedClip.pack(clip, task.model.skeleton.joint_count, interp)
+        out[clip.name] = {
+            "loaded": int(sum(t.times.nbytes + t.values.nbytes for t in clip.tracks)),
+            "packed": int(sum(getattr(packed, f.name).nbytes for f in fields(packed)
+                              if isinstance(getattr(packed, f.name), np.ndarray))),
+        }
+    return out
 
 
 def _threading_layer(pipe) -> str | None:
