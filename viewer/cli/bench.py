@@ -164,7 +164,9 @@ def run_cpu(args) -> int:
 
     from ..anim.crowd import CrowdPipeline
     from .bench_task import CrowdTask
+    from .crowd_options import polite_thread_pool
 
+    polite_thread_pool()
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")
     task = CrowdTask.from_args(args)
