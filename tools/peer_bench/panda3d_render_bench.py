@@ -95,13 +95,14 @@ def main():
                        center.y - dist * math.cos(pitch) * math.cos(yaw), center.z + dist * math.sin(pitch))
     base.camera.lookAt(center)
     image = PNMImage()
-    times = []
+    times, cpu = [], []
     for k in range(args.frames + 10):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         base.taskMgr.step()  # the animation update, cull and draw
         base.win.getScreenshot(image)  # the pixels back: the frame is finished
         if k >= 10:
             times.append(time.perf_counter() - start)
+            cpu.append(time.process_time() - start_cpu)
     if args.out:
         image.write(Filename.fromOsSpecific(os.path.abspath(args.out)))
     gsg = base.win.getGsg()
@@ -110,7 +111,9 @@ def main():
                       "size": args.size, "renderer": gsg.getDriverRenderer(),
                       "hardware_animated_vertices": True,
                       "ms_per_frame_median": round(float(np.median(ms)), 3),
-                      "ms_per_frame_p95": round(float(np.percentile(ms, 95)), 3)}))
+                      "ms_per_frame_p95": round(float(np.percentile(ms, 95)), 3),
+                      # CPU time of all the process's threads (llvmpipe's too): the work, whatever the load
+                      "cpu_ms_per_frame_median": round(float(np.median(cpu)) * 1e3, 3)}))
 
 
 if __name__ == "__main__":

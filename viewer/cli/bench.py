@@ -123,9 +123,10 @@ def run_render_crowd(args) -> int:
     crowd = build_crowd(args, load_model(args.model))
     camera, options = camera_for(args, crowd, size[0] / size[1]), options_for(args)
     view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa)
-    pose_s, draw_s, visible = [], [], 0
+    pose_s, draw_s, cpu_s, visible = [], [], [], 0
     for frame in range(args.warmup + args.frames):
         now = args.time + frame * args.speed / args.fps
+        start_cpu = time.process_time()
         index, palettes, posed = pose_visible(crowd, camera, size[0] / size[1], now)
         start = time.perf_counter()
         view.draw(palettes, camera, options, (crowd.lo, crowd.hi))
@@ -135,6 +136,7 @@ def run_render_crowd(args) -> int:
         if frame >= args.warmup:
             pose_s.append(posed)
             draw_s.append(time.perf_counter() - start)
+            cpu_s.append(time.process_time() - start_cpu)
             visible = len(index)
     total = (np.array(pose_s) + np.array(draw_s)) * 1e3
     prim = crowd.model.skins and view.renderer.prims
@@ -148,6 +150,8 @@ def run_render_crowd(args) -> int:
         "ms_per_frame_p95": round(float(np.percentile(total, 95)), 3),
         "pose_ms_median": round(float(np.median(pose_s)) * 1e3, 3),
         "draw_ms_median": round(float(np.median(draw_s)) * 1e3, 3),
+        # CPU time of all the process's threads (llvmpipe's too): the work, whatever the load
+        "cpu_ms_per_frame_median": round(float(np.median(cpu_s)) * 1e3, 3),
     }
     view.release()
     if args.json:
