@@ -9,14 +9,18 @@ uniform sampler2D palette_tex;  // RGBA32F, row i = visible instance i, texel 4 
 in vec3 in_position;
 in vec3 in_normal;
 in vec2 in_uv;
+#if defined(CROWD_COLOR)
 in vec4 in_color;
+#endif
 in ivec4 in_joints;
 in vec4 in_weights;
 
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
-out vec4 v_color;
+#if defined(CROWD_COLOR)
+out vec4 v_color;  // only where the primitive has vertex colours: every captured float costs
+#endif
 
 mat4 bone(int j) {
     int x = 4 * j;
@@ -40,6 +44,8 @@ void main() {
     mat3 basis = mat3(m);
     v_normal = cofactor(basis) * in_normal * sign(determinant(basis));
     v_uv = in_uv;
+#if defined(CROWD_COLOR)
     v_color = in_color;
+#endif
     gl_Position = vec4(v_world, 1.0);
 }

@@ -15,29 +15,37 @@ import numpy as np
 from .camera import OrbitCamera
 from .renderer import ModelRenderer, RenderOptions, _set, _set_matrix
 
-CAPTURE = ("v_world", "v_normal", "v_uv", "v_color")  # 12 floats per skinned vertex
-CAPTURE_BYTES = 48
+# what the skinning pass captures per vertex: 8 floats, 12 where the primitive has vertex colours
+CAPTURE = ("v_world", "v_normal", "v_uv")
+CAPTURE_COLOR = (*CAPTURE, "v_color")
 
 
 class CrowdPrimitive:
     """One skinned primitive's crowd buffers: the capture of up to ``capacity`` instances and the
     index buffer that draws them all (the triangles repeated, offset by V per instance)."""
 
-    def __init__(self, ctx: moderngl.Context, gp, skin_prog, draw_prog, capacity: int):
+    def __init__(self, ctx: moderngl.Context, gp, programs, capacity: int):
         self.gp, self.capacity = gp, capacity
+        self.colored = gp.source.colors is not None
+        defines = {"CROWD_COLOR": True} if self.colored else {}
+        self.skin_prog = programs.get("crowd_skin.vert", None, defines,
+                                      varyings=CAPTURE_COLOR if self.colored else CAPTURE)
+        self.draw_prog = programs.get("crowd_draw.vert", "crowd.frag", defines)
         v = gp.vertex_count
-        self.skinned = ctx.buffer(reserve=capacity * v * CAPTURE_BYTES, dynamic=True)
+        self.skinned = ctx.buffer(reserve=capacity * v * (48 if self.colored else 32), dynamic=True)
         idx = np.ascontiguousarray(gp.source.indices, np.uint32)
         offsets = (np.arange(capacity, dtype=np.uint32) * np.uint32(v))[:, None]
         self.indices = ctx.buffer((idx[None, :] + offsets).astype(np.uint32).tobytes())
-        self.skin_vao = ctx.vertex_array(skin_prog, [
-            (gp.vbo, "3f 3f 2f 4f 4i 4f", "in_position", "in_normal", "in_uv", "in_color", "in_joints",
-             "in_weights")])
-        self.draw_vao = ctx.vertex_array(draw_prog, [
-            (self.skinned, "3f 3f 2f 4f", "in_position", "in_normal", "in_uv", "in_color")],
-            index_buffer=self.indices, index_element_size=4)
+        color = ("in_color",) if self.colored else ()
+        self.skin_vao = ctx.vertex_array(self.skin_prog, [
+            (gp.vbo, "3f 3f 2f " + ("4f" if self.colored else "16x") + " 4i 4f", "in_position", "in_normal",
+             "in_uv", *color, "in_joints", "in_weights")])
+        self.draw_vao = ctx.vertex_array(self.draw_prog, [
+            (self.skinned, "3f 3f 2f" + (" 4f" if self.colored else ""), "in_position", "in_normal", "in_uv",
+             *color)], index_buffer=self.indices, index_element_size=4)
 
     def skin(self, instances: int):
+        self.skin_prog["palette_tex"].value = 0
         self.skin_vao.transform(self.skinned, moderngl.POINTS, vertices=self.gp.vertex_count, instances=instances)
 
     def draw(self, instances: int):
@@ -61,11 +69,9 @@ class CrowdRenderer:
         self.ctx, self.model, self.capacity, self.joints = ctx, model, capacity, joints
         # materials, textures, the grid and the lights as the single-character renderer has them
         self.base = ModelRenderer(ctx, model, max_texture_size=max_texture_size)
-        self.skin_prog = self.base.programs.get("crowd_skin.vert", None, varyings=CAPTURE)
-        self.draw_prog = self.base.programs.get("crowd_draw.vert", "lit.frag")
         self.palette = ctx.texture((4 * joints, capacity), 4, dtype="f4")
         self.palette.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.prims = [CrowdPrimitive(ctx, gp, self.skin_prog, self.draw_prog, capacity)
+        self.prims = [CrowdPrimitive(ctx, gp, self.base.programs, capacity)
                       for mesh, prims in self.base.meshes if mesh.skin == 0 for gp in prims]
 
     def upload(self, palettes: np.ndarray) -> int:
@@ -89,16 +95,14 @@ class CrowdRenderer:
         if not m:
             return
         self.palette.use(0)
-        self.skin_prog["palette_tex"].value = 0
         for prim in self.prims:
             prim.skin(m)
-        prog = self.draw_prog
-        _set_matrix(prog, "u_view_proj", view_proj)
-        _set(prog, "u_eye", tuple(camera.eye()))
-        _set(prog, "u_heat_map", False)
-        self.base._set_lights(prog, camera)
         ctx.wireframe = options.wireframe
         for prim in self.prims:
+            prog = prim.draw_prog
+            _set_matrix(prog, "u_view_proj", view_proj)
+            _set(prog, "u_eye", tuple(camera.eye()))
+            self.base._set_lights(prog, camera)
             self.base._set_material(prog, prim.gp.material)
             prim.draw(m)
         ctx.wireframe = False
