@@ -47,12 +47,12 @@ def mixed_interpolation_model(path):
     return load(path)
 
 
-def compare(model, clip_a, clip_b, n=257, attenuation=0.3):
+def compare(model, clip_a, clip_b, n=257, attenuation=0.3, interp="auto"):
     sk, skin = model.skeleton, model.skins[0]
     mods = shake_modifiers(sk, None, attenuation)
     args = (sk, skin, clip_a, clip_b, mods, (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
-    fast = CrowdPipeline(*args, backend="numba")
-    ref = CrowdPipeline(*args, backend="numpy")
+    fast = CrowdPipeline(*args, backend="numba", interp=interp)
+    ref = CrowdPipeline(*args, backend="numpy", interp=interp)
     assert fast.backend == "numba" and ref.backend == "numpy"
     rng = np.random.default_rng(0)
     span = max(clip_a.duration, clip_b.duration) + 0.5
@@ -66,15 +66,17 @@ def compare(model, clip_a, clip_b, n=257, attenuation=0.3):
     np.testing.assert_allclose(got, want, atol=2e-6)
 
 
-def test_every_interpolation_matches_the_reference(tmp_path):
+@pytest.mark.parametrize("interp", ["auto", "nearest", "linear", "cubic"])
+def test_every_interpolation_matches_the_reference(tmp_path, interp):
     model = mixed_interpolation_model(tmp_path / "mixed.glb")
-    compare(model, model.clip("a"), model.clip("b"))
-    compare(model, model.clip("b"), model.clip("a"), attenuation=-0.4)
+    compare(model, model.clip("a"), model.clip("b"), interp=interp)
+    compare(model, model.clip("b"), model.clip("a"), attenuation=-0.4, interp=interp)
 
 
-def test_bundled_character_matches_the_reference():
+@pytest.mark.parametrize("interp", ["auto", "cubic"])
+def test_bundled_character_matches_the_reference(interp):
     model = load(resources.bundled_character())
-    compare(model, model.clip("walk"), model.clip("ride"))
+    compare(model, model.clip("walk"), model.clip("ride"), interp=interp)
 
 
 def test_cesiumman_matches_the_reference():
@@ -87,3 +89,39 @@ def test_packing_shares_timelines_and_detects_even_keys():
     packed = PackedClip.pack(model.clip("walk"), model.skeleton.joint_count)
     assert len(packed.lstart) == 1  # every channel keyed at the same 30 fps times
     assert packed.lstep[0] == pytest.approx(1 / 30)
+
+
+def test_results_are_bitwise_the_same_for_any_thread_count():
+    """Instances split over 1 or all threads (and into different ranges) give identical bits."""
+    import numba
+
+    model = load(resources.bundled_character())
+    sk, skin = model.skeleton, model.skins[0]
+    mods = shake_modifiers(sk, None, 0.3)
+    args = (sk, skin, model.clip("walk"), model.clip("ride"), mods, (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
+    rng = np.random.default_rng(1)
+    n = 301
+    ta, tb, w, f = rng.uniform(0, 2, n), rng.uniform(0, 2, n), rng.uniform(0, 1, n), rng.uniform(-0.4, 0.4, n)
+    results = []
+    limit = numba.config.NUMBA_NUM_THREADS
+    for threads in sorted({1, min(2, limit), limit}):
+        pipe = CrowdPipeline(*args, backend="numba", threads=threads)
+        assert pipe.kernel.threads == threads
+        results.append(pipe.evaluate(ta, tb, w, f))
+        results.append(pipe.evaluate(ta[:97], tb[:97], w[:97], f[:97]))  # other range boundaries
+    for got in results[2::2]:
+        assert np.array_equal(got, results[0])
+    for got in results[1::2]:
+        assert np.array_equal(got, results[0][:97])
+    np.testing.assert_allclose(results[0], CrowdPipeline(*args, backend="numpy").evaluate(ta, tb, w, f), atol=2e-6)
+
+
+def test_thread_count_is_checked():
+    import numba
+
+    model = load(resources.bundled_character())
+    sk, skin = model.skeleton, model.skins[0]
+    clip = model.clip("walk")
+    with pytest.raises(ValueError, match="threads must be 1 to"):
+        CrowdPipeline(sk, skin, clip, clip, np.zeros(sk.joint_count), (0, 0, 0), (0, 0, 0), 1.0,
+                      backend="numba", threads=numba.config.NUMBA_NUM_THREADS + 1)
