@@ -27,6 +27,7 @@ def run_isolated(fn, payload, *, model: Path, what: str, timeout: float = TIMEOU
     pid = os.fork()
     if pid == 0:  # the child: decode, send, leave without running the parent's exit handlers
         os.close(read_end)
+        _silence()  # whatever a crashing decoder prints must not add lines to the parent's one
         code = 0
         try:
             try:
@@ -69,3 +70,13 @@ def _read_all(fd: int, pid: int, timeout: float, model: Path, what: str) -> byte
         if not chunk:
             return b"".join(chunks)
         chunks.append(chunk)
+
+
+def _silence() -> None:
+    import faulthandler
+
+    faulthandler.disable()
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
+    os.close(devnull)
