@@ -78,19 +78,28 @@ def render_programs(model: str, instances: int) -> dict[str, tuple[list[str], st
                   "--readback", "--json"], None)}
     panda = WORK / "venv" / "bin" / "python"
     if panda.exists():
-        progs[f"Panda3D render (Actors, hardware skinning), {instances}"] = (
-            [str(panda), str(ROOT / "tools/peer_bench/panda3d_render_bench.py"), model, "--instances",
-             str(instances), "--frames", "40"], None)
+        bench = [str(panda), str(ROOT / "tools/peer_bench/panda3d_render_bench.py"), model, "--instances",
+                 str(instances), "--frames", "40"]
+        # its JSON says whether the characters moved: with hardware-animated vertices they did not here
+        progs[f"Panda3D render, Actors, hardware-animated vertices, {instances}"] = (bench, None)
+        progs[f"Panda3D render, Actors, CPU vertex animation, {instances}"] = (bench + ["--software-skinning"], None)
     return progs
 
 
-def measure(progs: dict, repeats: int, key: str) -> dict[str, list[float]]:
+def measure(progs: dict, repeats: int, key: str, also: str | None = None) -> dict[str, list[float]]:
+    """name -> the values of ``key`` over the rounds (and "name [also]" -> those of ``also``)."""
     results: dict[str, list[float]] = {name: [] for name in progs}
+    if also:
+        results.update({f"{name} [{also}]": [] for name in progs})
     for r in range(repeats):
         for name, (cmd, cwd) in progs.items():
             out = run_json(cmd, cwd)
             if out is not None and key in out:
                 results[name].append(float(out[key]))
+                if also and also in out:
+                    results[f"{name} [{also}]"].append(float(out[also]))
+                if out.get("animated") is False:
+                    print(f"  note: {name}: the characters did not move", file=sys.stderr)
         print(f"  round {r + 1}/{repeats} done", file=sys.stderr)
     return results
 
@@ -118,9 +127,11 @@ def main():
     lines = ["CPU task (sample 2 clips, blend, shake, hierarchy, palettes), ns per joint per frame:",
              *table(cpu, "ns/joint")]
     if not args.skip_render:
-        render = measure(render_programs(args.model, args.instances), args.repeats, "ms_per_frame_median")
+        render = measure(render_programs(args.model, args.instances), args.repeats, "ms_per_frame_median",
+                         also="cpu_ms_per_frame_median")
         out["render_ms_per_frame"] = render
-        lines += ["", "Crowd render, 1280x720, pixels read back, ms per frame:", *table(render, "ms/frame")]
+        lines += ["", "Crowd render, 1280x720, pixels read back, ms per frame (wall; [cpu_...]: CPU time of all "
+                  "threads):", *table(render, "ms/frame")]
     print(json.dumps(out) if args.json else "\n".join(lines))
 
 
