@@ -199,8 +199,15 @@ def run_cpu(args) -> int:
     if args.dump:
         ta, tb, w, f = inputs(args.time + (args.frames - 1) * args.speed / args.fps)
         np.savez(args.dump, time_a=ta, time_b=tb, weight_b=w, shake=f, palettes=frame(args.frames - 1))
+    return _report_cpu(args, task, pipe, times)
+
+
+def _report_cpu(args, task, pipe, times) -> int:
+    import numpy as np
+
+    n, skel = args.instances, task.model.skeleton
     median = float(np.median(times))
-    joints = len(skin.joints)
+    joints = len(task.skin.joints)
     result = {
         "model": task.model.path.name,
         "backend": pipe.backend,
