@@ -5,6 +5,7 @@
 // world space already (the instance's placement is folded in on the CPU).
 
 uniform sampler2D palette_tex;  // RGBA32F, row i = visible instance i, texel 4 j + c = column c of joint j
+uniform int u_first;            // the palette row of instance 0 of this pass (full detail first, then LOD)
 
 in vec3 in_position;
 in vec3 in_normal;
@@ -23,11 +24,9 @@ out vec4 v_color;  // only where the primitive has vertex colours: every capture
 #endif
 
 mat4 bone(int j) {
-    int x = 4 * j;
-    return mat4(texelFetch(palette_tex, ivec2(x, gl_InstanceID), 0),
-                texelFetch(palette_tex, ivec2(x + 1, gl_InstanceID), 0),
-                texelFetch(palette_tex, ivec2(x + 2, gl_InstanceID), 0),
-                texelFetch(palette_tex, ivec2(x + 3, gl_InstanceID), 0));
+    int x = 4 * j, y = u_first + gl_InstanceID;
+    return mat4(texelFetch(palette_tex, ivec2(x, y), 0), texelFetch(palette_tex, ivec2(x + 1, y), 0),
+                texelFetch(palette_tex, ivec2(x + 2, y), 0), texelFetch(palette_tex, ivec2(x + 3, y), 0));
 }
 
 // Cofactor matrix: the normal matrix (det * inverse transpose) without a divide.

@@ -25,7 +25,8 @@ class CrowdApp:
         self.window = Window(f"viewer crowd - {crowd.model.path.name} x {crowd.count}", size)
         fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
         self.ui_scale = max(1.0, fw / max(ww, 1))
-        self.renderer = CrowdRenderer(self.window.ctx, crowd.model, crowd.count)
+        self.renderer = CrowdRenderer(self.window.ctx, crowd.model, crowd.count, lod=True)
+        self.lod_pixels, self.near = float(args.lod_pixels), 0
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
         self.stats = Stats()
         self.visible = 0
@@ -67,12 +68,13 @@ class CrowdApp:
         aspect = w / max(h, 1)
         view_proj = self.camera.view_projection(aspect)
         visible = self.crowd.visible(view_proj) if self.culling else np.arange(self.crowd.count)
+        visible, self.near = self.crowd.by_detail(visible, self.camera, h, self.lod_pixels)
         palettes = self.crowd.animation.palettes(self.clock, visible)
         t1 = time.perf_counter()
         ctx = self.window.ctx
         ctx.screen.use()
         ctx.viewport = (0, 0, w, h)
-        self.renderer.draw(palettes, self.camera, aspect, self.options, (self.crowd.lo, self.crowd.hi))
+        self.renderer.draw(palettes, self.camera, aspect, self.options, (self.crowd.lo, self.crowd.hi), self.near)
         ctx.finish()  # a software rasteriser does the work here: count it as the draw's
         t2 = time.perf_counter()
         self.ui.new_frame()

@@ -48,3 +48,14 @@ def test_cull_keeps_what_touches_the_frustum_only():
     assert list(cull(vp, centers, 1.0)) == [0, 3, 4]
     assert list(cull(vp, centers, 0.1)) == [0]
     assert sphere([0, 0, 0], [2, 2, 1])[1] == 1.5
+
+
+def test_split_by_detail_orders_nearest_first():
+    from viewer.anim.crowd_layout import split_by_detail
+
+    centers = np.array([[0, 0, -50.0], [0, 0, -2.0], [0, 0, -10.0], [0, 0, -200.0]])
+    order, near = split_by_detail(np.arange(4), centers, 1.0, np.zeros(3), 60.0, 720, 100.0)
+    assert list(order) == [1, 2, 0, 3]
+    # a 2-unit sphere at distance d spans 2 / (d tan 30) * 360 px: 623 at 2, 125 at 10, 25 at 50
+    assert near == 2
+    assert split_by_detail(np.array([], int), centers, 1.0, np.zeros(3), 60.0, 720, 100.0)[1] == 0

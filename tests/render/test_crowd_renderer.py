@@ -60,10 +60,16 @@ def test_every_instance_of_a_grid_is_drawn_and_culling_drops_only_unseen_ones(gl
     opts = RenderOptions(grid=False, background=BG)
     view = HeadlessCrowd(model, SIZE, 9, samples=0, ctx=gl)
     top = OrbitCamera(yaw=0, pitch=89).frame(np.array([-4.5, 0, -4.5]), np.array([4.5, 1.8, 4.5]), 4 / 3)
-    view.draw(anim.palettes(0.0, np.arange(9)), top, opts)
-    mask = np.any(view.read_rgb() > 0, axis=-1)
     runs = lambda occupied: int(np.sum(np.diff(occupied.astype(int)) == 1) + occupied[0])  # noqa: E731
-    assert runs(mask.any(axis=0)) == 3 and runs(mask.any(axis=1)) == 3  # three columns, three rows
+    for near in (9, 4, 0):  # all full detail, some, all coarse: every instance is drawn
+        view.draw(anim.palettes(0.0, np.arange(9)), top, opts, near=near)
+        mask = np.any(view.read_rgb() > 0, axis=-1)
+        assert runs(mask.any(axis=0)) == 3 and runs(mask.any(axis=1)) == 3  # three columns, three rows
+    view.draw(anim.palettes(0.0, np.arange(9)), top, opts, near=9)
+    fine = np.any(view.read_rgb() > 0, axis=-1)
+    view.draw(anim.palettes(0.0, np.arange(9)), top, opts, near=0)
+    coarse = np.any(view.read_rgb() > 0, axis=-1)
+    assert np.mean(fine != coarse) < 0.01  # the coarse mesh covers nearly the same pixels
     # a close camera on one corner: culling keeps fewer, and the picture is the same without it
     close = OrbitCamera(yaw=30, pitch=20, target=np.array([3.0, 0.9, 3.0]), distance=3.0, near=0.05, far=50)
     vp = close.view_projection(SIZE[0] / SIZE[1])

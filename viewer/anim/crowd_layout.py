@@ -85,3 +85,15 @@ def cull(view_proj: np.ndarray, centers: np.ndarray, radius: float) -> np.ndarra
     planes = frustum_planes(view_proj)
     distance = centers @ planes[:, :3].T + planes[:, 3]  # (N, 6)
     return np.flatnonzero(np.all(distance >= -radius, axis=1))
+
+
+def split_by_detail(index: np.ndarray, centers: np.ndarray, radius: float, eye: np.ndarray, fov_y_deg: float,
+                    height_px: int, min_px: float) -> tuple[np.ndarray, int]:
+    """``index`` reordered nearest first, and how many of them span at least ``min_px`` pixels on
+    screen (their bounding sphere's diameter): those get the full mesh, the rest the coarse one."""
+    if len(index) == 0:
+        return index, 0
+    distance = np.linalg.norm(centers[index] - eye, axis=1)
+    order = np.argsort(distance, kind="stable")
+    px = 2 * radius / np.maximum(distance[order] * np.tan(np.radians(fov_y_deg) / 2), 1e-9) * height_px / 2
+    return index[order], int(np.count_nonzero(px >= min_px))

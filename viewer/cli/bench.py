@@ -28,6 +28,9 @@ def add_arguments(p):
     p.add_argument("--seed", type=int, default=0, help="--render --instances N: the crowd's seed")
     p.add_argument("--spacing", type=float, default=None, help="--render --instances N: grid step")
     p.add_argument("--scatter", action="store_true", help="--render --instances N: scattered, not a grid")
+    from .crowd_options import add_lod_argument
+
+    add_lod_argument(p)
     p.add_argument("--frames", type=int, default=200)
     p.add_argument("--warmup", type=int, default=10)
     p.add_argument("--fps", type=float, default=30.0, help="animation time step per frame")
@@ -122,14 +125,14 @@ def run_render_crowd(args) -> int:
     size = parse_size(args.size)
     crowd = build_crowd(args, load_model(args.model))
     camera, options = camera_for(args, crowd, size[0] / size[1]), options_for(args)
-    view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa)
-    pose_s, draw_s, cpu_s, visible = [], [], [], 0
+    view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa, lod=args.lod_pixels > 0)
+    pose_s, draw_s, cpu_s, visible, near = [], [], [], 0, 0
     for frame in range(args.warmup + args.frames):
         now = args.time + frame * args.speed / args.fps
         start_cpu = time.process_time()
-        index, palettes, posed = pose_visible(crowd, camera, size[0] / size[1], now)
+        index, palettes, near, posed = pose_visible(crowd, camera, size, now, args.lod_pixels)
         start = time.perf_counter()
-        view.draw(palettes, camera, options, (crowd.lo, crowd.hi))
+        view.draw(palettes, camera, options, (crowd.lo, crowd.hi), near)
         if args.readback:
             view.read_rgb()
         view.ctx.finish()  # llvmpipe renders here: count the whole frame
@@ -143,7 +146,8 @@ def run_render_crowd(args) -> int:
     result = {
         "model": crowd.model.path.name, "renderer": view.ctx.info.get("GL_RENDERER", "?"),
         "size": f"{size[0]}x{size[1]}", "msaa": view.target.samples, "readback": bool(args.readback),
-        "instances": crowd.count, "visible": visible, "backend": crowd.animation.backend,
+        "instances": crowd.count, "visible": visible, "full_detail": near, "lod_pixels": args.lod_pixels,
+        "backend": crowd.animation.backend,
         "vertices_per_instance": sum(p.gp.vertex_count for p in prim),
         "triangles_per_instance": sum(p.gp.index_count for p in prim) // 3, "frames": args.frames,
         "ms_per_frame_median": round(float(np.median(total)), 3),
@@ -157,7 +161,8 @@ def run_render_crowd(args) -> int:
     if args.json:
         print(json.dumps(result))
     else:
-        print(f"{result['model']}: {crowd.count} instances ({visible} visible), {result['ms_per_frame_median']:.2f} "
+        print(f"{result['model']}: {crowd.count} instances ({visible} visible, {near} full detail), "
+              f"{result['ms_per_frame_median']:.2f} "
               f"ms/frame median ({result['ms_per_frame_p95']:.2f} p95): pose {result['pose_ms_median']:.3f} ms, "
               f"draw {result['draw_ms_median']:.2f} ms, {result['size']} msaa {result['msaa']} on {result['renderer']}")
     return 0

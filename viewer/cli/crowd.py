@@ -58,12 +58,14 @@ def options_for(args):
     return RenderOptions(grid=not args.no_grid, background=parse_rgb(args.background))
 
 
-def pose_visible(crowd, camera, aspect: float, now: float):
-    """(visible indices, their palettes, seconds spent): culling, then the kernel on the visible only."""
+def pose_visible(crowd, camera, size, now: float, lod_pixels: float):
+    """(visible indices nearest first, their palettes, how many get the full mesh, seconds spent):
+    culling, the level of detail, then the kernel on the visible only."""
     start = time.perf_counter()
-    visible = crowd.visible(camera.view_projection(aspect))
+    visible = crowd.visible(camera.view_projection(size[0] / size[1]))
+    visible, near = crowd.by_detail(visible, camera, size[1], lod_pixels)
     palettes = crowd.animation.palettes(now, visible)
-    return visible, palettes, time.perf_counter() - start
+    return visible, palettes, near, time.perf_counter() - start
 
 
 def run(args) -> int:
@@ -97,7 +99,8 @@ def write_frames(args, crowd, size) -> int:
     camera, options = camera_for(args, crowd, aspect), options_for(args)
     try:
         view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa,
-                             max_texture_size=max(256, 1 << (max(size) - 1).bit_length() - 1))
+                             max_texture_size=max(256, 1 << (max(size) - 1).bit_length() - 1),
+                             lod=args.lod_pixels > 0)
     except ContextError as e:
         raise UsageError(str(e)) from None
     except ValueError as e:
@@ -109,8 +112,8 @@ def write_frames(args, crowd, size) -> int:
         out.mkdir(parents=True, exist_ok=True)
     images = []
     for k in range(frames):
-        visible, palettes, _ = pose_visible(crowd, camera, aspect, args.time + k / args.fps)
-        view.draw(palettes, camera, options, (crowd.lo, crowd.hi))
+        visible, palettes, near, _ = pose_visible(crowd, camera, size, args.time + k / args.fps, args.lod_pixels)
+        view.draw(palettes, camera, options, (crowd.lo, crowd.hi), near)
         image = Image.fromarray(np.ascontiguousarray(view.read_rgb()))
         if args.frames is None:
             _save(image, out)
@@ -121,7 +124,8 @@ def write_frames(args, crowd, size) -> int:
     if gif:
         images[0].save(out, save_all=True, append_images=images[1:], duration=int(round(1000 / args.fps)), loop=0)
     view.release()
-    print(f"{out}: {crowd.count} instances, {len(visible)} visible" + (f", {frames} frames" if args.frames else ""))
+    print(f"{out}: {crowd.count} instances, {len(visible)} visible ({near} full detail)"
+          + (f", {frames} frames" if args.frames else ""))
     return 0
 
 

@@ -35,8 +35,14 @@ def add_crowd_arguments(p, clip: bool = True):
         g.add_argument("--clip", action="append", default=None, metavar="CLIP",
                        help="a clip the crowd plays (repeatable; default: every clip)")
     g.add_argument("--no-shake", action="store_true", help="no shake on anyone")
+    add_lod_argument(g)
     g.add_argument("--threads", type=int, default=None, help="pose kernel threads (default: every core)")
     g.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"])
+
+
+def add_lod_argument(g):
+    g.add_argument("--lod-pixels", type=float, default=150.0, metavar="PX",
+                   help="characters smaller than this on screen use the coarse mesh (default 150; 0: never)")
 
 
 @dataclass
@@ -56,6 +62,14 @@ class Crowd:
         from ..anim.crowd_layout import cull
 
         return cull(view_proj, self.centers, self.radius)
+
+    def by_detail(self, index: np.ndarray, camera, height_px: int, min_px: float) -> tuple[np.ndarray, int]:
+        """``index`` nearest first and how many get the full mesh (all of them when min_px is 0)."""
+        from ..anim.crowd_layout import split_by_detail
+
+        if min_px <= 0:
+            return index, len(index)
+        return split_by_detail(index, self.centers, self.radius, camera.eye(), camera.fov_y, height_px, min_px)
 
 
 def _clips(model, keys) -> list:

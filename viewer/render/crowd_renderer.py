@@ -12,7 +12,9 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from ..anim.mesh_lod import cluster_lod
 from .camera import OrbitCamera
+from .gpu_mesh import upload_primitive
 from .renderer import ModelRenderer, RenderOptions, _set, _set_matrix
 
 # what the skinning pass captures per vertex: 8 floats, 12 where the primitive has vertex colours
@@ -44,8 +46,10 @@ class CrowdPrimitive:
             (self.skinned, "3f 3f 2f" + (" 4f" if self.colored else ""), "in_position", "in_normal", "in_uv",
              *color)], index_buffer=self.indices, index_element_size=4)
 
-    def skin(self, instances: int):
+    def skin(self, instances: int, first: int = 0):
+        """Skin ``instances`` instances whose palettes start at row ``first``."""
         self.skin_prog["palette_tex"].value = 0
+        self.skin_prog["u_first"].value = first
         self.skin_vao.transform(self.skinned, moderngl.POINTS, vertices=self.gp.vertex_count, instances=instances)
 
     def draw(self, instances: int):
@@ -59,7 +63,8 @@ class CrowdPrimitive:
 class CrowdRenderer:
     """Draws (M, K, 4, 4) world-space palettes of one skinned model (linear-blend skinning)."""
 
-    def __init__(self, ctx: moderngl.Context, model, capacity: int, max_texture_size: int | None = None):
+    def __init__(self, ctx: moderngl.Context, model, capacity: int, max_texture_size: int | None = None,
+                 lod: bool = True):
         if not model.skins:
             raise ValueError("a crowd needs a skinned model")
         limit = int(ctx.info["GL_MAX_TEXTURE_SIZE"])
@@ -71,8 +76,11 @@ class CrowdRenderer:
         self.base = ModelRenderer(ctx, model, max_texture_size=max_texture_size)
         self.palette = ctx.texture((4 * joints, capacity), 4, dtype="f4")
         self.palette.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        self.prims = [CrowdPrimitive(ctx, gp, self.base.programs, capacity)
-                      for mesh, prims in self.base.meshes if mesh.skin == 0 for gp in prims]
+        skinned = [gp for mesh, prims in self.base.meshes if mesh.skin == 0 for gp in prims]
+        self.prims = [CrowdPrimitive(ctx, gp, self.base.programs, capacity) for gp in skinned]
+        # the coarse copies for distant instances (anim/mesh_lod.py), uploaded once
+        self.lod_sources = [upload_primitive(ctx, cluster_lod(gp.source)) for gp in skinned] if lod else []
+        self.lod_prims = [CrowdPrimitive(ctx, gp, self.base.programs, capacity) for gp in self.lod_sources]
 
     def upload(self, palettes: np.ndarray) -> int:
         """palettes (M, K, 4, 4) float32 -> rows 0..M-1 of the palette texture; returns M."""
@@ -83,8 +91,9 @@ class CrowdRenderer:
         return m
 
     def draw(self, palettes: np.ndarray, camera: OrbitCamera, aspect: float, options: RenderOptions,
-             ground: tuple[np.ndarray, np.ndarray] | None = None):
-        """Clear, the ground grid, then the instances of ``palettes`` into the bound framebuffer."""
+             ground: tuple[np.ndarray, np.ndarray] | None = None, near: int | None = None):
+        """Clear, the ground grid, then the instances of ``palettes`` into the bound framebuffer:
+        the first ``near`` (default all) with the full mesh, the others with the coarse one."""
         ctx = self.ctx
         ctx.clear(*options.background, 1.0)
         ctx.enable(moderngl.DEPTH_TEST)
@@ -94,22 +103,25 @@ class CrowdRenderer:
         m = self.upload(palettes)
         if not m:
             return
+        near = m if near is None or not self.lod_prims else min(near, m)
+        passes = [(p, near, 0) for p in self.prims] + [(p, m - near, near) for p in self.lod_prims]
+        passes = [x for x in passes if x[1] > 0]
         self.palette.use(0)
-        for prim in self.prims:
-            prim.skin(m)
+        for prim, count, first in passes:
+            prim.skin(count, first)
         ctx.wireframe = options.wireframe
-        for prim in self.prims:
+        for prim, count, _ in passes:
             prog = prim.draw_prog
             _set_matrix(prog, "u_view_proj", view_proj)
             _set(prog, "u_eye", tuple(camera.eye()))
             self.base._set_lights(prog, camera)
             self.base._set_material(prog, prim.gp.material)
-            prim.draw(m)
+            prim.draw(count)
         ctx.wireframe = False
         ctx.disable(moderngl.CULL_FACE)
 
     def release(self):
-        for p in self.prims:
+        for p in (*self.prims, *self.lod_prims, *self.lod_sources):
             p.release()
         self.palette.release()
         self.base.release()
@@ -119,7 +131,7 @@ class HeadlessCrowd:
     """A crowd renderer on an EGL context and an offscreen target (shots, frames, the bench)."""
 
     def __init__(self, model, size: tuple[int, int], capacity: int, samples: int = 4,
-                 max_texture_size: int | None = None, ctx: moderngl.Context | None = None):
+                 max_texture_size: int | None = None, ctx: moderngl.Context | None = None, lod: bool = True):
         from .context import headless_context
         from .offscreen import Offscreen
 
@@ -127,12 +139,12 @@ class HeadlessCrowd:
         self.size = size
         self.target = Offscreen(self.ctx, size, samples)
         self.target.use()  # a bound framebuffer also makes transform feedback work on EGL
-        self.renderer = CrowdRenderer(self.ctx, model, capacity, max_texture_size)
+        self.renderer = CrowdRenderer(self.ctx, model, capacity, max_texture_size, lod)
 
-    def draw(self, palettes, camera: OrbitCamera, options: RenderOptions, ground=None):
+    def draw(self, palettes, camera: OrbitCamera, options: RenderOptions, ground=None, near: int | None = None):
         self.target.use()
         self.ctx.viewport = (0, 0, *self.size)
-        self.renderer.draw(palettes, camera, self.size[0] / self.size[1], options, ground)
+        self.renderer.draw(palettes, camera, self.size[0] / self.size[1], options, ground, near)
 
     def read_rgb(self) -> np.ndarray:
         return self.target.read_rgb()

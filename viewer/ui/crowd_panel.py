@@ -45,7 +45,8 @@ def draw_crowd_panel(app):
     imgui.set_next_window_pos(imgui.ImVec2(10, 10), imgui.Cond_.first_use_ever)
     imgui.set_next_window_size_constraints(imgui.ImVec2(360 * app.ui_scale, 0), imgui.ImVec2(1e4, 1e4))
     imgui.begin("Crowd", None, imgui.WindowFlags_.always_auto_resize)
-    imgui.text(f"{app.crowd.model.path.name}: {app.crowd.count} instances, {app.visible} visible")
+    imgui.text(f"{app.crowd.model.path.name}: {app.crowd.count} instances, {app.visible} visible, "
+               f"{app.near} full detail")
     imgui.text(f"{app.crowd.animation.backend} kernel, {app.threads} thread(s)")
     imgui.separator()
     imgui.text(f"frame {s.frame_ms:6.2f} ms   {1e3 / max(s.frame_ms, 1e-3):5.1f} fps")
@@ -64,4 +65,5 @@ def draw_crowd_panel(app):
     _, app.speed = imgui.slider_float("speed", app.speed, -2.0, 3.0)
     imgui.text(f"clock {app.clock:8.2f} s")
     _, app.culling = imgui.checkbox("frustum culling", app.culling)
+    _, app.lod_pixels = imgui.slider_float("coarse mesh below (px)", app.lod_pixels, 0.0, 600.0)
     imgui.end()
