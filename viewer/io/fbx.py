@@ -15,9 +15,9 @@ where they are and resamples curve segments at the file's frame rate.
 
 from __future__ import annotations
 
-import io
 import json
 import os
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -31,6 +31,7 @@ from ..errors import ModelError
 from ..model import Material, Model
 from . import geometry
 from .fbx_mesh import MeshBuilder
+from .fbx_worker import MAGIC
 from .files import MAX_FILE_BYTES, read_file
 
 TIMEOUT_S = 120.0
@@ -63,12 +64,30 @@ def parse_in_worker(path: Path) -> dict:
         lines = proc.stderr.decode("utf-8", "replace").strip().splitlines()
         raise ModelError(path, f"cannot read FBX: {_reason(lines[-1] if lines else 'unknown error')}")
     try:
-        with np.load(io.BytesIO(proc.stdout), allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-        meta = json.loads(bytes(arrays.pop("meta")))
-    except (ValueError, OSError, KeyError) as e:
+        meta, arrays = decode(proc.stdout)
+    except (ValueError, KeyError, TypeError, struct.error) as e:
         raise ModelError(path, f"the FBX parser returned unreadable data ({e})") from None
     return {"meta": meta, "arrays": arrays}
+
+
+DTYPES = {"d": np.float64, "q": np.int64, "I": np.uint32, "B": np.uint8}
+
+
+def decode(out: bytes) -> tuple[dict, dict]:
+    """The worker's output (see fbx_worker.Extract.write) as (meta, arrays), views into ``out``."""
+    if out[:8] != MAGIC:
+        raise ValueError("no header")
+    (size,) = struct.unpack("<Q", out[8:16])
+    header = json.loads(out[16:16 + size])
+    body = memoryview(out)[16 + size:]
+    arrays = {}
+    for name, a in header["arrays"].items():
+        start, nbytes = int(a["offset"]), int(a["nbytes"])
+        if start < 0 or start + nbytes > len(body):
+            raise ValueError(f"array {name} lies outside the output")
+        flat = np.frombuffer(body[start:start + nbytes], DTYPES[a["dtype"]])
+        arrays[name] = flat.reshape([-1, *a["shape"][1:]])
+    return header["meta"], arrays
 
 
 def _check_file(path: Path):

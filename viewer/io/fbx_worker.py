@@ -1,7 +1,10 @@
 """The FBX parse, run as a child process: ufbx reads the file, this writes plain arrays to stdout.
 
-`python -m viewer.io.fbx_worker FILE` prints one .npz (no pickles) holding a JSON ``meta`` entry
-and numbered arrays; viewer.io.fbx builds and validates the runtime model from it. ufbx's Python
+`python -m viewer.io.fbx_worker FILE` prints a JSON header (``meta`` and a directory of arrays:
+name, dtype, shape, byte range) and then the arrays' raw bytes; viewer.io.fbx builds and
+validates the runtime model from them. No numpy here: importing it would double the start-up
+of a process that lives for one file (ufbx's lists give their bytes through the buffer protocol
+or the array module). ufbx's Python
 bindings (ufbx 0.0.5) are young: some access patterns read freed memory and crash the process,
 so the parse lives here, every intermediate object is held until the end, and the process
 leaves through os._exit (their teardown at interpreter exit has crashed too). A failure prints
@@ -16,28 +19,39 @@ animation stack baked: linear keys kept where they are, curves resampled at the 
 
 from __future__ import annotations
 
-import io
+import array
 import json
 import os
+import struct
 import sys
 
-import numpy as np
+MAGIC = b"VFBX0001"
 
 
 class Extract:
     def __init__(self, scene):
         self.scene = scene
         self.hold: list = [scene]  # every binding object stays alive until the process exits
-        self.arrays: dict[str, np.ndarray] = {}
+        self.arrays: dict[str, tuple[str, tuple, bytes]] = {}  # name -> (dtype, shape, bytes)
         self.meta: dict = {"warnings": []}
 
     def keep(self, obj):
         self.hold.append(obj)
         return obj
 
-    def put(self, name: str, a) -> str:
-        self.arrays[name] = np.ascontiguousarray(a)
+    def put(self, name: str, data, dtype: str, width: tuple = ()) -> str:
+        """``data``: an array.array, or a binding list exposing a C-contiguous buffer of ``dtype``."""
+        raw = memoryview(data).tobytes()
+        size = struct.calcsize(dtype)
+        per = size
+        for w in width:
+            per *= w
+        self.arrays[name] = (dtype, (len(raw) // per, *width), raw)
         return name
+
+    def ints(self, name: str, values) -> str:
+        # list() of a binding list takes its C fast path, several times quicker than iterating it
+        return self.put(name, array.array("q", list(values)), "q")
 
     def run(self) -> None:
         self.file_info()
@@ -58,7 +72,8 @@ class Extract:
 
     def nodes(self):
         nodes = self.keep(self.scene.nodes)
-        names, parents, t, r, s, inherit = [], [], [], [], [], []
+        names, parents, inherit = [], [], []
+        t, r, s = array.array("d"), array.array("d"), array.array("d")
         parent_of = {}
         for i in range(len(nodes)):
             node = self.keep(nodes[i])
@@ -71,14 +86,14 @@ class Extract:
             names.append(str(node.name))
             parents.append(parent_of.get(int(node.typed_id), -1))
             lt = node.local_transform
-            t.append(tuple(lt.translation))
-            r.append(tuple(lt.rotation))
-            s.append(tuple(lt.scale))
+            t.extend(lt.translation)
+            r.extend(lt.rotation)
+            s.extend(lt.scale)
             inherit.append(int(node.inherit_mode))
         self.meta["nodes"] = {"names": names, "parents": parents, "inherit": inherit}
-        self.put("node_t", np.array(t, np.float64).reshape(-1, 3))
-        self.put("node_r", np.array(r, np.float64).reshape(-1, 4))
-        self.put("node_s", np.array(s, np.float64).reshape(-1, 3))
+        self.put("node_t", t, "d", (3,))
+        self.put("node_r", r, "d", (4,))
+        self.put("node_s", s, "d", (3,))
         self.node_list = nodes
 
     # -- materials and textures ---------------------------------------------------------
@@ -112,7 +127,7 @@ class Extract:
             entry = {"name": str(tex.name), "relative": str(tex.relative_filename),
                      "absolute": str(tex.absolute_filename), "content": None}
             if content is not None and len(content):
-                entry["content"] = self.put(f"tex{k}", np.frombuffer(bytes(content), np.uint8))
+                entry["content"] = self.put(f"tex{k}", bytes(content), "B")
             self.textures[key] = k
             self.meta.setdefault("textures", []).append(entry)
         return self.textures[key]
@@ -137,16 +152,14 @@ class Extract:
             return None
         values = self.keep(attr.values)
         indices = self.keep(attr.indices)
-        self.put(f"m{k}_{name}", np.asarray(values, np.float64).reshape(-1, width))
-        self.put(f"m{k}_{name}_idx", np.fromiter(indices, np.int64, len(indices)))
+        self.put(f"m{k}_{name}", values, "d", (width,))
+        self.ints(f"m{k}_{name}_idx", indices)
         return name
 
     def mesh(self, k: int, mesh, nodes: list[int]) -> dict:
         faces = self.keep(mesh.faces)
-        face = np.array([(f.index_begin, f.num_indices) for f in faces], np.int64).reshape(-1, 2)
-        self.put(f"m{k}_faces", face)
-        fm = self.keep(mesh.face_material)
-        self.put(f"m{k}_face_mat", np.fromiter(fm, np.int64, len(fm)))
+        self.put(f"m{k}_faces", faces, "I", (2,))  # (index_begin, num_indices) as uint32 pairs
+        self.ints(f"m{k}_face_mat", self.keep(mesh.face_material))
         mats = self.keep(mesh.materials)
         info = {"name": str(mesh.name), "nodes": nodes,
                 "materials": [self.material_index.get(int(self.keep(mats[j]).typed_id)) for j in range(len(mats))],
@@ -166,7 +179,8 @@ class Extract:
 
     def skin(self, k: int, skin) -> dict:
         clusters = self.keep(skin.clusters)
-        bones, ibm, verts, weights, slot = [], [], [], [], []
+        bones = []
+        ibm, verts, weights, slot = array.array("d"), array.array("q"), array.array("d"), array.array("q")
         for c in range(len(clusters)):
             cl = self.keep(clusters[c])
             bone = cl.bone_node
@@ -174,15 +188,15 @@ class Extract:
                 continue
             bone = self.keep(bone)
             v, w = self.keep(cl.vertices), self.keep(cl.weights)
-            verts.append(np.fromiter(v, np.int64, len(v)))
-            weights.append(np.fromiter(w, np.float64, len(w)))
-            slot.append(np.full(len(verts[-1]), len(bones)))
+            verts.extend(list(v))
+            weights.extend(list(w))
+            slot.extend([len(bones)] * len(v))
             bones.append(int(bone.typed_id))
-            ibm.append(_matrix(cl.geometry_to_bone))
-        self.put(f"m{k}_skin_v", _cat(verts, np.int64))
-        self.put(f"m{k}_skin_w", _cat(weights, np.float64))
-        self.put(f"m{k}_skin_c", _cat(slot, np.int64))
-        self.put(f"m{k}_skin_ibm", np.array(ibm, np.float64).reshape(-1, 4, 4))
+            ibm.extend(_matrix(cl.geometry_to_bone))
+        self.put(f"m{k}_skin_v", verts, "q")
+        self.put(f"m{k}_skin_w", weights, "d")
+        self.put(f"m{k}_skin_c", slot, "q")
+        self.put(f"m{k}_skin_ibm", ibm, "d", (4, 4))
         return {"name": str(skin.name), "bones": bones}
 
     def blend_shapes(self, k: int, mesh) -> list[dict]:
@@ -198,8 +212,8 @@ class Extract:
                 shape = self.keep(shape)
                 b = len(out)
                 v, p = self.keep(shape.offset_vertices), self.keep(shape.position_offsets)
-                self.put(f"m{k}_bs{b}_v", np.fromiter(v, np.int64, len(v)))
-                self.put(f"m{k}_bs{b}_p", np.asarray(p, np.float64).reshape(-1, 3))
+                self.ints(f"m{k}_bs{b}_v", v)
+                self.put(f"m{k}_bs{b}_p", p, "d", (3,))
                 out.append({"name": str(ch.name), "weight": float(ch.weight)})
         return out
 
@@ -219,38 +233,40 @@ class Extract:
             entry = {"name": str(stack.name), "begin": float(stack.time_begin), "end": float(stack.time_end),
                      "nodes": []}
             for path, attr in (("t", "translation_keys"), ("r", "rotation_keys"), ("s", "scale_keys")):
-                targets, counts, rows = [], [], []
+                targets, counts, rows = [], [], array.array("d")
                 for b in range(len(baked)):
                     node = self.keep(baked[b])
                     keys = self.keep(getattr(node, attr))
-                    rows += [(kf.time, *kf.value) for kf in keys]
+                    for kf in keys:
+                        rows.append(kf.time)
+                        rows.extend(kf.value)
                     targets.append(int(node.typed_id))
                     counts.append(len(keys))
                 width = 5 if path == "r" else 4
-                self.put(f"c{len(clips)}_{path}", np.array(rows, np.float64).reshape(-1, width))
-                self.put(f"c{len(clips)}_{path}_targets", np.array(targets, np.int64))
-                self.put(f"c{len(clips)}_{path}_counts", np.array(counts, np.int64))
+                self.put(f"c{len(clips)}_{path}", rows, "d", (width,))
+                self.ints(f"c{len(clips)}_{path}_targets", targets)
+                self.ints(f"c{len(clips)}_{path}_counts", counts)
             entry["nodes"] = len(baked)
             clips.append(entry)
         self.meta["clips"] = clips
 
     def write(self, stream) -> None:
-        buf = io.BytesIO()
-        meta = np.frombuffer(json.dumps(self.meta).encode(), np.uint8)
-        np.savez(buf, meta=meta, **self.arrays)
-        stream.write(buf.getvalue())
+        """MAGIC, header length (8 bytes little-endian), the JSON header, then each array's bytes."""
+        directory, offset = {}, 0
+        for name, (dtype, shape, raw) in self.arrays.items():
+            directory[name] = {"dtype": dtype, "shape": list(shape), "offset": offset, "nbytes": len(raw)}
+            offset += len(raw)
+        header = json.dumps({"meta": self.meta, "arrays": directory}).encode()
+        stream.write(MAGIC + struct.pack("<Q", len(header)) + header)
+        for _, _, raw in self.arrays.values():
+            stream.write(raw)
         stream.flush()
 
 
-def _cat(parts: list, dtype) -> np.ndarray:
-    return np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
-
-
-def _matrix(m) -> np.ndarray:
-    """ufbx's affine matrix (four column vectors) as a 4x4 for column vectors."""
-    out = np.eye(4)
-    out[:3, :4] = np.array([tuple(m.c0), tuple(m.c1), tuple(m.c2), tuple(m.c3)], np.float64).T
-    return out
+def _matrix(m) -> list[float]:
+    """ufbx's affine matrix (four column vectors) as 16 numbers, row-major, for column vectors."""
+    c = [tuple(m.c0), tuple(m.c1), tuple(m.c2), tuple(m.c3)]
+    return [c[j][i] for i in range(3) for j in range(4)] + [0.0, 0.0, 0.0, 1.0]
 
 
 def load_options(ufbx) -> dict:
