@@ -12,10 +12,10 @@ FBXHeaderExtension:  {{
 GlobalSettings:  {{
 \tVersion: 1000
 \tProperties70:  {{
-\t\tP: "UpAxis", "int", "Integer", "",1
-\t\tP: "UpAxisSign", "int", "Integer", "",1
-\t\tP: "FrontAxis", "int", "Integer", "",2
-\t\tP: "FrontAxisSign", "int", "Integer", "",1
+\t\tP: "UpAxis", "int", "Integer", "",{up}
+\t\tP: "UpAxisSign", "int", "Integer", "",{up_sign}
+\t\tP: "FrontAxis", "int", "Integer", "",{front}
+\t\tP: "FrontAxisSign", "int", "Integer", "",{front_sign}
 \t\tP: "CoordAxis", "int", "Integer", "",0
 \t\tP: "CoordAxisSign", "int", "Integer", "",1
 \t\tP: "UnitScaleFactor", "double", "Number", "",{unit}
@@ -37,10 +37,16 @@ def _props(p: dict) -> str:
     return "\n".join(rows)
 
 
-def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None = None) -> str:
+Y_UP = {"up": 1, "up_sign": 1, "front": 2, "front_sign": 1}
+Z_UP = {"up": 2, "up_sign": 1, "front": 1, "front_sign": -1}  # Blender's / 3ds Max's axes
+
+
+def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None = None, axes: dict = Y_UP,
+          texture: str | None = None) -> str:
     """nodes: {"id", "name", "parent" (id or 0), "props" {FBX property: value}, "mesh" bool}; a mesh
     node gets a triangle. rotation_curve: {"node": id, "axis": "Y", "times": [...], "degrees": [...]},
-    linear keys on one Euler channel."""
+    linear keys on one Euler channel. texture: a file name for the first mesh's material (with a
+    uv per corner, v = x of the corner)."""
     objects, conns = [], []
     for n in nodes:
         kind = "Mesh" if n.get("mesh") else "Null"
@@ -49,10 +55,24 @@ def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None
         conns.append(f'\tC: "OO",{n["id"]},{n.get("parent", 0)}')
         if n.get("mesh"):
             gid = n["id"] + 1000
+            uv = ('\t\tLayerElementUV: 0 {\n\t\t\tVersion: 101\n\t\t\tName: "UVMap"\n'
+                  '\t\t\tMappingInformationType: "ByPolygonVertex"\n\t\t\tReferenceInformationType: "IndexToDirect"\n'
+                  '\t\t\tUV: *6 {\n\t\t\t\ta: 0,0.25,1,0.25,0,0.75\n\t\t\t}\n'
+                  '\t\t\tUVIndex: *3 {\n\t\t\t\ta: 0,1,2\n\t\t\t}\n\t\t}\n'
+                  '\t\tLayer: 0 {\n\t\t\tVersion: 100\n\t\t\tLayerElement:  {\n\t\t\t\tType: "LayerElementUV"\n'
+                  '\t\t\t\tTypedIndex: 0\n\t\t\t}\n\t\t}\n') if texture else ""
             objects.append(f'\tGeometry: {gid}, "Geometry::{n["name"]}", "Mesh" {{\n'
                            '\t\tVertices: *9 {\n\t\t\ta: 0,0,0,1,0,0,0,1,0\n\t\t}\n'
-                           '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n\t}')
+                           '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n'
+                           + uv + '\t}')
             conns.append(f'\tC: "OO",{gid},{n["id"]}')
+            if texture and not any("Material::" in o for o in objects):
+                objects.append('\tMaterial: 700, "Material::Painted", "" {\n\t\tVersion: 102\n'
+                               '\t\tShadingModel: "phong"\n\t\tProperties70:  {\n'
+                               '\t\t\tP: "DiffuseColor", "Color", "", "A",1,0.5,0.25\n\t\t}\n\t}')
+                objects.append(f'\tTexture: 701, "Texture::Paint", "" {{\n\t\tType: "TextureVideoClip"\n'
+                               f'\t\tFileName: "C:\\\\elsewhere\\\\{texture}"\n\t\tRelativeFilename: "{texture}"\n\t}}')
+                conns += [f'\tC: "OO",700,{n["id"]}', '\tC: "OP",701,700, "DiffuseColor"']
     if rotation_curve:
         c = rotation_curve
         k = len(c["times"])
@@ -71,7 +91,7 @@ def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None
                     f'\t\tKeyAttrRefCount: *1 {{\n\t\t\ta: {k}\n\t\t}}\n\t}}']
         conns += ['\tC: "OO",901,900', '\tC: "OO",902,901', f'\tC: "OP",902,{c["node"]}, "Lcl Rotation"',
                   f'\tC: "OP",903,902, "d|{c["axis"]}"']
-    return (HEADER_7.format(unit=unit_cm) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
+    return (HEADER_7.format(unit=unit_cm, **axes) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
             + "Connections:  {\n" + "\n".join(conns) + "\n}\n")
 
 

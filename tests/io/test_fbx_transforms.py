@@ -133,3 +133,38 @@ def test_inherit_type_rrs_ignores_the_parents_scale(tmp_path):
     got = m.primitives[0].positions.astype(float) @ world[m.node][:3, :3].T + world[m.node][:3, 3]
     tri = np.array([[0, 0, 0, 1], [1, 0, 0, 1], [0, 1, 0, 1.0]]) @ want.T
     assert np.abs(np.sort(got, axis=0) - np.sort(tri[:, :3], axis=0)).max() < 1e-6
+
+
+def test_a_z_up_file_is_turned_y_up_by_the_reader(tmp_path):
+    from tests.io.fbx_ascii import Z_UP
+
+    nodes = [{"id": 10, "name": "Up", "props": {"Lcl Translation": [0, 0, 5]}},
+             {"id": 20, "name": "Front", "props": {"Lcl Translation": [0, -3, 0]}}]
+    path = tmp_path / "zup.fbx"
+    path.write_text(fbx74(nodes, axes=Z_UP))
+    model = load(path)
+    assert model.source["declared_up"] == "+Z" and model.source["up"].startswith("Y (the file declares +Z up")
+    world = evaluate(model.skeleton, [], None, [0.0]).world[0, :, :3, 3]
+    names = model.skeleton.names
+    np.testing.assert_allclose(world[names.index("Up")], [0, 5, 0], atol=1e-9)
+    np.testing.assert_allclose(world[names.index("Front")], [0, 0, 3], atol=1e-9)
+
+
+def test_material_colour_texture_beside_the_file_and_uvs(tmp_path):
+    from PIL import Image
+
+    Image.new("RGB", (4, 2), (10, 200, 30)).save(tmp_path / "paint.png")
+    nodes = [{"id": 10, "name": "Tri", "props": {}, "mesh": True}]
+    path = tmp_path / "painted.fbx"
+    path.write_text(fbx74(nodes, texture="paint.png"))
+    model = load(path)
+    (mat,) = model.materials
+    assert mat.name == "Painted" and mat.base_color_texture is not None
+    assert mat.base_color_texture.shape == (2, 4, 4) and tuple(mat.base_color_texture[0, 0, :3]) == (10, 200, 30)
+    np.testing.assert_allclose(mat.base_color_factor[:3], [1, 0.5, 0.25], atol=1e-6)
+    prim = model.meshes[0].primitives[0]
+    assert prim.material == 0
+    by_x = {round(float(p[0]), 3) + 10 * round(float(p[1]), 3): uv for p, uv in zip(prim.positions, prim.texcoords,
+                                                                                     strict=True)}
+    # FBX v runs up from the bottom; the runtime's (glTF's) down from the top
+    np.testing.assert_allclose([by_x[0.0], by_x[1.0], by_x[10.0]], [[0, 0.75], [1, 0.75], [0, 0.25]], atol=1e-6)
