@@ -58,3 +58,16 @@ def test_gpu_poses_the_figure_like_the_cpu(gl, mocap, skinning):
     want = np.einsum("vij,vj->vi", pal[:, :3, :3], prim.positions) + pal[:, :3, 3]
     assert len(got) == 1 and np.abs(got[0]).max() > 0
     assert np.abs(got[0] - want).max() < 1e-5 * np.ptp(want, axis=0).max()
+
+
+def test_figure_draws_with_the_heat_map_of_a_selected_joint(gl, mocap):
+    from viewer.render.camera import OrbitCamera
+
+    pose = evaluate(mocap.skeleton, mocap.skins, mocap.clips[0], [1.0])
+    view = HeadlessView(mocap, (64, 48), samples=0, ctx=gl)
+    try:
+        camera = OrbitCamera().frame(pose.world[0, :, :3, 3].min(0), pose.world[0, :, :3, 3].max(0), 64 / 48)
+        rgb = view.render(pose, camera, RenderOptions(heat_joint=mocap.skeleton.index("LeftArm")))
+    finally:
+        view.release()
+    assert rgb.std() > 1  # something drawn

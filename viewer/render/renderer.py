@@ -82,7 +82,7 @@ class ModelRenderer:
         self.bone_pairs = bone_pairs(skel.parents, joints)
         # skeleton joint -> its index in each skin (-1 where the skin does not use it)
         self.skin_slot = []
-        for s in model.skins:
+        for s in skins:  # the bone figure's too
             slot = np.full(skel.joint_count, -1, np.int32)
             slot[s.joints] = np.arange(len(s.joints), dtype=np.int32)
             self.skin_slot.append(slot)
