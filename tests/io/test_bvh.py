@@ -142,3 +142,44 @@ def test_cli_bad_bvh_exit_2(tmp_path):
     p = tmp_path / "t.bvh"
     p.write_text("HIERARCHY\nROOT a\n{\n OFFSET 0 0\nMOTION\nFrames: 1\nFrame Time: 1\n")
     assert_one_line_error(run_cli("info", p), "t.bvh", "HIERARCHY ends inside")
+
+
+def test_position_channels_on_a_child_in_any_order_replace_its_offset(tmp_path):
+    text = """HIERARCHY
+ROOT Root
+{
+  OFFSET 0 0 0
+  CHANNELS 3 Yrotation Xrotation Zrotation
+  JOINT Arm
+  {
+    OFFSET 0 10 0
+    CHANNELS 6 Zposition Xposition Yposition Yrotation Zrotation Xrotation
+    End Site
+    {
+      OFFSET 1 2 3
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.5
+0 0 0 7 8 9 0 0 0
+30 0 0 7 8 9 90 0 0
+"""
+    p = tmp_path / "pos.bvh"
+    p.write_text(text)
+    model = load_bvh(p, units=1.0)
+    arm = model.skeleton.index("Arm")
+    w0 = pose_arrays(model, model.clips[0], 0.0)["node_world"]
+    np.testing.assert_allclose(w0[arm, :3, 3], [8, 9, 7], atol=1e-12)  # Z, X, Y listed: (x, y, z) = (8, 9, 7)
+    w1 = pose_arrays(model, model.clips[0], 0.5)["node_world"]
+    want = axis_matrix("Y", 30) @ np.array([8, 9, 7, 1.0])
+    np.testing.assert_allclose(w1[arm, :3, 3], want[:3], atol=1e-12)
+    tip = axis_matrix("Y", 30) @ _t([8, 9, 7]) @ axis_matrix("Y", 90) @ np.array([1, 2, 3, 1.0])
+    np.testing.assert_allclose(w1[model.skeleton.index("EndSite_Arm"), :3, 3], tip[:3], atol=1e-12)
+
+
+def _t(v):
+    m = np.eye(4)
+    m[:3, 3] = v
+    return m
