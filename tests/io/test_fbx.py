@@ -140,3 +140,13 @@ def test_cli_info_reports_fbx_facts():
     out = result.stdout
     assert "FBX 7.7 binary" in out and "30 fps" in out and "max influences per vertex" in out
     assert "clip 0 'mixamo.com'" in out
+
+
+def test_the_worker_s_memory_cap_fails_cleanly():
+    """A parse that needs more than the cap (here a tiny one) is one line and status 3, not a crash."""
+    code = ("import sys, viewer.io.fbx_worker as w; w.MEMORY_FLOOR = 30 << 20; w.MEMORY_HEADROOM = 0; "
+            "w.MEMORY_PER_FILE_BYTE = 0; sys.exit(w.main([sys.argv[1]]))")
+    p = subprocess.run([sys.executable, "-c", code, str(shared_model("fbx/mixamo.fbx"))], capture_output=True,
+                       timeout=120, cwd=ROOT)
+    assert p.returncode == 3 and p.stdout == b""
+    assert p.stderr.decode().strip().count("\n") == 0 and "memory" in p.stderr.decode().lower()

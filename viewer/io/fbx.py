@@ -34,7 +34,8 @@ from .fbx_mesh import MeshBuilder
 from .fbx_worker import MAGIC
 from .files import MAX_FILE_BYTES, read_file
 
-TIMEOUT_S = 120.0
+TIMEOUT_S = 60.0  # for the parse of any file, plus TIMEOUT_S_PER_MB per megabyte of it
+TIMEOUT_S_PER_MB = 1.0
 AXIS_NAMES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")  # ufbx's coordinate axis values; 6 is unknown
 
 
@@ -49,14 +50,14 @@ def load_fbx(path: str | Path) -> Model:
 
 def parse_in_worker(path: Path) -> dict:
     """Run the ufbx parse in a child process: {"meta": dict, "arrays": {name: array}}."""
-    _check_file(path)
+    timeout = TIMEOUT_S + TIMEOUT_S_PER_MB * _check_file(path) / 1e6
     package_root = str(Path(__file__).resolve().parents[2])  # so the child imports this very package
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [package_root, os.environ.get("PYTHONPATH")])))
     try:
         proc = subprocess.run([sys.executable, "-m", "viewer.io.fbx_worker", str(path.resolve())],
-                              capture_output=True, timeout=TIMEOUT_S, env=env, stdin=subprocess.DEVNULL)
+                              capture_output=True, timeout=timeout, env=env, stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:
-        raise ModelError(path, f"the FBX parser took longer than {TIMEOUT_S:g} s; stopped") from None
+        raise ModelError(path, f"the FBX parser took longer than {timeout:.0f} s; stopped") from None
     if proc.returncode < 0:
         raise ModelError(path, f"the FBX library crashed reading the file (signal {-proc.returncode}); "
                                "the file is probably damaged")
@@ -90,7 +91,8 @@ def decode(out: bytes) -> tuple[dict, dict]:
     return header["meta"], arrays
 
 
-def _check_file(path: Path):
+def _check_file(path: Path) -> int:
+    """The file's size, once it is known to be a readable, non-empty file within the limit."""
     try:
         size = path.stat().st_size
     except FileNotFoundError:
@@ -103,6 +105,7 @@ def _check_file(path: Path):
         raise ModelError(path, f"{path.name} is {size} bytes, larger than the {MAX_FILE_BYTES} limit")
     if size == 0:
         raise ModelError(path, "the file is empty")
+    return size
 
 
 def _reason(line: str) -> str:

@@ -281,11 +281,31 @@ def load_options(ufbx) -> dict:
     }
 
 
+MEMORY_FLOOR = 2 << 30  # bytes of address space the parse may use, at least
+MEMORY_PER_FILE_BYTE = 24  # and this much per byte of the file (arrays, the DOM, baked keys)
+MEMORY_HEADROOM = 1 << 30
+
+
+def limit_memory(path: str) -> None:
+    """Cap this process's address space so that a file lying about its sizes fails here, alone."""
+    try:
+        import resource
+
+        cap = max(MEMORY_FLOOR, MEMORY_PER_FILE_BYTE * os.path.getsize(path) + MEMORY_HEADROOM)
+        soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+        if hard != resource.RLIM_INFINITY:
+            cap = min(cap, hard)
+        resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+    except (ImportError, OSError, ValueError):
+        pass  # no such limit on this platform: the parent's timeout still holds
+
+
 def main(argv: list[str]) -> int:
     """Exits the process itself on success (see the module doc); returns the failure status."""
     if len(argv) != 1:
         print("usage: python -m viewer.io.fbx_worker FILE", file=sys.stderr)
         return 3
+    limit_memory(argv[0])
     try:
         import ufbx
     except ImportError:
