@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import base64
+
 KTIME = 46186158000  # FBX time units per second
 
 HEADER_7 = """; FBX 7.4.0 project file
@@ -42,11 +44,11 @@ Z_UP = {"up": 2, "up_sign": 1, "front": 1, "front_sign": -1}  # Blender's / 3ds 
 
 
 def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None = None, axes: dict = Y_UP,
-          texture: str | None = None) -> str:
+          texture: str | None = None, embedded: bytes | None = None) -> str:
     """nodes: {"id", "name", "parent" (id or 0), "props" {FBX property: value}, "mesh" bool}; a mesh
     node gets a triangle. rotation_curve: {"node": id, "axis": "Y", "times": [...], "degrees": [...]},
     linear keys on one Euler channel. texture: a file name for the first mesh's material (with a
-    uv per corner, v = x of the corner)."""
+    uv per corner, v = x of the corner); embedded: that texture's bytes, inside the file."""
     objects, conns = [], []
     for n in nodes:
         kind = "Mesh" if n.get("mesh") else "Null"
@@ -73,6 +75,11 @@ def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None
                 objects.append(f'\tTexture: 701, "Texture::Paint", "" {{\n\t\tType: "TextureVideoClip"\n'
                                f'\t\tFileName: "C:\\\\elsewhere\\\\{texture}"\n\t\tRelativeFilename: "{texture}"\n\t}}')
                 conns += [f'\tC: "OO",700,{n["id"]}', '\tC: "OP",701,700, "DiffuseColor"']
+                if embedded is not None:
+                    objects.append(f'\tVideo: 800, "Video::Paint", "Clip" {{\n\t\tType: "Clip"\n'
+                                   f'\t\tRelativeFilename: "{texture}"\n'
+                                   f'\t\tContent: , "{base64.b64encode(embedded).decode()}"\n\t}}')
+                    conns.append('\tC: "OO",800,701')
     if rotation_curve:
         c = rotation_curve
         k = len(c["times"])

@@ -168,3 +168,18 @@ def test_material_colour_texture_beside_the_file_and_uvs(tmp_path):
                                                                                      strict=True)}
     # FBX v runs up from the bottom; the runtime's (glTF's) down from the top
     np.testing.assert_allclose([by_x[0.0], by_x[1.0], by_x[10.0]], [[0, 0.75], [1, 0.75], [0, 0.25]], atol=1e-6)
+
+
+def test_an_embedded_texture(tmp_path):
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.new("RGB", (4, 2), (200, 20, 90)).save(buf, "PNG")
+    path = tmp_path / "embedded.fbx"  # no image file beside it: only the bytes inside
+    path.write_text(fbx74([{"id": 10, "name": "Tri", "props": {}, "mesh": True}], texture="gone.png",
+                          embedded=buf.getvalue()))
+    model = load(path)
+    assert not model.warnings
+    assert tuple(model.materials[0].base_color_texture[1, 3]) == (200, 20, 90, 255)
