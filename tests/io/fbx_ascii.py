@@ -125,3 +125,35 @@ Connections:  {{
 \tConnect: "OO", "Model::Tri", "Model::Scene"
 }}
 """
+
+
+def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0)) -> str:
+    """A triangle with one blend shape (its third corner lifted by 1 along Z) and, when given, a linear
+    DeformPercent curve on the channel."""
+    k = len(percent_times)
+    times = ",".join(str(int(round(t * KTIME))) for t in percent_times)
+    values = ",".join(f"{v:.9g}" for v in percents)
+    objects = [
+        '\tModel: 10, "Model::Tri", "Mesh" {\n\t\tVersion: 232\n\t\tProperties70:  {\n\t\t}\n\t}',
+        '\tGeometry: 1010, "Geometry::Tri", "Mesh" {\n\t\tVertices: *9 {\n\t\t\ta: 0,0,0,1,0,0,0,1,0\n\t\t}\n'
+        '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n\t}',
+        '\tGeometry: 300, "Geometry::Lift", "Shape" {\n\t\tVersion: 100\n\t\tIndexes: *1 {\n\t\t\ta: 2\n\t\t}\n'
+        '\t\tNormals: *3 {\n\t\t\ta: 0,0,0\n\t\t}\n\t\tVertices: *3 {\n\t\t\ta: 0,0,1\n\t\t}\n\t}',
+        '\tDeformer: 400, "Deformer::Morph", "BlendShape" {\n\t\tVersion: 100\n\t}',
+        '\tDeformer: 401, "SubDeformer::Lift", "BlendShapeChannel" {\n\t\tVersion: 100\n\t\tDeformPercent: 0\n'
+        '\t\tFullWeights: *1 {\n\t\t\ta: 100\n\t\t}\n\t}',
+        '\tAnimationStack: 900, "AnimStack::Take", "" {\n\t}',
+        '\tAnimationLayer: 901, "AnimLayer::Base", "" {\n\t}',
+        '\tAnimationCurveNode: 902, "AnimCurveNode::DeformPercent", "" {\n\t\tProperties70:  {\n'
+        '\t\t\tP: "d|DeformPercent", "Number", "", "A",0\n\t\t}\n\t}',
+        f'\tAnimationCurve: 903, "AnimCurve::", "" {{\n\t\tDefault: 0\n\t\tKeyVer: 4009\n'
+        f'\t\tKeyTime: *{k} {{\n\t\t\ta: {times}\n\t\t}}\n'
+        f'\t\tKeyValueFloat: *{k} {{\n\t\t\ta: {values}\n\t\t}}\n'
+        '\t\tKeyAttrFlags: *1 {\n\t\t\ta: 260\n\t\t}\n'
+        '\t\tKeyAttrDataFloat: *4 {\n\t\t\ta: 0,0,218434821,0\n\t\t}\n'
+        f'\t\tKeyAttrRefCount: *1 {{\n\t\t\ta: {k}\n\t\t}}\n\t}}']
+    conns = ['\tC: "OO",10,0', '\tC: "OO",1010,10', '\tC: "OO",400,1010', '\tC: "OO",401,400', '\tC: "OO",300,401',
+             '\tC: "OO",901,900', '\tC: "OO",902,901', '\tC: "OP",902,401, "DeformPercent"',
+             '\tC: "OP",903,902, "d|DeformPercent"']
+    return (HEADER_7.format(unit=100.0, **Y_UP) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
+            + "Connections:  {\n" + "\n".join(conns) + "\n}\n")

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..anim.clip import Channel, build_clip
+from ..anim.clip import Channel, MorphChannel, build_clip
 from ..anim.mesh import Primitive, Skin, SkinnedMesh
 from ..anim.skeleton import Skeleton
 from ..errors import ModelError
@@ -323,7 +323,8 @@ class _Builder:
                         continue
                     times, values = _strictly_increasing(rows[a:b, 0], rows[a:b, 1:])
                     channels.append(Channel(int(self.joint_of[t]), name, "LINEAR", times, values))
-            if not channels:
+            morph = self._morph_channels(i)
+            if not channels and not morph:
                 self.warnings.append(f"animation stack {c['name']!r} animates nothing; skipped")
                 continue
             name = c["name"] or f"take{i}"
@@ -332,8 +333,34 @@ class _Builder:
                 k += 1
                 name = f"{base}.{k}"
             names.add(name)
-            clips.append(build_clip(name, channels))
+            clips.append(build_clip(name, channels, morph))
         return clips
+
+    def _morph_channels(self, i: int) -> list[MorphChannel]:
+        """Per mesh node with animated blend channels, one weights channel (K, W) over all its shapes."""
+        if f"c{i}_w" not in self.arrays:
+            return []
+        rows = self.array(f"c{i}_w", (2,), np.float64)
+        ids = self.array(f"c{i}_w_elements").astype(np.int64)
+        counts = self.array(f"c{i}_w_counts").astype(np.int64)
+        if len(ids) != len(counts) or counts.sum() != len(rows) or np.any(counts < 1):
+            self.fail("blend shape weight keys of different lengths")
+        starts = np.concatenate([[0], np.cumsum(counts)])
+        keys = {int(e): (rows[a:b, 0], rows[a:b, 1] / 100.0) for e, a, b in zip(ids, starts[:-1], starts[1:],
+                                                                             strict=True)}
+        out = []
+        for info in self.meta.get("meshes", []):
+            shapes = info.get("blend_shapes", [])
+            animated = [keys.get(s.get("element")) for s in shapes]
+            if not any(a is not None for a in animated):
+                continue
+            times = np.unique(np.concatenate([a[0] for a in animated if a is not None]))
+            # every shape of the mesh on the union of the key times (linear, as the keys are)
+            weights = np.stack([np.interp(times, *a) if a is not None else np.full(len(times), s["weight"] / 100.0)
+                                for a, s in zip(animated, shapes, strict=True)], axis=1)
+            for node in info["nodes"]:
+                out.append(MorphChannel(int(self.joint_of[node]), "LINEAR", times, weights))
+        return out
 
 
 def _axes_text(axes: list) -> str:

@@ -214,7 +214,7 @@ class Extract:
                 v, p = self.keep(shape.offset_vertices), self.keep(shape.position_offsets)
                 self.ints(f"m{k}_bs{b}_v", v)
                 self.put(f"m{k}_bs{b}_p", p, "d", (3,))
-                out.append({"name": str(ch.name), "weight": float(ch.weight)})
+                out.append({"name": str(ch.name), "weight": float(ch.weight), "element": int(ch.element_id)})
         return out
 
     # -- animation stacks -----------------------------------------------------------------
@@ -247,8 +247,30 @@ class Extract:
                 self.ints(f"c{len(clips)}_{path}_targets", targets)
                 self.ints(f"c{len(clips)}_{path}_counts", counts)
             entry["nodes"] = len(baked)
+            self.blend_weights(len(clips), bake)
             clips.append(entry)
         self.meta["clips"] = clips
+
+    def blend_weights(self, c: int, bake) -> None:
+        """Baked DeformPercent keys of blend channels: rows (time, percent), per channel element id."""
+        elements = self.keep(bake.elements)
+        ids, counts, rows = [], [], array.array("d")
+        for e in range(len(elements)):
+            element = self.keep(elements[e])
+            props = self.keep(element.props)
+            for p in range(len(props)):
+                prop = self.keep(props[p])
+                if str(prop.name) != "DeformPercent":
+                    continue
+                keys = self.keep(prop.keys)
+                for kf in keys:
+                    rows.append(kf.time)
+                    rows.append(kf.value[0])
+                ids.append(int(element.element_id))
+                counts.append(len(keys))
+        self.put(f"c{c}_w", rows, "d", (2,))
+        self.ints(f"c{c}_w_elements", ids)
+        self.ints(f"c{c}_w_counts", counts)
 
     def write(self, stream) -> None:
         """MAGIC, header length (8 bytes little-endian), the JSON header, then each array's bytes."""
