@@ -292,14 +292,17 @@ class _Builder:
             joints = np.append(joints, mesh_node)
             ibm = np.concatenate([ibm, np.eye(4)[None]])
             dense_j[empty, 0], dense_w[empty, 0] = slot, 1.0
+        # the 4-influence rule once per FBX vertex (fewer than the split vertices), then per primitive
+        j4, w4, _, _ = geometry.top4_normalized(dense_j, dense_w)
+        off = (np.abs(dense_w.sum(axis=1) - 1.0) > 1e-3) & ~empty
+        j4, w4 = j4.astype(np.uint16), w4.astype(np.float32)
         out = []
         for prim, cv in zip(prims, corner_vertex, strict=True):
-            j4, w4, fixed, _ = geometry.top4_normalized(dense_j[cv], dense_w[cv])
             stats["max_influences"] = max(stats["max_influences"], int(nonzero[cv].max(initial=0)))
             stats["reduced_vertices"] += int((nonzero[cv] > 4).sum())
-            stats["renormalized_vertices"] += fixed
+            stats["renormalized_vertices"] += int(off[cv].sum())
             stats["unweighted_vertices"] += int(empty[cv].sum())
-            out.append(Primitive(**{**prim.__dict__, "joints": _ro(j4.astype(np.uint16)), "weights": _f32(w4)}))
+            out.append(Primitive(**{**prim.__dict__, "joints": _ro(j4[cv]), "weights": _ro(w4[cv])}))
         skin = Skin(name=info["skin"].get("name") or info["name"], joints=joints.astype(np.int32), inverse_bind=ibm)
         return out, skin
 
