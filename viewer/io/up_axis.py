@@ -43,7 +43,7 @@ def guess_up(model) -> tuple[str, str]:
         return "y", "nothing to measure"
     lo, hi = pts.min(0), pts.max(0)
     ext = hi - lo
-    if ext[2] > TALLER * ext[1] and ext[1] <= ext[0]:  # lying: longest along Z, thinnest along Y
+    if ext[2] > TALLER * ext[1]:
         # Which end is the head: a figure has more of itself (vertices, or joints) above its middle.
         head_low = np.median(pts[:, 2]) < (lo[2] + hi[2]) / 2
         axis = "-z" if head_low else "z"
