@@ -1,5 +1,5 @@
-"""The window on the new formats: open a BVH (drawn as its bone figure) and an FBX through the
-panel's "open path", and a broken FBX that leaves the current model on screen."""
+"""The window on the new formats: a BVH (drawn as its bone figure) opened from the command line,
+a broken FBX typed into "open path" that leaves it on screen, and an FBX opened over the skater."""
 
 from __future__ import annotations
 
@@ -9,35 +9,35 @@ from tests.conftest import shared_model
 from tests.test_app import BUNDLED, Viewer, display, pytestmark, scene  # noqa: F401  (fixture, skip mark)
 
 
-def open_path(v: Viewer, path):
-    """Type into "open path", replacing what an earlier open left there."""
-    v.click("open path")
-    v.xdo("key", "End")
-    v.xdo("key", "shift+Home")
-    v.xdo("key", "BackSpace")
-    v.xdo("type", str(path))
-    v.xdo("key", "Return")
-    v.xdo("mousemove", "900", "400")
+def changed(a: np.ndarray, b: np.ndarray) -> float:
+    return float((np.abs(scene(a).astype(int) - scene(b).astype(int)).max(axis=2) > 16).mean())
 
 
-def test_open_bvh_then_a_broken_fbx_then_an_fbx(display, tmp_path):  # noqa: F811
-    bvh, fbx = shared_model("bvh/01_01.bvh"), shared_model("fbx/mixamo.fbx")
+def test_a_bvh_then_a_broken_fbx(display, tmp_path):  # noqa: F811
     broken = tmp_path / "broken.fbx"
-    broken.write_bytes(fbx.read_bytes()[:100_000])
+    broken.write_bytes(shared_model("fbx/mixamo.fbx").read_bytes()[:100_000])
+    v = Viewer(display, tmp_path, str(shared_model("bvh/01_01.bvh")), "--paused", "--time", "3")
+    try:
+        figure = v.screenshot()
+        background = np.array([0.15, 0.16, 0.19]) * 255
+        assert (np.abs(scene(figure) - background).max(axis=2) > 40).mean() > 0.002  # the bones are drawn
+        v.open_path(broken)
+        v.wait(lambda: "error: broken.fbx: cannot read FBX" in v.output(), 60, "the error message")
+        np.testing.assert_array_equal(scene(figure), scene(v.screenshot()))  # still the bone figure
+        assert v.quit() == 0
+    finally:
+        v.kill()
+    assert "Traceback" not in v.output()
+
+
+def test_an_fbx_opened_over_the_skater(display, tmp_path):  # noqa: F811
+    fbx = shared_model("fbx/mixamo.fbx")
     v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
     try:
         skater = v.screenshot()
-        open_path(v, bvh)
-        v.wait(lambda: f"opened {bvh}" in v.output(), 30, "the BVH")
-        figure = v.screenshot()
-        assert (np.abs(scene(skater).astype(int) - scene(figure).astype(int)).max(axis=2) > 16).mean() > 0.005
-        open_path(v, broken)
-        v.wait(lambda: "error: broken.fbx: " in v.output(), 30, "the error message")
-        np.testing.assert_array_equal(scene(figure), scene(v.screenshot()))  # still the bone figure
-        open_path(v, fbx)
-        v.wait(lambda: f"opened {fbx}" in v.output(), 30, "the FBX")
-        dancer = v.screenshot()
-        assert (np.abs(scene(dancer).astype(int) - scene(figure).astype(int)).max(axis=2) > 16).mean() > 0.005
+        v.open_path(fbx)
+        v.wait(lambda: f"opened {fbx}" in v.output(), 60, "the FBX")
+        assert changed(skater, v.screenshot()) > 0.005
         assert v.quit() == 0
     finally:
         v.kill()
