@@ -100,70 +100,35 @@ class _Reader:
         return text[:m.start()], text[m.end():]
 
     def _hierarchy(self, head: bytes):
-        tokens = _TOKEN.findall(head)[1:]  # past HIERARCHY
+        self.tokens = _TOKEN.findall(head)[1:]  # past HIERARCHY
+        self.pos = 0
         self.names, self.parents, self.offsets, self.channels = [], [], [], []
         self.warnings: list[str] = []
-        seen: set[str] = set()
+        self.seen: set[str] = set()
         stack: list[int] = []  # open joints; -2 marks an End Site
-        pos, n = 0, len(tokens)
-
-        def take(what: str) -> bytes:
-            nonlocal pos
-            if pos >= n:
-                self.fail(f"HIERARCHY ends inside {what}")
-            pos += 1
-            return tokens[pos - 1]
-
-        def number(what: str) -> float:
-            tok = take(what)
-            try:
-                v = float(tok)
-            except ValueError:
-                self.fail(f"{what}: {tok.decode('latin-1')!r} is not a number")
-            if not np.isfinite(v):
-                self.fail(f"{what} is not finite")
-            return v
-
-        while pos < n:
-            tok = take("the hierarchy")
+        while self.pos < len(self.tokens):
+            tok = self._take("the hierarchy")
             word = tok.upper()
             if word in (b"ROOT", b"JOINT"):
                 if (word == b"JOINT") != bool(stack) or (stack and stack[-1] == -2):
                     self.fail(f"{tok.decode()} in the wrong place")
-                name = take("a joint name").decode("utf-8", "replace")
-                base, k = name, 1
-                while name in seen:
-                    k += 1
-                    name = f"{base}.{k}"
-                self._open_joint(name, stack[-1] if stack else -1)
-                seen.add(name)
-                if take(f"joint {name!r}") != b"{":
-                    self.fail(f"joint {name!r}: expected '{{'")
-                stack.append(len(self.names) - 1)
+                stack.append(self._joint(stack[-1] if stack else -1))
             elif word == b"END":
                 if not stack or stack[-1] == -2:
                     self.fail("End Site outside a joint")
-                take("End Site")  # "Site"
-                if take("End Site") != b"{":
+                self._take("End Site")  # "Site"
+                if self._take("End Site") != b"{":
                     self.fail("End Site: expected '{'")
-                parent = stack[-1]
-                self._open_joint(f"EndSite_{self.names[parent]}", parent)
+                self._open_joint(f"EndSite_{self.names[stack[-1]]}", stack[-1])
                 stack.append(-2)
             elif word == b"OFFSET":
                 if not stack:
                     self.fail("OFFSET outside a joint")
-                self.offsets[-1 if stack[-1] == -2 else stack[-1]] = [number("OFFSET") for _ in range(3)]
+                self.offsets[-1 if stack[-1] == -2 else stack[-1]] = [self._number("OFFSET") for _ in range(3)]
             elif word == b"CHANNELS":
                 if not stack or stack[-1] == -2:
                     self.fail("CHANNELS outside a joint")
-                count = number("CHANNELS count")
-                if count != int(count) or not 0 <= count <= 9:
-                    self.fail(f"CHANNELS count {count:g} is not 0 to 9")
-                names = [take("CHANNELS").decode("latin-1") for _ in range(int(count))]
-                for c in names:
-                    if len(c) < 9 or c[0].upper() not in AXES or c[1:].lower() not in ("position", "rotation"):
-                        self.fail(f"joint {self.names[stack[-1]]!r}: unknown channel {c!r}")
-                self.channels[stack[-1]] = names
+                self.channels[stack[-1]] = self._channel_list(self.names[stack[-1]])
             elif tok == b"}":
                 if not stack:
                     self.fail("unbalanced '}' in HIERARCHY")
@@ -174,6 +139,45 @@ class _Reader:
             self.fail("HIERARCHY ends with an open joint (missing '}')")
         if not self.names:
             self.fail("HIERARCHY has no ROOT")
+
+    def _take(self, what: str) -> bytes:
+        if self.pos >= len(self.tokens):
+            self.fail(f"HIERARCHY ends inside {what}")
+        self.pos += 1
+        return self.tokens[self.pos - 1]
+
+    def _number(self, what: str) -> float:
+        tok = self._take(what)
+        try:
+            v = float(tok)
+        except ValueError:
+            self.fail(f"{what}: {tok.decode('latin-1')!r} is not a number")
+        if not np.isfinite(v):
+            self.fail(f"{what} is not finite")
+        return v
+
+    def _joint(self, parent: int) -> int:
+        """ROOT / JOINT name {: a new joint (duplicate names get a suffix); its index."""
+        name = self._take("a joint name").decode("utf-8", "replace")
+        base, k = name, 1
+        while name in self.seen:
+            k += 1
+            name = f"{base}.{k}"
+        self._open_joint(name, parent)
+        self.seen.add(name)
+        if self._take(f"joint {name!r}") != b"{":
+            self.fail(f"joint {name!r}: expected '{{'")
+        return len(self.names) - 1
+
+    def _channel_list(self, joint: str) -> list[str]:
+        count = self._number("CHANNELS count")
+        if count != int(count) or not 0 <= count <= 9:
+            self.fail(f"CHANNELS count {count:g} is not 0 to 9")
+        names = [self._take("CHANNELS").decode("latin-1") for _ in range(int(count))]
+        for c in names:
+            if len(c) < 9 or c[0].upper() not in AXES or c[1:].lower() not in ("position", "rotation"):
+                self.fail(f"joint {joint!r}: unknown channel {c!r}")
+        return names
 
     def _open_joint(self, name: str, parent: int):
         if len(self.names) >= MAX_JOINTS:
