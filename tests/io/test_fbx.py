@@ -68,7 +68,9 @@ def test_poses_agree_with_ufbx_evaluation(tmp_path, name, times, tolerance):
                     str(out), *map(str, times)], check=True, capture_output=True, timeout=120)
     ref = np.load(out)
     names = list(ref["names"])
-    index = [model.skeleton.names.index(n or "RootNode") for n in names]
+    assert names[0] == "" and "" not in model.skeleton.names  # ufbx's synthetic root is no joint here
+    ref_rows = [i for i, n in enumerate(names) if n]
+    index = [model.skeleton.names.index(names[i]) for i in ref_rows]
     mesh = model.meshes[0]
     cand = match_corners(our_vertices(model, clip, times[0])[model.skeleton.names[mesh.node]][0],
                          ref["bind"], 1e-6)
@@ -76,7 +78,7 @@ def test_poses_agree_with_ufbx_evaluation(tmp_path, name, times, tolerance):
     assert few.mean() > 0.3
     for k, t in enumerate(times):
         pose = evaluate(model.skeleton, model.skins, clip, [t])
-        world = ref[f"world{k}"]
+        world = ref[f"world{k}"][ref_rows]
         size = np.ptp(world[:, :3, 3], axis=0).max()
         world_tolerance = 1e-9 if tolerance <= 1e-4 else tolerance
         assert np.abs(pose.world[0, index, :3, :] - world[:, :3, :]).max() <= world_tolerance * max(size, 1)

@@ -72,6 +72,7 @@ def test_full_chain_matches_the_sdk_formula(tmp_path, order_index):
     path.write_text(fbx74(nodes))
     model = load(path)
     assert model.source["fbx_encoding"] == "ascii" and model.source["fbx_version"] == 7400
+    assert model.skeleton.names == ("Parent", "Child")  # ufbx's synthetic scene root is no joint
     world = evaluate(model.skeleton, [], None, [0.0]).world[0]
     want_parent = fbx_local(parent)
     want_child = want_parent @ fbx_local(child)

@@ -173,11 +173,19 @@ class _Builder:
             self.fail("node arrays of different lengths")
         if np.any((parents < -1) | (parents >= n)):
             self.fail("a node's parent does not exist")
+        # ufbx's synthetic scene root (unnamed, identity: the axis and unit conversion went into the
+        # geometry and its children) is no joint: a bone figure would draw a bone from it to the hips.
+        synthetic = (parents < 0) & np.array([not nm for nm in names]) \
+            & np.all(np.abs(t) < 1e-12, axis=1) & np.all(np.abs(s - 1) < 1e-12, axis=1) \
+            & np.all(np.abs(np.abs(r) - [0, 0, 0, 1]) < 1e-12, axis=1)
+        parents = np.where((parents >= 0) & synthetic[np.maximum(parents, 0)], -1, parents)
         order = _topological(parents)
         if order is None:
             self.fail("node cycle in the hierarchy")
-        self.joint_of = np.empty(n, np.int64)
-        self.joint_of[order] = np.arange(n)
+        if not synthetic.all():
+            order = order[~synthetic[order]]
+        self.joint_of = np.full(n, -1, np.int64)
+        self.joint_of[order] = np.arange(len(order))
         new_parents = np.where(parents[order] >= 0, self.joint_of[np.maximum(parents[order], 0)], -1)
         r = r / np.maximum(np.linalg.norm(r, axis=1, keepdims=True), 1e-12)
         seen: dict[str, int] = {}
@@ -190,8 +198,15 @@ class _Builder:
         if any(m != 0 for m in nodes.get("inherit", [])):
             self.warnings.append("some nodes do not inherit their parent's scale in the usual way; "
                                  "ufbx compensated where it could")
+        file_rank = np.argsort(np.argsort(order))  # the joints' order in the file, 0..J-1
         return Skeleton(names=tuple(unique), parents=new_parents.astype(np.int32), rest_translation=t[order],
-                        rest_rotation=r[order], rest_scale=s[order], source_index=order.astype(np.int32))
+                        rest_rotation=r[order], rest_scale=s[order], source_index=file_rank.astype(np.int32))
+
+    def joint(self, node: int, what: str) -> int:
+        """The joint of FBX node ``node``, for a mesh, a bone or an animation."""
+        if not 0 <= node < len(self.joint_of) or self.joint_of[node] < 0:
+            self.fail(f"{what} refers to node {node}, which is not in the hierarchy")
+        return int(self.joint_of[node])
 
     # -- materials ----------------------------------------------------------------------
 
@@ -259,9 +274,7 @@ class _Builder:
                                "vertices": self.array(f"m{k}_bs{b}_v").astype(np.int64),
                                "offsets": self.array(f"m{k}_bs{b}_p", (3,), np.float64)})
             for node in info["nodes"]:
-                if not 0 <= node < len(self.joint_of):
-                    self.fail(f"mesh {info['name']!r} is on node {node}, which does not exist")
-                meshes.append(SkinnedMesh(name=info["name"] or f"mesh{k}", node=int(self.joint_of[node]),
+                meshes.append(SkinnedMesh(name=info["name"] or f"mesh{k}", node=self.joint(node, "a mesh"),
                                           primitives=tuple(prims), skin=skin_index, source_node=int(node)))
         return meshes, skins, stats, shapes
 
@@ -269,8 +282,7 @@ class _Builder:
         bones = np.asarray(info["skin"]["bones"], np.int64)
         if not len(bones):
             return prims, None
-        if np.any((bones < 0) | (bones >= len(self.joint_of))):
-            self.fail(f"mesh {info['name']!r}: a skin cluster's bone does not exist")
+        joints = np.array([self.joint(int(b), f"mesh {info['name']!r}: a skin cluster") for b in bones], np.int64)
         v = self.array(f"m{k}_skin_v").astype(np.int64)
         w = self.array(f"m{k}_skin_w", (), np.float64)
         c = self.array(f"m{k}_skin_c").astype(np.int64)
@@ -282,8 +294,7 @@ class _Builder:
             self.fail(f"mesh {info['name']!r}: a skin weight names a vertex or cluster that does not exist")
         if np.any(w < 0):
             self.fail(f"mesh {info['name']!r} has negative skin weights")
-        joints = self.joint_of[bones]
-        mesh_node = self.joint_of[info["nodes"][0]]
+        mesh_node = self.joint(info["nodes"][0], "a mesh")
         dense_j, dense_w = _dense_influences(v, c, w, nv)
         nonzero = (dense_w > 0).sum(1)
         empty = nonzero == 0
@@ -318,14 +329,13 @@ class _Builder:
                 counts = self.array(f"c{i}_{path}_counts").astype(np.int64)
                 if len(targets) != len(counts) or counts.sum() != len(rows) or np.any(counts < 0):
                     self.fail(f"animation {c['name']!r}: key arrays of different lengths")
-                if np.any((targets < 0) | (targets >= len(self.joint_of))):
-                    self.fail(f"animation {c['name']!r} animates a node that does not exist")
+                joints = [self.joint(int(t), f"animation {c['name']!r}") for t in targets]
                 starts = np.concatenate([[0], np.cumsum(counts)])
-                for t, a, b in zip(targets, starts[:-1], starts[1:], strict=True):  # one per animated node
+                for j, a, b in zip(joints, starts[:-1], starts[1:], strict=True):  # one per animated node
                     if b == a:
                         continue
                     times, values = _strictly_increasing(rows[a:b, 0], rows[a:b, 1:])
-                    channels.append(Channel(int(self.joint_of[t]), name, "LINEAR", times, values))
+                    channels.append(Channel(j, name, "LINEAR", times, values))
             morph = self._morph_channels(i)
             if not channels and not morph:
                 self.warnings.append(f"animation stack {c['name']!r} animates nothing; skipped")
@@ -362,7 +372,7 @@ class _Builder:
             weights = np.stack([np.interp(times, *a) if a is not None else np.full(len(times), s["weight"] / 100.0)
                                 for a, s in zip(animated, shapes, strict=True)], axis=1)
             for node in info["nodes"]:
-                out.append(MorphChannel(int(self.joint_of[node]), "LINEAR", times, weights))
+                out.append(MorphChannel(self.joint(node, "a blend shape"), "LINEAR", times, weights))
         return out
 
 
