@@ -152,3 +152,15 @@ def test_the_worker_s_memory_cap_fails_cleanly():
                        timeout=120, cwd=ROOT)
     assert p.returncode == 3 and p.stdout == b""
     assert p.stderr.decode().strip().count("\n") == 0 and "memory" in p.stderr.decode().lower()
+
+
+def test_a_parser_that_cannot_start_is_an_error_line(tmp_path, monkeypatch):
+    path = tmp_path / "any.fbx"
+    path.write_bytes(b"Kaydara FBX Binary  \x00")
+
+    def cannot(*args, **kwargs):
+        raise OSError(12, "Cannot allocate memory")
+
+    monkeypatch.setattr(fbx_reader.subprocess, "run", cannot)
+    with pytest.raises(ModelError, match="cannot start the FBX parser"):
+        load(path)

@@ -58,6 +58,8 @@ def parse_in_worker(path: Path) -> dict:
                               capture_output=True, timeout=timeout, env=env, stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:
         raise ModelError(path, f"the FBX parser took longer than {timeout:.0f} s; stopped") from None
+    except OSError as e:
+        raise ModelError(path, f"cannot start the FBX parser ({e.strerror or e})") from None
     if proc.returncode < 0:
         raise ModelError(path, f"the FBX library crashed reading the file (signal {-proc.returncode}); "
                                "the file is probably damaged")
