@@ -9,7 +9,6 @@ instances. --render: pose evaluation, palette upload and the draw at 1280x720.
 from __future__ import annotations
 
 import json
-import math
 import time
 
 from . import UsageError
@@ -23,11 +22,18 @@ def add_arguments(p):
     p.add_argument("--instances", type=int, default=1, help="characters per frame (CPU bench)")
     p.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"],
                    help="CPU bench: the compiled kernel (auto: when numba is present) or the numpy reference")
+    p.add_argument("--threads", type=int, default=None,
+                   help="CPU bench: threads of the compiled kernel (default: the cores this process may use)")
+    p.add_argument("--no-shake", action="store_true", help="leave the shake out of the task")
+    p.add_argument("--seed", type=int, default=0, help="--render --instances N: the crowd's seed")
+    p.add_argument("--spacing", type=float, default=None, help="--render --instances N: grid step")
+    p.add_argument("--scatter", action="store_true", help="--render --instances N: scattered, not a grid")
     p.add_argument("--frames", type=int, default=200)
     p.add_argument("--warmup", type=int, default=10)
     p.add_argument("--fps", type=float, default=30.0, help="animation time step per frame")
     p.add_argument("--readback", action="store_true", help="also read the pixels back every frame")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--dump", metavar="FILE.npz", help="CPU bench: write the last frame's kernel inputs and palettes")
     p.set_defaults(msaa=0)
 
 
@@ -38,21 +44,30 @@ def run(args) -> int:
         return run_parse(args)
     if not args.render:
         return run_cpu(args)
+    if args.instances > 1:
+        return run_render_crowd(args)
+    return run_render(args)
+
+
+def run_render(args) -> int:
+    """One character through the engine with every animation option, drawn headless each frame."""
     import numpy as np
 
-    from ..anim.pose import evaluate
+    from ..options import engine_for
+    from ..playback.controller import Clock
     from ..render.headless import HeadlessView
 
     model, clip, size, camera, options, ground = prepare(args)
+    engine = engine_for(model, args, default_mode="loop")
     view = HeadlessView(model, size, samples=args.msaa, palette=args.palette)
     ctx = view.ctx
-    times = []
-    pose_ms = []
-    duration = clip.duration if clip is not None else 0.0
+    times, pose_ms = [], []
+    dt = 1.0 / args.fps
+    clock = Clock(engine)
+    clock.seek(args.time)  # springs settled from 0, as render-anim does
     for frame in range(args.warmup + args.frames):
-        t = (args.time + frame / args.fps) % duration if duration > 0 else 0.0
         start = time.perf_counter()
-        pose = evaluate(model.skeleton, model.skins, clip, [t], args.interp)
+        pose = clock.tick(dt)
         posed = time.perf_counter()
         view.draw(pose, camera, options, ground)
         if args.readback:
@@ -70,6 +85,7 @@ def run(args) -> int:
         "msaa": view.target.samples,
         "readback": bool(args.readback),
         "skinning": options.skinning,
+        "clip": clip.name if clip is not None else None,
         "frames": args.frames,
         "vertices": sum(m.vertex_count for m in model.meshes if m.in_scene),
         "joints": model.skeleton.joint_count,
@@ -89,61 +105,90 @@ def run(args) -> int:
     return 0
 
 
+def run_render_crowd(args) -> int:
+    """A crowd drawn headless per frame: cull, pose the visible, one texture upload, instanced passes."""
+    import numpy as np
+
+    from ..render.crowd_renderer import HeadlessCrowd
+    from .bench_task import refuse_unsupported
+    from .common import load_model
+    from .crowd import camera_for, options_for, pose_visible
+    from .crowd_options import build_crowd
+    from .shot import parse_size
+
+    refuse_unsupported(args, "bench --render --instances")
+    for flag in ("blend", "crossfade"):
+        if getattr(args, flag):
+            raise UsageError(f"bench --render --instances: --{flag} is not part of the crowd (one clip each)")
+    size = parse_size(args.size)
+    crowd = build_crowd(args, load_model(args.model))
+    camera, options = camera_for(args, crowd, size[0] / size[1]), options_for(args)
+    view = HeadlessCrowd(crowd.model, size, crowd.count, args.msaa)
+    pose_s, draw_s, cpu_s, visible = [], [], [], 0
+    for frame in range(args.warmup + args.frames):
+        now = args.time + frame * args.speed / args.fps
+        start_cpu = time.process_time()
+        index, palettes, posed = pose_visible(crowd, camera, size[0] / size[1], now)
+        start = time.perf_counter()
+        view.draw(palettes, camera, options, (crowd.lo, crowd.hi))
+        if args.readback:
+            view.read_rgb()
+        view.ctx.finish()  # llvmpipe renders here: count the whole frame
+        if frame >= args.warmup:
+            pose_s.append(posed)
+            draw_s.append(time.perf_counter() - start)
+            cpu_s.append(time.process_time() - start_cpu)
+            visible = len(index)
+    total = (np.array(pose_s) + np.array(draw_s)) * 1e3
+    prim = crowd.model.skins and view.renderer.prims
+    result = {
+        "model": crowd.model.path.name, "renderer": view.ctx.info.get("GL_RENDERER", "?"),
+        "size": f"{size[0]}x{size[1]}", "msaa": view.target.samples, "readback": bool(args.readback),
+        "instances": crowd.count, "visible": visible, "backend": crowd.animation.backend,
+        "vertices_per_instance": sum(p.gp.vertex_count for p in prim),
+        "triangles_per_instance": sum(p.gp.index_count for p in prim) // 3, "frames": args.frames,
+        "ms_per_frame_median": round(float(np.median(total)), 3),
+        "ms_per_frame_p95": round(float(np.percentile(total, 95)), 3),
+        "pose_ms_median": round(float(np.median(pose_s)) * 1e3, 3),
+        "draw_ms_median": round(float(np.median(draw_s)) * 1e3, 3),
+        # CPU time of all the process's threads (llvmpipe's too): the work, whatever the load
+        "cpu_ms_per_frame_median": round(float(np.median(cpu_s)) * 1e3, 3),
+    }
+    view.release()
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"{result['model']}: {crowd.count} instances ({visible} visible), {result['ms_per_frame_median']:.2f} "
+              f"ms/frame median ({result['ms_per_frame_p95']:.2f} p95): pose {result['pose_ms_median']:.3f} ms, "
+              f"draw {result['draw_ms_median']:.2f} ms, {result['size']} msaa {result['msaa']} on {result['renderer']}")
+    return 0
+
+
 def run_cpu(args) -> int:
     import numpy as np
 
     from ..anim.crowd import CrowdPipeline
-    from ..anim.procedural import shake_modifiers
-    from ..errors import ModelError
-    from ..playback.engine import Engine
-    from ..playback.state import shake_from_preset
-    from .common import load_model
+    from .bench_task import CrowdTask
+    from .crowd_options import polite_thread_pool
 
+    polite_thread_pool()
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")
-    model = load_model(args.model, args)
-    if not model.clips:
-        raise ModelError(model.path, "the CPU bench needs a model with at least one clip")
-    clip_a = model.clips[0]
-    clip_b = model.clips[1] if len(model.clips) > 1 else model.clips[0]
-    skel = model.skeleton
-    if model.skins:
-        skin = model.skins[0]
-    else:  # a bare skeleton (BVH): the palette its bone figure is drawn with
-        from ..render.bone_figure import skeleton_skin
-
-        skin = skeleton_skin(skel)
-    shake = shake_from_preset("arm-shake")  # on every joint: the whole skeleton from its roots
-    mods = shake_modifiers(skel, None, shake.attenuation)
-    unit = Engine(model).unit
+    task = CrowdTask.from_args(args)
+    skel, skin = task.model.skeleton, task.skin
     try:
-        pipe = CrowdPipeline(skel, skin, clip_a, clip_b, mods, shake.trans, shake.rot, unit, args.backend)
+        pipe = CrowdPipeline(skel, skin, task.clip_a, task.clip_b, task.modifiers, task.shake.trans,
+                             task.shake.rot, task.unit, args.backend, threads=args.threads, interp=args.interp)
+    except ValueError as e:
+        raise UsageError(f"--threads: {e}") from None
     except ImportError as e:
         raise UsageError(f"--backend numba: numba is not importable ({e})") from None
     n = args.instances
-    idx = np.arange(n)
-    len_a = max(clip_a.duration - clip_a.start, 1e-9)
-    len_b = max(clip_b.duration - clip_b.start, 1e-9)
-    offset_b = 0.5 * len_b if clip_b is clip_a else 0.0
     out = np.empty((n, len(skin.joints), 4, 4), np.float32)
-    dt = 1.0 / args.fps
-
-    strength = shake.amplitude * (1.0 - shake.fade)
-    ta, tb, w, f = (np.empty(n) for _ in range(4))
+    inputs = task.inputs(n)
 
     def frame(k):
-        now = args.time + k * dt
-        if n <= 16:  # a few characters: scalar clocks, not numpy calls of a few elements each
-            for i in range(n):
-                t = now + i * 0.137  # staggered per instance
-                ta[i] = clip_a.start + t % len_a
-                tb[i] = clip_b.start + (t + offset_b) % len_b
-                w[i] = 0.5 + 0.5 * math.sin(0.8 * t + i)  # each at its own moment of the cross-fade
-                f[i] = math.cos(t * shake.speed) * strength
-            return pipe.evaluate(ta, tb, w, f, out)
-        t = now + idx * 0.137
-        return pipe.evaluate(clip_a.start + np.mod(t, len_a), clip_b.start + np.mod(t + offset_b, len_b),
-                             0.5 + 0.5 * np.sin(0.8 * t + idx), np.cos(t * shake.speed) * strength, out)
+        return pipe.evaluate(*inputs(args.time + k * args.speed / args.fps), out)
 
     for k in range(max(args.warmup, 3)):  # compiles (or loads) the kernel, warms caches
         frame(k)
@@ -152,14 +197,22 @@ def run_cpu(args) -> int:
         start = time.perf_counter()
         frame(k)
         times[k] = time.perf_counter() - start
+    if args.dump:
+        ta, tb, w, f = inputs(args.time + (args.frames - 1) * args.speed / args.fps)
+        np.savez(args.dump, time_a=ta, time_b=tb, weight_b=w, shake=f, palettes=frame(args.frames - 1))
     median = float(np.median(times))
     joints = len(skin.joints)
     result = {
-        "model": model.path.name,
+        "model": task.model.path.name,
         "backend": pipe.backend,
+        "threads": pipe.kernel.threads if pipe.kernel is not None else 1,
+        "threading_layer": _threading_layer(pipe),
         "instances": n,
         "joints": joints,
         "nodes": skel.joint_count,
+        **task.describe(),
+        "interp": args.interp,
+        "clip_bytes": _clip_bytes(task, args.interp),
         "frames": args.frames,
         "ms_per_frame_median": round(median * 1e3, 5),
         "ms_per_frame_min": round(float(times.min()) * 1e3, 5),
@@ -170,8 +223,40 @@ def run_cpu(args) -> int:
     else:
         print(f"{result['model']}: {n} instances x {joints} joints ({skel.joint_count} nodes), "
               f"{result['ms_per_frame_median']:.4f} ms/frame median, {result['ns_per_joint']:.1f} ns/joint "
-              f"[{pipe.backend}]")
+              f"[{pipe.backend}, {result['threads']} thread(s), {result['clip_a']} + {result['clip_b']}, "
+              f"interp {args.interp}, shake {result['shake']}]")
     return 0
+
+
+def _clip_bytes(task, interp: str) -> dict:
+    """Memory per clip: as loaded (key times and values of every track) and as the kernel packs it."""
+    from dataclasses import fields
+
+    import numpy as np
+
+    from ..anim.crowd import PackedClip
+
+    out = {}
+    for clip in (task.clip_a,) if task.clip_b is task.clip_a else (task.clip_a, task.clip_b):
+        packed = PackedClip.pack(clip, task.model.skeleton.joint_count, interp)
+        out[clip.name] = {
+            "loaded": int(sum(t.times.nbytes + t.values.nbytes for t in clip.tracks)),
+            "packed": int(sum(getattr(packed, f.name).nbytes for f in fields(packed)
+                              if isinstance(getattr(packed, f.name), np.ndarray))),
+        }
+    return out
+
+
+def _threading_layer(pipe) -> str | None:
+    """numba's layer once a parallel frame has run (None for the serial kernel or numpy)."""
+    if pipe.kernel is None or pipe.kernel.threads < 2:
+        return None
+    try:
+        from ..anim.crowd_kernel import threading_layer
+
+        return threading_layer()
+    except ValueError:  # no parallel region ran (fewer instances than threads need)
+        return None
 
 
 def run_parse(args) -> int:
@@ -180,11 +265,11 @@ def run_parse(args) -> int:
 
     from .common import load_model
 
-    model = load_model(args.model, args)  # warm the imports and the file cache
+    model = load_model(args.model, args, report_warnings=False)  # warm the imports and the file cache
     totals = []
     for _ in range(args.frames):
         start = time.perf_counter()
-        load_model(args.model, args)
+        load_model(args.model, args, report_warnings=False)
         totals.append(time.perf_counter() - start)
     result = {"model": model.path.name, "bytes": model.path.stat().st_size, "repeats": args.frames,
               "load_s_median": round(float(np.median(totals)), 4)}

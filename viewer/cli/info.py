@@ -46,6 +46,7 @@ def summarize(model) -> dict:
         "clips": [{"name": c.name, "duration": c.duration, "channels": c.channel_count,
                    "interpolations": list(c.interpolations), "keys": int(len(c.key_times))}
                   for c in model.clips],
+        "extensions": src.get("extensions", {"used": [], "required": [], "supported": []}),
         "warnings": list(model.warnings),
         "up": src.get("up"),
         "summary": src.get("summary"),
@@ -53,7 +54,7 @@ def summarize(model) -> dict:
 
 
 def run(args) -> int:
-    model = load_model(args.model, args)
+    model = load_model(args.model, args, report_warnings=False)
     info = summarize(model)
     if args.json:
         print(json.dumps(info, indent=2))
@@ -66,6 +67,10 @@ def run(args) -> int:
         src = model.source
         print(f"  .x {src['x_version']} {src['x_encoding']} ({src['float_bits']}-bit floats), "
               f"{src['ticks_per_second']:g} ticks per second")
+    ext = info["extensions"]
+    if ext["used"]:
+        shown = ", ".join(e + ("" if e in ext["supported"] else " (not supported)") for e in ext["used"])
+        print(f"  extensions: {shown}")
     if info["summary"]:
         print(f"  {info['summary']}")
     print(f"  up: {info['up']}")

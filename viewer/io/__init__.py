@@ -1,4 +1,10 @@
-"""Readers: one module per format, each turning a file into the runtime Model."""
+"""Readers: one module per format, each turning a file into the runtime Model.
+
+``load`` is the one entry: it picks the reader by suffix, checks the result against the runtime's
+contract (``model_checks``) whatever the format, so the evaluation and the renderer can trust
+every model they get, and turns it Y up (``up_axis``). Any failure is a ModelError: one line
+naming the file and the problem.
+"""
 
 from __future__ import annotations
 
@@ -14,16 +20,6 @@ def load(path: str | Path, up: str = "auto", units: str | float | None = "auto")
 
     ``units`` applies to formats without a unit of their own (BVH); ``up`` is auto|y|z|x.
     """
-    from .up_axis import apply_up
-
-    model = _read(Path(path), units)
-    try:
-        return apply_up(model, up)
-    except ValueError as e:
-        raise ModelError(model.path, str(e)) from None
-
-
-def _read(path: Path, units):
     path = Path(path)
     kind = SUFFIXES.get(path.suffix.lower())
     if kind is None:
@@ -31,6 +27,26 @@ def _read(path: Path, units):
             raise ModelError(path, f"no such file: {path}")
         known = ", ".join(sorted(SUFFIXES))
         raise ModelError(path, f"unsupported file type {path.suffix or '(none)'!r} (known: {known})")
+    try:
+        model = _read(kind, path, units)
+        from .model_checks import check_model
+        from .up_axis import apply_up
+
+        check_model(model)
+        return apply_up(model, up)
+    except ModelError:
+        raise
+    except MemoryError:
+        raise ModelError(path, "out of memory while loading") from None
+    except RecursionError:
+        raise ModelError(path, "nested too deeply to load") from None
+    except ValueError as e:  # apply_up's refusals, and any reader ValueError that slipped through
+        raise ModelError(path, str(e)) from None
+    except Exception as e:  # a reader bug on input nobody foresaw: still one line, naming the file
+        raise ModelError(path, f"cannot be loaded: the reader failed ({type(e).__name__}: {e})") from None
+
+
+def _read(kind: str, path: Path, units):
     if kind == "bvh":
         from .bvh import load_bvh
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
+from .budget import Budget
 from .gltf_document import Document
 
 COMPONENT_DTYPES = {
@@ -20,8 +21,6 @@ COMPONENT_DTYPES = {
 }
 TYPE_SHAPES = {"SCALAR": (1,), "VEC2": (2,), "VEC3": (3,), "VEC4": (4,),
                "MAT2": (2, 2), "MAT3": (3, 3), "MAT4": (4, 4)}
-# Accessors without a bufferView are all zeros: refuse to allocate absurd counts for them.
-MAX_ZERO_ACCESSOR_BYTES = 256 << 20
 
 
 def _int(value, what: str, model, minimum: int = 0) -> int:
@@ -33,10 +32,29 @@ def _int(value, what: str, model, minimum: int = 0) -> int:
 class AccessorReader:
     """Decodes accessors of one document, caching each result (read-only arrays)."""
 
-    def __init__(self, doc: Document):
+    def __init__(self, doc: Document, budget: Budget | None = None):
         self.doc = doc
         self.path = doc.path
+        self.budget = budget if budget is not None else Budget(doc.path)
         self._cache: dict[tuple[int, bool], np.ndarray] = {}
+        # Accessors whose data comes from elsewhere (KHR_draco_mesh_compression): index -> raw elements
+        self._substitutes: dict[int, np.ndarray] = {}
+
+    def substitute(self, index: int, data: np.ndarray) -> None:
+        """Decoded data for an accessor that has none in the file: it must match the accessor's count and
+        type, and is then read (normalized, checked) as if it had been there."""
+        acc = self.doc.gltf.accessors[index]
+        dtype, shape = COMPONENT_DTYPES.get(acc.componentType), TYPE_SHAPES.get(acc.type)
+        if dtype is None or shape is None or len(shape) != 1:
+            raise ModelError(self.path, f"accessor {index}: type {acc.type!r} / componentType {acc.componentType!r} "
+                                        "cannot hold decoded Draco data")
+        data = np.asarray(data).reshape(len(data), -1)
+        if data.shape != (acc.count, shape[0]):
+            raise ModelError(self.path, f"accessor {index}: the decoded data has shape {data.shape}, the accessor "
+                                        f"says ({acc.count}, {shape[0]})")
+        self._substitutes[index] = data.astype(dtype) if dtype.kind != "f" or data.dtype.kind != "f" else data
+        self._cache.pop((index, True), None)
+        self._cache.pop((index, False), None)
 
     def count(self) -> int:
         return len(self.doc.gltf.accessors or [])
@@ -59,10 +77,6 @@ class AccessorReader:
             self._cache[key] = arr
         return self._cache[key]
 
-    def accessor_type(self, index: int) -> tuple[str, int, bool]:
-        acc = self.doc.gltf.accessors[index]
-        return acc.type, acc.componentType, bool(acc.normalized)
-
     # -- decoding -----------------------------------------------------------------
 
     def _decode(self, index: int, as_float: bool) -> np.ndarray:
@@ -75,11 +89,10 @@ class AccessorReader:
         if shape is None:
             raise ModelError(self.path, f"{name} has unknown type {acc.type!r}")
         count = _int(acc.count, f"{name} count", self.path, 1)
-        if acc.bufferView is None:
-            nbytes = count * int(np.prod(shape)) * dtype.itemsize
-            if nbytes > MAX_ZERO_ACCESSOR_BYTES:
-                raise ModelError(self.path, f"{name} has no bufferView and a count of {count} "
-                                            f"({nbytes} bytes of zeros); refusing")
+        if index in self._substitutes:
+            data = self._substitutes[index]
+        elif acc.bufferView is None:
+            self._charge(name, count, shape, dtype)
             data = np.zeros((count,) + shape, dtype)
         else:
             data = self._strided(name, acc.bufferView, acc.byteOffset or 0, count, shape, dtype)
@@ -97,6 +110,11 @@ class AccessorReader:
             data = _normalize(data, dtype)
         return np.ascontiguousarray(data)
 
+    def _charge(self, name: str, count: int, shape: tuple, dtype: np.dtype) -> None:
+        # Before allocating: an accessor without a bufferView is `count` zeros for free, and any
+        # number of accessors may read one bufferView, so file size alone bounds nothing.
+        self.budget.charge(count * int(np.prod(shape)) * max(dtype.itemsize, 4), name)
+
     def _view(self, name: str, view_index) -> tuple[bytes, int, int, int | None]:
         views = self.doc.gltf.bufferViews or []
         if not isinstance(view_index, int) or isinstance(view_index, bool) \
@@ -104,6 +122,9 @@ class AccessorReader:
             raise ModelError(self.path, f"{name} uses bufferView {view_index!r}, which does not exist")
         view = views[view_index]
         vname = f"bufferView {view_index}"
+        if view_index in self.doc.decoded_views:  # EXT_meshopt_compression, decoded at load
+            data = self.doc.decoded_views[view_index]
+            return data, 0, len(data), view.byteStride
         buf_index = view.buffer
         if not isinstance(buf_index, int) or not 0 <= buf_index < len(self.doc.buffers):
             raise ModelError(self.path, f"{vname} uses buffer {buf_index!r}, which does not exist")
@@ -140,6 +161,7 @@ class AccessorReader:
                 f"{name} reads past bufferView {view_index} (needs {need} bytes, has {view_length})",
             )
         start = view_offset + byte_offset
+        self._charge(name, count, shape, dtype)
         if len(shape) == 2:
             arr = np.ndarray((count, cols, rows), dtype=dtype, buffer=buf, offset=start,
                              strides=(stride, col_stride, comp))

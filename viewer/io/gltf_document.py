@@ -17,10 +17,11 @@ import binascii
 import json
 import struct
 import urllib.parse
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ModelError
+from .budget import Budget
 from .files import read_file, resolve_inside
 
 GLB_MAGIC = b"glTF"
@@ -62,11 +63,15 @@ class Document:
     gltf: JsonObject
     buffers: list[bytes]
     is_glb: bool
+    # bufferViews stored compressed (EXT_meshopt_compression), decoded: view index -> bytes
+    decoded_views: dict[int, bytes] = field(default_factory=dict)
 
 
-def read_document(path: str | Path) -> Document:
+def read_document(path: str | Path, budget: Budget | None = None) -> Document:
     path = Path(path)
     data = read_file(path, path)
+    if budget is not None:
+        budget.add_input(len(data))
     is_glb = data[:4] == GLB_MAGIC
     if is_glb:
         text, blob = _split_glb(path, data)
@@ -79,8 +84,14 @@ def read_document(path: str | Path) -> Document:
         except UnicodeDecodeError as e:
             raise ModelError(path, f"not UTF-8 JSON text ({e.reason} at byte {e.start})") from None
     gltf = _parse_json(path, text)
+    _check_required_extensions(path, gltf)
     buffers = [_load_buffer(path, gltf, i, blob) for i in range(len(gltf.buffers or []))]
-    return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb)
+    if budget is not None:
+        budget.add_input(sum(len(b) for b in buffers if b is not blob))
+    from .gltf_meshopt import decode_views
+
+    return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb,
+                    decoded_views=decode_views(path, gltf, buffers, budget))
 
 
 def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
@@ -120,25 +131,45 @@ def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
 
 def _parse_json(path: Path, text: str) -> JsonObject:
     try:
-        obj = json.loads(text, object_hook=JsonObject)
-    except json.JSONDecodeError as e:
+        obj = json.loads(text, object_hook=JsonObject, parse_constant=_not_json)
+    except ValueError as e:
+        if not isinstance(e, json.JSONDecodeError):
+            raise ModelError(path, f"invalid JSON: {e}") from None
         raise ModelError(path, f"invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
     except RecursionError:
         raise ModelError(path, "invalid JSON: nested too deeply") from None
     if not isinstance(obj, JsonObject):
         raise ModelError(path, "invalid glTF: the JSON document is not an object")
+    from .gltf_schema import validate
+
+    validate(path, obj)
     asset = obj.asset
-    version = str(asset.version or "") if isinstance(asset, JsonObject) else ""
+    version = (asset.version or "") if isinstance(asset, JsonObject) else ""
     if not version.startswith("2"):
         raise ModelError(path, f"glTF asset version {version or '(missing)'} is not supported (only 2.x)")
-    for key in ("nodes", "meshes", "accessors", "bufferViews", "buffers", "skins", "animations",
-                "scenes", "materials", "textures", "images"):
-        if key in obj and not isinstance(obj[key], list):
-            raise ModelError(path, f"invalid glTF: '{key}' is not an array")
-        for i, item in enumerate(obj.get(key) or []):
-            if not isinstance(item, JsonObject):
-                raise ModelError(path, f"invalid glTF: {key}[{i}] is not an object")
     return obj
+
+
+# Extensions the reader honours: quantized attributes are plain accessors to it (any component type,
+# normalized or not, the node transform dequantising); meshopt and Draco are decoded at load
+# (gltf_meshopt, gltf_draco); texture transforms are applied to the base colour's UVs; KTX2 images
+# are transcoded (ktx2).
+SUPPORTED_EXTENSIONS = frozenset({"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_draco_mesh_compression",
+                                  "KHR_texture_transform", "KHR_texture_basisu"})
+
+
+def _check_required_extensions(path: Path, gltf: JsonObject) -> None:
+    required = gltf.extensionsRequired or []
+    if not isinstance(required, list) or not all(isinstance(e, str) for e in required):
+        raise ModelError(path, "invalid glTF: extensionsRequired is not an array of strings")
+    missing = [e for e in required if e not in SUPPORTED_EXTENSIONS]
+    if missing:
+        raise ModelError(path, f"requires glTF extension{'s' if len(missing) > 1 else ''} {', '.join(missing)}, "
+                               "not supported by this viewer")
+
+
+def _not_json(name: str):
+    raise ValueError(f"{name} is not a JSON number")
 
 
 def resolve_uri(model: Path, uri: str, what: str) -> Path:
@@ -146,7 +177,7 @@ def resolve_uri(model: Path, uri: str, what: str) -> Path:
     return resolve_inside(model, urllib.parse.unquote(uri), f"{what} URI", shown=uri)
 
 
-def read_uri(model: Path, gltf: JsonObject, uri: str, what: str) -> bytes:
+def read_uri(model: Path, uri: str, what: str) -> bytes:
     """Bytes of a data: URI or of a file next to the model."""
     if uri.startswith("data:"):
         if ";base64," not in uri[:200]:
@@ -174,13 +205,17 @@ def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) 
     length = buf.byteLength
     if not isinstance(length, int) or isinstance(length, bool) or length < 0:
         raise ModelError(model, f"buffer {index} has no valid byteLength ({length!r})")
+    from .gltf_meshopt import is_fallback_buffer
+
+    if is_fallback_buffer(buf):  # only the placeholder of meshopt-compressed views: never read
+        return b""
     if buf.uri is None:
         if blob is None:
             raise ModelError(model, f"buffer {index} has no uri and the file has no GLB binary chunk")
         data = blob
         source = "the GLB binary chunk"
     else:
-        data = read_uri(model, gltf, buf.uri, f"buffer {index}")
+        data = read_uri(model, buf.uri, f"buffer {index}")
         source = "its data" if buf.uri.startswith("data:") else repr(buf.uri)
     if len(data) < length:
         raise ModelError(model, f"buffer {index} is truncated: byteLength {length}, "
