@@ -138,8 +138,8 @@ class _Builder:
     def build(self) -> Model:
         skeleton = self._skeleton()
         materials = self._materials()
-        meshes, skins, stats, shapes = self._meshes(skeleton, len(materials))
-        clips = self._clips(skeleton)
+        meshes, skins, stats, shapes = self._meshes(len(materials))
+        clips = self._clips()
         f = self.meta["file"]
         axes = [AXIS_NAMES[a] if 0 <= a < 6 else None for a in f.get("axes", [6, 6, 6])]
         up = axes[1]
@@ -257,7 +257,7 @@ class _Builder:
 
     # -- meshes -------------------------------------------------------------------------
 
-    def _meshes(self, skeleton: Skeleton, material_count: int):
+    def _meshes(self, material_count: int):
         meshes, skins, shapes = [], [], []
         stats = {"max_influences": 0, "reduced_vertices": 0, "renormalized_vertices": 0, "unweighted_vertices": 0}
         for k, info in enumerate(self.meta.get("meshes", [])):
@@ -321,7 +321,7 @@ class _Builder:
 
     # -- animation ----------------------------------------------------------------------
 
-    def _clips(self, skeleton: Skeleton):
+    def _clips(self):
         clips, names = [], set()
         for i, c in enumerate(self.meta.get("clips", [])):
             channels = []
