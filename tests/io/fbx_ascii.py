@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import base64
+
 KTIME = 46186158000  # FBX time units per second
 
 HEADER_7 = """; FBX 7.4.0 project file
@@ -12,10 +14,10 @@ FBXHeaderExtension:  {{
 GlobalSettings:  {{
 \tVersion: 1000
 \tProperties70:  {{
-\t\tP: "UpAxis", "int", "Integer", "",1
-\t\tP: "UpAxisSign", "int", "Integer", "",1
-\t\tP: "FrontAxis", "int", "Integer", "",2
-\t\tP: "FrontAxisSign", "int", "Integer", "",1
+\t\tP: "UpAxis", "int", "Integer", "",{up}
+\t\tP: "UpAxisSign", "int", "Integer", "",{up_sign}
+\t\tP: "FrontAxis", "int", "Integer", "",{front}
+\t\tP: "FrontAxisSign", "int", "Integer", "",{front_sign}
 \t\tP: "CoordAxis", "int", "Integer", "",0
 \t\tP: "CoordAxisSign", "int", "Integer", "",1
 \t\tP: "UnitScaleFactor", "double", "Number", "",{unit}
@@ -37,10 +39,16 @@ def _props(p: dict) -> str:
     return "\n".join(rows)
 
 
-def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None = None) -> str:
+Y_UP = {"up": 1, "up_sign": 1, "front": 2, "front_sign": 1}
+Z_UP = {"up": 2, "up_sign": 1, "front": 1, "front_sign": -1}  # Blender's / 3ds Max's axes
+
+
+def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None = None, axes: dict = Y_UP,
+          texture: str | None = None, embedded: bytes | None = None) -> str:
     """nodes: {"id", "name", "parent" (id or 0), "props" {FBX property: value}, "mesh" bool}; a mesh
     node gets a triangle. rotation_curve: {"node": id, "axis": "Y", "times": [...], "degrees": [...]},
-    linear keys on one Euler channel."""
+    linear keys on one Euler channel. texture: a file name for the first mesh's material (with a
+    uv per corner, v = x of the corner); embedded: that texture's bytes, inside the file."""
     objects, conns = [], []
     for n in nodes:
         kind = "Mesh" if n.get("mesh") else "Null"
@@ -49,10 +57,29 @@ def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None
         conns.append(f'\tC: "OO",{n["id"]},{n.get("parent", 0)}')
         if n.get("mesh"):
             gid = n["id"] + 1000
+            uv = ('\t\tLayerElementUV: 0 {\n\t\t\tVersion: 101\n\t\t\tName: "UVMap"\n'
+                  '\t\t\tMappingInformationType: "ByPolygonVertex"\n\t\t\tReferenceInformationType: "IndexToDirect"\n'
+                  '\t\t\tUV: *6 {\n\t\t\t\ta: 0,0.25,1,0.25,0,0.75\n\t\t\t}\n'
+                  '\t\t\tUVIndex: *3 {\n\t\t\t\ta: 0,1,2\n\t\t\t}\n\t\t}\n'
+                  '\t\tLayer: 0 {\n\t\t\tVersion: 100\n\t\t\tLayerElement:  {\n\t\t\t\tType: "LayerElementUV"\n'
+                  '\t\t\t\tTypedIndex: 0\n\t\t\t}\n\t\t}\n') if texture else ""
             objects.append(f'\tGeometry: {gid}, "Geometry::{n["name"]}", "Mesh" {{\n'
                            '\t\tVertices: *9 {\n\t\t\ta: 0,0,0,1,0,0,0,1,0\n\t\t}\n'
-                           '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n\t}')
+                           '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n'
+                           + uv + '\t}')
             conns.append(f'\tC: "OO",{gid},{n["id"]}')
+            if texture and not any("Material::" in o for o in objects):
+                objects.append('\tMaterial: 700, "Material::Painted", "" {\n\t\tVersion: 102\n'
+                               '\t\tShadingModel: "phong"\n\t\tProperties70:  {\n'
+                               '\t\t\tP: "DiffuseColor", "Color", "", "A",1,0.5,0.25\n\t\t}\n\t}')
+                objects.append(f'\tTexture: 701, "Texture::Paint", "" {{\n\t\tType: "TextureVideoClip"\n'
+                               f'\t\tFileName: "C:\\\\elsewhere\\\\{texture}"\n\t\tRelativeFilename: "{texture}"\n\t}}')
+                conns += [f'\tC: "OO",700,{n["id"]}', '\tC: "OP",701,700, "DiffuseColor"']
+                if embedded is not None:
+                    objects.append(f'\tVideo: 800, "Video::Paint", "Clip" {{\n\t\tType: "Clip"\n'
+                                   f'\t\tRelativeFilename: "{texture}"\n'
+                                   f'\t\tContent: , "{base64.b64encode(embedded).decode()}"\n\t}}')
+                    conns.append('\tC: "OO",800,701')
     if rotation_curve:
         c = rotation_curve
         k = len(c["times"])
@@ -71,7 +98,7 @@ def fbx74(nodes: list[dict], unit_cm: float = 100.0, rotation_curve: dict | None
                     f'\t\tKeyAttrRefCount: *1 {{\n\t\t\ta: {k}\n\t\t}}\n\t}}']
         conns += ['\tC: "OO",901,900', '\tC: "OO",902,901', f'\tC: "OP",902,{c["node"]}, "Lcl Rotation"',
                   f'\tC: "OP",903,902, "d|{c["axis"]}"']
-    return (HEADER_7.format(unit=unit_cm) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
+    return (HEADER_7.format(unit=unit_cm, **axes) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
             + "Connections:  {\n" + "\n".join(conns) + "\n}\n")
 
 
@@ -98,3 +125,35 @@ Connections:  {{
 \tConnect: "OO", "Model::Tri", "Model::Scene"
 }}
 """
+
+
+def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0)) -> str:
+    """A triangle with one blend shape (its third corner lifted by 1 along Z) and, when given, a linear
+    DeformPercent curve on the channel."""
+    k = len(percent_times)
+    times = ",".join(str(int(round(t * KTIME))) for t in percent_times)
+    values = ",".join(f"{v:.9g}" for v in percents)
+    objects = [
+        '\tModel: 10, "Model::Tri", "Mesh" {\n\t\tVersion: 232\n\t\tProperties70:  {\n\t\t}\n\t}',
+        '\tGeometry: 1010, "Geometry::Tri", "Mesh" {\n\t\tVertices: *9 {\n\t\t\ta: 0,0,0,1,0,0,0,1,0\n\t\t}\n'
+        '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n\t}',
+        '\tGeometry: 300, "Geometry::Lift", "Shape" {\n\t\tVersion: 100\n\t\tIndexes: *1 {\n\t\t\ta: 2\n\t\t}\n'
+        '\t\tNormals: *3 {\n\t\t\ta: 0,0,0\n\t\t}\n\t\tVertices: *3 {\n\t\t\ta: 0,0,1\n\t\t}\n\t}',
+        '\tDeformer: 400, "Deformer::Morph", "BlendShape" {\n\t\tVersion: 100\n\t}',
+        '\tDeformer: 401, "SubDeformer::Lift", "BlendShapeChannel" {\n\t\tVersion: 100\n\t\tDeformPercent: 0\n'
+        '\t\tFullWeights: *1 {\n\t\t\ta: 100\n\t\t}\n\t}',
+        '\tAnimationStack: 900, "AnimStack::Take", "" {\n\t}',
+        '\tAnimationLayer: 901, "AnimLayer::Base", "" {\n\t}',
+        '\tAnimationCurveNode: 902, "AnimCurveNode::DeformPercent", "" {\n\t\tProperties70:  {\n'
+        '\t\t\tP: "d|DeformPercent", "Number", "", "A",0\n\t\t}\n\t}',
+        f'\tAnimationCurve: 903, "AnimCurve::", "" {{\n\t\tDefault: 0\n\t\tKeyVer: 4009\n'
+        f'\t\tKeyTime: *{k} {{\n\t\t\ta: {times}\n\t\t}}\n'
+        f'\t\tKeyValueFloat: *{k} {{\n\t\t\ta: {values}\n\t\t}}\n'
+        '\t\tKeyAttrFlags: *1 {\n\t\t\ta: 260\n\t\t}\n'
+        '\t\tKeyAttrDataFloat: *4 {\n\t\t\ta: 0,0,218434821,0\n\t\t}\n'
+        f'\t\tKeyAttrRefCount: *1 {{\n\t\t\ta: {k}\n\t\t}}\n\t}}']
+    conns = ['\tC: "OO",10,0', '\tC: "OO",1010,10', '\tC: "OO",400,1010', '\tC: "OO",401,400', '\tC: "OO",300,401',
+             '\tC: "OO",901,900', '\tC: "OO",902,901', '\tC: "OP",902,401, "DeformPercent"',
+             '\tC: "OP",903,902, "d|DeformPercent"']
+    return (HEADER_7.format(unit=100.0, **Y_UP) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
+            + "Connections:  {\n" + "\n".join(conns) + "\n}\n")

@@ -68,7 +68,9 @@ def test_poses_agree_with_ufbx_evaluation(tmp_path, name, times, tolerance):
                     str(out), *map(str, times)], check=True, capture_output=True, timeout=120)
     ref = np.load(out)
     names = list(ref["names"])
-    index = [model.skeleton.names.index(n or "RootNode") for n in names]
+    assert names[0] == "" and "" not in model.skeleton.names  # ufbx's synthetic root is no joint here
+    ref_rows = [i for i, n in enumerate(names) if n]
+    index = [model.skeleton.names.index(names[i]) for i in ref_rows]
     mesh = model.meshes[0]
     cand = match_corners(our_vertices(model, clip, times[0])[model.skeleton.names[mesh.node]][0],
                          ref["bind"], 1e-6)
@@ -76,7 +78,7 @@ def test_poses_agree_with_ufbx_evaluation(tmp_path, name, times, tolerance):
     assert few.mean() > 0.3
     for k, t in enumerate(times):
         pose = evaluate(model.skeleton, model.skins, clip, [t])
-        world = ref[f"world{k}"]
+        world = ref[f"world{k}"][ref_rows]
         size = np.ptp(world[:, :3, 3], axis=0).max()
         world_tolerance = 1e-9 if tolerance <= 1e-4 else tolerance
         assert np.abs(pose.world[0, index, :3, :] - world[:, :3, :]).max() <= world_tolerance * max(size, 1)
@@ -140,3 +142,25 @@ def test_cli_info_reports_fbx_facts():
     out = result.stdout
     assert "FBX 7.7 binary" in out and "30 fps" in out and "max influences per vertex" in out
     assert "clip 0 'mixamo.com'" in out
+
+
+def test_the_worker_s_memory_cap_fails_cleanly():
+    """A parse that needs more than the cap (here a tiny one) is one line and status 3, not a crash."""
+    code = ("import sys, viewer.io.fbx_worker as w; w.MEMORY_FLOOR = 30 << 20; w.MEMORY_HEADROOM = 0; "
+            "w.MEMORY_PER_FILE_BYTE = 0; sys.exit(w.main([sys.argv[1]]))")
+    p = subprocess.run([sys.executable, "-c", code, str(shared_model("fbx/mixamo.fbx"))], capture_output=True,
+                       timeout=120, cwd=ROOT)
+    assert p.returncode == 3 and p.stdout == b""
+    assert p.stderr.decode().strip().count("\n") == 0 and "memory" in p.stderr.decode().lower()
+
+
+def test_a_parser_that_cannot_start_is_an_error_line(tmp_path, monkeypatch):
+    path = tmp_path / "any.fbx"
+    path.write_bytes(b"Kaydara FBX Binary  \x00")
+
+    def cannot(*args, **kwargs):
+        raise OSError(12, "Cannot allocate memory")
+
+    monkeypatch.setattr(fbx_reader.subprocess, "run", cannot)
+    with pytest.raises(ModelError, match="cannot start the FBX parser"):
+        load(path)

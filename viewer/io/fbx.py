@@ -15,25 +15,27 @@ where they are and resamples curve segments at the file's frame rate.
 
 from __future__ import annotations
 
-import io
 import json
 import os
+import struct
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from ..anim.clip import Channel, build_clip
+from ..anim.clip import Channel, MorphChannel, build_clip
 from ..anim.mesh import Primitive, Skin, SkinnedMesh
 from ..anim.skeleton import Skeleton
 from ..errors import ModelError
 from ..model import Material, Model
 from . import geometry
 from .fbx_mesh import MeshBuilder
+from .fbx_worker import MAGIC
 from .files import MAX_FILE_BYTES, read_file
 
-TIMEOUT_S = 120.0
+TIMEOUT_S = 60.0  # for the parse of any file, plus TIMEOUT_S_PER_MB per megabyte of it
+TIMEOUT_S_PER_MB = 1.0
 AXIS_NAMES = ("+X", "-X", "+Y", "-Y", "+Z", "-Z")  # ufbx's coordinate axis values; 6 is unknown
 
 
@@ -48,14 +50,16 @@ def load_fbx(path: str | Path) -> Model:
 
 def parse_in_worker(path: Path) -> dict:
     """Run the ufbx parse in a child process: {"meta": dict, "arrays": {name: array}}."""
-    _check_file(path)
+    timeout = TIMEOUT_S + TIMEOUT_S_PER_MB * _check_file(path) / 1e6
     package_root = str(Path(__file__).resolve().parents[2])  # so the child imports this very package
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [package_root, os.environ.get("PYTHONPATH")])))
     try:
         proc = subprocess.run([sys.executable, "-m", "viewer.io.fbx_worker", str(path.resolve())],
-                              capture_output=True, timeout=TIMEOUT_S, env=env, stdin=subprocess.DEVNULL)
+                              capture_output=True, timeout=timeout, env=env, stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:
-        raise ModelError(path, f"the FBX parser took longer than {TIMEOUT_S:g} s; stopped") from None
+        raise ModelError(path, f"the FBX parser took longer than {timeout:.0f} s; stopped") from None
+    except OSError as e:
+        raise ModelError(path, f"cannot start the FBX parser ({e.strerror or e})") from None
     if proc.returncode < 0:
         raise ModelError(path, f"the FBX library crashed reading the file (signal {-proc.returncode}); "
                                "the file is probably damaged")
@@ -63,15 +67,34 @@ def parse_in_worker(path: Path) -> dict:
         lines = proc.stderr.decode("utf-8", "replace").strip().splitlines()
         raise ModelError(path, f"cannot read FBX: {_reason(lines[-1] if lines else 'unknown error')}")
     try:
-        with np.load(io.BytesIO(proc.stdout), allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-        meta = json.loads(bytes(arrays.pop("meta")))
-    except (ValueError, OSError, KeyError) as e:
+        meta, arrays = decode(proc.stdout)
+    except (ValueError, KeyError, TypeError, struct.error) as e:
         raise ModelError(path, f"the FBX parser returned unreadable data ({e})") from None
     return {"meta": meta, "arrays": arrays}
 
 
-def _check_file(path: Path):
+DTYPES = {"d": np.float64, "q": np.int64, "I": np.uint32, "B": np.uint8}
+
+
+def decode(out: bytes) -> tuple[dict, dict]:
+    """The worker's output (see fbx_worker.Extract.write) as (meta, arrays), views into ``out``."""
+    if out[:8] != MAGIC:
+        raise ValueError("no header")
+    (size,) = struct.unpack("<Q", out[8:16])
+    header = json.loads(out[16:16 + size])
+    body = memoryview(out)[16 + size:]
+    arrays = {}
+    for name, a in header["arrays"].items():
+        start, nbytes = int(a["offset"]), int(a["nbytes"])
+        if start < 0 or start + nbytes > len(body):
+            raise ValueError(f"array {name} lies outside the output")
+        flat = np.frombuffer(body[start:start + nbytes], DTYPES[a["dtype"]])
+        arrays[name] = flat.reshape([-1, *a["shape"][1:]])
+    return header["meta"], arrays
+
+
+def _check_file(path: Path) -> int:
+    """The file's size, once it is known to be a readable, non-empty file within the limit."""
     try:
         size = path.stat().st_size
     except FileNotFoundError:
@@ -84,6 +107,7 @@ def _check_file(path: Path):
         raise ModelError(path, f"{path.name} is {size} bytes, larger than the {MAX_FILE_BYTES} limit")
     if size == 0:
         raise ModelError(path, "the file is empty")
+    return size
 
 
 def _reason(line: str) -> str:
@@ -114,8 +138,8 @@ class _Builder:
     def build(self) -> Model:
         skeleton = self._skeleton()
         materials = self._materials()
-        meshes, skins, stats, shapes = self._meshes(skeleton, len(materials))
-        clips = self._clips(skeleton)
+        meshes, skins, stats, shapes = self._meshes(len(materials))
+        clips = self._clips()
         f = self.meta["file"]
         axes = [AXIS_NAMES[a] if 0 <= a < 6 else None for a in f.get("axes", [6, 6, 6])]
         up = axes[1]
@@ -151,11 +175,19 @@ class _Builder:
             self.fail("node arrays of different lengths")
         if np.any((parents < -1) | (parents >= n)):
             self.fail("a node's parent does not exist")
+        # ufbx's synthetic scene root (unnamed, identity: the axis and unit conversion went into the
+        # geometry and its children) is no joint: a bone figure would draw a bone from it to the hips.
+        synthetic = (parents < 0) & np.array([not nm for nm in names]) \
+            & np.all(np.abs(t) < 1e-12, axis=1) & np.all(np.abs(s - 1) < 1e-12, axis=1) \
+            & np.all(np.abs(np.abs(r) - [0, 0, 0, 1]) < 1e-12, axis=1)
+        parents = np.where((parents >= 0) & synthetic[np.maximum(parents, 0)], -1, parents)
         order = _topological(parents)
         if order is None:
             self.fail("node cycle in the hierarchy")
-        self.joint_of = np.empty(n, np.int64)
-        self.joint_of[order] = np.arange(n)
+        if not synthetic.all():
+            order = order[~synthetic[order]]
+        self.joint_of = np.full(n, -1, np.int64)
+        self.joint_of[order] = np.arange(len(order))
         new_parents = np.where(parents[order] >= 0, self.joint_of[np.maximum(parents[order], 0)], -1)
         r = r / np.maximum(np.linalg.norm(r, axis=1, keepdims=True), 1e-12)
         seen: dict[str, int] = {}
@@ -168,8 +200,15 @@ class _Builder:
         if any(m != 0 for m in nodes.get("inherit", [])):
             self.warnings.append("some nodes do not inherit their parent's scale in the usual way; "
                                  "ufbx compensated where it could")
+        file_rank = np.argsort(np.argsort(order))  # the joints' order in the file, 0..J-1
         return Skeleton(names=tuple(unique), parents=new_parents.astype(np.int32), rest_translation=t[order],
-                        rest_rotation=r[order], rest_scale=s[order], source_index=order.astype(np.int32))
+                        rest_rotation=r[order], rest_scale=s[order], source_index=file_rank.astype(np.int32))
+
+    def joint(self, node: int, what: str) -> int:
+        """The joint of FBX node ``node``, for a mesh, a bone or an animation."""
+        if not 0 <= node < len(self.joint_of) or self.joint_of[node] < 0:
+            self.fail(f"{what} refers to node {node}, which is not in the hierarchy")
+        return int(self.joint_of[node])
 
     # -- materials ----------------------------------------------------------------------
 
@@ -218,7 +257,7 @@ class _Builder:
 
     # -- meshes -------------------------------------------------------------------------
 
-    def _meshes(self, skeleton: Skeleton, material_count: int):
+    def _meshes(self, material_count: int):
         meshes, skins, shapes = [], [], []
         stats = {"max_influences": 0, "reduced_vertices": 0, "renormalized_vertices": 0, "unweighted_vertices": 0}
         for k, info in enumerate(self.meta.get("meshes", [])):
@@ -237,9 +276,7 @@ class _Builder:
                                "vertices": self.array(f"m{k}_bs{b}_v").astype(np.int64),
                                "offsets": self.array(f"m{k}_bs{b}_p", (3,), np.float64)})
             for node in info["nodes"]:
-                if not 0 <= node < len(self.joint_of):
-                    self.fail(f"mesh {info['name']!r} is on node {node}, which does not exist")
-                meshes.append(SkinnedMesh(name=info["name"] or f"mesh{k}", node=int(self.joint_of[node]),
+                meshes.append(SkinnedMesh(name=info["name"] or f"mesh{k}", node=self.joint(node, "a mesh"),
                                           primitives=tuple(prims), skin=skin_index, source_node=int(node)))
         return meshes, skins, stats, shapes
 
@@ -247,8 +284,7 @@ class _Builder:
         bones = np.asarray(info["skin"]["bones"], np.int64)
         if not len(bones):
             return prims, None
-        if np.any((bones < 0) | (bones >= len(self.joint_of))):
-            self.fail(f"mesh {info['name']!r}: a skin cluster's bone does not exist")
+        joints = np.array([self.joint(int(b), f"mesh {info['name']!r}: a skin cluster") for b in bones], np.int64)
         v = self.array(f"m{k}_skin_v").astype(np.int64)
         w = self.array(f"m{k}_skin_w", (), np.float64)
         c = self.array(f"m{k}_skin_c").astype(np.int64)
@@ -260,8 +296,7 @@ class _Builder:
             self.fail(f"mesh {info['name']!r}: a skin weight names a vertex or cluster that does not exist")
         if np.any(w < 0):
             self.fail(f"mesh {info['name']!r} has negative skin weights")
-        joints = self.joint_of[bones]
-        mesh_node = self.joint_of[info["nodes"][0]]
+        mesh_node = self.joint(info["nodes"][0], "a mesh")
         dense_j, dense_w = _dense_influences(v, c, w, nv)
         nonzero = (dense_w > 0).sum(1)
         empty = nonzero == 0
@@ -270,20 +305,23 @@ class _Builder:
             joints = np.append(joints, mesh_node)
             ibm = np.concatenate([ibm, np.eye(4)[None]])
             dense_j[empty, 0], dense_w[empty, 0] = slot, 1.0
+        # the 4-influence rule once per FBX vertex (fewer than the split vertices), then per primitive
+        j4, w4, _, _ = geometry.top4_normalized(dense_j, dense_w)
+        off = (np.abs(dense_w.sum(axis=1) - 1.0) > 1e-3) & ~empty
+        j4, w4 = j4.astype(np.uint16), w4.astype(np.float32)
         out = []
         for prim, cv in zip(prims, corner_vertex, strict=True):
-            j4, w4, fixed, _ = geometry.top4_normalized(dense_j[cv], dense_w[cv])
             stats["max_influences"] = max(stats["max_influences"], int(nonzero[cv].max(initial=0)))
             stats["reduced_vertices"] += int((nonzero[cv] > 4).sum())
-            stats["renormalized_vertices"] += fixed
+            stats["renormalized_vertices"] += int(off[cv].sum())
             stats["unweighted_vertices"] += int(empty[cv].sum())
-            out.append(Primitive(**{**prim.__dict__, "joints": _ro(j4.astype(np.uint16)), "weights": _f32(w4)}))
+            out.append(Primitive(**{**prim.__dict__, "joints": _ro(j4[cv]), "weights": _ro(w4[cv])}))
         skin = Skin(name=info["skin"].get("name") or info["name"], joints=joints.astype(np.int32), inverse_bind=ibm)
         return out, skin
 
     # -- animation ----------------------------------------------------------------------
 
-    def _clips(self, skeleton: Skeleton):
+    def _clips(self):
         clips, names = [], set()
         for i, c in enumerate(self.meta.get("clips", [])):
             channels = []
@@ -293,15 +331,15 @@ class _Builder:
                 counts = self.array(f"c{i}_{path}_counts").astype(np.int64)
                 if len(targets) != len(counts) or counts.sum() != len(rows) or np.any(counts < 0):
                     self.fail(f"animation {c['name']!r}: key arrays of different lengths")
-                if np.any((targets < 0) | (targets >= len(self.joint_of))):
-                    self.fail(f"animation {c['name']!r} animates a node that does not exist")
+                joints = [self.joint(int(t), f"animation {c['name']!r}") for t in targets]
                 starts = np.concatenate([[0], np.cumsum(counts)])
-                for t, a, b in zip(targets, starts[:-1], starts[1:], strict=True):  # one per animated node
+                for j, a, b in zip(joints, starts[:-1], starts[1:], strict=True):  # one per animated node
                     if b == a:
                         continue
                     times, values = _strictly_increasing(rows[a:b, 0], rows[a:b, 1:])
-                    channels.append(Channel(int(self.joint_of[t]), name, "LINEAR", times, values))
-            if not channels:
+                    channels.append(Channel(j, name, "LINEAR", times, values))
+            morph = self._morph_channels(i)
+            if not channels and not morph:
                 self.warnings.append(f"animation stack {c['name']!r} animates nothing; skipped")
                 continue
             name = c["name"] or f"take{i}"
@@ -310,8 +348,34 @@ class _Builder:
                 k += 1
                 name = f"{base}.{k}"
             names.add(name)
-            clips.append(build_clip(name, channels))
+            clips.append(build_clip(name, channels, morph))
         return clips
+
+    def _morph_channels(self, i: int) -> list[MorphChannel]:
+        """Per mesh node with animated blend channels, one weights channel (K, W) over all its shapes."""
+        if f"c{i}_w" not in self.arrays:
+            return []
+        rows = self.array(f"c{i}_w", (2,), np.float64)
+        ids = self.array(f"c{i}_w_elements").astype(np.int64)
+        counts = self.array(f"c{i}_w_counts").astype(np.int64)
+        if len(ids) != len(counts) or counts.sum() != len(rows) or np.any(counts < 1):
+            self.fail("blend shape weight keys of different lengths")
+        starts = np.concatenate([[0], np.cumsum(counts)])
+        keys = {int(e): (rows[a:b, 0], rows[a:b, 1] / 100.0) for e, a, b in zip(ids, starts[:-1], starts[1:],
+                                                                             strict=True)}
+        out = []
+        for info in self.meta.get("meshes", []):
+            shapes = info.get("blend_shapes", [])
+            animated = [keys.get(s.get("element")) for s in shapes]
+            if not any(a is not None for a in animated):
+                continue
+            times = np.unique(np.concatenate([a[0] for a in animated if a is not None]))
+            # every shape of the mesh on the union of the key times (linear, as the keys are)
+            weights = np.stack([np.interp(times, *a) if a is not None else np.full(len(times), s["weight"] / 100.0)
+                                for a, s in zip(animated, shapes, strict=True)], axis=1)
+            for node in info["nodes"]:
+                out.append(MorphChannel(self.joint(node, "a blend shape"), "LINEAR", times, weights))
+        return out
 
 
 def _axes_text(axes: list) -> str:
