@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+pytest_plugins = ["tests.xwindow"]  # the `display` fixture (a private Xvfb) for the window tests
+
 ROOT = Path(__file__).resolve().parent.parent
 SHARED_MODELS = (ROOT / ".." / "shared" / "models").resolve()
 

@@ -26,6 +26,23 @@ from .view_state import ViewState
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
 
 
+def read_session(args) -> None:
+    """args.session (the saved session or None), and args.model from it when none is named
+    (then args.restore_session: the window restores its playback and camera too)."""
+    import sys
+
+    from .ui.session import last_model, load
+
+    args.session, args.restore_session = None, False
+    if getattr(args, "no_session", False):
+        return
+    args.session, warning = load()
+    if warning:
+        print(warning, file=sys.stderr)
+    if args.model is None and last_model(args.session):
+        args.model, args.restore_session = last_model(args.session), True
+
+
 @dataclasses.dataclass
 class Stats:
     fps: float = 0.0
@@ -85,6 +102,65 @@ class App:
         self.screenshots = 0
         self.dialog = None
         self.accumulator = 0.0
+        self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
+
+    # -- the session (ui.session) -------------------------------------------------------
+
+    def _restore_session(self, data: dict | None, full: bool):
+        """Window preferences always; the model's playback, camera and selection when the
+        session's model is the one open (`viewer` with no model named)."""
+        from .ui import session
+
+        if not data:
+            return
+        session.apply_view(self.view, data.get("view", {}))
+        session.apply_memory(self.mem, data.get("panel", {}))
+        if not full:
+            return
+        try:
+            engine = Engine(self.model, session.state_from_dict(data.get("state", {})))
+            engine.validate()
+        except (EngineError, ValueError, TypeError, KeyError) as e:
+            print(f"warning: the saved session's animation does not fit {self.model.path.name} ({e})", flush=True)
+        else:
+            self.engine, self.clock = engine, Clock(engine)
+        cam = data.get("camera") or {}
+        try:
+            self.camera.yaw, self.camera.pitch = float(cam["yaw"]), float(cam["pitch"])
+            self.camera.distance, self.camera.target = float(cam["distance"]), np.array(cam["target"], float)[:3]
+            self.camera.near, self.camera.far = self.camera.distance * 0.01, self.camera.distance * 20
+        except (KeyError, TypeError, ValueError):
+            pass
+        names = list(self.model.skeleton.names)
+        if data.get("selected") in names:
+            self.view.selected_joint = names.index(data["selected"])
+
+    def session(self) -> dict:
+        from .ui import session
+
+        c = self.camera
+        camera = {"yaw": float(c.yaw), "pitch": float(c.pitch), "distance": float(c.distance),
+                  "target": [float(x) for x in c.target]}
+        return session.snapshot(str(self.model.path), self.engine.state, self.view, camera, self.mem,
+                                self.model.skeleton.names)
+
+    def save_session(self):
+        if getattr(self.args, "no_session", False):
+            return
+        from .ui import session
+
+        session.save(self.session())
+
+    def reset_defaults(self):
+        """Everything back to how a fresh start shows this model (the recent files stay)."""
+        from .ui.panel import PanelMemory
+
+        self.engine = Engine(self.model)
+        self.clock = Clock(self.engine)
+        self.compare_engines = []
+        self.view = ViewState(recent_files=self.view.recent_files)
+        self.mem = PanelMemory()
+        self.reset_camera()
 
     # -- model ---------------------------------------------------------------------
 
@@ -130,6 +206,7 @@ class App:
         from .ui.files import remember
 
         self.view.recent_files = remember(self.view.recent_files, path)
+        self.save_session()
         print(f"opened {path}", flush=True)
 
     def frame_camera(self):
@@ -224,7 +301,7 @@ class App:
         if self.args.layout_dump:
             from .ui import layout
 
-            layout.dump(self.args.layout_dump)
+            layout.dump(self.args.layout_dump, self.session())
         self.window.swap()
         self.frame_index += 1
         s = self.stats
@@ -326,12 +403,14 @@ class App:
         return Pose(local=pose.local, world=world, palettes=pal)
 
     def _overlays(self):
-        from .ui import overlay
+        from .ui import layout, overlay
         from .ui.controls import clicked
 
         fw, fh = self.window.framebuffer_size()
         scale = self.window.size()[0] / max(fw, 1)  # framebuffer -> window (imgui) pixels
         labels = ["baked animation", "procedural shake only", "both"] if self.view.compare else []
+        (x0, y0, _, h0), (x1, _, w1, _) = self._view_proj[0][1], self._view_proj[-1][1]
+        layout.put("scene", (x0 * scale, max((fh - y0 - h0) * scale, 24.0)), ((x1 + w1) * scale, (fh - y0) * scale))
         for k, (view_proj, vp, pose) in enumerate(self._view_proj):
             x, y, w, h = vp
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
@@ -353,6 +432,8 @@ class App:
 
         if actions.quit:
             self.window.close()
+        if actions.reset_defaults:
+            self.reset_defaults()
         if actions.frame_camera:
             self.frame_camera()
         if actions.reset_camera:
@@ -406,6 +487,7 @@ class App:
             img.save(folder / f"frame_{self.frame_index:05d}.png", compress_level=1)
 
     def shutdown(self):
+        self.save_session()
         self.renderer.release()
         self.ui.shutdown()
         self.window.destroy()

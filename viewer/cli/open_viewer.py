@@ -34,6 +34,9 @@ def add_arguments(p):
     p.add_argument("--frames", type=int, default=0, help="quit after N frames (0: run until closed)")
     p.add_argument("--fixed-frames", action="store_true",
                    help="advance the animation exactly one fixed step per frame (deterministic runs)")
+    p.add_argument("--no-session", action="store_true",
+                   help="start clean: neither restore nor save ~/.config/viewer/session.json")
+    p.add_argument("--msaa", type=int, default=4, help="anti-aliasing samples per pixel in the window (0 or 1: off)")
     p.add_argument("--layout-dump", metavar="FILE", help=argparse.SUPPRESS)  # widget rects, for the tests
     p.add_argument("--out", default=None, help="headless fallback: PNG path (default: out/<model>.png)")
     add_animation_arguments(p)
@@ -49,6 +52,10 @@ def run(args) -> int:
     from .common import load_model
     from .shot import parse_size
 
+    if has_display():  # the last session's model when none is named
+        from ..app import read_session
+
+        read_session(args)
     if args.model is None:
         args.model = str(resources.bundled_character())
     if not has_display():

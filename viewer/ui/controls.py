@@ -1,51 +1,124 @@
-"""Mouse and keyboard: orbit / pan / zoom and the shortcuts, read from ImGui's input state
-(so the panel gets first claim on every event)."""
+"""Mouse and keyboard: orbit / pan / zoom and the shortcuts, read from ImGui's input state.
+
+Who owns a key is decided in one place (``shortcuts_allowed``): while a widget is
+being edited (a slider dragged, a field typed into, a dropdown open) every key is
+the widget's; otherwise the keys are the shortcuts', and the panel's windows take
+no keyboard navigation (``NO_NAV``), so Space or an arrow never nudges a slider
+the user is not editing.
+"""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 from imgui_bundle import imgui
 
+# The panel's windows: mouse only, no keyboard navigation or tabbing through widgets.
+NO_NAV = imgui.WindowFlags_.no_nav_inputs
+
+
+@dataclass(frozen=True)
+class Shortcut:
+    keys: str  # as shown in the help overlay and the menus
+    does: str
+
+
+# The one list of shortcuts: the help overlay (F1) shows it, handle_shortcuts implements it.
+SHORTCUTS = [
+    Shortcut("Space", "play / pause"),
+    Shortcut("Left / Right", "previous / next key (pauses)"),
+    Shortcut("Home / End", "first / last frame of the loop range"),
+    Shortcut("F", "frame the current pose"),
+    Shortcut("R", "reset the camera"),
+    Shortcut("1 / 3 / 7", "front / side (right) / top view; Ctrl: back / left / bottom"),
+    Shortcut("S / W / G", "skeleton / wireframe / ground grid"),
+    Shortcut("C", "compare: baked | shake only | both"),
+    Shortcut("Tab", "hide / show the panel (a HUD shows clip, frame, fps)"),
+    Shortcut("Ctrl+Z / Ctrl+Shift+Z", "undo / redo a panel edit"),
+    Shortcut("Ctrl+O", "open a model"),
+    Shortcut("F12", "screenshot to the screenshot folder"),
+    Shortcut("F1 or ?", "this help"),
+    Shortcut("Esc", "close a dropdown or this help, cancel an edit"),
+    Shortcut("Ctrl+Q", "quit (the session is kept for the next start)"),
+    Shortcut("mouse", "left drag orbit, right / middle drag pan, wheel zoom, click a joint to select it"),
+]
+
 
 def handle_input(host, actions):
+    handle_mouse(host)
+    if shortcuts_allowed():
+        handle_shortcuts(host, actions)
+
+
+def handle_mouse(host):
     io = imgui.get_io()
-    if not io.want_capture_mouse:
-        cam = host.camera
-        if imgui.is_mouse_dragging(imgui.MouseButton_.left):
-            d = io.mouse_delta
-            cam.yaw -= d.x * 0.4
-            cam.pitch = float(np.clip(cam.pitch + d.y * 0.4, -89.0, 89.0))
-        if imgui.is_mouse_dragging(imgui.MouseButton_.right) or imgui.is_mouse_dragging(imgui.MouseButton_.middle):
-            d = io.mouse_delta
-            view = cam.view()
-            right, up = view[0, :3], view[1, :3]
-            k = cam.distance * 0.0015
-            cam.target = cam.target - right * d.x * k + up * d.y * k
-        if io.mouse_wheel:
-            cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
-            cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
-    key = imgui.Key
-    if io.want_text_input:  # typing into a field: the keys are the field's
+    if io.want_capture_mouse:
         return
+    cam = host.camera
+    if imgui.is_mouse_dragging(imgui.MouseButton_.left):
+        d = io.mouse_delta
+        cam.yaw -= d.x * 0.4
+        cam.pitch = float(np.clip(cam.pitch + d.y * 0.4, -89.0, 89.0))
+    if imgui.is_mouse_dragging(imgui.MouseButton_.right) or imgui.is_mouse_dragging(imgui.MouseButton_.middle):
+        d = io.mouse_delta
+        view = cam.view()
+        right, up = view[0, :3], view[1, :3]
+        k = cam.distance * 0.0015
+        cam.target = cam.target - right * d.x * k + up * d.y * k
+    if io.mouse_wheel:
+        cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
+        cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
+
+
+def shortcuts_allowed() -> bool:
+    """No shortcut while a widget is being edited: the keys are the widget's."""
+    io = imgui.get_io()
+    if io.want_text_input or imgui.is_any_item_active():
+        return False
+    return not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
+
+
+def _pressed(k) -> bool:
+    return imgui.is_key_pressed(k, False)
+
+
+def handle_shortcuts(host, actions):
+    io, key = imgui.get_io(), imgui.Key
     view, st = host.view, host.state
-    # Global shortcuts even while the panel has keyboard navigation focus.
-    pressed = {k: imgui.is_key_pressed(k, False) for k in (key.escape, key.f12, key.f, key.r, key.space, key.tab,
-                                                            key.s, key.w, key.g, key.c, key.o)}
-    actions.quit |= pressed[key.escape]
-    actions.screenshot |= pressed[key.f12]
-    actions.frame_camera |= pressed[key.f]
-    actions.reset_camera |= pressed[key.r]
-    actions.open_dialog |= io.key_ctrl and pressed[key.o]
-    if pressed[key.space]:
+    ctrl, shift = io.key_ctrl, io.key_shift
+    if ctrl:
+        actions.quit |= _pressed(key.q)
+        actions.open_dialog |= _pressed(key.o)
+        actions.undo |= _pressed(key.z) and not shift
+        actions.redo |= (_pressed(key.z) and shift) or _pressed(key.y)
+    actions.screenshot |= _pressed(key.f12)
+    actions.help |= _pressed(key.f1) or (shift and _pressed(key.slash))
+    if ctrl or io.key_alt:
+        _views(actions, ctrl)
+        return
+    actions.frame_camera |= _pressed(key.f)
+    actions.reset_camera |= _pressed(key.r)
+    _views(actions, False)
+    if _pressed(key.space):
         st.playing = not st.playing
     toggles = {key.tab: "show_panel", key.s: "skeleton", key.w: "wireframe", key.g: "grid", key.c: "compare"}
     for k, name in toggles.items():
-        if pressed[k]:
+        if _pressed(k):
             setattr(view, name, not getattr(view, name))
     if imgui.is_key_pressed(key.right_arrow):
         host.step_key(+1)
     if imgui.is_key_pressed(key.left_arrow):
         host.step_key(-1)
+    actions.range_edge = -1 if _pressed(key.home) else (+1 if _pressed(key.end) else actions.range_edge)
+
+
+def _views(actions, opposite: bool):
+    key = imgui.Key
+    for names, view in (((key._1, key.keypad1), "front"), ((key._3, key.keypad3), "right"),
+                        ((key._7, key.keypad7), "top")):
+        if any(_pressed(k) for k in names):
+            actions.view_axis = {"front": "back", "right": "left", "top": "bottom"}[view] if opposite else view
 
 
 def clicked() -> bool:

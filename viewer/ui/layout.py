@@ -29,11 +29,21 @@ def mark(name: str):
         _rects[name] = [lo.x, lo.y, hi.x, hi.y]
 
 
-def dump(path: str | Path):
-    """Write the rects atomically, so a reader never sees half a file."""
+def rect(name: str) -> list[float] | None:
+    return _rects.get(name)
+
+
+def put(name: str, lo, hi):
+    """Record a rect that is not an ImGui item (the scene viewport, a timeline's track)."""
+    if _enabled:
+        _rects[name] = [float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])]
+
+
+def dump(path: str | Path, extra: dict | None = None):
+    """Write the rects (and ``extra`` under "__state__") atomically, so a reader never sees half a file."""
     if not _enabled:
         return
     path = Path(path)
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps(_rects))
+    tmp.write_text(json.dumps({**_rects, "__state__": extra or {}}, default=str))
     os.replace(tmp, path)

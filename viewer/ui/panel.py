@@ -17,6 +17,7 @@ from imgui_bundle import imgui
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout
+from .controls import NO_NAV
 from .host import Host
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
@@ -34,6 +35,12 @@ class Actions:
     quit: bool = False
     save_preset: str | None = None
     load_preset: str | None = None
+    reset_defaults: bool = False
+    undo: bool = False
+    redo: bool = False
+    help: bool = False
+    view_axis: str | None = None  # front | back | right | left | top | bottom
+    range_edge: int = 0  # -1: jump to the loop range's start, +1: its end
 
 
 @dataclass
@@ -85,35 +92,53 @@ def _button(label: str) -> bool:
     return pressed
 
 
+def _menu_item(label: str, shortcut: str = "", selected: bool = False, enabled: bool = True) -> tuple[bool, bool]:
+    clicked, value = imgui.menu_item(label, shortcut, selected, enabled)
+    layout.mark(f"menu {label}")
+    return clicked, value
+
+
+def _begin_menu(label: str, enabled: bool = True) -> bool:
+    opened = imgui.begin_menu(label, enabled)
+    layout.mark(f"menu {label}")
+    return opened
+
+
 def draw_menu(host: Host, actions: Actions):
     view = host.view
     if imgui.begin_main_menu_bar():
-        if imgui.begin_menu("File"):
-            if imgui.menu_item("Open...", "Ctrl+O", False)[0]:
+        if _begin_menu("File"):
+            if _menu_item("Open...", "Ctrl+O")[0]:
                 actions.open_dialog = True
-            if imgui.begin_menu("Recent", bool(view.recent_files)):
+            if _begin_menu("Recent", bool(view.recent_files)):
                 for path in view.recent_files:
                     if imgui.menu_item(path, "", False)[0]:
                         actions.open_path = path
                 imgui.end_menu()
-            if imgui.menu_item("Screenshot", "F12", False)[0]:
+            if _menu_item("Screenshot", "F12")[0]:
                 actions.screenshot = True
+            if _menu_item("Reset to defaults")[0]:
+                actions.reset_defaults = True
             imgui.separator()
-            if imgui.menu_item("Quit", "Esc", False)[0]:
+            if _menu_item("Quit", "Ctrl+Q")[0]:
                 actions.quit = True
             imgui.end_menu()
-        if imgui.begin_menu("View"):
-            view.show_panel = imgui.menu_item("Panel", "Tab", view.show_panel)[1]
-            view.skeleton = imgui.menu_item("Skeleton", "S", view.skeleton)[1]
-            view.wireframe = imgui.menu_item("Wireframe", "W", view.wireframe)[1]
-            view.grid = imgui.menu_item("Ground grid", "G", view.grid)[1]
-            view.compare = imgui.menu_item("Compare baked / procedural / both", "C", view.compare)[1]
-            if imgui.menu_item("Frame model", "F", False)[0]:
-                actions.frame_camera = True
-            if imgui.menu_item("Reset camera", "R", False)[0]:
-                actions.reset_camera = True
+        if _begin_menu("View"):
+            _view_menu(view, actions)
             imgui.end_menu()
         imgui.end_main_menu_bar()
+
+
+def _view_menu(view, actions: Actions):
+    view.show_panel = _menu_item("Panel", "Tab", view.show_panel)[1]
+    view.skeleton = _menu_item("Skeleton", "S", view.skeleton)[1]
+    view.wireframe = _menu_item("Wireframe", "W", view.wireframe)[1]
+    view.grid = _menu_item("Ground grid", "G", view.grid)[1]
+    view.compare = _menu_item("Compare baked / procedural / both", "C", view.compare)[1]
+    if _menu_item("Frame the pose", "F")[0]:
+        actions.frame_camera = True
+    if _menu_item("Reset camera", "R")[0]:
+        actions.reset_camera = True
 
 
 def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
@@ -123,7 +148,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     height = imgui.get_io().display_size.y
     imgui.set_next_window_pos((0, 20), imgui.Cond_.always)
     imgui.set_next_window_size((PANEL_WIDTH * host.ui_scale, height - 20), imgui.Cond_.always)
-    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
+    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse | NO_NAV
     imgui.begin("viewer", None, flags)
     imgui.push_item_width(-150 * host.ui_scale)
     imgui.text(f"{model.path.name}: {model.skeleton.joint_count} joints, "
