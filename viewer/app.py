@@ -61,6 +61,7 @@ class App:
         from .render.window import Window
         from .ui import layout
         from .ui.backend import ImGuiLayer
+        from .ui.file_browser import FileBrowser
         from .ui.files import load_recent
         from .ui.panel import PanelMemory
         from .ui.plots import CurveCache
@@ -101,6 +102,7 @@ class App:
         self.frame_index = 0
         self.screenshots = 0
         self.dialog = None
+        self.browser = FileBrowser()
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
 
@@ -292,6 +294,7 @@ class App:
         handle_input(host, actions)
         draw_menu(host, actions)
         draw_panel(host, actions, self.mem)
+        actions.open_path = self.browser.draw(self.view.recent_files, self.ui_scale) or actions.open_path
         self._overlays()
         self.ui.render()
         t3 = time.perf_counter()
@@ -440,13 +443,7 @@ class App:
             self.reset_camera()
         if actions.open_path:
             self.open(actions.open_path)
-        if actions.open_dialog and self.dialog is None:
-            try:
-                from .ui.files import OpenDialog
-
-                self.dialog = OpenDialog(str(self.model.path.parent))
-            except Exception as e:  # no zenity / kdialog on this desktop: say so, use the path field
-                self.view.error = f"no file dialog available ({e}); type a path in 'open path'"
+        self._open_dialog(actions)
         if self.dialog is not None:
             done, path = self.dialog.poll()
             if done:
@@ -469,6 +466,19 @@ class App:
         # forget triggers long finished
         t = self.engine.state.time
         self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+
+    def _open_dialog(self, actions):
+        """The desktop's own dialog where there is one, the in-window browser otherwise."""
+        from .ui.files import OpenDialog, native_dialog_available
+
+        if actions.open_dialog and self.dialog is None and native_dialog_available():
+            try:
+                self.dialog = OpenDialog(str(self.model.path.parent))
+                return
+            except Exception as e:  # noqa: BLE001  (whatever the helper tool did: fall back)
+                print(f"warning: the native file dialog failed ({e}); using the in-window browser", flush=True)
+        if actions.open_dialog or actions.open_browser:
+            self.browser.open(self.model.path.parent)
 
     def _capture(self, screenshot: bool):
         from PIL import Image

@@ -47,6 +47,8 @@ SHORTCUTS = [
 
 def handle_input(host, actions):
     handle_mouse(host)
+    if not imgui.get_io().want_text_input:  # keys no widget uses, even while a dropdown is open
+        actions.screenshot |= _pressed(imgui.Key.f12)
     if shortcuts_allowed():
         handle_shortcuts(host, actions)
 
@@ -92,7 +94,6 @@ def handle_shortcuts(host, actions):
         actions.open_dialog |= _pressed(key.o)
         actions.undo |= _pressed(key.z) and not shift
         actions.redo |= (_pressed(key.z) and shift) or _pressed(key.y)
-    actions.screenshot |= _pressed(key.f12)
     actions.help |= _pressed(key.f1) or (shift and _pressed(key.slash))
     if ctrl or io.key_alt:
         _views(actions, ctrl)

@@ -1,4 +1,5 @@
-"""Opening files: imgui-bundle's portable file dialogs, and a recent-files list on disk."""
+"""Opening files: imgui-bundle's portable file dialogs where the desktop has one, and a
+recent-files list on disk (ui.file_browser is the in-window fallback)."""
 
 from __future__ import annotations
 
@@ -49,6 +50,19 @@ def remember(recent: list[str], path: str) -> list[str]:
     except OSError:
         pass  # a read-only home: the list lives for this session only
     return recent
+
+
+NATIVE_TOOLS = ("zenity", "kdialog", "qarma", "matedialog")  # what portable-file-dialogs runs on Linux / BSD
+
+
+def native_dialog_available() -> bool:
+    """Whether portable-file-dialogs can show a dialog here (it fails silently where it cannot)."""
+    import shutil
+    import sys
+
+    if sys.platform in ("win32", "darwin"):
+        return True
+    return any(shutil.which(t) for t in NATIVE_TOOLS)
 
 
 class OpenDialog:

@@ -29,6 +29,7 @@ PANEL_WIDTH = 380
 class Actions:
     open_path: str | None = None
     open_dialog: bool = False
+    open_browser: bool = False  # the in-window browser even where a native dialog exists
     screenshot: bool = False
     frame_camera: bool = False
     reset_camera: bool = False
@@ -110,6 +111,8 @@ def draw_menu(host: Host, actions: Actions):
         if _begin_menu("File"):
             if _menu_item("Open...", "Ctrl+O")[0]:
                 actions.open_dialog = True
+            if _menu_item("Open in the window...")[0]:
+                actions.open_browser = True
             if _begin_menu("Recent", bool(view.recent_files)):
                 for path in view.recent_files:
                     if imgui.menu_item(path, "", False)[0]:

@@ -1,0 +1,54 @@
+"""The in-window file browser (ui.file_browser): Ctrl+O where no native dialog exists,
+the extension filter, folders first, recent folders; driven in a real window."""
+
+from __future__ import annotations
+
+from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.ui.file_browser import FILTERS, list_folder, recent_folders
+
+
+def _tree(tmp_path):
+    from tests.render.models import twisted_pair
+
+    folder = tmp_path / "models"
+    (folder / "sub").mkdir(parents=True)
+    twisted_pair(folder / "twist.glb")
+    (folder / "notes.txt").write_text("not a model")
+    (folder / "Old.X").write_text("xof 0302txt 0032\n")
+    (folder / ".hidden.glb").write_bytes(b"")
+    return folder
+
+
+def test_folders_first_then_the_filtered_files(tmp_path):
+    folder = _tree(tmp_path)
+    assert [e.name for e in list_folder(folder, FILTERS[0][1])] == ["sub", "Old.X", "twist.glb"]
+    assert [e.name for e in list_folder(folder, FILTERS[1][1])] == ["sub", "twist.glb"]
+    assert [e.name for e in list_folder(folder, ())] == ["sub", "notes.txt", "Old.X", "twist.glb"]
+    assert list_folder(tmp_path / "missing", ()) == []
+    files = [str(folder / "twist.glb"), str(folder / "Old.X"), str(tmp_path / "gone" / "a.glb")]
+    assert recent_folders(files) == [str(folder)]
+
+
+@needs_x
+def test_ctrl_o_without_a_native_dialog_browses_and_opens(display, tmp_path):
+    folder = _tree(tmp_path)
+    v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
+    try:
+        v.chord("ctrl", "o")
+        v.wait(lambda: "browser path" in v.layout(), 10, "the file browser")
+        assert "browser entry skater.glb" in v.layout()  # it starts in the open model's folder
+        v.click("browser path")
+        v.xdo("key", "ctrl+a")
+        v.xdo("type", str(folder))
+        v.xdo("key", "Return")
+        v.wait(lambda: "browser entry twist.glb" in v.layout(), 10, "the folder's files")
+        shown = [k for k in v.layout() if k.startswith("browser entry")]
+        assert "browser entry notes.txt" not in shown and "browser entry sub/" in shown
+        x, y = v.centre("browser entry twist.glb")
+        v.xdo("mousemove", str(x), str(y))
+        v.xdo("click", "--repeat", "2", "--delay", "80", "1")
+        v.wait(lambda: f"opened {folder / 'twist.glb'}" in v.output(), 20, "the model to open")
+        assert v.state()["model"] == str(folder / "twist.glb")
+        assert v.quit() == 0
+    finally:
+        v.kill()
