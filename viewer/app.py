@@ -43,6 +43,15 @@ def read_session(args) -> None:
         args.model, args.restore_session = last_model(args.session), True
 
 
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
+
+
+def default_msaa(renderer: str) -> int:
+    """4x as `shot` on a GPU; off on a software rasterizer, where 4x costs ~100 ms a frame at
+    1280x720 (the View panel and --msaa turn it on there)."""
+    return 0 if any(s in renderer.lower() for s in SOFTWARE_RENDERERS) else 4
+
+
 @dataclasses.dataclass
 class Stats:
     fps: float = 0.0
@@ -69,12 +78,6 @@ class App:
         self.args = args
         self.model = model
         self.view = ViewState(recent_files=load_recent())
-        if args.skinning:
-            self.view.skinning = args.skinning
-        self.view.skeleton = bool(getattr(args, "skeleton", False))
-        self.view.compare = bool(getattr(args, "compare", False))
-        self.view.heat_map = bool(getattr(args, "heat_map", False))
-        self.view.show_panel = not getattr(args, "no_panel", False)
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
         self.ctx = self.window.ctx  # handed to the renderer; the app itself makes no GL calls
         fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
@@ -82,6 +85,7 @@ class App:
         self._drops: list[str] = []
         self.window.on_drop(self._drops.extend)
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
+        self.view.msaa = default_msaa(self.ctx.info.get("GL_RENDERER", ""))
         layout.enable(bool(args.layout_dump))
         self.mem = PanelMemory()
         self.curves = CurveCache()
@@ -103,8 +107,22 @@ class App:
         self.screenshots = 0
         self.dialog = None
         self.browser = FileBrowser()
+        self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
+        self._view_from_args(args)
+
+    def _view_from_args(self, args):
+        """What the command line asks for wins over the saved session."""
+        if args.skinning:
+            self.view.skinning = args.skinning
+        for flag in ("skeleton", "compare", "heat_map"):
+            if getattr(args, flag, False):
+                setattr(self.view, flag, True)
+        if getattr(args, "no_panel", False):
+            self.view.show_panel = False
+        if getattr(args, "msaa", None) is not None:
+            self.view.msaa = int(args.msaa)
 
     # -- the session (ui.session) -------------------------------------------------------
 
@@ -372,14 +390,17 @@ class App:
         return PANEL_WIDTH * self.ui_scale
 
     def _draw_scene(self, poses):
-        from .render.screen import draw_views
+        from .render.screen import SceneTarget, draw_views
 
         viewports = self.viewports(len(poses))
         camera = self._camera_for(viewports[0][2] / max(viewports[0][3], 1)) if len(poses) > 1 else self.camera
         if self.view.bind_pose:
             poses = [self._bind_pose(p) for p in poses]
-        draw_views(self.ctx, self.renderer, self.window.framebuffer_size(), poses, viewports, camera,
-                   self._options(), self.bounds, self.view.background)
+        if self.scene_target is None:
+            self.scene_target = SceneTarget(self.ctx)
+        size = self.window.framebuffer_size()
+        draw_views(self.ctx, self.renderer, size, poses, viewports, camera, self._options(), self.bounds,
+                   self.view.background, self.scene_target.get(size, self.view.msaa))
         self._view_proj = [(camera.view_projection(vp[2] / max(vp[3], 1)), vp, pose)
                            for pose, vp in zip(poses, viewports, strict=True)]
 
@@ -498,6 +519,8 @@ class App:
 
     def shutdown(self):
         self.save_session()
+        if self.scene_target is not None:
+            self.scene_target.release()
         self.renderer.release()
         self.ui.shutdown()
         self.window.destroy()

@@ -20,6 +20,7 @@ class ViewState:
     compare: bool = False  # baked only | procedural only | both, side by side
     show_panel: bool = True
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
+    msaa: int = 4  # samples per pixel of the scene (as `viewer shot`); 0 or 1: off
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
     error: str | None = None  # the last load / preset error, shown in the panel

@@ -36,7 +36,8 @@ def add_arguments(p):
                    help="advance the animation exactly one fixed step per frame (deterministic runs)")
     p.add_argument("--no-session", action="store_true",
                    help="start clean: neither restore nor save ~/.config/viewer/session.json")
-    p.add_argument("--msaa", type=int, default=4, help="anti-aliasing samples per pixel in the window (0 or 1: off)")
+    p.add_argument("--msaa", type=int, default=None,
+                   help="anti-aliasing samples per pixel in the window (0 or 1: off; default 4, off on llvmpipe)")
     p.add_argument("--layout-dump", metavar="FILE", help=argparse.SUPPRESS)  # widget rects, for the tests
     p.add_argument("--out", default=None, help="headless fallback: PNG path (default: out/<model>.png)")
     add_animation_arguments(p)

@@ -444,6 +444,11 @@ def _view_options(host: Host):
     _, view.bind_pose = _check("bind pose", view.bind_pose)
     _, view.heat_map = _check("weight heat map (selected bone)", view.heat_map)
     _, view.compare = _check("compare: baked | shake only | both", view.compare)
+    samples = [0, 2, 4, 8]
+    idx = samples.index(view.msaa) if view.msaa in samples else 2
+    changed, idx = _combo("anti-aliasing", idx, ["off", "2x MSAA", "4x MSAA", "8x MSAA"])
+    if changed:
+        view.msaa = samples[idx]
 
 
 def _bones(host: Host):
