@@ -111,3 +111,25 @@ def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
     frames(app, 30)  # half a second: the fade is over
     assert shown[0] == "walk" and shown[-1] == "ride"
     assert [x.clip.name for x in app.engine.base_layers(app.state.time)] == ["ride"]
+
+
+def test_after_play_after_clip_the_panel_shows_each_clip_in_turn(gui, monkeypatch):
+    model = load(resources.bundled_character())
+    app = fake_app(model, AnimState(actions=play("walk")))
+    shown = []
+    combo = panel._combo
+
+    def spy(label, current, items):
+        if label == "clip":
+            shown.append(items[current])
+        return combo(label, current, items)
+
+    monkeypatch.setattr(panel, "_combo", spy)
+    mem = panel.PanelMemory(target_clip=2, fade_duration=0.2)  # walk (1.1 s), then ride
+    monkeypatch.setattr(panel, "_button", lambda label: label == "Play after clip")
+    imgui.new_frame()
+    panel.draw_panel(app, panel.Actions(), mem)
+    imgui.render()
+    monkeypatch.setattr(panel, "_button", lambda label: False)
+    frames(app, 90)  # 1.5 s: walk, the fade, then ride
+    assert shown[1] == "walk" and shown[-1] == "ride"

@@ -14,6 +14,7 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 _rects: dict[str, list[float]] = {}
+_shown: dict[str, object] = {}  # what the panel displays (a clip name, a time), for the tests to read
 _enabled = False
 
 
@@ -39,11 +40,17 @@ def put(name: str, lo, hi):
         _rects[name] = [float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])]
 
 
+def show(name: str, value):
+    """Record what a widget displays now (dumped under "__shown__")."""
+    if _enabled:
+        _shown[name] = value
+
+
 def dump(path: str | Path, extra: dict | None = None):
     """Write the rects (and ``extra`` under "__state__") atomically, so a reader never sees half a file."""
     if not _enabled:
         return
     path = Path(path)
     tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(json.dumps({**_rects, "__state__": extra or {}}, default=str))
+    tmp.write_text(json.dumps({**_rects, "__state__": extra or {}, "__shown__": _shown}, default=str))
     os.replace(tmp, path)

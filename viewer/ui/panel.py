@@ -16,7 +16,7 @@ from imgui_bundle import imgui
 
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
-from . import layout
+from . import layout, timebase
 from .controls import NO_NAV
 from .host import Host
 
@@ -85,6 +85,12 @@ def _check(label: str, value: bool) -> tuple[bool, bool]:
     changed, v = imgui.checkbox(label, bool(value))
     layout.mark(label)
     return changed, v
+
+
+def _header(label: str, default_open: bool = False) -> bool:
+    opened = imgui.collapsing_header(label, imgui.TreeNodeFlags_.default_open if default_open else 0)
+    layout.mark(f"header {label}")
+    return opened
 
 
 def _button(label: str) -> bool:
@@ -181,12 +187,13 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
 
 def _playback(host: Host):
     st, model = host.state, host.model
-    if not imgui.collapsing_header("Playback", imgui.TreeNodeFlags_.default_open):
+    if not _header("Playback", True):
         return
     names = _clip_names(model)
     current = host.current()
     idx = model.clips.index(current.clip) if current is not None else 0
     changed, idx = _combo("clip", idx, names)
+    layout.show("clip", names[idx] if names and current is not None else None)
     if changed:  # play this clip alone from here (layers stay)
         st.actions = schedule.play(str(idx)) + schedule.layer_actions(st.actions)
         host.seek(st.time)
@@ -199,7 +206,7 @@ def _playback(host: Host):
     if _button("|>"):
         host.step_key(+1)
     imgui.same_line()
-    imgui.text(f"t = {st.time:.3f} s")
+    _clock_text(current, st.time)
     changed, st.speed = _slider("speed", st.speed, -2.0, 2.0, "%.2f")
     for i, mode in enumerate(MODES):
         if i:
@@ -225,6 +232,19 @@ def _playback(host: Host):
         layout.mark(f"interp {name}")
 
 
+def _clock_text(current, now: float):
+    """The clip's own time and frame (the playback time runs on unbounded in a loop: not shown)."""
+    if current is None:
+        imgui.text_disabled("rest pose")
+        return
+    clip, t = current.clip, current.time_at(now)
+    frame = timebase.frame_at(clip, t)
+    imgui.text(f"{t:6.3f} s   frame {frame:5.1f} / {timebase.frame_count(clip) - 1}")
+    layout.show("clip time", round(float(t), 4))
+    layout.show("frame", round(float(frame), 2))
+    imgui.set_item_tooltip(f"the clip's time and frame at {timebase.clip_rate(clip):g} fps")
+
+
 def _key_ticks(clip, length: float):
     """Tick marks under the timeline slider, one per key time."""
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
@@ -241,7 +261,7 @@ def _key_ticks(clip, length: float):
 
 def _mixer(host: Host, mem: PanelMemory):
     st, model = host.state, host.model
-    if not imgui.collapsing_header("Transitions and layers"):
+    if not _header("Transitions and layers"):
         return
     names = _clip_names(model)
     if not names:
@@ -332,7 +352,7 @@ def _joint_combo(host: Host, label: str, current: str | None, allow_none: str | 
 
 def _shake(host: Host, actions: Actions, mem: PanelMemory):
     st = host.state
-    if not imgui.collapsing_header("Procedural shake", imgui.TreeNodeFlags_.default_open):
+    if not _header("Procedural shake", True):
         return
     sh = st.shake
     _, st.shake_enabled = _check("shake", st.shake_enabled)
@@ -388,7 +408,7 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
 
 def _secondary(host: Host):
     st = host.state
-    if not imgui.collapsing_header("Noise and springs"):
+    if not _header("Noise and springs"):
         return
     n = st.noise
     _, n.enabled = _check("noise shake", n.enabled)
@@ -421,7 +441,7 @@ def _secondary(host: Host):
 
 def _view_options(host: Host):
     view = host.view
-    if not imgui.collapsing_header("View", imgui.TreeNodeFlags_.default_open):
+    if not _header("View", True):
         return
     for i, mode in enumerate(("lbs", "dqs")):
         if i:
@@ -453,7 +473,7 @@ def _view_options(host: Host):
 
 def _bones(host: Host):
     view, skel = host.view, host.model.skeleton
-    if not imgui.collapsing_header("Bones"):
+    if not _header("Bones"):
         return
     children = [[] for _ in range(skel.joint_count)]
     for j, p in enumerate(skel.parents):
@@ -481,7 +501,7 @@ def _bones(host: Host):
 
 
 def _stats(host: Host):
-    if not imgui.collapsing_header("Stats", imgui.TreeNodeFlags_.default_open):
+    if not _header("Stats", True):
         return
     s = host.stats
     imgui.text(f"{s.fps:5.1f} fps   frame {s.frame_ms:5.2f} ms")
