@@ -36,6 +36,8 @@ def test_a_broken_file_leaves_the_window_and_the_model(display, tmp_path):
         before = v.screenshot()
         v.open_path(broken)
         v.wait(lambda: "error: broken.glb: truncated GLB" in v.output(), 20, "the error message")
+        v.wait(lambda: v.layout()["__shown__"]["notices"], 10, "the notice")
+        v.click("notice 0 close")  # the notice sits over the scene until dismissed
         after = v.screenshot()
         np.testing.assert_array_equal(v.scene(before), v.scene(after))  # still the skater, same frame
         assert v.proc.poll() is None

@@ -21,6 +21,7 @@ from .errors import ModelError
 from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
 from .playback.schedule import play
+from .ui.notify import dismiss_errors, notify
 from .view_state import ViewState
 
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
@@ -102,7 +103,7 @@ class App:
             try:
                 self.view.selected_joint = resolve_joint(model.skeleton, args.select)
             except KeyError as e:
-                self.view.error = f"error: {e.args[0]}"
+                notify(self.view, "error", f"error: {e.args[0]}")
         self.frame_index = 0
         self.screenshots = 0
         self.dialog = None
@@ -203,8 +204,8 @@ class App:
             if not model.meshes and not model.clips:
                 raise ModelError(path, "nothing to show (no meshes, no animations)")
         except ModelError as e:
-            self.view.error = f"error: {e}"
-            print(self.view.error, flush=True)
+            notify(self.view, "error", f"error: {e}")
+            print(f"error: {e}", flush=True)
             return
         old = self.renderer
         # the settings carry over; what names the old model's clips and joints does not
@@ -222,7 +223,9 @@ class App:
         self.compare_engines = []
         self._setup_model(model)
         old.release()
-        self.view.error = None
+        dismiss_errors(self.view)
+        for w in model.warnings[:5]:
+            notify(self.view, "warning", w if w.startswith("warning") else f"warning: {w}")
         from .ui.files import remember
 
         self.view.recent_files = remember(self.view.recent_files, path)
@@ -299,7 +302,7 @@ class App:
         try:
             poses = self._advance(steps)
         except EngineError as e:
-            self.view.error = f"error: {e}"
+            notify(self.view, "error", f"error: {e}")
             st.shake.bone = None
             poses = self._advance(0)
         t1 = time.perf_counter()
@@ -426,15 +429,26 @@ class App:
         pal = [np.broadcast_to(np.eye(4, dtype=np.float32), p.shape).copy() for p in pose.palettes]
         return Pose(local=pose.local, world=world, palettes=pal)
 
+    def scene_window_rect(self) -> tuple[float, float, float, float]:
+        """The 3D view (x0, y0, x1, y1) in window pixels, below the menu bar."""
+        fh = self.window.framebuffer_size()[1]
+        scale = self.window.size()[0] / max(self.window.framebuffer_size()[0], 1)
+        (x0, y0, _, h0), (x1, _, w1, _) = self._view_proj[0][1], self._view_proj[-1][1]
+        return x0 * scale, max((fh - y0 - h0) * scale, 22.0 * self.ui_scale), (x1 + w1) * scale, (fh - y0) * scale
+
     def _overlays(self):
         from .ui import layout, overlay
         from .ui.controls import clicked
+        from .ui.notify import draw_notices as notify_draw
 
         fw, fh = self.window.framebuffer_size()
         scale = self.window.size()[0] / max(fw, 1)  # framebuffer -> window (imgui) pixels
         labels = ["baked animation", "procedural shake only", "both"] if self.view.compare else []
-        (x0, y0, _, h0), (x1, _, w1, _) = self._view_proj[0][1], self._view_proj[-1][1]
-        layout.put("scene", (x0 * scale, max((fh - y0 - h0) * scale, 24.0)), ((x1 + w1) * scale, (fh - y0) * scale))
+        sx0, sy0, sx1, sy1 = self.scene_window_rect()
+        layout.put("scene", (sx0, sy0), (sx1, sy1))
+        notify_draw(self.view, sx1, sy0, self.ui_scale)
+        if self.view.heat_map and self.view.selected_joint is None:
+            overlay.label("heat map: select a bone (click a joint, or under Bones)", sx0 + 10, sy0 + 8)
         for k, (view_proj, vp, pose) in enumerate(self._view_proj):
             x, y, w, h = vp
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
@@ -452,8 +466,6 @@ class App:
     # -- input and actions ---------------------------------------------------------------
 
     def _handle(self, actions):
-        from .playback.state import load_shake, save_shake
-
         if actions.quit:
             self.window.close()
         if actions.reset_defaults:
@@ -471,22 +483,30 @@ class App:
                 self.dialog = None
                 if path:
                     self.open(path)
+        self._presets(actions)
+        # forget triggers long finished
+        t = self.engine.state.time
+        self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+
+    def _presets(self, actions):
+        """Save / load the shake as JSON, rounded to 6 significant digits (0.3, not 0.30000001192092896)."""
+        from .playback.state import load_shake, save_shake
+        from .ui.presets import rounded_shake
+
         if actions.save_preset:
+            path = Path(actions.save_preset).resolve()
             try:
-                save_shake(self.engine.state.shake, actions.save_preset)
-                self.view.error = None
+                save_shake(rounded_shake(self.engine.state.shake), path)
+                notify(self.view, "info", f"saved the shake preset to {path}")
             except OSError as e:
-                self.view.error = f"error: cannot save {actions.save_preset}: {e.strerror or e}"
+                notify(self.view, "error", f"error: cannot save {path}: {e.strerror or e}")
         if actions.load_preset:
             try:
                 self.engine.state.shake = load_shake(actions.load_preset)
                 self.engine.state.shake_enabled = True
-                self.view.error = None
+                notify(self.view, "info", f"loaded the shake preset {Path(actions.load_preset).resolve()}")
             except ValueError as e:
-                self.view.error = f"error: {e}"
-        # forget triggers long finished
-        t = self.engine.state.time
-        self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+                notify(self.view, "error", f"error: {e}")
 
     def _open_dialog(self, actions):
         """The desktop's own dialog where there is one, the in-window browser otherwise."""
@@ -510,7 +530,9 @@ class App:
             folder.mkdir(parents=True, exist_ok=True)
             self.screenshots += 1
             path = folder / f"viewer_{time.strftime('%Y%m%d_%H%M%S')}_{self.screenshots:03d}.png"
-            img.save(path)
+            tmp = path.with_name(path.name + ".part")
+            img.save(tmp, format="PNG")
+            tmp.replace(path)  # whole or not at all: a watcher never reads half a PNG
             print(f"screenshot {path}", flush=True)
         if self.args.record:
             folder = Path(self.args.record)

@@ -23,4 +23,4 @@ class ViewState:
     msaa: int = 4  # samples per pixel of the scene (as `viewer shot`); 0 or 1: off
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
-    error: str | None = None  # the last load / preset error, shown in the panel
+    notices: list = field(default_factory=list)  # (level, text, time): ui.notify shows them over the scene

@@ -66,7 +66,7 @@ def test_every_section_on_the_bundled_character(gui, select):
     state.noise.enabled = True
     app = fake_app(model, state)
     app.view.selected_joint = None if select is None else model.skeleton.index(select)
-    app.view.error = "error: x.glb: a message shown in the panel"
+    app.view.heat_map = True
     actions = frames(app)
     assert not actions.quit and state.spring.chain is not None  # the panel picked the ponytail
 

@@ -23,6 +23,7 @@ from .host import Host
 INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
 PANEL_WIDTH = 380
+HEAT_MAP_HINT = "the heat map needs a bone: click a joint in the view (skeleton on, S) or pick one under Bones"
 
 
 @dataclass
@@ -162,10 +163,6 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     imgui.push_item_width(-150 * host.ui_scale)
     imgui.text(f"{model.path.name}: {model.skeleton.joint_count} joints, "
                f"{sum(m.vertex_count for m in model.meshes)} vertices")
-    if view.error:
-        imgui.push_text_wrap_pos(0.0)
-        imgui.text_colored((1.0, 0.45, 0.4, 1.0), view.error)
-        imgui.pop_text_wrap_pos()
     changed, mem.open_text = imgui.input_text("open path", mem.open_text,
                                               imgui.InputTextFlags_.enter_returns_true)
     layout.mark("open path")
@@ -402,8 +399,15 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
     imgui.same_line()
     if _button("Load preset"):
         actions.load_preset = mem.preset_path
-    for w in host.warnings[-2:]:
-        imgui.text_colored((1.0, 0.8, 0.4, 1.0), w)
+    _wrapped_warnings(host.warnings[-3:])
+
+
+def _wrapped_warnings(lines: list[str]):
+    """Warnings wrap at the panel's edge (never cut)."""
+    imgui.push_style_color(imgui.Col_.text, (1.0, 0.8, 0.4, 1.0))
+    for w in lines:
+        imgui.text_wrapped(w)
+    imgui.pop_style_color()
 
 
 def _secondary(host: Host):
@@ -463,6 +467,11 @@ def _view_options(host: Host):
     imgui.same_line()
     _, view.bind_pose = _check("bind pose", view.bind_pose)
     _, view.heat_map = _check("weight heat map (selected bone)", view.heat_map)
+    if view.heat_map and view.selected_joint is None:
+        imgui.push_style_color(imgui.Col_.text, (1.0, 0.8, 0.4, 1.0))
+        imgui.text_wrapped(HEAT_MAP_HINT)
+        imgui.pop_style_color()
+        layout.show("heat map hint", HEAT_MAP_HINT)
     _, view.compare = _check("compare: baked | shake only | both", view.compare)
     samples = [0, 2, 4, 8]
     idx = samples.index(view.msaa) if view.msaa in samples else 2

@@ -33,6 +33,15 @@ class CurveCache:
         return self.t, self.rot, self.trans
 
 
+def fit_range(values: np.ndarray, floor: float = 0.05) -> tuple[float, float]:
+    """A y range that holds every visible value with 10% to spare (at least +-floor, about 0)."""
+    if len(values) == 0:
+        return -floor, floor
+    lo, hi = float(np.min(values)), float(np.max(values))
+    pad = max((hi - lo) * 0.1, 1e-6)
+    return min(lo - pad, -floor), max(hi + pad, floor)
+
+
 def draw_plots(host):
     if not imgui.collapsing_header("Plots"):
         return
@@ -41,8 +50,10 @@ def draw_plots(host):
         h = np.asarray(hist)
         if implot.begin_plot("shake factor", (-1, 140 * host.ui_scale)):
             implot.setup_axes("s", "f")
-            implot.setup_axis_limits(implot.ImAxis_.x1, float(h[-1, 0] - HISTORY_SECONDS), float(h[-1, 0]),
-                                     imgui.Cond_.always)
+            t1 = float(h[-1, 0])
+            implot.setup_axis_limits(implot.ImAxis_.x1, t1 - HISTORY_SECONDS, t1, imgui.Cond_.always)
+            visible = h[h[:, 0] >= t1 - HISTORY_SECONDS, 1]
+            implot.setup_axis_limits(implot.ImAxis_.y1, *fit_range(visible), imgui.Cond_.always)
             implot.plot_line("f", np.ascontiguousarray(h[:, 0]), np.ascontiguousarray(h[:, 1]))
             implot.end_plot()
     current = host.current()

@@ -1,0 +1,66 @@
+"""Feedback (ui.notify, ui.presets, plots.fit_range): errors as dismissible notices that never
+push the panel down, "Save preset" confirms and writes rounded values, the heat map says
+what it needs, the shake plot's y axis fits what it shows."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.playback.state import ShakeParams
+from viewer.ui.plots import fit_range
+from viewer.ui.presets import rounded_shake
+
+
+def test_presets_round_float32_noise_away():
+    noisy = ShakeParams(speed=float(np.float32(40.1)), amplitude=float(np.float32(0.3)),
+                        trans=tuple(float(np.float32(v)) for v in (0.1, 1.0, -0.7)))
+    assert noisy.amplitude != 0.3
+    r = rounded_shake(noisy)
+    assert (r.speed, r.amplitude, r.trans) == (40.1, 0.3, (0.1, 1.0, -0.7))
+
+
+def test_the_shake_plot_fits_its_values():
+    assert fit_range(np.array([0.0, 0.02])) == (-0.05, 0.05)
+    lo, hi = fit_range(np.array([-1.5, 2.0]))
+    assert lo < -1.5 and hi > 2.0 and hi - lo < 4.5
+
+
+@needs_x
+def test_an_error_is_a_dismissible_notice_that_leaves_the_panel_in_place(display, tmp_path):
+    broken = tmp_path / "broken.glb"
+    broken.write_bytes(b"glTF\x02\x00\x00\x00\xff\xff\x00\x00" + b"\x00" * 16)
+    v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
+    try:
+        where = v.layout()["amplitude"]
+        v.open_path(broken)
+        v.wait(lambda: any("truncated GLB" in n for n in v.layout()["__shown__"]["notices"]), 20, "the notice")
+        assert v.layout()["amplitude"] == where, "the error pushed the panel down"
+        img = v.screenshot()
+        x0, y0, x1, y1 = (int(c) for c in v.layout()["notice 0 close"])
+        assert x0 > v.scene_rect()[0] and img[y0:y1, x0:x1].std() > 10  # over the scene, drawn
+        v.click("notice 0 close")
+        assert v.layout()["__shown__"]["notices"] == []
+        assert v.quit() == 0
+    finally:
+        v.kill()
+
+
+@needs_x
+def test_save_preset_confirms_and_writes_what_the_user_typed(display, tmp_path):
+    v = Viewer(display, tmp_path, str(BUNDLED), "--paused", "--heat-map")
+    try:
+        assert "heat map hint" in v.layout()["__shown__"]  # no bone selected: it says so
+        v.type_into_slider("amplitude", "0.3")
+        v.type_into_slider("speed##shake", "12.7")
+        v.click("Save preset")
+        saved = tmp_path / "shake.json"
+        v.wait(saved.exists, 10, "the preset file")
+        data = json.loads(saved.read_text())
+        assert data["amplitude"] == 0.3 and data["speed"] == 12.7
+        assert any(f"saved the shake preset to {saved}" in n for n in v.layout()["__shown__"]["notices"])
+        assert v.quit() == 0
+    finally:
+        v.kill()
