@@ -65,6 +65,7 @@ class Viewer:
              "--screenshot-dir", str(self.shots), "--size", "1280x720"],
             env=self.env, stdout=self.log, stderr=subprocess.STDOUT, cwd=tmp)
         self.wait(lambda: self.layout_path.exists() and "amplitude" in self.layout(), 60, "the panel")
+        self.wait(lambda: self.layout()["__shown__"].get("frames drawn", 0) >= 5, 30, "the layout to settle")
         self.xdo("mousemove", "900", "400")  # the pointer over the window gives it the keyboard
 
     def wait(self, cond, timeout: float, what: str):

@@ -75,6 +75,7 @@ class App:
         from .ui.files import load_recent
         from .ui.panel import PanelMemory
         from .ui.plots import CurveCache
+        from .ui.timeline import TimelineView
 
         self.args = args
         self.model = model
@@ -86,6 +87,7 @@ class App:
         self._drops: list[str] = []
         self.window.on_drop(self._drops.extend)
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
+        self.view.menu_height = 19.0 * self.ui_scale  # measured from the first frame on
         self.view.msaa = default_msaa(self.ctx.info.get("GL_RENDERER", ""))
         layout.enable(bool(args.layout_dump))
         self.mem = PanelMemory()
@@ -108,6 +110,7 @@ class App:
         self.screenshots = 0
         self.dialog = None
         self.browser = FileBrowser()
+        self.timeline = TimelineView()
         self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
@@ -301,6 +304,8 @@ class App:
         t0 = time.perf_counter()
         try:
             poses = self._advance(steps)
+            if self._hold_loop_range():
+                poses = self._advance(0)
         except EngineError as e:
             notify(self.view, "error", f"error: {e}")
             st.shake.bone = None
@@ -314,6 +319,7 @@ class App:
         host = self.host()
         handle_input(host, actions)
         draw_menu(host, actions)
+        self._timeline(host)
         draw_panel(host, actions, self.mem)
         actions.open_path = self.browser.draw(self.view.recent_files, self.ui_scale) or actions.open_path
         self._overlays()
@@ -325,6 +331,7 @@ class App:
         if self.args.layout_dump:
             from .ui import layout
 
+            layout.show("frames drawn", self.frame_index)
             layout.dump(self.args.layout_dump, self.session())
         self.window.swap()
         self.frame_index += 1
@@ -335,6 +342,35 @@ class App:
         s.smooth("frame_ms", (time.perf_counter() - start) * 1e3)
         if frame_dt > 0:
             s.smooth("fps", 1.0 / frame_dt)
+
+    def _hold_loop_range(self, edge: int = 0) -> bool:
+        """Keep the clip time within the timeline's in / out (wrapping round it), or jump to its
+        in (edge -1) / out (+1) edge; True when the time moved."""
+        v, st = self.view, self.engine.state
+        current = self.engine.mixer().current(st.time)
+        if current is None:
+            return False
+        clip = current.clip
+        lo, hi = v.loop_range if v.loop_range is not None and v.loop_clip == clip.name \
+            else (clip.start, clip.duration)
+        now = current.time_at(st.time)
+        if edge:
+            target = lo if edge < 0 else hi
+        elif v.loop_range is None or v.loop_clip != clip.name or lo - 1e-6 <= now <= hi + 1e-6 or hi <= lo:
+            return False
+        else:
+            target = lo + (now - lo) % (hi - lo)
+        self.seek(st.time + (target - now) / (current.speed or 1.0))
+        return True
+
+    def _timeline(self, host):
+        from .ui.timeline import draw_timeline
+
+        if not self.view.show_timeline:
+            return
+        w, h = self.window.size()
+        top = self.view.menu_height
+        self.view.timeline_height = draw_timeline(host, self.timeline, (0.0, top, float(w), h - top), self.ui_scale)
 
     def _advance(self, steps: int):
         """Step the clock `steps` times; returns the pose(s) to draw (three in compare mode)."""
@@ -381,16 +417,16 @@ class App:
                              heat_joint=v.selected_joint if v.heat_map else None)
 
     def viewports(self, n: int) -> list[tuple[int, int, int, int]]:
-        """GL viewports (x, y, w, h) in framebuffer pixels, right of the panel."""
+        """GL viewports (x, y, w, h) in framebuffer pixels: right of the panel, between the menu
+        bar and the timeline (their sizes as the last frame laid them out)."""
         fw, fh = self.window.framebuffer_size()
-        x0 = int(self._panel_px()) if self.view.show_panel else 0
-        width = max(fw - x0, 1)
-        return [(x0 + (width * k) // n, 0, width // n, fh) for k in range(n)]
-
-    def _panel_px(self) -> float:
-        from .ui.panel import PANEL_WIDTH
-
-        return PANEL_WIDTH * self.ui_scale
+        k = fw / max(self.window.size()[0], 1)  # window -> framebuffer pixels
+        v = self.view
+        x0 = int(v.panel_width * k) if v.show_panel else 0
+        bottom = int(v.timeline_height * k) if v.show_timeline else 0
+        top = int(v.menu_height * k)
+        width, height = max(fw - x0, 1), max(fh - top - bottom, 1)
+        return [(x0 + (width * i) // n, bottom, width // n, height) for i in range(n)]
 
     def _draw_scene(self, poses):
         from .render.screen import SceneTarget, draw_views
@@ -434,7 +470,7 @@ class App:
         fh = self.window.framebuffer_size()[1]
         scale = self.window.size()[0] / max(self.window.framebuffer_size()[0], 1)
         (x0, y0, _, h0), (x1, _, w1, _) = self._view_proj[0][1], self._view_proj[-1][1]
-        return x0 * scale, max((fh - y0 - h0) * scale, 22.0 * self.ui_scale), (x1 + w1) * scale, (fh - y0) * scale
+        return x0 * scale, (fh - y0 - h0) * scale, (x1 + w1) * scale, (fh - y0) * scale
 
     def _overlays(self):
         from .ui import layout, overlay
@@ -470,6 +506,9 @@ class App:
             self.window.close()
         if actions.reset_defaults:
             self.reset_defaults()
+        if actions.range_edge:
+            self.engine.state.playing = False
+            self._hold_loop_range(actions.range_edge)
         if actions.frame_camera:
             self.frame_camera()
         if actions.reset_camera:

@@ -19,6 +19,12 @@ class ViewState:
     selected_joint: int | None = None
     compare: bool = False  # baked only | procedural only | both, side by side
     show_panel: bool = True
+    show_timeline: bool = True
+    panel_width: float = 0.0  # window pixels as the user last dragged it; 0: the default
+    timeline_height: float = 0.0  # window pixels, measured each frame
+    menu_height: float = 0.0  # window pixels, measured each frame
+    loop_range: tuple[float, float] | None = None  # the timeline's in / out, in clip seconds
+    loop_clip: str | None = None  # the clip the range belongs to
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
     msaa: int = 4  # samples per pixel of the scene (as `viewer shot`); 0 or 1: off
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate

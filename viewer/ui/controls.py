@@ -28,7 +28,9 @@ class Shortcut:
 SHORTCUTS = [
     Shortcut("Space", "play / pause"),
     Shortcut("Left / Right", "previous / next key (pauses)"),
-    Shortcut("Home / End", "first / last frame of the loop range"),
+    Shortcut("Home / End", "the loop range's in / out frame (the clip's ends without one)"),
+    Shortcut("I / O", "set the loop range's in / out at the playhead"),
+    Shortcut("T", "hide / show the timeline"),
     Shortcut("F", "frame the current pose"),
     Shortcut("R", "reset the camera"),
     Shortcut("1 / 3 / 7", "front / side (right) / top view; Ctrl: back / left / bottom"),
@@ -103,7 +105,8 @@ def handle_shortcuts(host, actions):
     _views(actions, False)
     if _pressed(key.space):
         st.playing = not st.playing
-    toggles = {key.tab: "show_panel", key.s: "skeleton", key.w: "wireframe", key.g: "grid", key.c: "compare"}
+    toggles = {key.tab: "show_panel", key.s: "skeleton", key.w: "wireframe", key.g: "grid", key.c: "compare",
+               key.t: "show_timeline"}
     for k, name in toggles.items():
         if _pressed(k):
             setattr(view, name, not getattr(view, name))
@@ -112,6 +115,10 @@ def handle_shortcuts(host, actions):
     if imgui.is_key_pressed(key.left_arrow):
         host.step_key(-1)
     actions.range_edge = -1 if _pressed(key.home) else (+1 if _pressed(key.end) else actions.range_edge)
+    if _pressed(key.i) or _pressed(key.o):
+        from .timeline import set_range_edge
+
+        set_range_edge(host, "in" if _pressed(key.i) else "out")
 
 
 def _views(actions, opposite: bool):

@@ -115,6 +115,7 @@ def _begin_menu(label: str, enabled: bool = True) -> bool:
 def draw_menu(host: Host, actions: Actions):
     view = host.view
     if imgui.begin_main_menu_bar():
+        view.menu_height = imgui.get_window_height()
         if _begin_menu("File"):
             if _menu_item("Open...", "Ctrl+O")[0]:
                 actions.open_dialog = True
@@ -141,6 +142,7 @@ def draw_menu(host: Host, actions: Actions):
 
 def _view_menu(view, actions: Actions):
     view.show_panel = _menu_item("Panel", "Tab", view.show_panel)[1]
+    view.show_timeline = _menu_item("Timeline", "T", view.show_timeline)[1]
     view.skeleton = _menu_item("Skeleton", "S", view.skeleton)[1]
     view.wireframe = _menu_item("Wireframe", "W", view.wireframe)[1]
     view.grid = _menu_item("Ground grid", "G", view.grid)[1]
@@ -155,11 +157,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     view, model = host.view, host.model
     if not view.show_panel:
         return
-    height = imgui.get_io().display_size.y
-    imgui.set_next_window_pos((0, 20), imgui.Cond_.always)
-    imgui.set_next_window_size((PANEL_WIDTH * host.ui_scale, height - 20), imgui.Cond_.always)
-    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse | NO_NAV
-    imgui.begin("viewer", None, flags)
+    _begin_panel(view, host.ui_scale)
     imgui.push_item_width(-150 * host.ui_scale)
     imgui.text(f"{model.path.name}: {model.skeleton.joint_count} joints, "
                f"{sum(m.vertex_count for m in model.meshes)} vertices")
@@ -182,6 +180,22 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     imgui.end()
 
 
+def _begin_panel(view, scale: float):
+    """The panel: a column between the menu bar and the timeline; drag its right edge to resize."""
+    display = imgui.get_io().display_size
+    top = view.menu_height
+    height = display.y - top - (view.timeline_height if view.show_timeline else 0.0)
+    imgui.set_next_window_pos((0, top), imgui.Cond_.always)
+    width = view.panel_width or PANEL_WIDTH * scale
+    imgui.set_next_window_size((width, height), imgui.Cond_.appearing if view.panel_width else imgui.Cond_.always)
+    imgui.set_next_window_size_constraints((240 * scale, height), (max(display.x * 0.7, 260 * scale), height))
+    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_title_bar | NO_NAV
+    imgui.begin("viewer", None, flags)
+    view.panel_width = imgui.get_window_width()
+    layout.put("panel", imgui.get_window_pos(), (imgui.get_window_pos().x + view.panel_width,
+                                                 imgui.get_window_pos().y + imgui.get_window_height()))
+
+
 def _playback(host: Host):
     st, model = host.state, host.model
     if not _header("Playback", True):
@@ -192,8 +206,8 @@ def _playback(host: Host):
     changed, idx = _combo("clip", idx, names)
     layout.show("clip", names[idx] if names and current is not None else None)
     if changed:  # play this clip alone from here (layers stay)
-        st.actions = schedule.play(str(idx)) + schedule.layer_actions(st.actions)
-        host.seek(st.time)
+        _play_clip(host, idx)
+    _clip_list(host, idx if current is not None else None)
     if _button("Pause" if st.playing else "Play"):
         st.playing = not st.playing
     imgui.same_line()
@@ -227,6 +241,41 @@ def _playback(host: Host):
         if imgui.radio_button(name, st.interp == name):
             st.interp = name
         layout.mark(f"interp {name}")
+
+
+def _play_clip(host: Host, idx: int):
+    st = host.state
+    st.actions = schedule.play(str(idx)) + schedule.layer_actions(st.actions)
+    host.seek(st.time)
+
+
+def _clip_list(host: Host, playing: int | None):
+    """Every clip with its length, frames, rate and keys; a click plays it."""
+    clips = host.model.clips
+    if not clips:
+        return
+    opened = imgui.tree_node(f"clips ({len(clips)})")
+    layout.mark("clip list")
+    if not opened:
+        return
+    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v | imgui.TableFlags_.sizing_stretch_prop
+    if imgui.begin_table("clips", 5, flags):
+        for name in ("clip", "length", "frames", "fps", "keys"):
+            imgui.table_setup_column(name)
+        imgui.table_headers_row()
+        for i, clip in enumerate(clips):
+            imgui.table_next_row()
+            imgui.table_next_column()
+            if imgui.selectable(f"{clip.name}##clip{i}", i == playing, imgui.SelectableFlags_.span_all_columns)[0]:
+                _play_clip(host, i)
+            layout.mark(f"clip row {clip.name}")
+            cells = (f"{clip.duration - clip.start:.2f} s", str(timebase.frame_count(clip)),
+                     f"{timebase.clip_rate(clip):g}", str(len(timebase.key_times(clip))))
+            for text in cells:
+                imgui.table_next_column()
+                imgui.text(text)
+        imgui.end_table()
+    imgui.tree_pop()
 
 
 def _clock_text(current, now: float):

@@ -1,0 +1,67 @@
+"""The timeline (ui.timeline, ui.timebase): full width at the bottom, frames at the clip's
+rate, a loop in / out range, key ticks per selected bone that never merge, a clip list."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.ui.timeline import MIN_TICK_PX, nice_frame_step, thinned
+
+
+def test_ticks_stay_apart_however_dense_the_keys():
+    keys = np.arange(0, 20, 1 / 120)  # 2400 keys, BrainStem-like
+    for width in (300.0, 1200.0):
+        shown, every = thinned(keys, 0.0, 20.0, width)
+        assert every > 1 and np.min(np.diff(shown)) * width / 20.0 >= MIN_TICK_PX
+    shown, every = thinned(keys, 5.0, 5.5, 1200.0)  # zoomed in: every key
+    assert every == 1 and len(shown) == 61
+    assert [nice_frame_step(f, 1000) for f in (10, 100, 500, 3000)] == [1, 10, 50, 200]
+
+
+@needs_x
+def test_the_timeline_scrubs_in_frames_and_holds_a_loop_range(display, tmp_path):
+    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused", "--select", "chest")
+    try:
+        x0, y0, x1, y1 = v.layout()["timeline track"]
+        assert x0 < 20 and x1 > 1260 and y1 > 700  # the window's width, at the bottom
+        assert v.layout()["__shown__"]["timeline keys chest"] == [34, 1]
+        y = int((y0 + y1) / 2)
+        v.xdo("mousemove", str(int(x0 + (x1 - x0) * 0.25)), str(y))
+        v.xdo("click", "1")
+        first = v.layout()["__shown__"]["timeline frame"]
+        assert first == round(first) and 7 <= first <= 9  # a whole frame, a quarter into 34 frames
+        v.xdo("mousemove", "900", "300")
+        v.xdo("key", "i")
+        v.xdo("mousemove", str(int(x0 + (x1 - x0) * 0.6)), str(y))
+        v.xdo("click", "1")
+        v.xdo("mousemove", "900", "300")
+        v.xdo("key", "o")
+        view = v.state()["view"]
+        lo, hi = view["loop_range"]
+        assert view["loop_clip"] == "walk" and abs(lo * 30 - first) < 1e-3 and hi > lo
+        v.xdo("key", "space")
+        frames = []
+        for _ in range(12):
+            time.sleep(0.15)
+            frames.append(v.layout()["__shown__"]["timeline frame"])
+        assert all(lo * 30 - 1e-3 <= f <= hi * 30 + 1e-3 for f in frames), (lo * 30, hi * 30, frames)
+        assert len(set(frames)) > 3  # it plays, round and round the range
+        assert v.quit() == 0
+    finally:
+        v.kill()
+
+
+@needs_x
+def test_the_clip_list_shows_lengths_and_plays_a_clip(display, tmp_path):
+    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused")
+    try:
+        v.click("clip list")
+        v.wait(lambda: "clip row ride" in v.layout(), 10, "the clip list")
+        v.click("clip row ride")
+        assert v.layout()["__shown__"]["clip"] == "ride"
+        assert v.quit() == 0
+    finally:
+        v.kill()
