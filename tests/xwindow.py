@@ -121,8 +121,27 @@ class Viewer:
         self.xdo("mouseup", button)
 
     def centre(self, name: str) -> tuple[int, int]:
+        self.reveal(name)
         x0, y0, x1, y1 = self.layout()[name]
         return int((x0 + x1) / 2), int((y0 + y1) / 2)
+
+    def reveal(self, name: str):
+        """Scroll the panel with the wheel, as a user would, until the widget is in view."""
+        if name.split(" ")[0] in ("menu", "notice", "browser", "timeline", "scene", "panel"):
+            return  # not the panel's
+        for _ in range(40):
+            rects = self.layout()
+            panel, rect = rects.get("panel"), rects[name]
+            if panel is None or rect[0] >= panel[2]:  # not in the panel
+                return
+            if rect[1] < panel[1] + 4:
+                button = "4"  # wheel up
+            elif rect[3] > panel[3] - 4:
+                button = "5"
+            else:
+                return
+            self.xdo("mousemove", str(int(panel[0] + 30)), str(int((panel[1] + panel[3]) / 2)))
+            self.xdo("click", button)
 
     def type_into_slider(self, name: str, value: str):
         """Ctrl+click turns an ImGui slider into a text field: type the value, Enter."""

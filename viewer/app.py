@@ -44,6 +44,21 @@ def read_session(args) -> None:
         args.model, args.restore_session = last_model(args.session), True
 
 
+def ui_scale(window) -> float:
+    """How much bigger the panel draws: $VIEWER_UI_SCALE if set, else the monitor's content scale
+    where window and framebuffer pixels are the same (X11, Windows); on macOS the backend scales."""
+    import os
+
+    try:
+        forced = float(os.environ.get("VIEWER_UI_SCALE", "0"))
+    except ValueError:
+        forced = 0.0
+    if forced > 0:
+        return min(max(forced, 0.5), 4.0)
+    same = window.framebuffer_size()[0] == window.size()[0]
+    return max(1.0, window.content_scale()) if same else 1.0
+
+
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
 
 
@@ -82,8 +97,7 @@ class App:
         self.view = ViewState(recent_files=load_recent())
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
         self.ctx = self.window.ctx  # handed to the renderer; the app itself makes no GL calls
-        fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
-        self.ui_scale = max(1.0, fw / max(ww, 1))
+        self.ui_scale = ui_scale(self.window)
         self._drops: list[str] = []
         self.window.on_drop(self._drops.extend)
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)

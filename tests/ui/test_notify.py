@@ -54,7 +54,7 @@ def test_save_preset_confirms_and_writes_what_the_user_typed(display, tmp_path):
     try:
         assert "heat map hint" in v.layout()["__shown__"]  # no bone selected: it says so
         v.type_into_slider("amplitude", "0.3")
-        v.type_into_slider("speed##shake", "12.7")
+        v.type_into_slider("shake speed", "12.7")
         v.click("Save preset")
         saved = tmp_path / "shake.json"
         v.wait(saved.exists, 10, "the preset file")

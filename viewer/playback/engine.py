@@ -36,7 +36,7 @@ from ..anim.springs import SpringChain, SpringParams, chain_from
 from ..model import Model
 from .kernel_path import KernelPath
 from .schedule import clip_of, resolve
-from .state import PRESETS, AnimState, EngineError, ShakeParams, preset_bone_candidates, shake_from_preset
+from .state import PRESETS, AnimState, EngineError, ShakeParams, preset_bone_candidates
 
 __all__ = ["Engine", "EngineError", "envelope", "SPRING_FRAME"]
 
@@ -122,7 +122,7 @@ class Engine:
         if st.shake_enabled:
             self.shake_modifiers(st.shake)
         for trig in st.triggers:
-            self.shake_modifiers(shake_from_preset(trig.preset))
+            self.shake_modifiers(trig.params())
         if st.noise.enabled:
             self.modifiers(st.noise.bone, st.noise.attenuation)
         self._spring_chain()
@@ -171,7 +171,7 @@ class Engine:
             for trig in st.triggers:
                 e = envelope(t - trig.start, trig.duration)
                 if e > 0:
-                    params = shake_from_preset(trig.preset)
+                    params = trig.params()
                     params.amplitude *= trig.strength
                     self._apply_shake(local, params, t - trig.start, e)
             if st.noise.enabled:

@@ -40,6 +40,13 @@ class Trigger:
     start: float
     strength: float = 1.0
     duration: float = 0.8
+    shake: ShakeParams | None = None  # the shake it fires when not a preset's (a copy of a tuned one)
+
+    def params(self) -> ShakeParams:
+        """The shake this trigger fires (a fresh copy: the caller may scale it)."""
+        from dataclasses import replace
+
+        return replace(self.shake) if self.shake is not None else shake_from_preset(self.preset)
 
 
 @dataclass

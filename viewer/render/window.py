@@ -46,6 +46,10 @@ class Window:
     def framebuffer_size(self) -> tuple[int, int]:
         return glfw.get_framebuffer_size(self.handle)
 
+    def content_scale(self) -> float:
+        """The desktop's scale for this window's monitor (1.0 at 96 dpi, 2.0 on a 2x HiDPI screen)."""
+        return float(glfw.get_window_content_scale(self.handle)[0])
+
     def size(self) -> tuple[int, int]:
         return glfw.get_window_size(self.handle)
 

@@ -2,9 +2,23 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import imgui_bundle
 from imgui_bundle import imgui, implot
 
 from .files import ini_path
+
+FONT = Path(imgui_bundle.__file__).parent / "assets" / "fonts" / "Roboto" / "Roboto-Regular.ttf"
+FONT_PX = 15.0  # at scale 1: Roboto is readable where ImGui's 13 px bitmap font is not
+
+
+def load_font(scale: float) -> bool:
+    """imgui-bundle's Roboto at FONT_PX * scale; ImGui's own font where the file is missing."""
+    if not FONT.is_file():
+        return False
+    imgui.get_io().fonts.add_font_from_file_ttf(str(FONT), FONT_PX * scale)
+    return True
 
 
 class ImGuiLayer:
@@ -20,6 +34,7 @@ class ImGuiLayer:
         style.frame_rounding = 3.0
         if content_scale != 1.0:  # HiDPI: bigger widgets and text
             style.scale_all_sizes(content_scale)
+        if not load_font(content_scale) and content_scale != 1.0:
             io.font_global_scale = content_scale
         imgui.backends.glfw_init_for_opengl(window_address, True)
         imgui.backends.opengl3_init("#version 330")

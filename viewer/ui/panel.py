@@ -19,6 +19,7 @@ from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout, timebase
 from .controls import NO_NAV
 from .host import Host
+from .tips import TIPS
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
@@ -51,7 +52,7 @@ class PanelMemory:
 
     open_text: str = ""
     preset_path: str = "shake.json"
-    trigger_preset: int = 0
+    trigger_preset: int = 0  # 0: the shake being tuned, then the presets by name
     trigger_strength: float = 1.0
     trigger_duration: float = 0.8
     target_clip: int = 1
@@ -67,24 +68,37 @@ def _clip_names(model) -> list[str]:
     return [c.name for c in model.clips]
 
 
+MISSING_TIPS: set[str] = set()  # parameters drawn without a tooltip (tests/ui/test_tips.py)
+
+
+def _tip(label: str, mark: str | None = None):
+    """Mark the last widget for the tests and give it its tooltip (ui.tips)."""
+    layout.mark(mark or label)
+    text = TIPS.get(label)
+    if text is None:
+        MISSING_TIPS.add(label)
+    else:
+        imgui.set_item_tooltip(text)
+
+
 def _combo(label: str, current: int, items: list[str]) -> tuple[bool, int]:
     if not items:
         imgui.text_disabled(f"{label}: none")
         return False, 0
     changed, value = imgui.combo(label, min(max(current, 0), len(items) - 1), items)
-    layout.mark(label)
+    _tip(label)
     return changed, value
 
 
 def _slider(label: str, value: float, lo: float, hi: float, fmt: str = "%.3f") -> tuple[bool, float]:
     changed, v = imgui.slider_float(label, float(value), lo, hi, fmt)
-    layout.mark(label)
+    _tip(label)
     return changed, v
 
 
 def _check(label: str, value: bool) -> tuple[bool, bool]:
     changed, v = imgui.checkbox(label, bool(value))
-    layout.mark(label)
+    _tip(label)
     return changed, v
 
 
@@ -218,13 +232,13 @@ def _playback(host: Host):
         host.step_key(+1)
     imgui.same_line()
     _clock_text(current, st.time)
-    changed, st.speed = _slider("speed", st.speed, -2.0, 2.0, "%.2f")
+    changed, st.speed = _slider("playback speed", st.speed, -2.0, 2.0, "%.2f x")
     for i, mode in enumerate(MODES):
         if i:
             imgui.same_line()
         if imgui.radio_button(mode, st.mode == mode):
             st.mode = mode
-        layout.mark(mode)
+        _tip(mode)
     if current is not None:
         clip = current.clip
         length = max(clip.duration, 1e-6)
@@ -240,7 +254,7 @@ def _playback(host: Host):
             imgui.same_line()
         if imgui.radio_button(name, st.interp == name):
             st.interp = name
-        layout.mark(f"interp {name}")
+        _tip(f"interp {name}")
 
 
 def _play_clip(host: Host, idx: int):
@@ -411,14 +425,14 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
         st.shake = sh = shake_from_preset(items[idx])
         sh.fade = fade
         st.shake_enabled = True
-    _, sh.speed = _slider("speed##shake", sh.speed, 0.0, 120.0, "%.1f")
+    _, sh.speed = _slider("shake speed", sh.speed, 0.0, 120.0, "%.1f rad/s")
     _, sh.amplitude = _slider("amplitude", sh.amplitude, 0.0, 2.0)
     _, sh.attenuation = _slider("attenuation", sh.attenuation, -1.0, 1.0)
     changed, v = imgui.slider_float3("trans", list(sh.trans), -3.0, 3.0)
-    layout.mark("trans")
+    _tip("trans")
     sh.trans = tuple(v)
     changed, v = imgui.slider_float3("rot (rad)", list(sh.rot), -0.5, 0.5)
-    layout.mark("rot (rad)")
+    _tip("rot (rad)")
     sh.rot = tuple(v)
     _, sh.fade = _slider("fade", sh.fade, 0.0, 1.0)
     changed, bone = _joint_combo(host, "bone", sh.bone, "(whole skeleton)")
@@ -426,29 +440,43 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
         sh.bone = bone
         host.warnings.clear()
     imgui.separator_text("event trigger")
-    _, mem.trigger_preset = _combo("preset", mem.trigger_preset, presets)
-    _, mem.trigger_strength = _slider("strength", mem.trigger_strength, 0.0, 3.0)
-    _, mem.trigger_duration = _slider("length", mem.trigger_duration, 0.1, 3.0, "%.2f s")
-    if _button("Trigger"):
-        st.triggers.append(Trigger(presets[mem.trigger_preset], st.time, mem.trigger_strength,
-                                   mem.trigger_duration))
-    imgui.same_line()
-    if _button("Rough terrain"):
-        from ..playback.events import rough_terrain_triggers
-
-        st.triggers += [Trigger(t.preset, t.start + st.time, t.strength, t.duration)
-                        for t in rough_terrain_triggers(seed=len(st.triggers), duration=20.0)]
+    _triggers(st, mem, presets)
     active = sum(1 for t in st.triggers if t.start <= st.time <= t.start + t.duration)
     imgui.text(f"{active} active, {len(st.triggers)} scheduled")
     imgui.separator_text("presets (JSON)")
     _, mem.preset_path = imgui.input_text("file", mem.preset_path)
-    layout.mark("preset file")
+    _tip("preset file")
     if _button("Save preset"):
         actions.save_preset = mem.preset_path
     imgui.same_line()
     if _button("Load preset"):
         actions.load_preset = mem.preset_path
     _wrapped_warnings(host.warnings[-3:])
+
+
+TUNED = "(the shake above)"
+
+
+def _triggers(st, mem: PanelMemory, presets: list[str]):
+    """Fire the shake being tuned or a preset, now; schedule a rough ride; clear what is scheduled."""
+    items = [TUNED] + presets
+    _, mem.trigger_preset = _combo("trigger shake", mem.trigger_preset, items)
+    _, mem.trigger_strength = _slider("strength", mem.trigger_strength, 0.0, 3.0)
+    _, mem.trigger_duration = _slider("length", mem.trigger_duration, 0.1, 3.0, "%.2f s")
+    choice = items[min(mem.trigger_preset, len(items) - 1)]
+    if _button("Trigger"):
+        tuned = dataclasses.replace(st.shake, fade=0.0) if choice == TUNED else None
+        st.triggers.append(Trigger(st.shake.type if tuned else choice, st.time, mem.trigger_strength,
+                                   mem.trigger_duration, shake=tuned))
+    imgui.same_line()
+    if _button("Rough terrain"):
+        from ..playback.events import rough_terrain_triggers
+
+        st.triggers += [Trigger(t.preset, t.start + st.time, t.strength, t.duration)
+                        for t in rough_terrain_triggers(seed=len(st.triggers), duration=20.0)]
+    imgui.same_line()
+    if _button("Clear triggers"):
+        st.triggers.clear()
 
 
 def _wrapped_warnings(lines: list[str]):
@@ -469,6 +497,7 @@ def _secondary(host: Host):
     _, n.frequency = _slider("noise frequency", n.frequency, 0.1, 8.0, "%.2f Hz")
     _, n.attenuation = _slider("noise attenuation", n.attenuation, -0.5, 0.5)
     changed, seed = imgui.input_int("noise seed", n.seed)
+    _tip("noise seed")
     if changed:
         n.seed = max(0, seed)
     changed, bone = _joint_combo(host, "noise bone", n.bone, "(whole skeleton)")
@@ -501,11 +530,11 @@ def _view_options(host: Host):
             imgui.same_line()
         if imgui.radio_button(mode.upper(), view.skinning == mode):
             view.skinning = mode
-        layout.mark(mode)
+        _tip(mode)
     imgui.same_line()
     _, view.cpu_skinning = _check("CPU skinning", view.cpu_skinning)
     changed, k = imgui.slider_int("influences", view.max_influences, 1, 4)
-    layout.mark("influences")
+    _tip("influences")
     view.max_influences = k
     _, view.skeleton = _check("skeleton", view.skeleton)
     imgui.same_line()

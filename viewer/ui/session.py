@@ -91,12 +91,19 @@ def action_from_dict(d: dict) -> Action:
     return Action(**d)
 
 
+def _trigger(d: dict) -> Trigger:
+    d = _known(Trigger, d)
+    if d.get("shake") is not None:
+        d["shake"] = shake_from_dict(d["shake"], "session")
+    return Trigger(**d)
+
+
 def state_from_dict(d: dict) -> AnimState:
     """An AnimState from its JSON (dataclasses.asdict) form; ValueError / TypeError when unusable."""
     d = _known(AnimState, d)
     d["actions"] = [action_from_dict(a) for a in d.get("actions", [])]
     d["shake"] = shake_from_dict(d.get("shake", {}), "session")
-    d["triggers"] = [Trigger(**_known(Trigger, t)) for t in d.get("triggers", [])]
+    d["triggers"] = [_trigger(t) for t in d.get("triggers", [])]
     d["noise"] = NoiseParams(**_known(NoiseParams, d.get("noise", {})))
     d["spring"] = SpringSettings(**_known(SpringSettings, d.get("spring", {})))
     return AnimState(**d)
