@@ -249,9 +249,33 @@ class App:
         self.save_session()
         print(f"opened {path}", flush=True)
 
-    def frame_camera(self):
+    def frame_camera(self, bounds=None):
+        """Aim at ``bounds`` (default: the whole clip's, as at load time) so that they fit."""
         w, h = self.window.framebuffer_size()
-        self.camera.frame(*self.bounds, aspect=max(w, 1) / max(h, 1))
+        self.camera.frame(*(self.bounds if bounds is None else bounds), aspect=max(w, 1) / max(h, 1))
+
+    def pose_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) of the drawn vertices in the pose now (F frames this: after a jump or root
+        motion the character is where it is, not where the first clip was)."""
+        from .anim.skinning import cpu_skin
+        from .anim.transform import transform_points
+
+        pose = self.engine.evaluate(self.engine.state.time)  # the reference path: every node's world
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+        for mesh in (m for m in self.model.meshes if m.in_scene):
+            for prim in mesh.primitives:
+                step = max(1, prim.vertex_count // 4000)
+                pos = prim.positions[::step]
+                if mesh.skin is not None and prim.skinned:
+                    p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin])
+                else:
+                    p = transform_points(pose.world[:, mesh.node, None], pos[None])
+                p = p.reshape(-1, 3)
+                lo, hi = np.minimum(lo, p.min(0)), np.maximum(hi, p.max(0))
+        if not np.all(np.isfinite(lo)):
+            pts = pose.world[0, :, :3, 3]
+            lo, hi = pts.min(0), pts.max(0)
+        return lo, hi
 
     def reset_camera(self):
         self.camera.yaw, self.camera.pitch = 25.0, 12.0
@@ -270,13 +294,14 @@ class App:
 
     def host(self):
         """What the panel and the input handling see of the app (ui.host.Host)."""
-        from .ui.host import Host
+        from .ui.host import Host, inspect
 
         engine = self.engine
         return Host(model=self.model, view=self.view, state=engine.state,
                     current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
                     step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
-                    stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale)
+                    stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale,
+                    inspect=lambda joint: inspect(engine, joint))
 
     # -- the loop ------------------------------------------------------------------
 
@@ -512,6 +537,10 @@ class App:
                                               window_vp)
                 if hovered is not None and clicked():
                     self.view.selected_joint = hovered
+            if self.view.selected_joint is not None:
+                shown = overlay.highlight_joint(self.model.skeleton, pose.world[0], self.view.selected_joint,
+                                                view_proj, window_vp)
+                layout.show("highlight", shown)
 
     # -- input and actions ---------------------------------------------------------------
 
@@ -524,7 +553,7 @@ class App:
             self.engine.state.playing = False
             self._hold_loop_range(actions.range_edge)
         if actions.frame_camera:
-            self.frame_camera()
+            self.frame_camera(self.pose_bounds())
         if actions.reset_camera:
             self.reset_camera()
         if actions.open_path:

@@ -34,6 +34,8 @@ class Host:
     shake_history: deque = field(default_factory=deque)
     curves: Any = None  # plots.CurveCache, kept by the app across frames
     ui_scale: float = 1.0
+    # joint -> (local 4x4, world 4x4, a note) of the pose now, for the bone inspector; None: no inspector
+    inspect: Callable[[int], tuple[Any, Any, str]] | None = None
 
     @classmethod
     def around(cls, engine, view: ViewState, **kw) -> Host:
@@ -43,5 +45,16 @@ class Host:
         def current():
             return engine.mixer().current(engine.state.time)
 
+        kw.setdefault("inspect", lambda joint: inspect(engine, joint))
         return cls(model=engine.model, view=view, state=engine.state, current=current, seek=clock.seek,
                    step_key=clock.step_key, warnings=engine.warnings, path=engine.path, **kw)
+
+
+def inspect(engine, joint: int) -> tuple[Any, Any, str]:
+    """The joint's local and world matrices now, with the shake, triggers and noise (not the springs)."""
+    from ..anim.hierarchy import local_to_world
+
+    local = engine.local_matrices(engine.state.time)
+    world = local_to_world(engine.model.skeleton, local)
+    note = "world before the spring chain bends it" if engine.state.spring.enabled else ""
+    return local[0, joint], world[0, joint], note

@@ -1,4 +1,5 @@
-"""Screen-space overlays drawn with ImGui: joint names under the mouse, the compare labels."""
+"""Screen-space overlays drawn with ImGui: joint names under the mouse, the selected joint,
+the compare labels."""
 
 from __future__ import annotations
 
@@ -32,6 +33,27 @@ def joint_hover(names, world: np.ndarray, joints: np.ndarray, view_proj, viewpor
         return None
     imgui.set_tooltip(names[int(joints[k])])
     return int(joints[k])
+
+
+def highlight_joint(skeleton, world: np.ndarray, joint: int, view_proj, viewport) -> list[float] | None:
+    """The selected joint: a ring, its bone to the parent and to each child, its name. Returns
+    where it is drawn (window pixels) or None when it is off screen / not posed."""
+    parents = skeleton.parents
+    ends = [joint] + ([int(parents[joint])] if parents[joint] >= 0 else []) + \
+        [int(c) for c in np.flatnonzero(parents == joint)]
+    pts = project(view_proj, world[ends, :3, 3], viewport)
+    x, y = pts[0]
+    if not np.isfinite([x, y]).all():
+        return None
+    draw = imgui.get_background_draw_list()
+    ring, bone = imgui.get_color_u32((0.25, 0.95, 1.0, 1.0)), imgui.get_color_u32((0.25, 0.95, 1.0, 0.85))
+    for px, py in pts[1:]:
+        if np.isfinite([px, py]).all():
+            draw.add_line((float(x), float(y)), (float(px), float(py)), bone, 3.0)
+    draw.add_circle((float(x), float(y)), 7.0, ring, 0, 2.5)
+    draw.add_circle_filled((float(x), float(y)), 3.0, ring)
+    draw.add_text((float(x) + 10, float(y) - 8), ring, str(skeleton.names[joint]))
+    return [float(x), float(y)]
 
 
 def label(text: str, x: float, y: float):

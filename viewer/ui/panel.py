@@ -560,7 +560,7 @@ def _view_options(host: Host):
 
 def _bones(host: Host):
     view, skel = host.view, host.model.skeleton
-    if not _header("Bones"):
+    if not _header("Bones", True):
         return
     children = [[] for _ in range(skel.joint_count)]
     for j, p in enumerate(skel.parents):
@@ -585,6 +585,12 @@ def _bones(host: Host):
     for root in np.flatnonzero(skel.parents < 0):
         node(int(root))
     imgui.end_child()
+    if view.selected_joint is None:
+        imgui.text_disabled("select a bone here or click a joint in the view (skeleton on)")
+    else:
+        from .inspector import draw_inspector
+
+        draw_inspector(host, view.selected_joint)
 
 
 def _stats(host: Host):
