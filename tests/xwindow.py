@@ -59,6 +59,8 @@ class Viewer:
         self.env = dict(os.environ, DISPLAY=display, XDG_CONFIG_HOME=str(tmp / "config"))
         self.log = open(tmp / "viewer.log", "w+")
         self.layout_path.unlink(missing_ok=True)  # a second viewer in the same folder: not the first's rects
+        # the pointer where the window will be, so the window has the keyboard from its first frame
+        subprocess.run(["xdotool", "mousemove", "900", "400"], env=self.env, check=True, timeout=20)
         flags = [] if session else ["--no-session"]
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "viewer", *args, *flags, "--layout-dump", str(self.layout_path),
@@ -91,7 +93,7 @@ class Viewer:
 
     def state(self) -> dict:
         """The session the app would save now (model, state, camera, view, panel), as of its last frame."""
-        time.sleep(0.15)
+        self.settle(2)
         return self.layout()["__state__"]
 
     def scene_rect(self) -> tuple[int, int, int, int]:
@@ -102,9 +104,24 @@ class Viewer:
         x0, y0, x1, y1 = self.scene_rect()
         return img[y0:y1, x0:x1]
 
+    def frames_drawn(self) -> int:
+        try:
+            return int(self.layout()["__shown__"].get("frames drawn", 0))
+        except (OSError, ValueError, KeyError):
+            return 0
+
+    def settle(self, frames: int = 3, timeout: float = 15.0):
+        """Wait until the app has drawn ``frames`` more frames (on a loaded machine a frame can
+        take a second: a fixed sleep would read the layout of a frame before the event)."""
+        start, deadline = self.frames_drawn(), time.time() + timeout
+        time.sleep(0.05)
+        while self.frames_drawn() < start + frames and time.time() < deadline and self.proc.poll() is None:
+            time.sleep(0.03)
+
     def xdo(self, *args: str):
         subprocess.run(["xdotool", *args], env=self.env, check=True, timeout=20)
-        time.sleep(0.35)  # let a few frames see the event
+        time.sleep(0.12)
+        self.settle()  # let a few frames see the event
 
     def chord(self, modifier: str, key: str):
         """A modifier held the way a hand holds it (over a few frames), not xdotool's 12 ms burst."""

@@ -91,6 +91,7 @@ class App:
         from .ui.panel import PanelMemory
         from .ui.plots import CurveCache
         from .ui.timeline import TimelineView
+        from .ui.undo import History
 
         self.args = args
         self.model = model
@@ -125,6 +126,7 @@ class App:
         self.dialog = None
         self.browser = FileBrowser()
         self.timeline = TimelineView()
+        self.history = History()
         self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
@@ -239,6 +241,7 @@ class App:
         self.clock = Clock(self.engine)
         self.compare_engines = []
         self._setup_model(model)
+        self.history = type(self.history)()  # the old model's steps name its clips and joints
         old.release()
         dismiss_errors(self.view)
         for w in model.warnings[:5]:
@@ -362,9 +365,12 @@ class App:
         draw_panel(host, actions, self.mem)
         actions.open_path = self.browser.draw(self.view.recent_files, self.ui_scale) or actions.open_path
         self._overlays()
+        self._extras(host, actions)
+        editing = self._editing()
         self.ui.render()
         t3 = time.perf_counter()
         self._handle(actions)
+        self.history.after_frame(self.engine.state, self.view, editing)
         if actions.screenshot or self.args.record:
             self._capture(actions.screenshot)
         if self.args.layout_dump:
@@ -381,6 +387,32 @@ class App:
         s.smooth("frame_ms", (time.perf_counter() - start) * 1e3)
         if frame_dt > 0:
             s.smooth("fps", 1.0 / frame_dt)
+
+    def _editing(self) -> bool:
+        from .ui.controls import editing
+
+        return editing()
+
+    def _extras(self, host, actions):
+        """The view gizmo, the HUD (panel hidden) and the shortcut help."""
+        from .ui.hud import draw_gizmo, draw_help, draw_hud
+
+        x0, y0, x1, y1 = self.scene_window_rect()
+        r = 30.0 * self.ui_scale
+        picked = draw_gizmo(self.camera.view(), (x1 - r * 1.6, y1 - r * 1.6), r)
+        actions.view_axis = picked or actions.view_axis
+        if not self.view.show_panel:
+            draw_hud(host, x0, y0)
+        if actions.help:
+            self.view.show_help = not self.view.show_help
+            actions.help = False
+        self.view.show_help = draw_help(self.view.show_help)
+
+    def look_from(self, side: str):
+        """Front / back / right / left / top / bottom: the camera on that side, aimed as before."""
+        from .ui.hud import VIEWS
+
+        self.camera.yaw, self.camera.pitch = VIEWS[side]
 
     def _hold_loop_range(self, edge: int = 0) -> bool:
         """Keep the clip time within the timeline's in / out (wrapping round it), or jump to its
@@ -554,6 +586,13 @@ class App:
             self._hold_loop_range(actions.range_edge)
         if actions.frame_camera:
             self.frame_camera(self.pose_bounds())
+        if actions.view_axis:
+            self.look_from(actions.view_axis)
+        if actions.undo or actions.redo:
+            st = self.engine.state
+            done = self.history.undo(st, self.view) if actions.undo else self.history.redo(st, self.view)
+            notify(self.view, "info", ("undone" if actions.undo else "redone") if done else "nothing to "
+                   + ("undo" if actions.undo else "redo"))
         if actions.reset_camera:
             self.reset_camera()
         if actions.open_path:

@@ -20,6 +20,7 @@ class ViewState:
     compare: bool = False  # baked only | procedural only | both, side by side
     show_panel: bool = True
     show_timeline: bool = True
+    show_help: bool = False  # the shortcut list (F1 or ?)
     panel_width: float = 0.0  # window pixels as the user last dragged it; 0: the default
     timeline_height: float = 0.0  # window pixels, measured each frame
     menu_height: float = 0.0  # window pixels, measured each frame

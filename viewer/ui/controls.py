@@ -75,6 +75,11 @@ def handle_mouse(host):
         cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
 
 
+def editing() -> bool:
+    """A widget is being edited now (a drag in progress, a field with the keyboard)."""
+    return imgui.is_any_item_active() or imgui.get_io().want_text_input
+
+
 def shortcuts_allowed() -> bool:
     """No shortcut while a widget is being edited: the keys are the widget's."""
     io = imgui.get_io()
