@@ -306,13 +306,13 @@ def _clock_text(current, now: float):
 
 
 def _key_ticks(clip, length: float):
-    """Tick marks under the timeline slider, one per key time."""
+    """Tick marks under the time slider, one per key, thinned to stay apart (ui.timeline.thinned)."""
+    from .timeline import thinned
+
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     draw = imgui.get_window_draw_list()
-    keys = clip.key_times
-    if len(keys) > 400:
-        keys = keys[:: int(np.ceil(len(keys) / 400))]
     span = max(length - clip.start, 1e-6)
+    keys, _ = thinned(timebase.key_times(clip), clip.start, length, hi.x - lo.x)
     col = imgui.get_color_u32((0.9, 0.75, 0.3, 0.8))
     for k in keys:
         x = lo.x + (hi.x - lo.x) * (k - clip.start) / span
