@@ -37,6 +37,7 @@ def test_typing_into_a_field_never_fires_a_shortcut(display, tmp_path):
         assert not s["view"]["skeleton"] and not s["view"]["wireframe"] and not s["view"]["compare"]
         assert s["view"]["grid"] and not s["state"]["playing"]
         v.xdo("key", "Escape")  # cancels the edit; the window stays
+        assert v.state()["panel"]["open_text"] == "", "Esc did not cancel the edit"
         v.xdo("key", "s")  # and now the shortcut is the app's again
         assert v.state()["view"]["skeleton"]
         assert v.proc.poll() is None

@@ -51,3 +51,21 @@ def test_the_panel_scales_with_the_desktop(display, tmp_path, monkeypatch):
             v.kill()
     assert abs(widths["1.5"][0] - 1.5 * widths["1"][0]) < 2  # the column
     assert widths["1.5"][1] > 1.35 * widths["1"][1]  # the widgets and their text
+
+
+@needs_x
+def test_the_panel_resizes_and_the_scene_follows(display, tmp_path):
+    v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
+    try:
+        x0, y0, x1, y1 = v.layout()["panel"]
+        scene = v.scene_rect()
+        assert abs(scene[0] - x1) <= 2
+        v.drag(int(x1) - 2, int((y0 + y1) / 2), int(x1) + 148, int((y0 + y1) / 2))
+        wider = v.layout()["panel"][2]
+        assert 120 < wider - x1 < 170
+        v.settle(3)
+        assert abs(v.scene_rect()[0] - wider) <= 2  # the 3D view starts where the panel ends
+        assert abs(v.state()["view"]["panel_width"] - wider) < 1  # kept in the session
+        assert v.quit() == 0
+    finally:
+        v.kill()
