@@ -1,7 +1,7 @@
 """Undo / redo of panel edits (Ctrl+Z, Ctrl+Shift+Z or Ctrl+Y).
 
 After every frame in which no widget is being edited, the editable state (the
-AnimState but its clock, and the view settings a session keeps) is compared with
+AnimState but its clock and scheduled triggers, and the view settings a session keeps) is compared with
 the last one; a difference is one step. A slider dragged over many frames is one
 step: it is recorded when the drag ends. Playing, scrubbing and the camera are not
 edits.
@@ -14,7 +14,7 @@ import json
 
 from . import session
 
-CLOCK = ("time", "playing")  # moved by playback, not by edits
+CLOCK = ("time", "playing", "triggers")  # moved by playback and events, not by edits (and costly to compare)
 LIMIT = 200
 SETTLE_FRAMES = 3  # the first frames' sliders round values to float32: not an edit
 
