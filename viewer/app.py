@@ -21,9 +21,51 @@ from .errors import ModelError
 from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
 from .playback.schedule import play
+from .ui.notify import dismiss_errors, notify
 from .view_state import ViewState
 
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
+
+
+def read_session(args) -> None:
+    """args.session (the saved session or None), and args.model from it when none is named
+    (then args.restore_session: the window restores its playback and camera too)."""
+    import sys
+
+    from .ui.session import last_model, load
+
+    args.session, args.restore_session = None, False
+    if getattr(args, "no_session", False):
+        return
+    args.session, warning = load()
+    if warning:
+        print(warning, file=sys.stderr)
+    if args.model is None and last_model(args.session):
+        args.model, args.restore_session = last_model(args.session), True
+
+
+def ui_scale(window) -> float:
+    """How much bigger the panel draws: $VIEWER_UI_SCALE if set, else the monitor's content scale
+    where window and framebuffer pixels are the same (X11, Windows); on macOS the backend scales."""
+    import os
+
+    try:
+        forced = float(os.environ.get("VIEWER_UI_SCALE", "0"))
+    except ValueError:
+        forced = 0.0
+    if forced > 0:
+        return min(max(forced, 0.5), 4.0)
+    same = window.framebuffer_size()[0] == window.size()[0]
+    return max(1.0, window.content_scale()) if same else 1.0
+
+
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
+
+
+def default_msaa(renderer: str) -> int:
+    """4x as `shot` on a GPU; off on a software rasterizer, where 4x costs ~100 ms a frame at
+    1280x720 (the View panel and --msaa turn it on there)."""
+    return 0 if any(s in renderer.lower() for s in SOFTWARE_RENDERERS) else 4
 
 
 @dataclasses.dataclass
@@ -44,27 +86,25 @@ class App:
         from .render.window import Window
         from .ui import layout
         from .ui.backend import ImGuiLayer
+        from .ui.file_browser import FileBrowser
         from .ui.files import load_recent
         from .ui.panel import PanelMemory
         from .ui.plots import CurveCache
+        from .ui.timeline import TimelineView
+        from .ui.undo import History
 
         self.args = args
         self.up_axis = getattr(args, "up", "auto")
         self.model = model
         self.view = ViewState(recent_files=load_recent())
-        if args.skinning:
-            self.view.skinning = args.skinning
-        self.view.skeleton = bool(getattr(args, "skeleton", False))
-        self.view.compare = bool(getattr(args, "compare", False))
-        self.view.heat_map = bool(getattr(args, "heat_map", False))
-        self.view.show_panel = not getattr(args, "no_panel", False)
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
         self.ctx = self.window.ctx  # handed to the renderer; the app itself makes no GL calls
-        fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
-        self.ui_scale = max(1.0, fw / max(ww, 1))
+        self.ui_scale = ui_scale(self.window)
         self._drops: list[str] = []
         self.window.on_drop(self._drops.extend)
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
+        self.view.menu_height = 19.0 * self.ui_scale  # measured from the first frame on
+        self.view.msaa = default_msaa(self.ctx.info.get("GL_RENDERER", ""))
         layout.enable(bool(args.layout_dump))
         self.mem = PanelMemory()
         self.curves = CurveCache()
@@ -81,11 +121,87 @@ class App:
             try:
                 self.view.selected_joint = resolve_joint(model.skeleton, args.select)
             except KeyError as e:
-                self.view.error = f"error: {e.args[0]}"
+                notify(self.view, "error", f"error: {e.args[0]}")
         self.frame_index = 0
         self.screenshots = 0
         self.dialog = None
+        self.browser = FileBrowser()
+        self.timeline = TimelineView()
+        self.history = History()
+        self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self.accumulator = 0.0
+        self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
+        self._view_from_args(args)
+
+    def _view_from_args(self, args):
+        """What the command line asks for wins over the saved session."""
+        if args.skinning:
+            self.view.skinning = args.skinning
+        for flag in ("skeleton", "compare", "heat_map"):
+            if getattr(args, flag, False):
+                setattr(self.view, flag, True)
+        if getattr(args, "no_panel", False):
+            self.view.show_panel = False
+        if getattr(args, "msaa", None) is not None:
+            self.view.msaa = int(args.msaa)
+
+    # -- the session (ui.session) -------------------------------------------------------
+
+    def _restore_session(self, data: dict | None, full: bool):
+        """Window preferences always; the model's playback, camera and selection when the
+        session's model is the one open (`viewer` with no model named)."""
+        from .ui import session
+
+        if not data:
+            return
+        session.apply_view(self.view, data.get("view", {}))
+        session.apply_memory(self.mem, data.get("panel", {}))
+        if not full:
+            return
+        try:
+            engine = Engine(self.model, session.state_from_dict(data.get("state", {})))
+            engine.validate()
+        except (EngineError, ValueError, TypeError, KeyError) as e:
+            print(f"warning: the saved session's animation does not fit {self.model.path.name} ({e})", flush=True)
+        else:
+            self.engine, self.clock = engine, Clock(engine)
+        cam = data.get("camera") or {}
+        try:
+            self.camera.yaw, self.camera.pitch = float(cam["yaw"]), float(cam["pitch"])
+            self.camera.distance, self.camera.target = float(cam["distance"]), np.array(cam["target"], float)[:3]
+            self.camera.near, self.camera.far = self.camera.distance * 0.01, self.camera.distance * 20
+        except (KeyError, TypeError, ValueError):
+            pass
+        names = list(self.model.skeleton.names)
+        if data.get("selected") in names:
+            self.view.selected_joint = names.index(data["selected"])
+
+    def session(self) -> dict:
+        from .ui import session
+
+        c = self.camera
+        camera = {"yaw": float(c.yaw), "pitch": float(c.pitch), "distance": float(c.distance),
+                  "target": [float(x) for x in c.target]}
+        return session.snapshot(str(self.model.path), self.engine.state, self.view, camera, self.mem,
+                                self.model.skeleton.names)
+
+    def save_session(self):
+        if getattr(self.args, "no_session", False):
+            return
+        from .ui import session
+
+        session.save(self.session())
+
+    def reset_defaults(self):
+        """Everything back to how a fresh start shows this model (the recent files stay)."""
+        from .ui.panel import PanelMemory
+
+        self.engine = Engine(self.model)
+        self.clock = Clock(self.engine)
+        self.compare_engines = []
+        self.view = ViewState(recent_files=self.view.recent_files)
+        self.mem = PanelMemory()
+        self.reset_camera()
 
     # -- model ---------------------------------------------------------------------
 
@@ -108,8 +224,8 @@ class App:
             if not model.meshes and not model.clips:
                 raise ModelError(path, "nothing to show (no meshes, no animations)")
         except ModelError as e:
-            self.view.error = f"error: {e}"
-            print(self.view.error, flush=True)
+            notify(self.view, "error", f"error: {e}")
+            print(f"error: {e}", flush=True)
             return
         old = self.renderer
         # the settings carry over; what names the old model's clips and joints does not
@@ -126,16 +242,44 @@ class App:
         self.clock = Clock(self.engine)
         self.compare_engines = []
         self._setup_model(model)
+        self.history = type(self.history)()  # the old model's steps name its clips and joints
         old.release()
-        self.view.error = None
+        dismiss_errors(self.view)
+        for w in model.warnings[:5]:
+            notify(self.view, "warning", w if w.startswith("warning") else f"warning: {w}")
         from .ui.files import remember
 
         self.view.recent_files = remember(self.view.recent_files, path)
+        self.save_session()
         print(f"opened {path}", flush=True)
 
-    def frame_camera(self):
+    def frame_camera(self, bounds=None):
+        """Aim at ``bounds`` (default: the whole clip's, as at load time) so that they fit."""
         w, h = self.window.framebuffer_size()
-        self.camera.frame(*self.bounds, aspect=max(w, 1) / max(h, 1))
+        self.camera.frame(*(self.bounds if bounds is None else bounds), aspect=max(w, 1) / max(h, 1))
+
+    def pose_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(min, max) of the drawn vertices in the pose now (F frames this: after a jump or root
+        motion the character is where it is, not where the first clip was)."""
+        from .anim.skinning import cpu_skin
+        from .anim.transform import transform_points
+
+        pose = self.engine.evaluate(self.engine.state.time)  # the reference path: every node's world
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+        for mesh in (m for m in self.model.meshes if m.in_scene):
+            for prim in mesh.primitives:
+                step = max(1, prim.vertex_count // 4000)
+                pos = prim.positions[::step]
+                if mesh.skin is not None and prim.skinned:
+                    p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin])
+                else:
+                    p = transform_points(pose.world[:, mesh.node, None], pos[None])
+                p = p.reshape(-1, 3)
+                lo, hi = np.minimum(lo, p.min(0)), np.maximum(hi, p.max(0))
+        if not np.all(np.isfinite(lo)):
+            pts = pose.world[0, :, :3, 3]
+            lo, hi = pts.min(0), pts.max(0)
+        return lo, hi
 
     def reset_camera(self):
         self.camera.yaw, self.camera.pitch = 25.0, 12.0
@@ -154,14 +298,14 @@ class App:
 
     def host(self):
         """What the panel and the input handling see of the app (ui.host.Host)."""
-        from .ui.host import Host
+        from .ui.host import Host, inspect
 
         engine = self.engine
         return Host(model=self.model, view=self.view, state=engine.state,
                     current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
                     step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
                     stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale,
-                    up_axis=self.up_axis)
+                    up_axis=self.up_axis, inspect=lambda joint: inspect(engine, joint))
 
     # -- the loop ------------------------------------------------------------------
 
@@ -203,8 +347,10 @@ class App:
         t0 = time.perf_counter()
         try:
             poses = self._advance(steps)
+            if self._hold_loop_range():
+                poses = self._advance(0)
         except EngineError as e:
-            self.view.error = f"error: {e}"
+            notify(self.view, "error", f"error: {e}")
             st.shake.bone = None
             poses = self._advance(0)
         t1 = time.perf_counter()
@@ -216,17 +362,23 @@ class App:
         host = self.host()
         handle_input(host, actions)
         draw_menu(host, actions)
+        self._timeline(host)
         draw_panel(host, actions, self.mem)
+        actions.open_path = self.browser.draw(self.view.recent_files, self.ui_scale) or actions.open_path
         self._overlays()
+        self._extras(host, actions)
+        editing = self._editing()
         self.ui.render()
         t3 = time.perf_counter()
         self._handle(actions)
+        self.history.after_frame(self.engine.state, self.view, editing)
         if actions.screenshot or self.args.record:
             self._capture(actions.screenshot)
         if self.args.layout_dump:
             from .ui import layout
 
-            layout.dump(self.args.layout_dump)
+            layout.show("frames drawn", self.frame_index)
+            layout.dump(self.args.layout_dump, self.session())
         self.window.swap()
         self.frame_index += 1
         s = self.stats
@@ -236,6 +388,61 @@ class App:
         s.smooth("frame_ms", (time.perf_counter() - start) * 1e3)
         if frame_dt > 0:
             s.smooth("fps", 1.0 / frame_dt)
+
+    def _editing(self) -> bool:
+        from .ui.controls import editing
+
+        return editing()
+
+    def _extras(self, host, actions):
+        """The view gizmo, the HUD (panel hidden) and the shortcut help."""
+        from .ui.hud import draw_gizmo, draw_help, draw_hud
+
+        x0, y0, x1, y1 = self.scene_window_rect()
+        r = 30.0 * self.ui_scale
+        picked = draw_gizmo(self.camera.view(), (x1 - r * 1.6, y1 - r * 1.6), r)
+        actions.view_axis = picked or actions.view_axis
+        if not self.view.show_panel:
+            draw_hud(host, x0, y0)
+        if actions.help:
+            self.view.show_help = not self.view.show_help
+            actions.help = False
+        self.view.show_help = draw_help(self.view.show_help)
+
+    def look_from(self, side: str):
+        """Front / back / right / left / top / bottom: the camera on that side, aimed as before."""
+        from .ui.hud import VIEWS
+
+        self.camera.yaw, self.camera.pitch = VIEWS[side]
+
+    def _hold_loop_range(self, edge: int = 0) -> bool:
+        """Keep the clip time within the timeline's in / out (wrapping round it), or jump to its
+        in (edge -1) / out (+1) edge; True when the time moved."""
+        v, st = self.view, self.engine.state
+        current = self.engine.mixer().current(st.time)
+        if current is None:
+            return False
+        clip = current.clip
+        lo, hi = v.loop_range if v.loop_range is not None and v.loop_clip == clip.name \
+            else (clip.start, clip.duration)
+        now = current.time_at(st.time)
+        if edge:
+            target = lo if edge < 0 else hi
+        elif v.loop_range is None or v.loop_clip != clip.name or lo - 1e-6 <= now <= hi + 1e-6 or hi <= lo:
+            return False
+        else:
+            target = lo + (now - lo) % (hi - lo)
+        self.seek(st.time + (target - now) / (current.speed or 1.0))
+        return True
+
+    def _timeline(self, host):
+        from .ui.timeline import draw_timeline
+
+        if not self.view.show_timeline:
+            return
+        w, h = self.window.size()
+        top = self.view.menu_height
+        self.view.timeline_height = draw_timeline(host, self.timeline, (0.0, top, float(w), h - top), self.ui_scale)
 
     def _advance(self, steps: int):
         """Step the clock `steps` times; returns the pose(s) to draw (three in compare mode)."""
@@ -282,26 +489,29 @@ class App:
                              heat_joint=v.selected_joint if v.heat_map else None)
 
     def viewports(self, n: int) -> list[tuple[int, int, int, int]]:
-        """GL viewports (x, y, w, h) in framebuffer pixels, right of the panel."""
+        """GL viewports (x, y, w, h) in framebuffer pixels: right of the panel, between the menu
+        bar and the timeline (their sizes as the last frame laid them out)."""
         fw, fh = self.window.framebuffer_size()
-        x0 = int(self._panel_px()) if self.view.show_panel else 0
-        width = max(fw - x0, 1)
-        return [(x0 + (width * k) // n, 0, width // n, fh) for k in range(n)]
-
-    def _panel_px(self) -> float:
-        from .ui.panel import PANEL_WIDTH
-
-        return PANEL_WIDTH * self.ui_scale
+        k = fw / max(self.window.size()[0], 1)  # window -> framebuffer pixels
+        v = self.view
+        x0 = int(v.panel_width * k) if v.show_panel else 0
+        bottom = int(v.timeline_height * k) if v.show_timeline else 0
+        top = int(v.menu_height * k)
+        width, height = max(fw - x0, 1), max(fh - top - bottom, 1)
+        return [(x0 + (width * i) // n, bottom, width // n, height) for i in range(n)]
 
     def _draw_scene(self, poses):
-        from .render.screen import draw_views
+        from .render.screen import SceneTarget, draw_views
 
         viewports = self.viewports(len(poses))
         camera = self._camera_for(viewports[0][2] / max(viewports[0][3], 1)) if len(poses) > 1 else self.camera
         if self.view.bind_pose:
             poses = [self._bind_pose(p) for p in poses]
-        draw_views(self.ctx, self.renderer, self.window.framebuffer_size(), poses, viewports, camera,
-                   self._options(), self.bounds, self.view.background)
+        if self.scene_target is None:
+            self.scene_target = SceneTarget(self.ctx)
+        size = self.window.framebuffer_size()
+        draw_views(self.ctx, self.renderer, size, poses, viewports, camera, self._options(), self.bounds,
+                   self.view.background, self.scene_target.get(size, self.view.msaa))
         self._view_proj = [(camera.view_projection(vp[2] / max(vp[3], 1)), vp, pose)
                            for pose, vp in zip(poses, viewports, strict=True)]
 
@@ -327,13 +537,26 @@ class App:
         pal = [np.broadcast_to(np.eye(4, dtype=np.float32), p.shape).copy() for p in pose.palettes]
         return Pose(local=pose.local, world=world, palettes=pal)
 
+    def scene_window_rect(self) -> tuple[float, float, float, float]:
+        """The 3D view (x0, y0, x1, y1) in window pixels, below the menu bar."""
+        fh = self.window.framebuffer_size()[1]
+        scale = self.window.size()[0] / max(self.window.framebuffer_size()[0], 1)
+        (x0, y0, _, h0), (x1, _, w1, _) = self._view_proj[0][1], self._view_proj[-1][1]
+        return x0 * scale, (fh - y0 - h0) * scale, (x1 + w1) * scale, (fh - y0) * scale
+
     def _overlays(self):
-        from .ui import overlay
+        from .ui import layout, overlay
         from .ui.controls import clicked
+        from .ui.notify import draw_notices as notify_draw
 
         fw, fh = self.window.framebuffer_size()
         scale = self.window.size()[0] / max(fw, 1)  # framebuffer -> window (imgui) pixels
         labels = ["baked animation", "procedural shake only", "both"] if self.view.compare else []
+        sx0, sy0, sx1, sy1 = self.scene_window_rect()
+        layout.put("scene", (sx0, sy0), (sx1, sy1))
+        notify_draw(self.view, sx1, sy0, self.ui_scale)
+        if self.view.heat_map and self.view.selected_joint is None:
+            overlay.label("heat map: select a bone (click a joint, or under Bones)", sx0 + 10, sy0 + 8)
         for k, (view_proj, vp, pose) in enumerate(self._view_proj):
             x, y, w, h = vp
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
@@ -347,16 +570,30 @@ class App:
                                               window_vp)
                 if hovered is not None and clicked():
                     self.view.selected_joint = hovered
+            if self.view.selected_joint is not None:
+                shown = overlay.highlight_joint(self.model.skeleton, pose.world[0], self.view.selected_joint,
+                                                view_proj, window_vp)
+                layout.show("highlight", shown)
 
     # -- input and actions ---------------------------------------------------------------
 
     def _handle(self, actions):
-        from .playback.state import load_shake, save_shake
-
         if actions.quit:
             self.window.close()
+        if actions.reset_defaults:
+            self.reset_defaults()
+        if actions.range_edge:
+            self.engine.state.playing = False
+            self._hold_loop_range(actions.range_edge)
         if actions.frame_camera:
-            self.frame_camera()
+            self.frame_camera(self.pose_bounds())
+        if actions.view_axis:
+            self.look_from(actions.view_axis)
+        if actions.undo or actions.redo:
+            st = self.engine.state
+            done = self.history.undo(st, self.view) if actions.undo else self.history.redo(st, self.view)
+            notify(self.view, "info", ("undone" if actions.undo else "redone") if done else "nothing to "
+                   + ("undo" if actions.undo else "redo"))
         if actions.reset_camera:
             self.reset_camera()
         if actions.open_path:
@@ -364,35 +601,50 @@ class App:
         if actions.up_axis and actions.up_axis != self.up_axis:  # the panel's --up: reload turned
             self.args.up = self.up_axis = actions.up_axis
             self.open(str(self.model.path))
-        if actions.open_dialog and self.dialog is None:
-            try:
-                from .ui.files import OpenDialog
-
-                self.dialog = OpenDialog(str(self.model.path.parent))
-            except Exception as e:  # no zenity / kdialog on this desktop: say so, use the path field
-                self.view.error = f"no file dialog available ({e}); type a path in 'open path'"
+        self._open_dialog(actions)
         if self.dialog is not None:
             done, path = self.dialog.poll()
             if done:
                 self.dialog = None
                 if path:
                     self.open(path)
+        self._presets(actions)
+        # forget triggers long finished
+        t = self.engine.state.time
+        self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+
+    def _presets(self, actions):
+        """Save / load the shake as JSON, rounded to 6 significant digits (0.3, not 0.30000001192092896)."""
+        from .playback.state import load_shake, save_shake
+        from .ui.presets import rounded_shake
+
         if actions.save_preset:
+            path = Path(actions.save_preset).resolve()
             try:
-                save_shake(self.engine.state.shake, actions.save_preset)
-                self.view.error = None
+                save_shake(rounded_shake(self.engine.state.shake), path)
+                notify(self.view, "info", f"saved the shake preset to {path}")
             except OSError as e:
-                self.view.error = f"error: cannot save {actions.save_preset}: {e.strerror or e}"
+                notify(self.view, "error", f"error: cannot save {path}: {e.strerror or e}")
         if actions.load_preset:
             try:
                 self.engine.state.shake = load_shake(actions.load_preset)
                 self.engine.state.shake_enabled = True
-                self.view.error = None
+                notify(self.view, "info", f"loaded the shake preset {Path(actions.load_preset).resolve()}")
             except ValueError as e:
-                self.view.error = f"error: {e}"
-        # forget triggers long finished
-        t = self.engine.state.time
-        self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+                notify(self.view, "error", f"error: {e}")
+
+    def _open_dialog(self, actions):
+        """The desktop's own dialog where there is one, the in-window browser otherwise."""
+        from .ui.files import OpenDialog, native_dialog_available
+
+        if actions.open_dialog and self.dialog is None and native_dialog_available():
+            try:
+                self.dialog = OpenDialog(str(self.model.path.parent))
+                return
+            except Exception as e:  # noqa: BLE001  (whatever the helper tool did: fall back)
+                print(f"warning: the native file dialog failed ({e}); using the in-window browser", flush=True)
+        if actions.open_dialog or actions.open_browser:
+            self.browser.open(self.model.path.parent)
 
     def _capture(self, screenshot: bool):
         from PIL import Image
@@ -403,7 +655,9 @@ class App:
             folder.mkdir(parents=True, exist_ok=True)
             self.screenshots += 1
             path = folder / f"viewer_{time.strftime('%Y%m%d_%H%M%S')}_{self.screenshots:03d}.png"
-            img.save(path)
+            tmp = path.with_name(path.name + ".part")
+            img.save(tmp, format="PNG")
+            tmp.replace(path)  # whole or not at all: a watcher never reads half a PNG
             print(f"screenshot {path}", flush=True)
         if self.args.record:
             folder = Path(self.args.record)
@@ -411,6 +665,9 @@ class App:
             img.save(folder / f"frame_{self.frame_index:05d}.png", compress_level=1)
 
     def shutdown(self):
+        self.save_session()
+        if self.scene_target is not None:
+            self.scene_target.release()
         self.renderer.release()
         self.ui.shutdown()
         self.window.destroy()

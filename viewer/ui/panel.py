@@ -16,18 +16,22 @@ from imgui_bundle import imgui
 
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
-from . import layout
+from . import layout, timebase
+from .controls import NO_NAV
 from .host import Host
+from .tips import TIPS
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
 PANEL_WIDTH = 380
+HEAT_MAP_HINT = "the heat map needs a bone: click a joint in the view (skeleton on, S) or pick one under Bones"
 
 
 @dataclass
 class Actions:
     open_path: str | None = None
     open_dialog: bool = False
+    open_browser: bool = False  # the in-window browser even where a native dialog exists
     screenshot: bool = False
     frame_camera: bool = False
     reset_camera: bool = False
@@ -35,6 +39,12 @@ class Actions:
     save_preset: str | None = None
     load_preset: str | None = None
     up_axis: str | None = None  # reload the model with this --up
+    reset_defaults: bool = False
+    undo: bool = False
+    redo: bool = False
+    help: bool = False
+    view_axis: str | None = None  # front | back | right | left | top | bottom
+    range_edge: int = 0  # -1: jump to the loop range's start, +1: its end
 
 
 @dataclass
@@ -43,7 +53,7 @@ class PanelMemory:
 
     open_text: str = ""
     preset_path: str = "shake.json"
-    trigger_preset: int = 0
+    trigger_preset: int = 0  # 0: the shake being tuned, then the presets by name
     trigger_strength: float = 1.0
     trigger_duration: float = 0.8
     target_clip: int = 1
@@ -59,25 +69,44 @@ def _clip_names(model) -> list[str]:
     return [c.name for c in model.clips]
 
 
+MISSING_TIPS: set[str] = set()  # parameters drawn without a tooltip (tests/ui/test_tips.py)
+
+
+def _tip(label: str, mark: str | None = None):
+    """Mark the last widget for the tests and give it its tooltip (ui.tips)."""
+    layout.mark(mark or label)
+    text = TIPS.get(label)
+    if text is None:
+        MISSING_TIPS.add(label)
+    else:
+        imgui.set_item_tooltip(text)
+
+
 def _combo(label: str, current: int, items: list[str]) -> tuple[bool, int]:
     if not items:
         imgui.text_disabled(f"{label}: none")
         return False, 0
     changed, value = imgui.combo(label, min(max(current, 0), len(items) - 1), items)
-    layout.mark(label)
+    _tip(label)
     return changed, value
 
 
 def _slider(label: str, value: float, lo: float, hi: float, fmt: str = "%.3f") -> tuple[bool, float]:
     changed, v = imgui.slider_float(label, float(value), lo, hi, fmt)
-    layout.mark(label)
+    _tip(label)
     return changed, v
 
 
 def _check(label: str, value: bool) -> tuple[bool, bool]:
     changed, v = imgui.checkbox(label, bool(value))
-    layout.mark(label)
+    _tip(label)
     return changed, v
+
+
+def _header(label: str, default_open: bool = False) -> bool:
+    opened = imgui.collapsing_header(label, imgui.TreeNodeFlags_.default_open if default_open else 0)
+    layout.mark(f"header {label}")
+    return opened
 
 
 def _button(label: str) -> bool:
@@ -86,53 +115,67 @@ def _button(label: str) -> bool:
     return pressed
 
 
+def _menu_item(label: str, shortcut: str = "", selected: bool = False, enabled: bool = True) -> tuple[bool, bool]:
+    clicked, value = imgui.menu_item(label, shortcut, selected, enabled)
+    layout.mark(f"menu {label}")
+    return clicked, value
+
+
+def _begin_menu(label: str, enabled: bool = True) -> bool:
+    opened = imgui.begin_menu(label, enabled)
+    layout.mark(f"menu {label}")
+    return opened
+
+
 def draw_menu(host: Host, actions: Actions):
     view = host.view
     if imgui.begin_main_menu_bar():
-        if imgui.begin_menu("File"):
-            if imgui.menu_item("Open...", "Ctrl+O", False)[0]:
+        view.menu_height = imgui.get_window_height()
+        if _begin_menu("File"):
+            if _menu_item("Open...", "Ctrl+O")[0]:
                 actions.open_dialog = True
-            if imgui.begin_menu("Recent", bool(view.recent_files)):
+            if _menu_item("Open in the window...")[0]:
+                actions.open_browser = True
+            if _begin_menu("Recent", bool(view.recent_files)):
                 for path in view.recent_files:
                     if imgui.menu_item(path, "", False)[0]:
                         actions.open_path = path
                 imgui.end_menu()
-            if imgui.menu_item("Screenshot", "F12", False)[0]:
+            if _menu_item("Screenshot", "F12")[0]:
                 actions.screenshot = True
+            if _menu_item("Reset to defaults")[0]:
+                actions.reset_defaults = True
             imgui.separator()
-            if imgui.menu_item("Quit", "Esc", False)[0]:
+            if _menu_item("Quit", "Ctrl+Q")[0]:
                 actions.quit = True
             imgui.end_menu()
-        if imgui.begin_menu("View"):
-            view.show_panel = imgui.menu_item("Panel", "Tab", view.show_panel)[1]
-            view.skeleton = imgui.menu_item("Skeleton", "S", view.skeleton)[1]
-            view.wireframe = imgui.menu_item("Wireframe", "W", view.wireframe)[1]
-            view.grid = imgui.menu_item("Ground grid", "G", view.grid)[1]
-            view.compare = imgui.menu_item("Compare baked / procedural / both", "C", view.compare)[1]
-            if imgui.menu_item("Frame model", "F", False)[0]:
-                actions.frame_camera = True
-            if imgui.menu_item("Reset camera", "R", False)[0]:
-                actions.reset_camera = True
+        if _begin_menu("View"):
+            _view_menu(view, actions)
             imgui.end_menu()
         imgui.end_main_menu_bar()
+
+
+def _view_menu(view, actions: Actions):
+    view.show_panel = _menu_item("Panel", "Tab", view.show_panel)[1]
+    view.show_timeline = _menu_item("Timeline", "T", view.show_timeline)[1]
+    view.skeleton = _menu_item("Skeleton", "S", view.skeleton)[1]
+    view.wireframe = _menu_item("Wireframe", "W", view.wireframe)[1]
+    view.grid = _menu_item("Ground grid", "G", view.grid)[1]
+    view.compare = _menu_item("Compare baked / procedural / both", "C", view.compare)[1]
+    if _menu_item("Frame the pose", "F")[0]:
+        actions.frame_camera = True
+    if _menu_item("Reset camera", "R")[0]:
+        actions.reset_camera = True
 
 
 def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     view, model = host.view, host.model
     if not view.show_panel:
         return
-    height = imgui.get_io().display_size.y
-    imgui.set_next_window_pos((0, 20), imgui.Cond_.always)
-    imgui.set_next_window_size((PANEL_WIDTH * host.ui_scale, height - 20), imgui.Cond_.always)
-    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
-    imgui.begin("viewer", None, flags)
+    _begin_panel(view, host.ui_scale)
     imgui.push_item_width(-150 * host.ui_scale)
     imgui.text(f"{model.path.name}: {model.skeleton.joint_count} joints, "
                f"{sum(m.vertex_count for m in model.meshes)} vertices")
-    if view.error:
-        imgui.push_text_wrap_pos(0.0)
-        imgui.text_colored((1.0, 0.45, 0.4, 1.0), view.error)
-        imgui.pop_text_wrap_pos()
     changed, mem.open_text = imgui.input_text("open path", mem.open_text,
                                               imgui.InputTextFlags_.enter_returns_true)
     layout.mark("open path")
@@ -160,23 +203,40 @@ def _up_axis(host: Host, actions: Actions):
     """--up for the open model: changing it reloads the file turned that way."""
     current = host.up_axis
     changed, idx = _combo("up axis", UP_AXES.index(current) if current in UP_AXES else 0, UP_AXES)
-    if imgui.is_item_hovered():
-        imgui.set_tooltip(f"the model's up axis; now: {host.model.source.get('up', 'Y')}")
+    imgui.same_line()
+    imgui.text_disabled(f"now {host.model.source.get('up', 'Y')}")
     if changed:
         actions.up_axis = UP_AXES[idx]
 
 
+def _begin_panel(view, scale: float):
+    """The panel: a column between the menu bar and the timeline; drag its right edge to resize."""
+    display = imgui.get_io().display_size
+    top = view.menu_height
+    height = display.y - top - (view.timeline_height if view.show_timeline else 0.0)
+    imgui.set_next_window_pos((0, top), imgui.Cond_.always)
+    width = view.panel_width or PANEL_WIDTH * scale
+    imgui.set_next_window_size((width, height), imgui.Cond_.appearing if view.panel_width else imgui.Cond_.always)
+    imgui.set_next_window_size_constraints((240 * scale, height), (max(display.x * 0.7, 260 * scale), height))
+    flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_title_bar | NO_NAV
+    imgui.begin("viewer", None, flags)
+    view.panel_width = imgui.get_window_width()
+    layout.put("panel", imgui.get_window_pos(), (imgui.get_window_pos().x + view.panel_width,
+                                                 imgui.get_window_pos().y + imgui.get_window_height()))
+
+
 def _playback(host: Host):
     st, model = host.state, host.model
-    if not imgui.collapsing_header("Playback", imgui.TreeNodeFlags_.default_open):
+    if not _header("Playback", True):
         return
     names = _clip_names(model)
     current = host.current()
     idx = model.clips.index(current.clip) if current is not None else 0
     changed, idx = _combo("clip", idx, names)
+    layout.show("clip", names[idx] if names and current is not None else None)
     if changed:  # play this clip alone from here (layers stay)
-        st.actions = schedule.play(str(idx)) + schedule.layer_actions(st.actions)
-        host.seek(st.time)
+        _play_clip(host, idx)
+    _clip_list(host, idx if current is not None else None)
     if _button("Pause" if st.playing else "Play"):
         st.playing = not st.playing
     imgui.same_line()
@@ -186,14 +246,14 @@ def _playback(host: Host):
     if _button("|>"):
         host.step_key(+1)
     imgui.same_line()
-    imgui.text(f"t = {st.time:.3f} s")
-    changed, st.speed = _slider("speed", st.speed, -2.0, 2.0, "%.2f")
+    _clock_text(current, st.time)
+    changed, st.speed = _slider("playback speed", st.speed, -2.0, 2.0, "%.2f x")
     for i, mode in enumerate(MODES):
         if i:
             imgui.same_line()
         if imgui.radio_button(mode, st.mode == mode):
             st.mode = mode
-        layout.mark(mode)
+        _tip(mode)
     if current is not None:
         clip = current.clip
         length = max(clip.duration, 1e-6)
@@ -209,17 +269,65 @@ def _playback(host: Host):
             imgui.same_line()
         if imgui.radio_button(name, st.interp == name):
             st.interp = name
-        layout.mark(f"interp {name}")
+        _tip(f"interp {name}")
+
+
+def _play_clip(host: Host, idx: int):
+    st = host.state
+    st.actions = schedule.play(str(idx)) + schedule.layer_actions(st.actions)
+    host.seek(st.time)
+
+
+def _clip_list(host: Host, playing: int | None):
+    """Every clip with its length, frames, rate and keys; a click plays it."""
+    clips = host.model.clips
+    if not clips:
+        return
+    opened = imgui.tree_node(f"clips ({len(clips)})")
+    layout.mark("clip list")
+    if not opened:
+        return
+    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v | imgui.TableFlags_.sizing_stretch_prop
+    if imgui.begin_table("clips", 5, flags):
+        for name in ("clip", "length", "frames", "fps", "keys"):
+            imgui.table_setup_column(name)
+        imgui.table_headers_row()
+        for i, clip in enumerate(clips):
+            imgui.table_next_row()
+            imgui.table_next_column()
+            if imgui.selectable(f"{clip.name}##clip{i}", i == playing, imgui.SelectableFlags_.span_all_columns)[0]:
+                _play_clip(host, i)
+            layout.mark(f"clip row {clip.name}")
+            cells = (f"{clip.duration - clip.start:.2f} s", str(timebase.frame_count(clip)),
+                     f"{timebase.clip_rate(clip):g}", str(len(timebase.key_times(clip))))
+            for text in cells:
+                imgui.table_next_column()
+                imgui.text(text)
+        imgui.end_table()
+    imgui.tree_pop()
+
+
+def _clock_text(current, now: float):
+    """The clip's own time and frame (the playback time runs on unbounded in a loop: not shown)."""
+    if current is None:
+        imgui.text_disabled("rest pose")
+        return
+    clip, t = current.clip, current.time_at(now)
+    frame = timebase.frame_at(clip, t)
+    imgui.text(f"{t:6.3f} s   frame {frame:5.1f} / {timebase.frame_count(clip) - 1}")
+    layout.show("clip time", round(float(t), 4))
+    layout.show("frame", round(float(frame), 2))
+    imgui.set_item_tooltip(f"the clip's time and frame at {timebase.clip_rate(clip):g} fps")
 
 
 def _key_ticks(clip, length: float):
-    """Tick marks under the timeline slider, one per key time."""
+    """Tick marks under the time slider, one per key, thinned to stay apart (ui.timeline.thinned)."""
+    from .timeline import thinned
+
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     draw = imgui.get_window_draw_list()
-    keys = clip.key_times
-    if len(keys) > 400:
-        keys = keys[:: int(np.ceil(len(keys) / 400))]
     span = max(length - clip.start, 1e-6)
+    keys, _ = thinned(timebase.key_times(clip), clip.start, length, hi.x - lo.x)
     col = imgui.get_color_u32((0.9, 0.75, 0.3, 0.8))
     for k in keys:
         x = lo.x + (hi.x - lo.x) * (k - clip.start) / span
@@ -228,7 +336,7 @@ def _key_ticks(clip, length: float):
 
 def _mixer(host: Host, mem: PanelMemory):
     st, model = host.state, host.model
-    if not imgui.collapsing_header("Transitions and layers"):
+    if not _header("Transitions and layers"):
         return
     names = _clip_names(model)
     if not names:
@@ -319,7 +427,7 @@ def _joint_combo(host: Host, label: str, current: str | None, allow_none: str | 
 
 def _shake(host: Host, actions: Actions, mem: PanelMemory):
     st = host.state
-    if not imgui.collapsing_header("Procedural shake", imgui.TreeNodeFlags_.default_open):
+    if not _header("Procedural shake", True):
         return
     sh = st.shake
     _, st.shake_enabled = _check("shake", st.shake_enabled)
@@ -332,14 +440,14 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
         st.shake = sh = shake_from_preset(items[idx])
         sh.fade = fade
         st.shake_enabled = True
-    _, sh.speed = _slider("speed##shake", sh.speed, 0.0, 120.0, "%.1f")
+    _, sh.speed = _slider("shake speed", sh.speed, 0.0, 120.0, "%.1f rad/s")
     _, sh.amplitude = _slider("amplitude", sh.amplitude, 0.0, 2.0)
     _, sh.attenuation = _slider("attenuation", sh.attenuation, -1.0, 1.0)
     changed, v = imgui.slider_float3("trans", list(sh.trans), -3.0, 3.0)
-    layout.mark("trans")
+    _tip("trans")
     sh.trans = tuple(v)
     changed, v = imgui.slider_float3("rot (rad)", list(sh.rot), -0.5, 0.5)
-    layout.mark("rot (rad)")
+    _tip("rot (rad)")
     sh.rot = tuple(v)
     _, sh.fade = _slider("fade", sh.fade, 0.0, 1.0)
     changed, bone = _joint_combo(host, "bone", sh.bone, "(whole skeleton)")
@@ -347,35 +455,56 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
         sh.bone = bone
         host.warnings.clear()
     imgui.separator_text("event trigger")
-    _, mem.trigger_preset = _combo("preset", mem.trigger_preset, presets)
+    _triggers(st, mem, presets)
+    active = sum(1 for t in st.triggers if t.start <= st.time <= t.start + t.duration)
+    imgui.text(f"{active} active, {len(st.triggers)} scheduled")
+    imgui.separator_text("presets (JSON)")
+    _, mem.preset_path = imgui.input_text("file", mem.preset_path)
+    _tip("preset file")
+    if _button("Save preset"):
+        actions.save_preset = mem.preset_path
+    imgui.same_line()
+    if _button("Load preset"):
+        actions.load_preset = mem.preset_path
+    _wrapped_warnings(host.warnings[-3:])
+
+
+TUNED = "(the shake above)"
+
+
+def _triggers(st, mem: PanelMemory, presets: list[str]):
+    """Fire the shake being tuned or a preset, now; schedule a rough ride; clear what is scheduled."""
+    items = [TUNED] + presets
+    _, mem.trigger_preset = _combo("trigger shake", mem.trigger_preset, items)
     _, mem.trigger_strength = _slider("strength", mem.trigger_strength, 0.0, 3.0)
     _, mem.trigger_duration = _slider("length", mem.trigger_duration, 0.1, 3.0, "%.2f s")
+    choice = items[min(mem.trigger_preset, len(items) - 1)]
     if _button("Trigger"):
-        st.triggers.append(Trigger(presets[mem.trigger_preset], st.time, mem.trigger_strength,
-                                   mem.trigger_duration))
+        tuned = dataclasses.replace(st.shake, fade=0.0) if choice == TUNED else None
+        st.triggers.append(Trigger(st.shake.type if tuned else choice, st.time, mem.trigger_strength,
+                                   mem.trigger_duration, shake=tuned))
     imgui.same_line()
     if _button("Rough terrain"):
         from ..playback.events import rough_terrain_triggers
 
         st.triggers += [Trigger(t.preset, t.start + st.time, t.strength, t.duration)
                         for t in rough_terrain_triggers(seed=len(st.triggers), duration=20.0)]
-    active = sum(1 for t in st.triggers if t.start <= st.time <= t.start + t.duration)
-    imgui.text(f"{active} active, {len(st.triggers)} scheduled")
-    imgui.separator_text("presets (JSON)")
-    _, mem.preset_path = imgui.input_text("file", mem.preset_path)
-    layout.mark("preset file")
-    if _button("Save preset"):
-        actions.save_preset = mem.preset_path
     imgui.same_line()
-    if _button("Load preset"):
-        actions.load_preset = mem.preset_path
-    for w in host.warnings[-2:]:
-        imgui.text_colored((1.0, 0.8, 0.4, 1.0), w)
+    if _button("Clear triggers"):
+        st.triggers.clear()
+
+
+def _wrapped_warnings(lines: list[str]):
+    """Warnings wrap at the panel's edge (never cut)."""
+    imgui.push_style_color(imgui.Col_.text, (1.0, 0.8, 0.4, 1.0))
+    for w in lines:
+        imgui.text_wrapped(w)
+    imgui.pop_style_color()
 
 
 def _secondary(host: Host):
     st = host.state
-    if not imgui.collapsing_header("Noise and springs"):
+    if not _header("Noise and springs"):
         return
     n = st.noise
     _, n.enabled = _check("noise shake", n.enabled)
@@ -383,6 +512,7 @@ def _secondary(host: Host):
     _, n.frequency = _slider("noise frequency", n.frequency, 0.1, 8.0, "%.2f Hz")
     _, n.attenuation = _slider("noise attenuation", n.attenuation, -0.5, 0.5)
     changed, seed = imgui.input_int("noise seed", n.seed)
+    _tip("noise seed")
     if changed:
         n.seed = max(0, seed)
     changed, bone = _joint_combo(host, "noise bone", n.bone, "(whole skeleton)")
@@ -408,18 +538,18 @@ def _secondary(host: Host):
 
 def _view_options(host: Host):
     view = host.view
-    if not imgui.collapsing_header("View", imgui.TreeNodeFlags_.default_open):
+    if not _header("View", True):
         return
     for i, mode in enumerate(("lbs", "dqs")):
         if i:
             imgui.same_line()
         if imgui.radio_button(mode.upper(), view.skinning == mode):
             view.skinning = mode
-        layout.mark(mode)
+        _tip(mode)
     imgui.same_line()
     _, view.cpu_skinning = _check("CPU skinning", view.cpu_skinning)
     changed, k = imgui.slider_int("influences", view.max_influences, 1, 4)
-    layout.mark("influences")
+    _tip("influences")
     view.max_influences = k
     _, view.skeleton = _check("skeleton", view.skeleton)
     imgui.same_line()
@@ -430,12 +560,22 @@ def _view_options(host: Host):
     imgui.same_line()
     _, view.bind_pose = _check("bind pose", view.bind_pose)
     _, view.heat_map = _check("weight heat map (selected bone)", view.heat_map)
+    if view.heat_map and view.selected_joint is None:
+        imgui.push_style_color(imgui.Col_.text, (1.0, 0.8, 0.4, 1.0))
+        imgui.text_wrapped(HEAT_MAP_HINT)
+        imgui.pop_style_color()
+        layout.show("heat map hint", HEAT_MAP_HINT)
     _, view.compare = _check("compare: baked | shake only | both", view.compare)
+    samples = [0, 2, 4, 8]
+    idx = samples.index(view.msaa) if view.msaa in samples else 2
+    changed, idx = _combo("anti-aliasing", idx, ["off", "2x MSAA", "4x MSAA", "8x MSAA"])
+    if changed:
+        view.msaa = samples[idx]
 
 
 def _bones(host: Host):
     view, skel = host.view, host.model.skeleton
-    if not imgui.collapsing_header("Bones"):
+    if not _header("Bones", True):
         return
     children = [[] for _ in range(skel.joint_count)]
     for j, p in enumerate(skel.parents):
@@ -460,10 +600,16 @@ def _bones(host: Host):
     for root in np.flatnonzero(skel.parents < 0):
         node(int(root))
     imgui.end_child()
+    if view.selected_joint is None:
+        imgui.text_disabled("select a bone here or click a joint in the view (skeleton on)")
+    else:
+        from .inspector import draw_inspector
+
+        draw_inspector(host, view.selected_joint)
 
 
 def _stats(host: Host):
-    if not imgui.collapsing_header("Stats", imgui.TreeNodeFlags_.default_open):
+    if not _header("Stats", True):
         return
     s = host.stats
     imgui.text(f"{s.fps:5.1f} fps   frame {s.frame_ms:5.2f} ms")
