@@ -76,7 +76,7 @@ class Track:
 
 @dataclass(frozen=True)
 class MorphChannel:
-    """A morph-target ``weights`` channel, kept for the renderer (not yet applied)."""
+    """A morph-target ``weights`` channel of one node: W weights per key (its mesh's target count)."""
 
     target: int
     interpolation: str
@@ -91,6 +91,8 @@ class Clip:
     tracks: tuple[Track, ...]
     morph_channels: tuple[MorphChannel, ...] = ()
     start: float = 0.0  # the smallest key time
+    # The morph channels packed as tracks of path "weights", one per (interpolation, W).
+    morph_tracks: tuple[Track, ...] = ()
 
     @property
     def channel_count(self) -> int:
@@ -135,7 +137,17 @@ def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChan
                     values=_ro(values),
                 )
             )
+    morph_tracks = []
+    for interp in INTERPOLATIONS:
+        for width in sorted({m.values.shape[-1] for m in morph if m.interpolation == interp}):
+            group = [m for m in morph if m.interpolation == interp and m.values.shape[-1] == width]
+            offsets = np.concatenate([[0], np.cumsum([len(m.times) for m in group])]).astype(np.int64)
+            morph_tracks.append(Track(
+                path="weights", interpolation=interp, targets=_ro([m.target for m in group], np.int32),
+                offsets=_ro(offsets), times=_ro(np.concatenate([np.asarray(m.times, np.float64) for m in group])),
+                values=_ro(np.concatenate([np.asarray(m.values, np.float64) for m in group]))))
     all_times = [c.times for c in channels] + [m.times for m in morph]
     duration = max((float(np.max(t)) for t in all_times if len(t)), default=0.0)
     start = min((float(np.min(t)) for t in all_times if len(t)), default=0.0)
-    return Clip(name=name, duration=duration, tracks=tuple(tracks), morph_channels=morph, start=start)
+    return Clip(name=name, duration=duration, tracks=tuple(tracks), morph_channels=morph, start=start,
+                morph_tracks=tuple(morph_tracks))

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .morph import MorphTargets
+
 
 @dataclass(frozen=True)
 class Primitive:
@@ -14,9 +16,10 @@ class Primitive:
     indices: np.ndarray  # (I,) uint32, triangle list
     texcoords: np.ndarray | None = None  # (V, 2) float32
     colors: np.ndarray | None = None  # (V, 4) float32 linear RGBA
-    joints: np.ndarray | None = None  # (V, 4) uint16 indices into the skin's joints
-    weights: np.ndarray | None = None  # (V, 4) float32, sum 1, largest first
+    joints: np.ndarray | None = None  # (V, 4) or (V, 8) uint16 indices into the skin's joints
+    weights: np.ndarray | None = None  # (V, 4) or (V, 8) float32, sum 1, largest first
     material: int | None = None
+    targets: MorphTargets | None = None  # morph target deltas, applied before skinning
 
     @property
     def vertex_count(self) -> int:
@@ -25,6 +28,11 @@ class Primitive:
     @property
     def skinned(self) -> bool:
         return self.joints is not None
+
+    @property
+    def influences(self) -> int:
+        """Skin influences per vertex: 4, or 8 where the file needs more (0 unskinned)."""
+        return 0 if self.joints is None else self.joints.shape[1]
 
 
 @dataclass(frozen=True)
@@ -47,6 +55,11 @@ class SkinnedMesh:
     skin: int | None = None
     in_scene: bool = True
     source_node: int = 0  # the node's index in the file
+    target_names: tuple[str, ...] = ()  # morph targets (extras.targetNames, else "target i")
+
+    @property
+    def target_count(self) -> int:
+        return len(self.target_names)
 
     @property
     def vertex_count(self) -> int:

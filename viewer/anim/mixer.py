@@ -177,7 +177,7 @@ class Mixer:
             weight = x.weight if a.mask is None else a.mask * x.weight
             layer = sample(a.clip, skeleton, [x.time], interp)
             if a.blend == "add":
-                pose = add(pose, layer, sample(a.clip, skeleton, [a.clip.start], interp), weight)
+                pose = add(pose, layer, sample(a.clip, skeleton, [a.clip.start], interp), weight, skeleton)
             else:
-                pose = override(pose, layer, weight)
+                pose = override(pose, layer, weight, skeleton)
         return pose

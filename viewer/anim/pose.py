@@ -27,6 +27,7 @@ class Pose:
     local: LocalPose | None  # t (N,J,3), r (N,J,4), s (N,J,3); None from the compiled kernel
     world: np.ndarray  # (N, J, 4, 4) float64
     palettes: list[np.ndarray]  # per skin (N, K, 4, 4) float32
+    morph_weights: np.ndarray | None = None  # (N, S) in skeleton.morph's slots; None: the rest weights
 
 
 def pose_from_local(skeleton: Skeleton, skins: list[Skin], local: LocalPose,
@@ -40,7 +41,8 @@ def pose_from_local(skeleton: Skeleton, skins: list[Skin], local: LocalPose,
     world = local_to_world(skeleton, mats)
     if on_world is not None:
         on_world(world)
-    return Pose(local=local, world=world, palettes=[palette(world, s.joints, s.inverse_bind) for s in skins])
+    return Pose(local=local, world=world, palettes=[palette(world, s.joints, s.inverse_bind) for s in skins],
+                morph_weights=local.weights)
 
 
 def evaluate(skeleton: Skeleton, skins: list[Skin], clip: Clip | None, times, mode: str = "auto") -> Pose:

@@ -25,11 +25,13 @@ MODES = ("auto", "nearest", "linear", "cubic")
 
 @dataclass
 class LocalPose:
-    """Local joint transforms with a leading batch axis: t (N,J,3), r (N,J,4 xyzw), s (N,J,3)."""
+    """Local joint transforms with a leading batch axis: t (N,J,3), r (N,J,4 xyzw), s (N,J,3), and
+    the nodes' morph weights (N, S) in ``skeleton.morph``'s slots (None: the rest weights)."""
 
     translation: np.ndarray
     rotation: np.ndarray
     scale: np.ndarray
+    weights: np.ndarray | None = None
 
     @classmethod
     def rest(cls, skeleton: Skeleton, batch: int = 1) -> LocalPose:
@@ -37,6 +39,7 @@ class LocalPose:
             np.repeat(skeleton.rest_translation[None], batch, axis=0),
             np.repeat(skeleton.rest_rotation[None], batch, axis=0),
             np.repeat(skeleton.rest_scale[None], batch, axis=0),
+            np.repeat(skeleton.morph.rest[None], batch, axis=0),
         )
 
     def field(self, path: str) -> np.ndarray:
@@ -52,7 +55,20 @@ def sample(clip: Clip | None, skeleton: Skeleton, times, mode: str = "auto") -> 
     if clip is not None:
         for track in clip.tracks:  # at most 9 tracks: one per (path, interpolation)
             out.field(track.path)[:, track.targets] = sample_track(track, t, mode)
+        for track in clip.morph_tracks:  # one per (interpolation, target count)
+            _sample_weights(track, skeleton, t, mode, out.weights)
     return out
+
+
+def _sample_weights(track: Track, skeleton: Skeleton, t: np.ndarray, mode: str, out: np.ndarray) -> None:
+    """Scatter a weights track's (N, C, W) samples into the (N, S) slots of the nodes it drives."""
+    layout = skeleton.morph
+    width = track.values.shape[-1]
+    fits = layout.count[track.targets] == width  # the reader drops channels that do not fit
+    if not np.any(fits):
+        return
+    slots = layout.start[track.targets[fits]][:, None] + np.arange(width)
+    out[:, slots] = sample_track(track, t, mode)[:, fits]
 
 
 def sample_track(track: Track, t: np.ndarray, mode: str = "auto") -> np.ndarray:

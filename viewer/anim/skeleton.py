@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .morph import MorphLayout
+
 
 def _frozen(a: np.ndarray, dtype) -> np.ndarray:
     a = np.ascontiguousarray(a, dtype=dtype)
@@ -30,6 +32,8 @@ class Skeleton:
     fixed_local_matrix: np.ndarray = field(default_factory=lambda: np.zeros((0, 4, 4)))
     # Index of each joint's source node in its file (document order), for reporting.
     source_index: np.ndarray | None = None
+    # Morph weights as node properties: each morphed node's slots in one flat vector.
+    morph: MorphLayout | None = None
     levels: tuple[tuple[np.ndarray, np.ndarray], ...] = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -58,6 +62,10 @@ class Skeleton:
         src = np.arange(j) if self.source_index is None else self.source_index
         set_(self, "source_index", _frozen(src, np.int32))
         set_(self, "levels", _depth_levels(parents))
+        if self.morph is None:
+            set_(self, "morph", MorphLayout.empty(j))
+        elif len(self.morph.start) != j:
+            raise ValueError(f"skeleton: morph layout for {len(self.morph.start)} joints, expected {j}")
 
     @property
     def joint_count(self) -> int:

@@ -9,10 +9,12 @@ part: gltf_nodes, gltf_skins, gltf_materials, gltf_meshes, gltf_animations.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 
+from ..anim.morph import build_layout
 from ..model import Model
 from .budget import Budget
 from .gltf_animations import read_clips
@@ -34,8 +36,9 @@ def load_gltf(path: str | Path) -> Model:
     in_scene = scene_nodes(ctx, parents_doc)
     skins = [read_skin(ctx, i, s) for i, s in enumerate(g.skins or [])]
     materials = [read_material(ctx, i, m) for i, m in enumerate(g.materials or [])]
-    meshes = read_meshes(ctx, skins, in_scene, len(materials))
-    clips = read_clips(ctx)
+    meshes, rest_weights = read_meshes(ctx, skins, in_scene, len(materials))
+    skeleton = dataclasses.replace(skeleton, morph=build_layout(skeleton.joint_count, rest_weights))
+    clips = read_clips(ctx, skeleton.morph)
     ctx.warnings.extend(ctx.influence_stats.warnings())
     source = {
         "scenes": [{"name": s.name or f"scene{i}", "root_nodes": list(s.nodes or [])}
@@ -44,6 +47,7 @@ def load_gltf(path: str | Path) -> Model:
         "node_count": len(ctx.nodes),
         "mesh_count": len(g.meshes or []),
         "morph_targets": any(p.targets for m in (g.meshes or []) for p in (m.primitives or [])),
+        "morph_weights": int(skeleton.morph.size),
         **ctx.influence_stats.as_dict(),
     }
     return Model(path=ctx.path, format="glb" if ctx.doc.is_glb else "gltf", skeleton=skeleton, skins=skins,

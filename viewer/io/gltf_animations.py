@@ -10,13 +10,14 @@ from .reader_common import unique_names
 INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
 
 
-def read_clips(ctx) -> list[Clip]:
+def read_clips(ctx, morph) -> list[Clip]:
+    """The animations; ``morph`` (the skeleton's MorphLayout) checks each weights channel's width."""
     animations = ctx.g.animations or []
     names = unique_names(anim.name or f"animation{ai}" for ai, anim in enumerate(animations))
     clips = []
     for ai, anim in enumerate(animations):
         name = names[ai]
-        channels, morph = [], []
+        channels, morph_channels = [], []
         samplers = anim.samplers or []
         for ci, ch in enumerate(anim.channels or []):
             what = f"animation {ai} channel {ci}"
@@ -39,10 +40,14 @@ def read_clips(ctx) -> list[Clip]:
                                                path)
             joint = int(ctx.joint_of[target.node])
             if path == "weights":
-                morph.append(MorphChannel(joint, interp, times, values))
+                if values.shape[-1] != morph.count[joint]:
+                    ctx.warnings.append(f"{what} animates {values.shape[-1]} morph weights of node "
+                                        f"{target.node}, which has {int(morph.count[joint])} targets; ignored")
+                    continue
+                morph_channels.append(MorphChannel(joint, interp, times, values))
             else:
                 channels.append(Channel(joint, path, interp, times, values))
-        clips.append(build_clip(name, channels, morph))
+        clips.append(build_clip(name, channels, morph_channels))
     return clips
 
 

@@ -1,4 +1,5 @@
-"""glTF meshes: primitives triangulated, attributes checked, influences reduced to four.
+"""glTF meshes: primitives triangulated, attributes checked, influences reduced to four or eight,
+morph targets read (gltf_morph).
 
 A skinned mesh ignores its node's transform (the spec); a mesh drawn by many nodes is decoded once.
 """
@@ -10,7 +11,7 @@ import dataclasses
 import numpy as np
 
 from ..anim.mesh import Primitive, Skin, SkinnedMesh
-from . import geometry
+from . import geometry, gltf_morph
 from .reader_common import f32, read_only
 
 MODES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES",
@@ -18,7 +19,8 @@ MODES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 4: "TRIANGLES
 
 
 def read_meshes(ctx, skins: list[Skin], in_scene: np.ndarray, material_count: int):
-    out = []
+    """The meshes, and each morphed node's default weights by skeleton joint (for the MorphLayout)."""
+    out, rest_weights = [], {}
     meshes = ctx.g.meshes or []
     for i, node in enumerate(ctx.nodes):
         if node.mesh is None:
@@ -40,10 +42,14 @@ def read_meshes(ctx, skins: list[Skin], in_scene: np.ndarray, material_count: in
             ctx.warnings.append(f"node {i} has a skin but its mesh has no JOINTS_0/WEIGHTS_0; "
                                  "drawn rigidly")
             skin_index = None
+        count = gltf_morph.target_count(ctx, node.mesh, prims)
+        names = gltf_morph.target_names(ctx, node.mesh, mesh, count) if count else ()
+        if count:
+            rest_weights[int(ctx.joint_of[i])] = gltf_morph.default_weights(ctx, i, node, node.mesh, mesh, count)
         out.append(SkinnedMesh(name=mesh.name or f"mesh{node.mesh}", node=int(ctx.joint_of[i]),
                                primitives=tuple(prims), skin=skin_index,
-                               in_scene=bool(in_scene[i]), source_node=i))
-    return out
+                               in_scene=bool(in_scene[i]), source_node=i, target_names=names))
+    return out, rest_weights
 
 
 def _primitives(ctx, mesh_index: int, mesh, joint_count: int, material_count: int,
@@ -118,6 +124,7 @@ def _primitive(ctx, prim, what: str, joint_count: int, material_count: int) -> P
         colors=None if colors is None else f32(colors),
         joints=None if joints is None else read_only(joints.astype(np.uint16)),
         weights=None if weights is None else f32(weights), material=material,
+        targets=gltf_morph.read_targets(ctx, prim, what, v),
     )
 
 

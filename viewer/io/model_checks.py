@@ -154,6 +154,7 @@ def _check_meshes(model, fail) -> float:
         fail(f"its {len(model.meshes)} drawn meshes have {drawn} vertices in all, more than the "
              f"{MAX_DRAWN_VERTICES} this viewer draws")
     bound = 0.0
+    weight_bound = _morph_weight_bound(model, fail)
     for mesh in model.meshes:
         what = f"mesh {mesh.name!r}"
         if not 0 <= mesh.node < j:
@@ -162,9 +163,42 @@ def _check_meshes(model, fail) -> float:
             fail(f"{what} uses skin {mesh.skin}, which does not exist")
         skin_joints = len(model.skins[mesh.skin].joints) if mesh.skin is not None else 0
         for pi, prim in enumerate(mesh.primitives):
-            bound = max(bound, _check_primitive(prim, f"{what} primitive {pi}", skin_joints,
-                                                len(model.materials), mesh.skin is not None, fail))
+            pw = f"{what} primitive {pi}"
+            bound = max(bound, _check_primitive(prim, pw, skin_joints, len(model.materials),
+                                                mesh.skin is not None, fail)
+                        + _check_targets(prim, pw, mesh.target_count, weight_bound, fail))
     return bound
+
+
+def _morph_weight_bound(model, fail) -> float:
+    """The largest morph weight magnitude the rest weights and any key can reach (cubic: twice)."""
+    rest = model.skeleton.morph.rest
+    _finite(rest, "the morph weights", fail)
+    bound = float(np.abs(rest).max(initial=1.0))
+    for clip in model.clips:
+        for track in clip.morph_tracks:
+            bound = max(bound, 2.0 * float(np.abs(track.values).max(initial=0.0)))
+    return bound
+
+
+def _check_targets(prim, what: str, count: int, weight_bound: float, fail) -> float:
+    """Check a primitive's morph deltas; return how far they can move a vertex at the weights' bound."""
+    targets = prim.targets
+    if targets is None:
+        if count:
+            fail(f"{what} has no morph targets but its mesh has {count}")
+        return 0.0
+    reach = 0.0
+    for name in ("positions", "normals", "tangents"):
+        d = getattr(targets, name)
+        if d is None:
+            continue
+        if d.shape != (count, prim.vertex_count, 3):
+            fail(f"{what}: morph {name} have shape {d.shape}, expected ({count}, {prim.vertex_count}, 3)")
+        _finite(d, f"{what} morph {name}", fail)
+        if name == "positions":
+            reach = weight_bound * float(np.abs(d).max(axis=(1, 2), initial=0.0).sum())
+    return reach
 
 
 def _check_primitive(prim, what: str, skin_joints: int, material_count: int, skinned: bool, fail) -> float:
