@@ -22,7 +22,7 @@ from .errors import ModelError, UsageError
 __all__ = ["Character", "PoseResult", "load", "render"]
 
 POSE_ARRAYS = ("joint_names", "parents", "local_translation", "local_rotation", "local_scale", "world", "palette",
-               "node_world", "positions", "normals", "counts")
+               "node_world", "positions", "normals", "counts", "morph_weights", "morph_counts", "morph_meshes")
 
 
 def load(path: str | Path) -> Character:
@@ -132,8 +132,6 @@ class PoseResult:
 
 def pose_arrays(model, pose) -> dict:
     """The arrays of ``viewer pose`` for an evaluated Pose (README: "viewer pose writes")."""
-    from .anim.skinning import cpu_skin
-
     skel = model.skeleton
     world = pose.world[0]
     # Joint space: the first skin's joints in the file's order (all nodes if no skin).
@@ -152,16 +150,8 @@ def pose_arrays(model, pose) -> dict:
         parents[k] = position[int(p)] if p >= 0 else -1
     node_world = np.empty((len(skel.parents), 4, 4))
     node_world[skel.source_index] = world
-    positions, normals, counts = [], [], []
-    for mesh in sorted(model.meshes, key=lambda m: m.source_node):
-        if mesh.skin is None:
-            continue
-        palette = pose.palettes[mesh.skin][0]
-        for prim in mesh.primitives:
-            p, n = cpu_skin(prim.positions, prim.joints, prim.weights, palette, prim.normals)
-            positions.append(p)
-            normals.append(n)
-            counts.append(len(p))
+    positions, normals, counts = _posed_vertices(model, pose)
+    morph = _morph_weights(model, pose)
     loc = pose.local
 
     def stacked(parts):
@@ -179,7 +169,55 @@ def pose_arrays(model, pose) -> dict:
         "positions": stacked(positions),
         "normals": stacked(normals),
         "counts": np.asarray(counts, np.int64),
+        **morph,
     }
+
+
+def _posed_vertices(model, pose):
+    """World positions and normals of each primitive of the skinned or morphed meshes, morph then skin."""
+    from .anim.morph import morph_primitive
+    from .anim.skinning import cofactor3, cpu_skin
+    from .anim.transform import transform_points
+
+    weights = _flat_weights(model, pose)
+    positions, normals, counts = [], [], []
+    for mesh in sorted(model.meshes, key=lambda m: m.source_node):
+        if mesh.skin is None and not mesh.target_count:
+            continue
+        w = weights[model.skeleton.morph.slots(mesh.node)] if mesh.target_count else None
+        for prim in mesh.primitives:
+            p, n = morph_primitive(prim, w)
+            if mesh.skin is not None:
+                p, n = cpu_skin(p, prim.joints, prim.weights, pose.palettes[mesh.skin][0], n)
+            else:
+                world = pose.world[0, mesh.node]
+                p = transform_points(world, p)
+                basis = world[:3, :3]  # normals by the cofactor (the inverse transpose without a divide)
+                n = _unit(n @ cofactor3(basis).T * np.sign(np.linalg.det(basis)))
+            positions.append(p)
+            normals.append(n)
+            counts.append(len(p))
+    return positions, normals, counts
+
+
+def _unit(n):
+    length = np.linalg.norm(n, axis=-1, keepdims=True)
+    return np.where(length > 1e-20, n / np.where(length > 1e-20, length, 1.0), 0.0)
+
+
+def _flat_weights(model, pose) -> np.ndarray:
+    w = pose.morph_weights
+    return model.skeleton.morph.rest if w is None else w[0]
+
+
+def _morph_weights(model, pose) -> dict:
+    """Each morphed mesh's weights (by node, as positions), flat, with their counts and mesh names."""
+    weights = _flat_weights(model, pose)
+    meshes = [m for m in sorted(model.meshes, key=lambda m: m.source_node) if m.target_count]
+    parts = [weights[model.skeleton.morph.slots(m.node)] for m in meshes]
+    return {"morph_weights": np.concatenate(parts).astype(np.float32) if parts else np.zeros(0, np.float32),
+            "morph_counts": np.array([m.target_count for m in meshes], np.int64),
+            "morph_meshes": np.array([m.name for m in meshes], dtype=str)}
 
 
 def camera_for(model, clip, size: tuple[int, int], yaw: float = 25.0, pitch: float = 12.0,

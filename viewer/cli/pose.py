@@ -47,6 +47,6 @@ def run(args) -> int:
     except OSError as e:
         raise UsageError(f"cannot write {args.out}: {e.strerror or e}") from None
     print(f"wrote {args.out}: {len(arrays['joint_names'])} joints, "
-          f"{len(arrays['positions'])} skinned vertices, clip "
+          f"{len(arrays['positions'])} posed vertices, clip "
           f"{clip.name if clip else 'none'!r} at {args.time:g} s")
     return 0

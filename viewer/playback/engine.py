@@ -248,13 +248,27 @@ class Engine:
             reason = self.kernel.unsupported(self, t)
             if reason is None:
                 self.path = "kernel"
-                return self.kernel.evaluate(self, t)
+                return self._morph_overrides(self.kernel.evaluate(self, t))
             self.path = f"numpy ({reason})"
         else:
             self.path = "numpy"
         local = self.local_pose(t)
-        return pose_from_local(self.model.skeleton, self.model.skins, local, on_local=self.procedural(t),
-                               on_world=self._springs(t, spring_dt))
+        return self._morph_overrides(pose_from_local(self.model.skeleton, self.model.skins, local,
+                                                     on_local=self.procedural(t),
+                                                     on_world=self._springs(t, spring_dt)))
+
+    def _morph_overrides(self, pose: Pose) -> Pose:
+        """The state's hand-set morph weights over what the clips gave (slots out of range ignored)."""
+        overrides = self.state.morph_overrides
+        layout = self.model.skeleton.morph
+        if pose.morph_weights is None:
+            pose.morph_weights = np.repeat(layout.rest[None], len(pose.world), axis=0)
+        if overrides:
+            slots = np.array([s for s in overrides if 0 <= int(s) < layout.size], np.int64)
+            if len(slots):
+                pose.morph_weights = pose.morph_weights.copy()
+                pose.morph_weights[:, slots] = [float(overrides[int(s)]) for s in slots]
+        return pose
 
     def pose_at(self, t: float) -> Pose:
         """The exact pose at playback time t, deterministically (springs simulated from 0)."""

@@ -49,6 +49,8 @@ class KernelPath:
             return f"{len(model.skins)} skins"
         if any(m.in_scene and m.skin != 0 for m in model.meshes):
             return "an unskinned mesh"
+        if any(c.morph_tracks for c in model.clips):  # the kernel samples no weights channels
+            return "animated morph weights"
         try:
             np.linalg.inv(model.skins[0].inverse_bind)
         except np.linalg.LinAlgError:

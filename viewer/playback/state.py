@@ -97,6 +97,9 @@ class AnimState:
     triggers: list[Trigger] = field(default_factory=list)
     noise: NoiseParams = field(default_factory=NoiseParams)
     spring: SpringSettings = field(default_factory=SpringSettings)
+    # Morph weights set by hand (the panel's sliders): flat slot (skeleton.morph) -> weight,
+    # replacing what the clips and the mesh's defaults give.
+    morph_overrides: dict[int, float] = field(default_factory=dict)
 
 
 # -- shake presets -------------------------------------------------------------------------
