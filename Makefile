@@ -6,10 +6,12 @@ STAMP  := $(VENV)/.installed
 
 # System packages the GL tests need: Mesa's EGL/GL (llvmpipe where there is
 # no GPU), Xvfb for the real-window tests, xdotool to drive that window, and
-# assimp-utils: an independent .x reader the tests compare poses with.
-APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils
+# assimp-utils: an independent .x reader the tests compare poses with; nodejs and npm
+# run three.js's GLTFLoader, the independent morph-target reference (installed by npm into .venv/node_three).
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm
+THREE_DIR := $(VENV)/node_three
 
-.PHONY: venv run test system-deps lint goldens character demos clean
+.PHONY: venv run test system-deps node-deps lint goldens character demos clean
 
 venv: $(STAMP)
 
@@ -36,7 +38,13 @@ system-deps:
 run: venv
 	$(VENV)/bin/viewer
 
-test: venv system-deps
+# three.js for the three.js reference tests, outside the sources; they skip with the reason without it.
+node-deps: venv
+	@test -f $(THREE_DIR)/node_modules/three/package.json || { command -v npm >/dev/null \
+	  && npm install --silent --no-audit --no-fund --prefix $(THREE_DIR) three@0.170 >/dev/null \
+	  || echo "warning: npm could not install three.js; the three.js reference tests will skip"; }
+
+test: venv system-deps node-deps
 	$(PY) -m pytest -q
 
 lint: venv
