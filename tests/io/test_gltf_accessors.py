@@ -86,24 +86,49 @@ def test_u8_and_u16_joints(tmp_path, dtype):
     assert prim.joints[2].tolist()[:2] in ([0, 1], [1, 0])
 
 
-def test_more_than_four_influences_keep_the_largest(tmp_path):
-    # JOINTS_1/WEIGHTS_1 with two more influences on every vertex
-    j1 = np.tile(np.array([[1, 0, 1, 0]], np.uint16), (6, 1))
-    w1 = np.tile(np.array([[0.4, 0.2, 0.1, 0.05]], np.float32), (6, 1))
+def _extra_influences(base, sets):
+    """Add JOINTS_n / WEIGHTS_n (n = 1, 2, ...) to the mesh; each set gives every vertex 4 more."""
+    attrs = base.doc.meshes[0].primitives[0].attributes
+    for n, (j, w) in enumerate(sets, start=1):
+        setattr(attrs, f"JOINTS_{n}", base.accessor(np.tile(np.array([j], np.uint16), (6, 1))))
+        setattr(attrs, f"WEIGHTS_{n}", base.accessor(np.tile(np.array([w], np.float32), (6, 1))))
+
+
+def test_up_to_eight_influences_are_kept_exactly(tmp_path):
+    # JOINTS_1/WEIGHTS_1 with up to four more influences on every vertex: eight slots, nothing dropped
     base = two_joint_skin()
-    extra = {"JOINTS_1": base.accessor(j1), "WEIGHTS_1": base.accessor(w1)}
-    base.doc.meshes[0].primitives[0].attributes.JOINTS_1 = extra["JOINTS_1"]
-    base.doc.meshes[0].primitives[0].attributes.WEIGHTS_1 = extra["WEIGHTS_1"]
+    _extra_influences(base, [([1, 0, 1, 0], [0.4, 0.2, 0.1, 0.05])])
     p = tmp_path / "eight.glb"
     base.save_glb(p)
     model = load(p)
     prim = model.meshes[0].primitives[0]
+    assert prim.influences == 8 and prim.weights.shape == (6, 8)
     np.testing.assert_allclose(prim.weights.sum(1), 1.0, atol=1e-6)
     assert model.source["max_influences"] == 6
-    assert model.source["reduced_vertices"] == 6  # every vertex had 5 or 6 non-zero weights
-    # vertex 0: weights 1, .4, .2, .1, .05 -> keep 1, .4, .2, .1 (sum 1.7)
-    np.testing.assert_allclose(prim.weights[0], np.array([1, 0.4, 0.2, 0.1]) / 1.7, rtol=1e-6)
-    assert any("more than 4 influences" in m for m in model.warnings)
+    assert model.source["reduced_vertices"] == 0
+    # vertex 0: weights 1, .4, .2, .1, .05 -> all kept, renormalised (sum 1.75)
+    np.testing.assert_allclose(prim.weights[0], np.array([1, 0.4, 0.2, 0.1, 0.05, 0, 0, 0]) / 1.75, rtol=1e-6)
+    assert not any("influences" in m for m in model.warnings)
+
+
+def test_more_than_eight_influences_keep_the_eight_largest(tmp_path):
+    base = two_joint_skin()
+    _extra_influences(base, [([1, 0, 1, 0], [0.4, 0.2, 0.1, 0.05]), ([1, 0, 1, 0], [0.04, 0.03, 0.02, 0.01])])
+    p = tmp_path / "twelve.glb"
+    base.save_glb(p)
+    model = load(p)
+    prim = model.meshes[0].primitives[0]
+    assert prim.weights.shape == (6, 8)
+    assert model.source["reduced_vertices"] == 6  # every vertex had 9 or 10 non-zero weights
+    kept = np.array([1, 0.4, 0.2, 0.1, 0.05, 0.04, 0.03, 0.02])
+    np.testing.assert_allclose(prim.weights[0], kept / kept.sum(), rtol=1e-6)
+    assert any("more than 8 influences" in m for m in model.warnings)
+
+
+def test_four_influences_keep_four_slots(tmp_path):
+    p = tmp_path / "four.glb"
+    two_joint_skin().save_glb(p)
+    assert load(p).meshes[0].primitives[0].influences == 4
 
 
 def test_weights_not_summing_to_one_are_renormalised(tmp_path):

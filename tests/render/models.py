@@ -108,3 +108,52 @@ def twisted_pair(path, angle: float = np.pi) -> None:
     q = np.stack([quat.IDENTITY, quat.from_axis_angle([0, 1, 0], angle)])
     w.animation("twist", [(j1, "rotation", np.array([0.0, 1.0]), q, "LINEAR")])
     w.save_glb(path)
+
+
+def morph_chain_model(path, joints: int = 10, influences: int = 8, targets: int = 5,
+                      interp: str = "CUBICSPLINE") -> None:
+    """A tube skinned to a chain with ``influences`` joints per vertex (Gaussian falloff) and
+    ``targets`` morph targets (position and normal deltas: bulges and a sideways lean), their
+    weights animated by clip 'bend' with ``interp`` beside the bones: morph, then skin."""
+    w = chain_model(joints)
+    prim = w.doc.meshes[0].primitives[0]
+    pos, _, _ = tube(2.0, 0.1, max(joints * 2 + 1, 9), 12)  # chain_model's tube
+    seg = 2.0 / joints
+    centre = (np.arange(joints) + 0.5) * seg
+    fall = np.exp(-((pos[:, 1:2] - centre[None]) / (2.5 * seg)) ** 2)  # wide: all 8 count
+    order = np.argsort(-fall, axis=1, kind="stable")[:, :influences]
+    ww = np.take_along_axis(fall, order, 1)
+    ww = (ww / ww.sum(1, keepdims=True)).astype(np.float32)
+    jw = order.astype(np.uint16)
+    for n in range(influences // 4):
+        setattr(prim.attributes, f"JOINTS_{n}", w.accessor(np.ascontiguousarray(jw[:, 4 * n:4 * n + 4])))
+        setattr(prim.attributes, f"WEIGHTS_{n}", w.accessor(np.ascontiguousarray(ww[:, 4 * n:4 * n + 4])))
+    rng = np.random.default_rng(7)
+    tlist = []
+    for t in range(targets):
+        radial = pos * np.array([1.0, 0.0, 1.0])
+        bulge = radial * (0.5 * np.exp(-((pos[:, 1:2] - rng.uniform(0, 2)) / 0.3) ** 2))
+        lean = np.array([0.1 * (t + 1), 0.0, 0.0]) * pos[:, 1:2] ** 2
+        dn = rng.normal(0, 0.05, pos.shape)
+        tlist.append({"POSITION": w.accessor((bulge + lean).astype(np.float32)),
+                      "NORMAL": w.accessor(dn.astype(np.float32))})
+    prim.targets = tlist
+    w.doc.meshes[0].weights = [0.25] * targets
+    w.doc.meshes[0].extras = {"targetNames": [f"shape{t}" for t in range(targets)]}
+    times = np.array([0.0, 0.4, 1.0])
+    keys = rng.uniform(-0.3, 1.2, (len(times), targets))
+    if interp == "CUBICSPLINE":
+        tangents = rng.normal(0, 1.0, (len(times), 2, targets))
+        values = np.stack([tangents[:, 0], keys, tangents[:, 1]], axis=1).reshape(-1)
+    else:
+        values = keys.reshape(-1)
+    mesh_node = len(w.doc.nodes) - 1
+    anim = w.doc.animations[0]
+    inp = w.accessor(times.astype(np.float32), min_max=True)
+    out = w.accessor(values.astype(np.float32))
+    from pygltflib import AnimationChannel, AnimationChannelTarget, AnimationSampler
+
+    anim.samplers.append(AnimationSampler(input=inp, output=out, interpolation=interp))
+    anim.channels.append(AnimationChannel(sampler=len(anim.samplers) - 1,
+                                          target=AnimationChannelTarget(node=mesh_node, path="weights")))
+    w.save_glb(path)

@@ -12,9 +12,9 @@ def palette(world: np.ndarray, joints: np.ndarray, inverse_bind: np.ndarray) -> 
 
 
 def limit_influences(joints: np.ndarray, weights: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Keep the k largest of 4 weights per vertex, renormalised (rigid skinning at k = 1)."""
-    if not 1 <= k <= 4:
-        raise ValueError(f"influence limit {k}: expected 1 to 4")
+    """Keep the k largest of the 4 or 8 weights per vertex, renormalised (rigid skinning at k = 1)."""
+    if not 1 <= k <= 8:
+        raise ValueError(f"influence limit {k}: expected 1 to 8")
     order = np.argsort(-weights, axis=-1, kind="stable")
     w = np.take_along_axis(weights, order, -1).copy()
     j = np.take_along_axis(joints, order, -1).copy()
@@ -33,7 +33,7 @@ def blend_matrices(palette: np.ndarray, joints: np.ndarray, weights: np.ndarray)
 
 def cpu_skin(positions: np.ndarray, joints: np.ndarray, weights: np.ndarray, palette: np.ndarray,
              normals: np.ndarray | None = None):
-    """Linear blend skinning: positions (V,3), joints (V,4) int, weights (V,4), palette (...,K,4,4).
+    """Linear blend skinning: positions (V,3), joints (V,4 or 8) int, weights (V,4 or 8), palette (...,K,4,4).
 
     Returns skinned positions (..., V, 3) and, if given, normals (..., V, 3)
     transformed by the cofactor of the blended matrix (correct under

@@ -26,6 +26,9 @@ def summarize(model) -> dict:
                             "material": p.material, "skinned": p.skinned,
                             "textured": p.texcoords is not None} for p in m.primitives],
             "vertices": m.vertex_count,
+            "morph_targets": list(m.target_names),
+            "morph_weights": [float(w) for w in skel.morph.rest[skel.morph.slots(m.node)]]
+            if m.target_count else [],
         })
     return {
         "file": str(model.path),
@@ -43,6 +46,7 @@ def summarize(model) -> dict:
                        "texture": None if m.base_color_texture is None
                        else list(m.base_color_texture.shape[1::-1])} for m in model.materials],
         "clips": [{"name": c.name, "duration": c.duration, "channels": c.channel_count,
+                   "morph_channels": len(c.morph_channels),
                    "interpolations": list(c.interpolations), "keys": int(len(c.key_times))}
                   for c in model.clips],
         "warnings": list(model.warnings),
@@ -71,8 +75,11 @@ def run(args) -> int:
         skin = f", skin {m['skin']}" if m["skin"] is not None else ""
         print(f"  mesh {m['name']!r} on node {m['node']}{skin}: {len(m['primitives'])} primitives, "
               f"{m['vertices']} vertices{where}")
+        if m["morph_targets"]:
+            targets = ", ".join(f"{n!r} {w:g}" for n, w in zip(m["morph_targets"], m["morph_weights"], strict=True))
+            print(f"    {len(m['morph_targets'])} morph targets (default weights): {targets}")
     print(f"  max influences per vertex: {info['max_influences']}"
-          f" ({info['influences_reduced_vertices']} vertices reduced to 4)")
+          f" ({info['influences_reduced_vertices']} vertices reduced to 8)")
     for i, c in enumerate(info["clips"]):
         print(f"  clip {i} {c['name']!r}: {c['duration']:.4g} s, {c['channels']} channels, "
               f"{'/'.join(c['interpolations']) or 'no keys'}")

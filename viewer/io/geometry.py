@@ -1,4 +1,4 @@
-"""Geometry clean-up shared by the readers: triangle lists, normals, the 4-influence rule."""
+"""Geometry clean-up shared by the readers: triangle lists, normals, the 4- or 8-influence rule."""
 
 from __future__ import annotations
 
@@ -41,23 +41,29 @@ def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
 
 
 def top4_normalized(joints: np.ndarray, weights: np.ndarray):
-    """Reduce (V, 4n) influences to the 4 largest, sorted largest first, summing to 1.
+    """``top_k_normalized`` with k = 4."""
+    return top_k_normalized(joints, weights, 4)
 
-    Returns joints (V, 4), weights (V, 4), the number of vertices whose weights
+
+def top_k_normalized(joints: np.ndarray, weights: np.ndarray, k: int):
+    """Reduce (V, 4n) influences to the k largest, sorted largest first, summing to 1.
+
+    Returns joints (V, k), weights (V, k), the number of vertices whose weights
     did not already sum to 1 (within 1e-3), and the number with no weight at all
     (bound to joint 0 with weight 1, so they follow the skin instead of collapsing).
     """
-    order = np.argsort(-weights, axis=1, kind="stable")[:, :4]
+    order = np.argsort(-weights, axis=1, kind="stable")[:, :k]
     w = np.take_along_axis(weights, order, 1)
     j = np.take_along_axis(joints, order, 1)
-    if w.shape[1] < 4:
-        pad = 4 - w.shape[1]
+    if w.shape[1] < k:
+        pad = k - w.shape[1]
         w = np.pad(w, ((0, 0), (0, pad)))
         j = np.pad(j, ((0, 0), (0, pad)))
     full_sum = weights.sum(axis=1)
     total = w.sum(axis=1)
     empty = total <= 0
     off = (np.abs(full_sum - 1.0) > 1e-3) & ~empty
-    w = np.where(empty[:, None], np.array([1.0, 0.0, 0.0, 0.0]), w / np.where(empty, 1.0, total)[:, None])
+    first = np.eye(1, k)[0]
+    w = np.where(empty[:, None], first, w / np.where(empty, 1.0, total)[:, None])
     j = np.where(w > 0, j, 0)
     return j, w, int(off.sum()), int(empty.sum())

@@ -1,4 +1,4 @@
-"""glTF meshes: primitives triangulated, attributes checked, influences reduced to four or eight,
+"""glTF meshes: primitives triangulated, attributes checked, influences kept to four or eight,
 morph targets read (gltf_morph).
 
 A skinned mesh ignores its node's transform (the spec); a mesh drawn by many nodes is decoded once.
@@ -139,7 +139,7 @@ def _float_attr(ctx, index, width, what, count=None) -> np.ndarray:
 
 def _influences(ctx, attrs, what: str, v: int, joint_count: int):
     j_parts, w_parts = [], []
-    for n in range(3):
+    for n in range(8):  # any number of sets is read; more than two are reduced to the 8 largest
         ji, wi = _attribute(attrs, f"JOINTS_{n}"), _attribute(attrs, f"WEIGHTS_{n}")
         if ji is None and wi is None:
             break

@@ -41,8 +41,11 @@ def unique_names(names: Iterable[str]) -> list[str]:
     return out
 
 
+MAX_INFLUENCES = 8  # what the shader and the CPU reference skin exactly (JOINTS_0 / JOINTS_1)
+
+
 class InfluenceStats:
-    """Per-model counts of how skin influences were reduced to four, and the warnings they give."""
+    """Per-model counts of how skin influences were reduced to four or eight, and the warnings they give."""
 
     def __init__(self, unweighted_binding: str = "their skin's first joint"):
         self.unweighted_binding = unweighted_binding
@@ -52,16 +55,17 @@ class InfluenceStats:
         self.unweighted_vertices = 0
 
     def reduce(self, joints: np.ndarray, weights: np.ndarray, counted: np.ndarray | None = None):
-        """(V, N) influences -> the 4 largest, renormalised (``geometry.top4_normalized``), counted.
+        """(V, N) influences -> four per vertex, or eight where some vertex has more than four (the
+        common case keeps the cheaper layout); beyond eight the largest, renormalised, counted.
 
         ``counted`` selects the rows that count in the statistics (default: all).
         """
-        nonzero = (weights > 0).sum(axis=1)
-        if counted is not None:
-            nonzero = nonzero[counted]
+        nonzero_all = (weights > 0).sum(axis=1)
+        nonzero = nonzero_all if counted is None else nonzero_all[counted]
         self.max_influences = max(self.max_influences, int(nonzero.max(initial=0)))
-        self.reduced_vertices += int((nonzero > 4).sum())
-        j, w, fixed, empty = geometry.top4_normalized(joints, weights)
+        self.reduced_vertices += int((nonzero > MAX_INFLUENCES).sum())
+        k = 4 if int(nonzero_all.max(initial=0)) <= 4 else MAX_INFLUENCES
+        j, w, fixed, empty = geometry.top_k_normalized(joints, weights, k)
         self.renormalized_vertices += fixed
         self.unweighted_vertices += empty
         return j, w
@@ -74,8 +78,8 @@ class InfluenceStats:
     def warnings(self) -> list[str]:
         out = []
         if self.reduced_vertices:
-            out.append(f"{self.reduced_vertices} vertices had more than 4 influences; kept the 4 largest, "
-                       "renormalised")
+            out.append(f"{self.reduced_vertices} vertices had more than {MAX_INFLUENCES} influences; kept the "
+                       f"{MAX_INFLUENCES} largest, renormalised")
         if self.renormalized_vertices:
             out.append(f"{self.renormalized_vertices} vertices had weights not summing to 1; renormalised")
         if self.unweighted_vertices:

@@ -9,7 +9,10 @@ import numpy as np
 
 from ..anim.mesh import Primitive
 
-ATTRS = ("in_position", "in_normal", "in_uv", "in_color", "in_joints", "in_weights")
+ATTRS = ("in_position", "in_normal", "in_uv", "in_color", "in_joints", "in_weights", "in_joints1", "in_weights1")
+FORMATS = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f", "in_color": "4f", "in_joints": "4i",
+           "in_weights": "4f", "in_joints1": "4i", "in_weights1": "4f"}
+MORPH_ROW = 4096  # texels per row of the morph textures (any GL 3.3 allows 4096)
 
 
 @dataclass
@@ -24,6 +27,23 @@ class GpuPrimitive:
     source: Primitive
     skinned_vbo: moderngl.Buffer | None = None  # the skinning pass's output: (V, 6) float32
     skinned_vao: moderngl.VertexArray | None = None
+    morph_deltas: moderngl.Texture | None = None  # every target's deltas (shaders/skinned.vert)
+
+    @property
+    def attributes(self) -> tuple[str, ...]:
+        """The record's attributes: eight influences add JOINTS_1 / WEIGHTS_1."""
+        return ATTRS if self.source.influences == 8 else ATTRS[:6]
+
+    @property
+    def defines(self) -> dict:
+        """The vertex shader's switches this primitive needs (none in the common case)."""
+        out = {}
+        if self.source.influences == 8:
+            out["INFLUENCES8"] = True
+        if self.morph_deltas is not None:
+            out["MORPH"] = True
+            out["MORPH_STRIDE"] = 2 if self.source.targets.normals is not None else 1
+        return out
 
     def vao(self, ctx: moderngl.Context, program: moderngl.Program,
             indexed: bool = True) -> moderngl.VertexArray:
@@ -31,10 +51,9 @@ class GpuPrimitive:
         key = (program.glo, indexed)
         vao = self.vaos.get(key)
         if vao is None:
-            names = [a for a in ATTRS if a in program]
-            fmt = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f", "in_color": "4f",
-                   "in_joints": "4i", "in_weights": "4f"}
-            layout = " ".join(fmt[a] if a in names else _skip(fmt[a]) for a in ATTRS)
+            attrs = self.attributes
+            names = [a for a in attrs if a in program]
+            layout = " ".join(FORMATS[a] if a in names else _skip(FORMATS[a]) for a in attrs)
             vao = ctx.vertex_array(program, [(self.vbo, layout, *names)],
                                    index_buffer=self.ibo if indexed else None, index_element_size=4)
             self.vaos[key] = vao
@@ -46,7 +65,8 @@ class GpuPrimitive:
             self.skinned_vbo = ctx.buffer(reserve=self.vertex_count * 24, dynamic=True)
             self.skinned_vao = ctx.vertex_array(program, [
                 (self.skinned_vbo, "3f 3f", "in_position", "in_normal"),
-                (self.vbo, "24x 2f 4f 4i 4f", "in_uv", "in_color", "in_joints", "in_weights"),
+                (self.vbo, "24x 2f 4f 4i 4f" + (" 32x" if self.source.influences == 8 else ""),
+                 "in_uv", "in_color", "in_joints", "in_weights"),
             ], index_buffer=self.ibo, index_element_size=4)
         return self.skinned_vao
 
@@ -56,6 +76,8 @@ class GpuPrimitive:
         if self.skinned_vao is not None:
             self.skinned_vao.release()
             self.skinned_vbo.release()
+        if self.morph_deltas is not None:
+            self.morph_deltas.release()
         self.vbo.release()
         self.ibo.release()
 
@@ -68,16 +90,22 @@ def _skip(fmt: str) -> str:
 def interleave(prim: Primitive, positions=None, normals=None) -> np.ndarray:
     """One interleaved float32/int32 record per vertex (defaults where the file has none)."""
     v = prim.vertex_count
-    rec = np.zeros(v, dtype=[("p", "<f4", 3), ("n", "<f4", 3), ("uv", "<f4", 2), ("c", "<f4", 4),
-                             ("j", "<i4", 4), ("w", "<f4", 4)])
+    fields = [("p", "<f4", 3), ("n", "<f4", 3), ("uv", "<f4", 2), ("c", "<f4", 4), ("j", "<i4", 4),
+              ("w", "<f4", 4)]
+    if prim.influences == 8:
+        fields += [("j1", "<i4", 4), ("w1", "<f4", 4)]
+    rec = np.zeros(v, dtype=fields)
     rec["p"] = prim.positions if positions is None else positions
     rec["n"] = prim.normals if normals is None else normals
     if prim.texcoords is not None:
         rec["uv"] = prim.texcoords
     rec["c"] = 1.0 if prim.colors is None else prim.colors
     if prim.joints is not None:
-        rec["j"] = prim.joints
-        rec["w"] = prim.weights
+        rec["j"] = prim.joints[:, :4]
+        rec["w"] = prim.weights[:, :4]
+        if prim.influences == 8:
+            rec["j1"] = prim.joints[:, 4:]
+            rec["w1"] = prim.weights[:, 4:]
     else:
         rec["w"] = (1.0, 0.0, 0.0, 0.0)
     return rec
@@ -87,7 +115,30 @@ def upload_primitive(ctx: moderngl.Context, prim: Primitive, dynamic: bool = Fal
     vbo = ctx.buffer(interleave(prim).tobytes(), dynamic=dynamic)
     ibo = ctx.buffer(np.ascontiguousarray(prim.indices, np.uint32).tobytes())
     return GpuPrimitive(vbo=vbo, ibo=ibo, index_count=len(prim.indices), vertex_count=prim.vertex_count,
-                        material=prim.material, vaos={}, source=prim)
+                        material=prim.material, vaos={}, source=prim, morph_deltas=_morph_texture(ctx, prim))
+
+
+def row_texture(ctx: moderngl.Context, texels: np.ndarray, components: int) -> moderngl.Texture:
+    """(n, components) float32 texels in rows of MORPH_ROW (the shader's row_fetch), nearest, no mips."""
+    n = len(texels)
+    width = min(max(n, 1), MORPH_ROW)
+    rows = max(-(-n // width), 1)
+    data = np.zeros((rows * width, components), np.float32)
+    data[:n] = texels
+    tex = ctx.texture((width, rows), components, data.tobytes(), dtype="f4")
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    return tex
+
+
+def _morph_texture(ctx: moderngl.Context, prim: Primitive) -> moderngl.Texture | None:
+    """The deltas as texels (t * V + v) * stride + k: position (k = 0), then normal (k = 1) if any."""
+    targets = prim.targets
+    if targets is None or targets.count == 0:
+        return None
+    parts = [targets.positions] + ([targets.normals] if targets.normals is not None else [])
+    deltas = np.stack(parts, axis=2).reshape(-1, 3)  # (T, V, stride, 3) flattened
+    texels = np.concatenate([deltas, np.zeros((len(deltas), 1), np.float32)], axis=1)
+    return row_texture(ctx, texels, 4)
 
 
 def upload_texture(ctx: moderngl.Context, image: np.ndarray, max_size: int | None = None) -> moderngl.Texture:

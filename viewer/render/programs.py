@@ -32,9 +32,11 @@ class Programs:
         return prog
 
     def mesh(self, palette_defines: dict, skinning: str, skinned: bool = True,
-             capture: bool = False) -> moderngl.Program:
-        """The skinned (or, with ``skinned=False``, the static) mesh program."""
+             capture: bool = False, extra: dict | None = None) -> moderngl.Program:
+        """The skinned (or, with ``skinned=False``, the static) mesh program; ``extra``: a
+        primitive's switches (INFLUENCES8, MORPH), GpuPrimitive.defines."""
         defines = dict(palette_defines)
+        defines.update(extra or {})
         defines["SKIN_DQS" if skinning == "dqs" else "SKIN_LBS"] = True
         if skinned:
             defines["SKINNED"] = True

@@ -12,10 +12,11 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from ..anim.morph import morph_primitive
 from ..anim.pose import Pose
 from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
 from .camera import OrbitCamera
-from .gpu_mesh import GpuPrimitive, interleave, upload_primitive, upload_texture
+from .gpu_mesh import GpuPrimitive, interleave, row_texture, upload_primitive, upload_texture
 from .overlays import LineBatch, bone_lines, bone_pairs, grid_lines
 from .palette import PaletteStore, choose_storage, lbs_rows, ubo_capacity
 from .programs import Programs
@@ -27,7 +28,7 @@ GROUND = (0.11, 0.10, 0.09)
 @dataclass
 class RenderOptions:
     skinning: str = "lbs"  # "lbs" | "dqs"
-    max_influences: int = 4
+    max_influences: int = 8  # 1..8: keep the k largest per vertex (files have at most 8 after reading)
     cpu_skinning: bool = False
     # "prepass": skin each vertex once into a GPU buffer (transform feedback), then draw it;
     # "direct": skin inside the draw's vertex shader (re-run for every index on llvmpipe).
@@ -62,6 +63,9 @@ class ModelRenderer:
             (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
             for m in model.meshes if m.in_scene
         ]
+        # one weights texture per morphed mesh, rewritten each frame (its deltas live per primitive)
+        self.morph_weights = {i: row_texture(ctx, np.zeros((m.target_count, 1), np.float32), 1)
+                              for i, (m, _) in enumerate(self.meshes) if m.target_count}
         self.textures = [None if m.base_color_texture is None
                          else upload_texture(ctx, m.base_color_texture, max_texture_size) for m in model.materials]
         lines = self.programs.lines()
@@ -87,8 +91,29 @@ class ModelRenderer:
             return {"PALETTE_UBO": 4}  # no skin: only the static path is drawn
         return self.palettes[0].defines(skinning)
 
-    def program(self, skinning: str, skinned: bool = True, capture: bool = False) -> moderngl.Program:
-        return self.programs.mesh(self.palette_defines(skinning), skinning, skinned, capture)
+    def program(self, skinning: str, skinned: bool = True, capture: bool = False,
+                extra: dict | None = None) -> moderngl.Program:
+        return self.programs.mesh(self.palette_defines(skinning), skinning, skinned, capture, extra)
+
+    def upload_morph_weights(self, pose: Pose, index: int = 0):
+        """Each morphed mesh's weights at batch entry ``index`` (the model's defaults without any)."""
+        layout = self.model.skeleton.morph
+        flat = layout.rest if pose.morph_weights is None else pose.morph_weights[index]
+        for i, tex in self.morph_weights.items():
+            mesh = self.meshes[i][0]
+            w = np.zeros(tex.width * tex.height, np.float32)
+            w[:mesh.target_count] = flat[layout.slots(mesh.node)]
+            tex.write(w.tobytes())
+
+    def _bind_morph(self, prog: moderngl.Program, mesh_index: int, gp: GpuPrimitive):
+        if gp.morph_deltas is None or "morph_deltas" not in prog:
+            return
+        gp.morph_deltas.use(2)
+        self.morph_weights[mesh_index].use(3)
+        prog["morph_deltas"].value = 2
+        prog["morph_weights"].value = 3
+        _set(prog, "u_morph_count", gp.source.targets.count)
+        _set(prog, "u_vertex_count", gp.vertex_count)
 
     def upload_palettes(self, pose: Pose, skinning: str, index: int = 0):
         for store, pal in zip(self.palettes, pose.palettes, strict=True):
@@ -108,6 +133,7 @@ class ModelRenderer:
             self._cpu_skin_into_buffers(pose, options, index)
         else:
             self.upload_palettes(pose, skinning, index)
+            self.upload_morph_weights(pose, index)
             if self._cpu_dirty:  # restore the bind-pose vertices after a CPU-skinned frame
                 for _, prims in self.meshes:
                     for gp in prims:
@@ -116,32 +142,8 @@ class ModelRenderer:
         prepass = options.skin_pass == "prepass" and not options.cpu_skinning
         if prepass:
             self._skinning_pass(options)
-        programs = {"static": self.program(skinning, False),
-                    "skinned": self.programs.passthrough() if prepass else self.program(skinning, True)}
-        for prog in programs.values():
-            _set_matrix(prog, "u_view_proj", view_proj)
-            _set(prog, "u_max_influences", int(options.max_influences))
-            _set(prog, "u_eye", tuple(camera.eye()))
-            self._set_lights(prog, camera)
         ctx.wireframe = options.wireframe
-        for mesh, prims in self.meshes:
-            skinned = mesh.skin is not None and not options.cpu_skinning
-            prog = programs["skinned" if skinned else "static"]
-            heat = -1
-            if options.heat_joint is not None and mesh.skin is not None:
-                heat = int(self.skin_slot[mesh.skin][options.heat_joint])
-            _set(prog, "u_heat_joint", heat if mesh.skin is not None else -1)
-            _set(prog, "u_heat_map", options.heat_joint is not None)
-            if skinned and not prepass:
-                self.palettes[mesh.skin].bind(prog, 0)
-            elif not skinned:
-                model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
-                    else pose.world[index, mesh.node]
-                _set_matrix(prog, "u_model", model_matrix)
-            for gp in prims:
-                self._set_material(prog, gp.material)
-                vao = gp.skinned_draw_vao(ctx, prog) if skinned and prepass else gp.vao(ctx, prog)
-                vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+        self._draw_meshes(pose, camera, view_proj, options, prepass, index)
         ctx.wireframe = False
         ctx.disable(moderngl.CULL_FACE)
         if options.skeleton and len(self.bone_pairs):
@@ -150,20 +152,58 @@ class ModelRenderer:
             self.bones.draw(view_proj)
             ctx.enable(moderngl.DEPTH_TEST)
 
+    def _draw_meshes(self, pose: Pose, camera: OrbitCamera, view_proj, options: RenderOptions, prepass: bool,
+                     index: int):
+        prepared: set = set()
+        for mi, (mesh, prims) in enumerate(self.meshes):
+            skinned = mesh.skin is not None and not options.cpu_skinning
+            heat = -1
+            if options.heat_joint is not None and mesh.skin is not None:
+                heat = int(self.skin_slot[mesh.skin][options.heat_joint])
+            for gp in prims:
+                if skinned and prepass:
+                    prog = self.programs.passthrough()
+                else:  # the CPU path wrote morphed, skinned vertices: no switches
+                    prog = self.program(options.skinning, skinned,
+                                        extra=None if options.cpu_skinning else gp.defines)
+                if prog.glo not in prepared:
+                    prepared.add(prog.glo)
+                    _set_matrix(prog, "u_view_proj", view_proj)
+                    _set(prog, "u_max_influences", int(options.max_influences))
+                    _set(prog, "u_eye", tuple(camera.eye()))
+                    self._set_lights(prog, camera)
+                _set(prog, "u_heat_joint", heat if mesh.skin is not None else -1)
+                _set(prog, "u_heat_map", options.heat_joint is not None)
+                if skinned and not prepass:
+                    self.palettes[mesh.skin].bind(prog, 0)
+                elif not skinned:
+                    model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
+                        else pose.world[index, mesh.node]
+                    _set_matrix(prog, "u_model", model_matrix)
+                if not (skinned and prepass) and not options.cpu_skinning:
+                    self._bind_morph(prog, mi, gp)
+                self._set_material(prog, gp.material)
+                vao = gp.skinned_draw_vao(self.ctx, prog) if skinned and prepass else gp.vao(self.ctx, prog)
+                vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+
     def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
         """The CPU reference path: skin on the CPU and draw the result as static geometry."""
         dq = [dual_quaternions(p[index]) for p in pose.palettes] if options.skinning == "dqs" else None
+        layout = self.model.skeleton.morph
+        flat = layout.rest if pose.morph_weights is None else pose.morph_weights[index]
         for mesh, prims in self.meshes:
-            if mesh.skin is None:
+            if mesh.skin is None and not mesh.target_count:
                 continue
+            w = flat[layout.slots(mesh.node)] if mesh.target_count else None
             for gp in prims:
                 src = gp.source
-                joints, weights = limit_influences(src.joints, src.weights, options.max_influences)
-                if dq is not None:
-                    p, n = cpu_skin_dqs(src.positions, joints, weights, dq[mesh.skin], src.normals)
-                else:
-                    p, n = cpu_skin(src.positions, joints, weights, pose.palettes[mesh.skin][index],
-                                    src.normals)
+                p, n = morph_primitive(src, w)  # morph, then skin (static meshes: morph only)
+                if mesh.skin is not None:
+                    joints, weights = limit_influences(src.joints, src.weights, options.max_influences)
+                    if dq is not None:
+                        p, n = cpu_skin_dqs(p, joints, weights, dq[mesh.skin], n)
+                    else:
+                        p, n = cpu_skin(p, joints, weights, pose.palettes[mesh.skin][index], n)
                 gp.vbo.write(interleave(src, positions=p, normals=n).tobytes())
         self._cpu_dirty = True
 
@@ -207,14 +247,15 @@ class ModelRenderer:
 
     def _skinning_pass(self, options: RenderOptions):
         """Skin every vertex of every skinned primitive once, into its GPU buffer."""
-        prog = self.program(options.skinning, True, capture=True)
-        _set(prog, "u_max_influences", int(options.max_influences))
         draw_prog = self.programs.passthrough()
-        for mesh, prims in self.meshes:
+        for mi, (mesh, prims) in enumerate(self.meshes):
             if mesh.skin is None:
                 continue
-            self.palettes[mesh.skin].bind(prog, 0)
             for gp in prims:
+                prog = self.program(options.skinning, True, capture=True, extra=gp.defines)
+                _set(prog, "u_max_influences", int(options.max_influences))
+                self.palettes[mesh.skin].bind(prog, 0)
+                self._bind_morph(prog, mi, gp)
                 gp.skinned_draw_vao(self.ctx, draw_prog)  # makes the output buffer
                 gp.vao(self.ctx, prog, indexed=False).transform(gp.skinned_vbo, moderngl.POINTS,
                                                                  vertices=gp.vertex_count)
@@ -222,16 +263,18 @@ class ModelRenderer:
     def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
         """World positions the vertex shaders compute, per drawn primitive (transform feedback)."""
         self.upload_palettes(pose, options.skinning, index)
+        self.upload_morph_weights(pose, index)
         self._skinning_pass(options)
-        static = self.program(options.skinning, False, capture=True)
         out = []
-        for mesh, prims in self.meshes:
+        for mi, (mesh, prims) in enumerate(self.meshes):
             if mesh.skin is not None:
                 out += [np.frombuffer(gp.skinned_vbo.read(), np.float32).reshape(-1, 6)[:, :3].copy()
                         for gp in prims]
                 continue
-            _set_matrix(static, "u_model", pose.world[index, mesh.node])
             for gp in prims:
+                static = self.program(options.skinning, False, capture=True, extra=gp.defines)
+                _set_matrix(static, "u_model", pose.world[index, mesh.node])
+                self._bind_morph(static, mi, gp)
                 buf = self.ctx.buffer(reserve=gp.vertex_count * 24)
                 gp.vao(self.ctx, static, indexed=False).transform(buf, moderngl.POINTS,
                                                                   vertices=gp.vertex_count)
@@ -248,5 +291,7 @@ class ModelRenderer:
                 t.release()
         for p in self.palettes:
             p.release()
+        for t in self.morph_weights.values():
+            t.release()
         self.grid.release()
         self.bones.release()

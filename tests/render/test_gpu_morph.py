@@ -1,0 +1,100 @@
+"""The shader's morphed (then skinned) positions equal the CPU reference, by transform feedback:
+morph targets on rigid and skinned meshes, eight influences, every influence limit."""
+
+import numpy as np
+import pytest
+
+from tests.conftest import shared_model
+from tests.render.models import morph_chain_model
+from viewer.anim.morph import morph_primitive
+from viewer.anim.pose import evaluate
+from viewer.anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
+from viewer.anim.transform import transform_points
+from viewer.io import load
+from viewer.render.headless import HeadlessView
+from viewer.render.renderer import RenderOptions
+
+REL = 1e-5  # relative to the model's extent, as the bones' test
+
+
+def reference(model, pose, options):
+    layout = model.skeleton.morph
+    out = []
+    for mesh in model.meshes:
+        if not mesh.in_scene:
+            continue
+        w = pose.morph_weights[0, layout.slots(mesh.node)] if mesh.target_count else None
+        for prim in mesh.primitives:
+            p, _ = morph_primitive(prim, w)
+            if mesh.skin is None:
+                out.append(transform_points(pose.world[0, mesh.node], p))
+                continue
+            j, wt = limit_influences(prim.joints, prim.weights, options.max_influences)
+            if options.skinning == "dqs":
+                p, _ = cpu_skin_dqs(p, j, wt, dual_quaternions(pose.palettes[mesh.skin][0]))
+            else:
+                p, _ = cpu_skin(p, j, wt, pose.palettes[mesh.skin][0])
+            out.append(p)
+    return out
+
+
+def compare(gl, model, clip, time, options, pose=None):
+    pose = pose or evaluate(model.skeleton, model.skins, clip, [time])
+    view = HeadlessView(model, (32, 32), samples=0, ctx=gl)
+    try:
+        got = view.renderer.capture_positions(pose, options)
+    finally:
+        view.release()
+    want = reference(model, pose, options)
+    assert len(got) == len(want)
+    scale = max(float(np.abs(np.concatenate(want)).max()), 1e-6)
+    for g, r in zip(got, want, strict=True):
+        assert np.abs(g).max() > 0, "transform feedback returned zeros"
+        err = np.abs(g - r).max()
+        assert err <= REL * scale, f"max error {err} vs allowed {REL * scale}"
+    return want
+
+
+@pytest.mark.parametrize("rel", ["khronos/SimpleMorph/SimpleMorph.gltf",
+                                 "khronos/AnimatedMorphCube/AnimatedMorphCube.gltf",
+                                 "threejs/Horse.glb", "threejs/RobotExpressive.glb"])
+def test_shared_morph_models_gpu_equals_cpu(gl, rel):
+    model = load(shared_model(f"gltf/{rel}"))
+    clip = model.clips[0]
+    for t in (0.0, 0.31 * clip.duration, 0.77 * clip.duration):
+        compare(gl, model, clip, t, RenderOptions())
+
+
+def test_robot_faces_by_hand_gpu_equals_cpu(gl):
+    """Weights set by hand (the panel's sliders) reach the shader: all three of the Head's targets."""
+    model = load(shared_model("gltf/threejs/RobotExpressive.glb"))
+    pose = evaluate(model.skeleton, model.skins, model.clips[0], [0.5])
+    pose.morph_weights = np.array([[0.9, 0.6, 0.3]])
+    moved = compare(gl, model, None, 0.0, RenderOptions(), pose=pose)
+    pose.morph_weights = np.zeros((1, 3))
+    still = reference(model, pose, RenderOptions())
+    assert max(float(np.abs(a - b).max()) for a, b in zip(moved, still, strict=True)) > 0.01
+
+
+@pytest.fixture(scope="module")
+def chain(tmp_path_factory):
+    path = tmp_path_factory.mktemp("morph") / "chain.glb"
+    morph_chain_model(path)
+    return load(path)
+
+
+@pytest.mark.parametrize("skinning", ["lbs", "dqs"])
+@pytest.mark.parametrize("k", [1, 4, 5, 8])
+def test_skinned_morphed_eight_influences_gpu_equals_cpu(gl, chain, skinning, k):
+    assert chain.meshes[0].primitives[0].influences == 8
+    for t in (0.0, 0.23, 0.7):
+        compare(gl, chain, chain.clips[0], t, RenderOptions(skinning=skinning, max_influences=k))
+
+
+def test_eight_influences_differ_from_the_four_largest(chain):
+    """The test above would not notice a shader that dropped influences 5-8: they matter here."""
+    pose = evaluate(chain.skeleton, chain.skins, chain.clips[0], [0.7])
+    prim = chain.meshes[0].primitives[0]
+    eight = cpu_skin(prim.positions, prim.joints, prim.weights, pose.palettes[0][0])[0]
+    four = cpu_skin(prim.positions, *limit_influences(prim.joints, prim.weights, 4), pose.palettes[0][0])[0]
+    assert np.abs(eight - four).max() > 1e-3
