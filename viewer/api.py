@@ -38,8 +38,10 @@ def _option_value(key: str, value):
         return None  # handled by the caller as --shake-set pairs
     if key == "blend" and isinstance(value, (tuple, list)):
         return f"{value[0]}:{value[1]}"
-    if key in ("layer", "additive", "trigger", "shake_set") and isinstance(value, str):
+    if key in ("layer", "additive", "trigger", "shake_set", "morph") and isinstance(value, str):
         return [value]
+    if key == "morph" and isinstance(value, dict):  # {"Head:Surprised": 1.0}
+        return [f"{k}={v}" for k, v in value.items()]
     return value
 
 
@@ -93,7 +95,7 @@ class Character:
         """The pose at ``time`` with the command line's animation options as keywords: interp, speed,
         loop, blend=("idle", 0.3), then / transition, crossfade / at / duration / warp, layer,
         additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
-        spring.... ``clip``: index, name or "none" (default: the first clip)."""
+        spring..., morph={"Head:Surprised": 1.0} (weights by hand). ``clip``: index, name or "none" (default: the first clip)."""
         try:
             base = self.model.clip(clip) if clip is not None else (self.clips[0] if self.clips else None)
         except KeyError as e:

@@ -48,6 +48,22 @@ class Model:
         names = ", ".join(repr(c.name) for c in self.clips) or "none"
         raise KeyError(f"no clip named {key!r} (clips: {names})")
 
+    def morph_slot(self, mesh: str, target: str) -> int:
+        """The flat weight slot (skeleton.morph) of a mesh's target, by names (or the target's index)."""
+        found = [m for m in self.meshes if m.name == mesh and m.target_count]
+        if not found:
+            names = ", ".join(repr(m.name) for m in self.meshes if m.target_count) or "none"
+            raise KeyError(f"no mesh named {mesh!r} with morph targets (meshes with targets: {names})")
+        m = found[0]
+        if target in m.target_names:
+            i = m.target_names.index(target)
+        elif target.isdigit() and int(target) < m.target_count:
+            i = int(target)
+        else:
+            raise KeyError(f"mesh {mesh!r} has no morph target {target!r} (targets: "
+                           f"{', '.join(map(repr, m.target_names))})")
+        return self.skeleton.morph.slots(m.node).start + i
+
     def clip(self, key: str | int | None) -> Clip | None:
         i = self.clip_index(key)
         return None if i is None else self.clips[i]

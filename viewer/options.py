@@ -41,6 +41,9 @@ def add_animation_arguments(p):
     g.add_argument("--noise-frequency", type=float, default=1.5)
     g.add_argument("--noise-seed", type=int, default=0)
     g.add_argument("--noise-bone", default=None)
+    g.add_argument("--morph", action="append", default=[], metavar="MESH:TARGET=W",
+                   help="set a morph target's weight by hand, over the clips (TARGET: name or index; "
+                        "repeatable; `viewer info` lists them)")
     g.add_argument("--spring", metavar="CHAIN_ROOT", help="damped-spring secondary motion on a chain")
     g.add_argument("--spring-stiffness", type=float, default=120.0)
     g.add_argument("--spring-damping", type=float, default=8.0)
@@ -76,6 +79,7 @@ def state_from_args(args, model, default_mode: str = "once"):
     st.actions = _actions(args, model)
     _shake_options(args, st)
     _trigger_options(args, st)
+    st.morph_overrides = _morph_options(args.morph, model)
     if args.noise is not None:
         st.noise.enabled = True
         st.noise.amplitude = args.noise
@@ -121,6 +125,25 @@ def _actions(args, model) -> list:
         clip, w = _split_weight(spec)
         actions.append(schedule.additive_layer(clip, 1.0 if w is None else w))
     return actions
+
+
+def _morph_options(specs: list[str], model) -> dict[int, float]:
+    """--morph MESH:TARGET=W as {slot: weight}; a mesh name may hold ':' (the last one splits)."""
+    out = {}
+    for spec in specs:
+        names, sep, value = spec.rpartition("=")
+        mesh, colon, target = names.rpartition(":")
+        try:
+            weight = float(value)
+        except ValueError:
+            weight = None
+        if not sep or not colon or weight is None:
+            raise UsageError(f"--morph {spec!r}: expected MESH:TARGET=WEIGHT")
+        try:
+            out[model.morph_slot(mesh, target)] = weight
+        except KeyError as e:
+            raise UsageError(f"--morph {spec!r}: {e.args[0]}") from None
+    return out
 
 
 def _shake_options(args, st):

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 @dataclass
 class ViewState:
     skinning: str = "lbs"  # lbs | dqs
-    max_influences: int = 4
+    max_influences: int = 8
     cpu_skinning: bool = False
     skeleton: bool = False
     joint_names: bool = True  # names of joints under the mouse when the skeleton is shown

@@ -66,3 +66,36 @@ def test_morphed_positions_match_threejs(tmp_path, rel, clip, fractions):
     first = ours(character, clip, times[0])
     last = ours(character, clip, times[-1])
     assert max(float(np.abs(first[k] - last[k]).max()) for k in first) > 100 * bar
+
+
+def test_weights_set_by_hand_match_threejs(tmp_path):
+    """RobotExpressive's faces (Head: Angry, Surprised, Sad) set by hand over a clip, as the panel does."""
+    path = shared_model("gltf/threejs/RobotExpressive.glb")
+    character = Character(load(path))
+    head = next(m for m in character.model.meshes if m.name == "Head")
+    weights = {"Angry": 0.7, "Surprised": 1.0, "Sad": 0.35}
+    extra = [f"w:{head.source_node}:{head.target_names.index(k)}:{v}" for k, v in weights.items()]
+    (frame,) = theirs(path, 12, [0.9], tmp_path, extra)
+    mine = ours(character, 12, 0.9, morph={f"Head:{k}": v for k, v in weights.items()})
+    neutral = ours(character, 12, 0.9)
+    bar = REL * size_of(character.model)
+    for key, p in mine.items():
+        assert float(np.abs(p - frame[key]).max()) <= bar, key
+    assert max(float(np.abs(mine[k] - neutral[k]).max()) for k in mine) > 100 * bar
+
+
+@pytest.mark.parametrize("interp", ["CUBICSPLINE", "LINEAR", "STEP"])
+def test_skinned_and_morphed_chain_matches_threejs(tmp_path, interp):
+    """Morph, then skin: a tube on a bending chain with five targets (three.js skins four influences)."""
+    from tests.render.models import morph_chain_model
+
+    path = tmp_path / "chain.glb"
+    morph_chain_model(path, influences=4, interp=interp)
+    character = Character(load(path))
+    times = [0.0, 0.17, 0.55, 0.93]
+    reference = theirs(path, 0, times, tmp_path)
+    bar = REL * size_of(character.model)
+    for t, frame in zip(times, reference, strict=True):
+        for key, p in ours(character, 0, t).items():
+            err = float(np.abs(p - frame[key]).max())
+            assert err <= bar, f"{interp} at {t} s: {err:.3g} > {bar:.3g}"

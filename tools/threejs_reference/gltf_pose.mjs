@@ -1,5 +1,6 @@
 // three.js's GLTFLoader as an independent glTF implementation: morphed, skinned world positions.
-//   node gltf_pose.mjs MODEL.(glb|gltf) OUT_PREFIX CLIP_NAME T0 [T1 ...]
+//   node gltf_pose.mjs MODEL.(glb|gltf) OUT_PREFIX CLIP_NAME T0 [T1 ...] [w:NODE:TARGET:WEIGHT ...]
+// (w: sets a morph weight of the meshes of glTF node NODE by hand, after the mixer, each frame)
 // Writes OUT_PREFIX.json ({times, clips, meshes: [{node, mesh, primitive, vertices}]}) and
 // OUT_PREFIX.bin: for each time, for each three.js mesh in traversal order, its vertices' world
 // positions as float32 (SkinnedMesh.getVertexPosition: morph targets, then the bones, then the
@@ -46,7 +47,9 @@ function readDocument(file) {
   return stripTextures(json);
 }
 
-const [model, prefix, clipName, ...times] = process.argv.slice(2);
+const [model, prefix, clipName, ...rest] = process.argv.slice(2);
+const times = rest.filter((a) => !a.startsWith('w:'));
+const overrides = rest.filter((a) => a.startsWith('w:')).map((a) => a.slice(2).split(':').map(Number));
 const gltf = await new GLTFLoader().parseAsync(JSON.stringify(readDocument(model)), '');
 const root = gltf.scene;
 // CLIP_NAME: a name, or #i for the i-th animation (names differ between loaders when absent)
@@ -70,6 +73,9 @@ const chunks = [];
 const v = new THREE.Vector3();
 for (const t of info.times) {
   mixer.setTime(t);
+  for (const [node, target, weight] of overrides) {
+    meshes.forEach((m, i) => { if (info.meshes[i].node === node) m.morphTargetInfluences[target] = weight; });
+  }
   root.updateMatrixWorld(true);
   for (const mesh of meshes) {
     if (mesh.isSkinnedMesh) mesh.skeleton.update();

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .morph import apply
 from .pose import evaluate
 from .skinning import cpu_skin
 from .transform import transform_points
@@ -12,7 +13,7 @@ MAX_POINTS_PER_MESH = 2000
 
 
 def animated_bounds(model, clip, samples: int = 12, mode: str = "auto") -> tuple[np.ndarray, np.ndarray]:
-    """(min, max) of every drawn vertex over ``samples`` evenly spaced times of ``clip``.
+    """(min, max) of every drawn vertex (morphed) over ``samples`` evenly spaced times of ``clip``.
 
     Vertices are subsampled on large meshes; the poses are one batched evaluation.
     """
@@ -28,10 +29,13 @@ def animated_bounds(model, clip, samples: int = 12, mode: str = "auto") -> tuple
         for prim in mesh.primitives:
             step = max(1, prim.vertex_count // MAX_POINTS_PER_MESH)
             pos = prim.positions[::step]
+            if prim.targets is not None and mesh.target_count:  # (N, V, 3): one morph per time
+                w = pose.morph_weights[:, model.skeleton.morph.slots(mesh.node)]
+                pos = apply(pos, prim.targets.positions[:, ::step], w)
             if mesh.skin is not None and prim.skinned:
                 p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin])
             else:
-                p = transform_points(pose.world[:, mesh.node, None], pos[None])
+                p = transform_points(pose.world[:, mesh.node, None], pos if pos.ndim == 3 else pos[None])
             lo = np.minimum(lo, p.reshape(-1, 3).min(0))
             hi = np.maximum(hi, p.reshape(-1, 3).max(0))
     if not np.all(np.isfinite(lo)):  # nothing drawn: frame the joints instead

@@ -40,11 +40,12 @@ def cpu_skin(positions: np.ndarray, joints: np.ndarray, weights: np.ndarray, pal
     non-uniform scale) and normalised.
     """
     m = blend_matrices(palette, joints, weights)
-    p = np.einsum("...vij,vj->...vi", m[..., :3, :3], np.asarray(positions, np.float64)) + m[..., :3, 3]
+    # positions (V, 3) or batched (..., V, 3) (morphed per pose)
+    p = np.einsum("...vij,...vj->...vi", m[..., :3, :3], np.asarray(positions, np.float64)) + m[..., :3, 3]
     if normals is None:
         return p, None
     basis = m[..., :3, :3]
-    n = np.einsum("...vij,vj->...vi", cofactor3(basis), np.asarray(normals, np.float64))
+    n = np.einsum("...vij,...vj->...vi", cofactor3(basis), np.asarray(normals, np.float64))
     n *= np.where(np.linalg.det(basis) < 0, -1.0, 1.0)[..., None]  # mirrored: keep facing out
     length = np.linalg.norm(n, axis=-1, keepdims=True)
     n = np.where(length > 1e-20, n / np.where(length > 1e-20, length, 1.0), 0.0)

@@ -45,7 +45,7 @@ def add_view_arguments(p):
     p.add_argument("--skeleton", action="store_true", help="draw the bones over the mesh")
     p.add_argument("--no-grid", action="store_true")
     p.add_argument("--skinning", default="lbs", choices=["lbs", "dqs"])
-    p.add_argument("--max-influences", type=int, default=4, choices=[1, 2, 3, 4])
+    p.add_argument("--max-influences", type=int, default=8, choices=range(1, 9), metavar="{1..8}")
     p.add_argument("--cpu-skinning", action="store_true", help="skin with the CPU reference")
     p.add_argument("--msaa", type=int, default=4, help="samples per pixel (0 or 1: off)")
     p.add_argument("--palette", default="auto", choices=["auto", "ubo", "texture"],
