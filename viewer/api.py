@@ -95,7 +95,8 @@ class Character:
         """The pose at ``time`` with the command line's animation options as keywords: interp, speed,
         loop, blend=("idle", 0.3), then / transition, crossfade / at / duration / warp, layer,
         additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
-        spring..., morph={"Head:Surprised": 1.0} (weights by hand). ``clip``: index, name or "none" (default: the first clip)."""
+        spring..., morph={"Head:Surprised": 1.0} (weights by hand). ``clip``: index, name or "none"
+        (default: the first clip)."""
         try:
             base = self.model.clip(clip) if clip is not None else (self.clips[0] if self.clips else None)
         except KeyError as e:
