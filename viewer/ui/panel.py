@@ -18,6 +18,7 @@ from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout
 from .host import Host
+from .morph_panel import draw_morphs
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
@@ -143,6 +144,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     _secondary(host)
     _view_options(host)
     _bones(host)
+    draw_morphs(host)
     from .plots import draw_plots
 
     draw_plots(host)
@@ -403,7 +405,7 @@ def _view_options(host: Host):
         layout.mark(mode)
     imgui.same_line()
     _, view.cpu_skinning = _check("CPU skinning", view.cpu_skinning)
-    changed, k = imgui.slider_int("influences", view.max_influences, 1, 4)
+    changed, k = imgui.slider_int("influences", view.max_influences, 1, 8)
     layout.mark("influences")
     view.max_influences = k
     _, view.skeleton = _check("skeleton", view.skeleton)

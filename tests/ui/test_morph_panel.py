@@ -1,0 +1,56 @@
+"""The morph targets section: drawn for real by Dear ImGui on morph models; a moved slider holds the
+weight (AnimState.morph_overrides) and the engine's pose carries it; the box releases it."""
+
+import numpy as np
+from imgui_bundle import imgui
+
+from tests.conftest import shared_model
+from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the gui fixture)
+from viewer.io import load
+from viewer.playback.state import AnimState
+from viewer.ui import morph_panel
+
+
+def test_section_draws_on_horse_and_robot(gui):  # noqa: F811
+    for rel in ("threejs/Horse.glb", "threejs/RobotExpressive.glb"):
+        app = fake_app(load(shared_model(f"gltf/{rel}")), AnimState())
+        frames(app, 3)
+        assert not app.state.morph_overrides  # drawing alone changes nothing
+
+
+def test_a_moved_slider_holds_the_weight_and_the_box_releases_it(gui, monkeypatch):  # noqa: F811
+    model = load(shared_model("gltf/threejs/RobotExpressive.glb"))
+    app = fake_app(model, AnimState())
+    real_slider = imgui.slider_float
+
+    def slider(label, value, lo, hi, fmt="%.3f"):
+        if label.startswith("Surprised##"):
+            return True, 0.8
+        return real_slider(label, value, lo, hi, fmt)
+
+    monkeypatch.setattr(imgui, "slider_float", slider)
+    frames(app, 2)
+    slot = model.morph_slot("Head", "Surprised")
+    assert app.state.morph_overrides == {slot: 0.8}
+    pose = app.engine.evaluate(0.3)
+    assert pose.morph_weights[0, slot] == 0.8
+    monkeypatch.setattr(imgui, "slider_float", real_slider)
+    real_checkbox = imgui.checkbox
+    monkeypatch.setattr(imgui, "checkbox", lambda label, v: (True, False) if label == "##hold1" and v
+                        else real_checkbox(label, v))
+    frames(app, 1)
+    assert not app.state.morph_overrides
+    assert app.engine.evaluate(0.3).morph_weights[0, slot] == model.skeleton.morph.rest[slot]
+
+
+def test_curves_are_the_clips_weights():
+    model = load(shared_model("gltf/threejs/Horse.glb"))
+    clip = model.clips[0]
+    t, w = morph_panel.MorphCurves().get(model.skeleton, clip, model.meshes[0].node, "auto")
+    assert w.shape == (morph_panel.SAMPLES, 15)
+    # LINEAR keys: each curve is the keys' piecewise-linear interpolation (np.interp, independently)
+    track = clip.morph_tracks[0]
+    assert track.interpolation == "LINEAR"
+    for i in range(15):
+        np.testing.assert_allclose(w[:, i], np.interp(t, track.times, track.values[:, i]), atol=1e-9)
+    assert np.all(w.max(0) > 0.5)  # every target of the gallop is used
