@@ -42,7 +42,11 @@ def morphed_meshes(model) -> list:
 
 def draw_morphs(host) -> None:
     meshes = morphed_meshes(host.model)
-    if not meshes or not imgui.collapsing_header("Morph targets"):
+    if not meshes:
+        return
+    opened = imgui.collapsing_header("Morph targets")
+    layout.mark("morph targets")
+    if not opened:
         return
     current = host.current()
     for mesh in meshes:

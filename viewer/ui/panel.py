@@ -139,12 +139,12 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     if changed and mem.open_text.strip():
         actions.open_path = mem.open_text.strip()
     _playback(host)
+    draw_morphs(host)
     _mixer(host, mem)
     _shake(host, actions, mem)
     _secondary(host)
     _view_options(host)
     _bones(host)
-    draw_morphs(host)
     from .plots import draw_plots
 
     draw_plots(host)
