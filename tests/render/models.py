@@ -110,8 +110,8 @@ def twisted_pair(path, angle: float = np.pi) -> None:
     w.save_glb(path)
 
 
-def morph_chain_model(path, joints: int = 10, influences: int = 8, targets: int = 5,
-                      interp: str = "CUBICSPLINE") -> None:
+def morph_chain_model(path=None, joints: int = 10, influences: int = 8, targets: int = 5,
+                      interp: str = "CUBICSPLINE") -> GltfWriter:
     """A tube skinned to a chain with ``influences`` joints per vertex (Gaussian falloff) and
     ``targets`` morph targets (position and normal deltas: bulges and a sideways lean), their
     weights animated by clip 'bend' with ``interp`` beside the bones: morph, then skin."""
@@ -156,4 +156,6 @@ def morph_chain_model(path, joints: int = 10, influences: int = 8, targets: int 
     anim.samplers.append(AnimationSampler(input=inp, output=out, interpolation=interp))
     anim.channels.append(AnimationChannel(sampler=len(anim.samplers) - 1,
                                           target=AnimationChannelTarget(node=mesh_node, path="weights")))
-    w.save_glb(path)
+    if path is not None:
+        w.save_glb(path)
+    return w
