@@ -113,3 +113,23 @@ def test_cli_bad_morph_file_is_one_line(tmp_path):
                        timeout=60)
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and r.stderr.startswith("error: ") and "target 0 NORMAL" in r.stderr
+
+
+def test_many_targets_naming_one_accessor_are_charged_to_the_budget(tmp_path):
+    """3000 targets on one 200k-vertex accessor of zeros (decoded once): 7 GB if stacked; refused."""
+    import time
+
+    from tests.conftest import run_cli
+    from tests.io.test_bad_input import assert_one_line_error, gltf_json
+
+    def edit(doc):
+        doc["accessors"].append({"componentType": 5126, "count": 199_998, "type": "VEC3"})
+        big = len(doc["accessors"]) - 1
+        prim = doc["meshes"][0]["primitives"][0]
+        prim["attributes"] = {"POSITION": big}
+        prim.pop("indices", None)
+        prim["targets"] = [{"POSITION": big} for _ in range(3000)]
+    p = gltf_json(tmp_path, "targets.gltf", edit)
+    start = time.perf_counter()
+    assert_one_line_error(run_cli("info", p), "targets.gltf", "morph targets", "budget")
+    assert time.perf_counter() - start < 20

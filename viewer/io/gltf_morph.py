@@ -16,6 +16,12 @@ def read_targets(ctx, prim, what: str, v: int) -> MorphTargets | None:
     targets = prim.targets or []
     if not targets:
         return None
+    if not isinstance(targets, list):
+        ctx.fail(f"{what} targets is not a list")
+    # Before stacking: any number of targets may name one accessor (decoded once), so the
+    # (T, V, 3) arrays are charged to the load's budget as what they will allocate.
+    kinds = sum(1 for kind in KINDS if any(hasattr(t, "get") and t.get(kind) is not None for t in targets))
+    ctx.budget.charge(len(targets) * v * 3 * 4 * max(kinds, 1), f"{what} morph targets")
     parts: dict[str, list] = {k: [] for k in KINDS}
     for ti, target in enumerate(targets):
         for kind in KINDS:
