@@ -42,11 +42,12 @@ in vec4 in_weights1;
 
 #if defined(MORPH)
 // Every target's deltas in one RGBA32F texture: texel (t * V + v) * MORPH_STRIDE + k (k = 0 the
-// position delta, 1 the normal delta), rows of textureSize().x texels; the weights in an R32F
-// texture, one texel per target, rows the same way. Any number of targets, no uniform limit.
+// position delta, 1 the normal delta), rows of textureSize().x texels; the non-zero weights as
+// (target, weight) texels of an RG32F texture, rows the same way, u_morph_count of them. Any
+// number of targets, no uniform limit, and only the active ones cost anything.
 uniform sampler2D morph_deltas;
 uniform sampler2D morph_weights;
-uniform int u_morph_count;
+uniform int u_morph_count;  // active targets this frame
 uniform int u_vertex_count;
 
 vec4 row_fetch(sampler2D tex, int i) {
@@ -56,10 +57,10 @@ vec4 row_fetch(sampler2D tex, int i) {
 
 // Before skinning, as glTF orders it; the same sum as viewer/anim/morph.py.
 void morph(inout vec3 position, inout vec3 normal) {
-    for (int t = 0; t < u_morph_count; ++t) {
-        float w = row_fetch(morph_weights, t).r;
-        if (w == 0.0) continue;  // the same for every vertex: no divergence
-        int base = (t * u_vertex_count + gl_VertexID) * MORPH_STRIDE;
+    for (int k = 0; k < u_morph_count; ++k) {
+        vec2 tw = row_fetch(morph_weights, k).xy;  // (target, weight), exact below 2^24 targets
+        float w = tw.y;
+        int base = (int(tw.x) * u_vertex_count + gl_VertexID) * MORPH_STRIDE;
         position += w * row_fetch(morph_deltas, base).xyz;
 #if MORPH_STRIDE > 1
         normal += w * row_fetch(morph_deltas, base + 1).xyz;

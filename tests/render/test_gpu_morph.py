@@ -98,3 +98,30 @@ def test_eight_influences_differ_from_the_four_largest(chain):
     eight = cpu_skin(prim.positions, prim.joints, prim.weights, pose.palettes[0][0])[0]
     four = cpu_skin(prim.positions, *limit_influences(prim.joints, prim.weights, 4), pose.palettes[0][0])[0]
     assert np.abs(eight - four).max() > 1e-3
+
+
+@pytest.mark.parametrize("rel", ["threejs/Horse.glb", "skinned chain"])
+def test_prepass_direct_and_cpu_images_agree(gl, chain, rel):
+    """The three drawing paths of a morphed mesh (the pass + passthrough, the draw's own vertex
+    shader, the CPU path) give the same image (the tolerance of test_cpu_vs_gpu_images)."""
+    from tests.render.test_cpu_vs_gpu_images import FRACTION, PIXEL
+    from viewer.anim.bounds import animated_bounds
+    from viewer.render.camera import OrbitCamera
+
+    model = chain if rel == "skinned chain" else load(shared_model(f"gltf/{rel}"))
+    clip = model.clips[0]
+    lo, hi = animated_bounds(model, clip)
+    cam = OrbitCamera().frame(lo, hi, 4 / 3)
+    pose = evaluate(model.skeleton, model.skins, clip, [0.41 * clip.duration])
+    view = HeadlessView(model, (320, 240), samples=0, ctx=gl)
+    try:
+        images = [view.render(pose, cam, RenderOptions(**o), ground=(lo, hi))
+                  for o in ({}, {"skin_pass": "direct"}, {"cpu_skinning": True})]
+        rest = evaluate(model.skeleton, model.skins, None, [0.0])
+        rest.morph_weights = np.zeros((1, model.skeleton.morph.size))
+        unmorphed = view.render(rest, cam, RenderOptions(), ground=(lo, hi))
+    finally:
+        view.release()
+    for other in images[1:]:
+        assert (np.abs(images[0].astype(int) - other.astype(int)).max(2) > PIXEL).mean() <= FRACTION
+    assert (np.abs(images[0].astype(int) - unmorphed.astype(int)).max(2) > PIXEL).mean() > 0.005

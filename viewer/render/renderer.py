@@ -64,8 +64,9 @@ class ModelRenderer:
             for m in model.meshes if m.in_scene
         ]
         # one weights texture per morphed mesh, rewritten each frame (its deltas live per primitive)
-        self.morph_weights = {i: row_texture(ctx, np.zeros((m.target_count, 1), np.float32), 1)
+        self.morph_weights = {i: row_texture(ctx, np.zeros((m.target_count, 2), np.float32), 2)
                               for i, (m, _) in enumerate(self.meshes) if m.target_count}
+        self.morph_active = {i: 0 for i in self.morph_weights}  # non-zero weights per morphed mesh
         self.textures = [None if m.base_color_texture is None
                          else upload_texture(ctx, m.base_color_texture, max_texture_size) for m in model.materials]
         lines = self.programs.lines()
@@ -96,14 +97,18 @@ class ModelRenderer:
         return self.programs.mesh(self.palette_defines(skinning), skinning, skinned, capture, extra)
 
     def upload_morph_weights(self, pose: Pose, index: int = 0):
-        """Each morphed mesh's weights at batch entry ``index`` (the model's defaults without any)."""
+        """Each morphed mesh's non-zero weights at batch entry ``index``, as (target, weight) pairs:
+        the shader loops over the active targets only (a face rig has dozens, a few at a time)."""
         layout = self.model.skeleton.morph
         flat = layout.rest if pose.morph_weights is None else pose.morph_weights[index]
         for i, tex in self.morph_weights.items():
-            mesh = self.meshes[i][0]
-            w = np.zeros(tex.width * tex.height, np.float32)
-            w[:mesh.target_count] = flat[layout.slots(mesh.node)]
-            tex.write(w.tobytes())
+            w = flat[layout.slots(self.meshes[i][0].node)]
+            active = np.flatnonzero(w)
+            pairs = np.zeros((tex.width * tex.height, 2), np.float32)
+            pairs[:len(active), 0] = active
+            pairs[:len(active), 1] = w[active]
+            tex.write(pairs.tobytes())
+            self.morph_active[i] = len(active)
 
     def _bind_morph(self, prog: moderngl.Program, mesh_index: int, gp: GpuPrimitive):
         if gp.morph_deltas is None or "morph_deltas" not in prog:
@@ -112,7 +117,7 @@ class ModelRenderer:
         self.morph_weights[mesh_index].use(3)
         prog["morph_deltas"].value = 2
         prog["morph_weights"].value = 3
-        _set(prog, "u_morph_count", gp.source.targets.count)
+        _set(prog, "u_morph_count", self.morph_active[mesh_index])
         _set(prog, "u_vertex_count", gp.vertex_count)
 
     def upload_palettes(self, pose: Pose, skinning: str, index: int = 0):
@@ -141,7 +146,7 @@ class ModelRenderer:
                 self._cpu_dirty = False
         prepass = options.skin_pass == "prepass" and not options.cpu_skinning
         if prepass:
-            self._skinning_pass(options)
+            self._skinning_pass(options, pose, index)
         ctx.wireframe = options.wireframe
         self._draw_meshes(pose, camera, view_proj, options, prepass, index)
         ctx.wireframe = False
@@ -157,13 +162,14 @@ class ModelRenderer:
         prepared: set = set()
         for mi, (mesh, prims) in enumerate(self.meshes):
             skinned = mesh.skin is not None and not options.cpu_skinning
+            passed = prepass and self._in_pass(mesh)  # already in world space: the passthrough draws it
             heat = -1
             if options.heat_joint is not None and mesh.skin is not None:
                 heat = int(self.skin_slot[mesh.skin][options.heat_joint])
             for gp in prims:
-                if skinned and prepass:
+                if passed:
                     prog = self.programs.passthrough()
-                else:  # the CPU path wrote morphed, skinned vertices: no switches
+                else:  # (the CPU path wrote morphed, skinned vertices: no switches)
                     prog = self.program(options.skinning, skinned,
                                         extra=None if options.cpu_skinning else gp.defines)
                 if prog.glo not in prepared:
@@ -174,16 +180,16 @@ class ModelRenderer:
                     self._set_lights(prog, camera)
                 _set(prog, "u_heat_joint", heat if mesh.skin is not None else -1)
                 _set(prog, "u_heat_map", options.heat_joint is not None)
-                if skinned and not prepass:
+                if skinned and not passed:
                     self.palettes[mesh.skin].bind(prog, 0)
-                elif not skinned:
+                elif not skinned and not passed:
                     model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
                         else pose.world[index, mesh.node]
                     _set_matrix(prog, "u_model", model_matrix)
-                if not (skinned and prepass) and not options.cpu_skinning:
+                if not passed and not options.cpu_skinning:
                     self._bind_morph(prog, mi, gp)
                 self._set_material(prog, gp.material)
-                vao = gp.skinned_draw_vao(self.ctx, prog) if skinned and prepass else gp.vao(self.ctx, prog)
+                vao = gp.skinned_draw_vao(self.ctx, prog) if passed else gp.vao(self.ctx, prog)
                 vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
 
     def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
@@ -245,16 +251,25 @@ class ModelRenderer:
 
     # -- capture for tests -----------------------------------------------------------
 
-    def _skinning_pass(self, options: RenderOptions):
-        """Skin every vertex of every skinned primitive once, into its GPU buffer."""
+    @staticmethod
+    def _in_pass(mesh) -> bool:
+        """Skinned or morphed meshes are transformed once per vertex in the pass, not once per index."""
+        return mesh.skin is not None or mesh.target_count > 0
+
+    def _skinning_pass(self, options: RenderOptions, pose: Pose, index: int = 0):
+        """Morph and skin (rigid morphed meshes: morph and place) every vertex once, into its GPU buffer."""
         draw_prog = self.programs.passthrough()
         for mi, (mesh, prims) in enumerate(self.meshes):
-            if mesh.skin is None:
+            if not self._in_pass(mesh):
                 continue
+            skinned = mesh.skin is not None
             for gp in prims:
-                prog = self.program(options.skinning, True, capture=True, extra=gp.defines)
-                _set(prog, "u_max_influences", int(options.max_influences))
-                self.palettes[mesh.skin].bind(prog, 0)
+                prog = self.program(options.skinning, skinned, capture=True, extra=gp.defines)
+                if skinned:
+                    _set(prog, "u_max_influences", int(options.max_influences))
+                    self.palettes[mesh.skin].bind(prog, 0)
+                else:
+                    _set_matrix(prog, "u_model", pose.world[index, mesh.node])
                 self._bind_morph(prog, mi, gp)
                 gp.skinned_draw_vao(self.ctx, draw_prog)  # makes the output buffer
                 gp.vao(self.ctx, prog, indexed=False).transform(gp.skinned_vbo, moderngl.POINTS,
@@ -264,10 +279,10 @@ class ModelRenderer:
         """World positions the vertex shaders compute, per drawn primitive (transform feedback)."""
         self.upload_palettes(pose, options.skinning, index)
         self.upload_morph_weights(pose, index)
-        self._skinning_pass(options)
+        self._skinning_pass(options, pose, index)
         out = []
         for mi, (mesh, prims) in enumerate(self.meshes):
-            if mesh.skin is not None:
+            if self._in_pass(mesh):
                 out += [np.frombuffer(gp.skinned_vbo.read(), np.float32).reshape(-1, 6)[:, :3].copy()
                         for gp in prims]
                 continue
