@@ -101,12 +101,14 @@ class Reference:
         for ch in anim["channels"]:
             node = ch["target"].get("node")
             path = ch["target"]["path"]
-            if node is None or path == "weights":
+            if node is None:
                 continue
             smp = anim["samplers"][ch["sampler"]]
             times = self.accessor(smp["input"])[:, 0]
             vals = self.accessor(smp["output"])
             interp = smp.get("interpolation", "LINEAR")
+            if path == "weights":  # one scalar per target per key (times 3 for CUBICSPLINE)
+                vals = vals.reshape(len(times) * (3 if interp == "CUBICSPLINE" else 1), -1)
             out.setdefault(node, {})[path] = self._interp(times, vals, interp, path, time)
         return out
 
@@ -187,3 +189,67 @@ class Reference:
                     m = sum(ws[v][c] / wsum * pal[js[v][c]] for c in range(4) if ws[v][c] > 0)
                     result.append((m @ np.append(pos[v], 1.0))[:3])
         return np.array(result)
+
+    # -- morph targets -------------------------------------------------------------
+
+    def weights(self, i, anim):
+        """Node i's morph weights: animated, else the node's, else its mesh's, else zeros."""
+        mesh = self.j["meshes"][self.nodes[i]["mesh"]]
+        count = len(mesh["primitives"][0].get("targets", []))
+        if "weights" in anim.get(i, {}):
+            return list(anim[i]["weights"])
+        return list(self.nodes[i].get("weights", mesh.get("weights", [0.0] * count)))
+
+    def morphed(self, prim, weights):
+        """POSITION plus each target's weighted POSITION delta, one target at a time."""
+        pos = self.accessor(prim["attributes"]["POSITION"])
+        for w, target in zip(weights, prim.get("targets", []), strict=False):
+            if "POSITION" in target and w != 0:
+                pos = pos + w * self.accessor(target["POSITION"])
+        return pos
+
+    def posed_positions(self, anim_index, time, overrides=None):
+        """World positions of every primitive of every node with a skin or morph targets (by node,
+        then primitive): morphed, then skinned with every JOINTS_n / WEIGHTS_n set (no reduction).
+        ``overrides``: {node: {target: weight}} set by hand after the animation."""
+        anim = self.sample(anim_index, time)
+        result = []
+        for i, node in enumerate(self.nodes):
+            if "mesh" not in node:
+                continue
+            prims = self.j["meshes"][node["mesh"]]["primitives"]
+            if "skin" not in node and not prims[0].get("targets"):
+                continue
+            weights = self.weights(i, anim) if prims[0].get("targets") else []
+            for t, w in (overrides or {}).get(i, {}).items():
+                weights[t] = w
+            for prim in prims:
+                pos = self.morphed(prim, weights)
+                if "skin" not in node:
+                    m = self.world(i, anim)
+                    result += [(m @ np.append(p, 1.0))[:3] for p in pos]
+                    continue
+                pal = self._palette(node["skin"], anim)
+                influences = self._influences(prim["attributes"])
+                for v in range(len(pos)):
+                    js, ws = influences[0][v], influences[1][v]
+                    m = sum(ws[c] / ws.sum() * pal[js[c]] for c in range(len(ws)) if ws[c] > 0)
+                    result.append((m @ np.append(pos[v], 1.0))[:3])
+        return np.array(result)
+
+    def _palette(self, skin_index, anim):
+        skin = self.j["skins"][skin_index]
+        joints = skin["joints"]
+        if "inverseBindMatrices" in skin:
+            ibm = self.accessor(skin["inverseBindMatrices"]).reshape(-1, 4, 4).transpose(0, 2, 1)
+        else:
+            ibm = np.tile(np.eye(4), (len(joints), 1, 1))
+        return [self.world(j, anim) @ ibm[k] for k, j in enumerate(joints)]
+
+    def _influences(self, attr):
+        js, ws, n = [], [], 0
+        while f"JOINTS_{n}" in attr:
+            js.append(self.accessor(attr[f"JOINTS_{n}"]).astype(int))
+            ws.append(self.accessor(attr[f"WEIGHTS_{n}"]))
+            n += 1
+        return np.concatenate(js, axis=1), np.concatenate(ws, axis=1)
