@@ -7,7 +7,8 @@ STAMP  := $(VENV)/.installed
 # System packages the GL tests need: Mesa's EGL/GL (llvmpipe where there is
 # no GPU), Xvfb for the real-window tests, xdotool to drive that window, and
 # assimp-utils: an independent .x and BVH reader the tests compare poses with; nodejs and npm
-# run three.js's FBXLoader, the independent FBX reference (installed by npm into .venv/node_three).
+# run three.js (FBXLoader, GLTFLoader, BVHLoader), the independent FBX, morph-target and BVH reference
+# (installed by npm into .venv/node_three).
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm
 THREE_DIR := $(VENV)/node_three
 
@@ -38,7 +39,7 @@ system-deps:
 run: venv
 	$(VENV)/bin/viewer
 
-# three.js for the FBX reference tests, outside the sources; they skip with the reason without it.
+# three.js for the three.js reference tests, outside the sources; they skip with the reason without it.
 node-deps: venv
 	@test -f $(THREE_DIR)/node_modules/three/package.json || { command -v npm >/dev/null \
 	  && npm install --silent --no-audit --no-fund --prefix $(THREE_DIR) three@0.170 >/dev/null \

@@ -12,9 +12,9 @@ def palette(world: np.ndarray, joints: np.ndarray, inverse_bind: np.ndarray) -> 
 
 
 def limit_influences(joints: np.ndarray, weights: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Keep the k largest of 4 weights per vertex, renormalised (rigid skinning at k = 1)."""
-    if not 1 <= k <= 4:
-        raise ValueError(f"influence limit {k}: expected 1 to 4")
+    """Keep the k largest of the 4 or 8 weights per vertex, renormalised (rigid skinning at k = 1)."""
+    if not 1 <= k <= 8:
+        raise ValueError(f"influence limit {k}: expected 1 to 8")
     order = np.argsort(-weights, axis=-1, kind="stable")
     w = np.take_along_axis(weights, order, -1).copy()
     j = np.take_along_axis(joints, order, -1).copy()
@@ -33,18 +33,19 @@ def blend_matrices(palette: np.ndarray, joints: np.ndarray, weights: np.ndarray)
 
 def cpu_skin(positions: np.ndarray, joints: np.ndarray, weights: np.ndarray, palette: np.ndarray,
              normals: np.ndarray | None = None):
-    """Linear blend skinning: positions (V,3), joints (V,4) int, weights (V,4), palette (...,K,4,4).
+    """Linear blend skinning: positions (V,3), joints (V,4 or 8) int, weights (V,4 or 8), palette (...,K,4,4).
 
     Returns skinned positions (..., V, 3) and, if given, normals (..., V, 3)
     transformed by the cofactor of the blended matrix (correct under
     non-uniform scale) and normalised.
     """
     m = blend_matrices(palette, joints, weights)
-    p = np.einsum("...vij,vj->...vi", m[..., :3, :3], np.asarray(positions, np.float64)) + m[..., :3, 3]
+    # positions (V, 3) or batched (..., V, 3) (morphed per pose)
+    p = np.einsum("...vij,...vj->...vi", m[..., :3, :3], np.asarray(positions, np.float64)) + m[..., :3, 3]
     if normals is None:
         return p, None
     basis = m[..., :3, :3]
-    n = np.einsum("...vij,vj->...vi", cofactor3(basis), np.asarray(normals, np.float64))
+    n = np.einsum("...vij,...vj->...vi", cofactor3(basis), np.asarray(normals, np.float64))
     n *= np.where(np.linalg.det(basis) < 0, -1.0, 1.0)[..., None]  # mirrored: keep facing out
     length = np.linalg.norm(n, axis=-1, keepdims=True)
     n = np.where(length > 1e-20, n / np.where(length > 1e-20, length, 1.0), 0.0)

@@ -19,6 +19,7 @@ from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout, timebase
 from .controls import NO_NAV
 from .host import Host
+from .morph_panel import draw_morphs
 from .tips import TIPS
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
@@ -183,6 +184,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
         actions.open_path = mem.open_text.strip()
     _up_axis(host, actions)
     _playback(host)
+    draw_morphs(host)
     _mixer(host, mem)
     _shake(host, actions, mem)
     _secondary(host)
@@ -548,7 +550,7 @@ def _view_options(host: Host):
         _tip(mode)
     imgui.same_line()
     _, view.cpu_skinning = _check("CPU skinning", view.cpu_skinning)
-    changed, k = imgui.slider_int("influences", view.max_influences, 1, 4)
+    changed, k = imgui.slider_int("influences", view.max_influences, 1, 8)
     _tip("influences")
     view.max_influences = k
     _, view.skeleton = _check("skeleton", view.skeleton)

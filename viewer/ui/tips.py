@@ -54,7 +54,7 @@ TIPS = {
     "lbs": "linear blend skinning (what most engines do)", "dqs": "dual-quaternion skinning (keeps volume at "
     "twisting joints)",
     "CPU skinning": "skin on the CPU with numpy instead of the vertex shader (a reference to compare)",
-    "influences": "bones per vertex used, 1..4 (the heaviest kept, renormalised)",
+    "influences": "bones per vertex used, 1..8 (the heaviest kept, renormalised)",
     "skeleton": "draw the bones; hover a joint for its name, click to select it",
     "joint names": "name the joint under the mouse",
     "wireframe": "draw the mesh's edges", "grid": "the ground grid", "bind pose": "the mesh as authored, no skinning",
