@@ -14,9 +14,28 @@ from .anim.skeleton import Skeleton
 
 @dataclass(frozen=True)
 class Material:
+    """glTF 2.0's metallic-roughness material (the defaults are the spec's).
+
+    Images are (H, W, 4) uint8 RGBA, first row at the top, shared between materials that
+    use the same file image. Base colour and emissive images are sRGB; metallic-roughness
+    (roughness in G, metallic in B), normal and occlusion (R) images are linear.
+    """
+
     name: str = ""
     base_color_factor: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
-    base_color_texture: np.ndarray | None = None  # (H, W, 4) uint8 RGBA, first row at the top
+    base_color_texture: np.ndarray | None = None
+    metallic_factor: float = 1.0
+    roughness_factor: float = 1.0
+    metallic_roughness_texture: np.ndarray | None = None
+    normal_texture: np.ndarray | None = None
+    normal_scale: float = 1.0
+    occlusion_texture: np.ndarray | None = None
+    occlusion_strength: float = 1.0
+    emissive_factor: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    emissive_texture: np.ndarray | None = None
+    emissive_strength: float = 1.0  # KHR_materials_emissive_strength
+    alpha_mode: str = "OPAQUE"  # "OPAQUE" | "MASK" | "BLEND"
+    alpha_cutoff: float = 0.5
     double_sided: bool = False
 
 

@@ -1,6 +1,9 @@
-"""glTF materials: base colour factor and texture; each image decoded once, a broken one a warning."""
+"""glTF materials: the metallic-roughness model with its textures; each image decoded once, a broken one a
+warning."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -8,24 +11,76 @@ from ..errors import ModelError
 from ..model import Material
 from .gltf_document import read_uri
 
+ALPHA_MODES = ("OPAQUE", "MASK", "BLEND")
+
 
 def read_material(ctx, index: int, mat) -> Material:
+    what = f"material {index}"
     pbr = mat.pbrMetallicRoughness
-    factor = (1.0, 1.0, 1.0, 1.0)
-    texture = None
+    fields: dict = {}
     if pbr is not None:
         if pbr.baseColorFactor is not None:
-            factor = tuple(ctx.vector(pbr.baseColorFactor, 4, f"material {index} baseColorFactor"))
-        if pbr.baseColorTexture is not None:
-            texture = _texture_image(ctx, pbr.baseColorTexture.index, f"material {index}")
-    return Material(name=mat.name or f"material{index}", base_color_factor=factor,
-                    base_color_texture=texture, double_sided=bool(mat.doubleSided))
+            fields["base_color_factor"] = tuple(map(float, ctx.vector(pbr.baseColorFactor, 4, f"{what} baseColorFactor")))
+        fields["metallic_factor"] = _number(ctx, pbr.metallicFactor, 1.0, f"{what} metallicFactor", 0.0, 1.0)
+        fields["roughness_factor"] = _number(ctx, pbr.roughnessFactor, 1.0, f"{what} roughnessFactor", 0.0, 1.0)
+        fields["base_color_texture"] = _info_image(ctx, pbr.baseColorTexture, what)
+        fields["metallic_roughness_texture"] = _info_image(ctx, pbr.metallicRoughnessTexture, what)
+    normal, occlusion = mat.normalTexture, mat.occlusionTexture
+    fields["normal_texture"] = _info_image(ctx, normal, what)
+    fields["normal_scale"] = _number(ctx, _field(normal, "scale"), 1.0, f"{what} normalTexture.scale")
+    fields["occlusion_texture"] = _info_image(ctx, occlusion, what)
+    fields["occlusion_strength"] = _number(ctx, _field(occlusion, "strength"), 1.0,
+                                           f"{what} occlusionTexture.strength", 0.0, 1.0)
+    if mat.emissiveFactor is not None:
+        fields["emissive_factor"] = tuple(map(float, ctx.vector(mat.emissiveFactor, 3, f"{what} emissiveFactor")))
+    fields["emissive_texture"] = _info_image(ctx, mat.emissiveTexture, what)
+    strength = (mat.extensions or {}).get("KHR_materials_emissive_strength") if isinstance(
+        mat.extensions, dict) else None
+    fields["emissive_strength"] = _number(ctx, _field(strength, "emissiveStrength"), 1.0,
+                                          f"{what} emissiveStrength", 0.0, 1e6)
+    fields.update(_alpha(ctx, mat, what))
+    return Material(name=mat.name or f"material{index}", double_sided=bool(mat.doubleSided), **fields)
+
+
+def _alpha(ctx, mat, what: str) -> dict:
+    mode = mat.alphaMode if mat.alphaMode is not None else "OPAQUE"
+    if mode not in ALPHA_MODES:
+        ctx.warn_once(f"alpha:{mode!r}", f"{what} alphaMode {mode!r} is not OPAQUE, MASK or BLEND; drawn opaque")
+        mode = "OPAQUE"
+    return {"alpha_mode": mode, "alpha_cutoff": _number(ctx, mat.alphaCutoff, 0.5, f"{what} alphaCutoff", 0.0)}
+
+
+def _field(obj, name: str):
+    """A property of a textureInfo / extension, whether pygltflib made it an object or left a dict."""
+    if obj is None:
+        return None
+    return obj.get(name) if isinstance(obj, dict) else getattr(obj, name, None)
+
+
+def _number(ctx, value, default: float, what: str, lo: float = -math.inf, hi: float = math.inf) -> float:
+    if value is None:
+        return default
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        ctx.fail(f"{what} is {value!r}, expected a number")
+    if not lo <= value <= hi:
+        ctx.warn_once(f"range:{what}", f"{what} {value} is outside [{lo:g}, {hi:g}]; clamped")
+    return float(min(max(value, lo), hi))
+
+
+def _info_image(ctx, info, what: str) -> np.ndarray | None:
+    if info is None:
+        return None
+    tex_index = _field(info, "index")
+    if _field(info, "texCoord") not in (None, 0):
+        ctx.warn_once(f"texcoord:{what}", f"{what} samples a texture with TEXCOORD_{_field(info, 'texCoord')}; "
+                                          "drawn with TEXCOORD_0")
+    return _texture_image(ctx, tex_index, what)
 
 
 def _texture_image(ctx, tex_index, what: str) -> np.ndarray | None:
     """RGBA uint8 image of a texture; a broken image is a warning, not a failure."""
     textures = ctx.g.textures or []
-    if not isinstance(tex_index, int) or not 0 <= tex_index < len(textures):
+    if isinstance(tex_index, bool) or not isinstance(tex_index, int) or not 0 <= tex_index < len(textures):
         ctx.fail(f"{what} uses texture {tex_index!r}, which does not exist")
     src = textures[tex_index].source
     images = ctx.g.images or []

@@ -41,10 +41,17 @@ def material_list(ctx, mesh: XObject, nf: int, what: str):
     return ctx.indices(slots, len(mats), f"{what}: face material"), mats
 
 
+def roughness_from_power(power: float) -> float:
+    """A Blinn-Phong exponent as a GGX roughness: alpha = sqrt(2 / (power + 2)) (Walter et al.'s
+    match of the two lobes' widths), roughness = sqrt(alpha) (glTF squares it into alpha)."""
+    return float((2.0 / (max(power, 0.0) + 2.0)) ** 0.25)
+
+
 def _default_material(ctx) -> int:
     key = -1
     if key not in ctx.material_index:
-        ctx.materials.append(Material(name="default", base_color_factor=(0.8, 0.8, 0.8, 1.0)))
+        ctx.materials.append(Material(name="default", base_color_factor=(0.8, 0.8, 0.8, 1.0), metallic_factor=0.0,
+                                      roughness_factor=0.7))
         ctx.material_index[key] = len(ctx.materials) - 1
     return ctx.material_index[key]
 
@@ -55,12 +62,17 @@ def _material(ctx, obj: XObject) -> int:
         return ctx.material_index[key]
     n = obj.nums
     color = tuple(float(v) for v in n[:4]) if len(n) >= 4 else (0.8, 0.8, 0.8, 1.0)
+    power = float(n[4]) if len(n) >= 5 else 0.0
+    emissive = tuple(float(v) for v in n[8:11]) if len(n) >= 11 else (0.0, 0.0, 0.0)
     texture = None
     for tf in obj.objects("TextureFilename")[:1]:
         if tf.strings:
             texture = _texture(ctx, tf.strings[0])
     ctx.materials.append(Material(name=obj.name or f"material{len(ctx.materials)}",
-                                   base_color_factor=color, base_color_texture=texture))
+                                   base_color_factor=color, base_color_texture=texture,
+                                   metallic_factor=0.0, roughness_factor=roughness_from_power(power),
+                                   emissive_factor=emissive,
+                                   alpha_mode="BLEND" if color[3] < 1.0 else "OPAQUE"))
     ctx.material_index[key] = len(ctx.materials) - 1
     return ctx.material_index[key]
 
