@@ -204,7 +204,8 @@ def render(character: Character, pose: PoseResult, size: tuple[int, int] = (640,
     """The pose drawn headless (EGL; llvmpipe without a GPU): (height, width, 3) uint8.
 
     ``options``: RenderOptions fields (skinning="dqs", skeleton=True, grid=False,
-    background=(r, g, b), max_influences, cpu_skinning, skin_pass).
+    background=(r, g, b), max_influences, cpu_skinning, skin_pass, look="pbr" | "fast",
+    tone_map="neutral" | "aces", exposure=EV, shadow=True).
     """
     from .render.context import ContextError
     from .render.headless import HeadlessView

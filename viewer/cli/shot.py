@@ -52,6 +52,13 @@ def add_view_arguments(p):
                    help="bone palette storage (default: a uniform block while it fits)")
     p.add_argument("--skin-pass", default="prepass", choices=["prepass", "direct"],
                    help="skin once per vertex into a buffer, then draw (default), or in the draw")
+    p.add_argument("--look", default="pbr", choices=["pbr", "fast"],
+                   help="pbr: glTF's metallic-roughness BRDF in a studio's image-based light, tone mapped, "
+                        "with a ground shadow (default); fast: key + fill + ambient")
+    p.add_argument("--tone-map", default="neutral", choices=["neutral", "aces"],
+                   help="pbr look: Khronos PBR Neutral (default) or ACES")
+    p.add_argument("--exposure", type=float, default=0.0, help="pbr look: exposure in EV (stops)")
+    p.add_argument("--no-shadow", action="store_true", help="pbr look: no ground shadow")
     from .anim_options import add_animation_arguments
 
     add_animation_arguments(p)
@@ -75,7 +82,8 @@ def prepare(args):
     camera, (lo, hi) = camera_for(model, clip, size, args.yaw, args.pitch, args.distance, args.interp)
     options = RenderOptions(skinning=args.skinning, max_influences=args.max_influences,
                             cpu_skinning=args.cpu_skinning, skeleton=args.skeleton, skin_pass=args.skin_pass,
-                            grid=not args.no_grid, background=parse_rgb(args.background))
+                            grid=not args.no_grid, background=parse_rgb(args.background), look=args.look,
+                            tone_map=args.tone_map, exposure=args.exposure, shadow=not args.no_shadow)
     return model, clip, size, camera, options, (lo, hi)
 
 

@@ -20,7 +20,8 @@ def read_material(ctx, index: int, mat) -> Material:
     fields: dict = {}
     if pbr is not None:
         if pbr.baseColorFactor is not None:
-            fields["base_color_factor"] = tuple(map(float, ctx.vector(pbr.baseColorFactor, 4, f"{what} baseColorFactor")))
+            factor = ctx.vector(pbr.baseColorFactor, 4, f"{what} baseColorFactor")
+            fields["base_color_factor"] = tuple(map(float, factor))
         fields["metallic_factor"] = _number(ctx, pbr.metallicFactor, 1.0, f"{what} metallicFactor", 0.0, 1.0)
         fields["roughness_factor"] = _number(ctx, pbr.roughnessFactor, 1.0, f"{what} roughnessFactor", 0.0, 1.0)
         fields["base_color_texture"] = _info_image(ctx, pbr.baseColorTexture, what)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import moderngl
 import numpy as np
@@ -23,7 +23,7 @@ class GpuPrimitive:
     # CPU-side data kept for --cpu-skinning re-uploads
     source: Primitive
     skinned_vbo: moderngl.Buffer | None = None  # the skinning pass's output: (V, 6) float32
-    skinned_vao: moderngl.VertexArray | None = None
+    skinned_vaos: dict = field(default_factory=dict)  # program id -> VertexArray over skinned_vbo
 
     def vao(self, ctx: moderngl.Context, program: moderngl.Program,
             indexed: bool = True) -> moderngl.VertexArray:
@@ -41,20 +41,28 @@ class GpuPrimitive:
         return vao
 
     def skinned_draw_vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
-        """Draws the skinning pass's output, with uv and colour from the bind-pose buffer."""
-        if self.skinned_vao is None:
+        """Draws the skinning pass's output with ``program``, uv and colour from the bind-pose buffer."""
+        if self.skinned_vbo is None:
             self.skinned_vbo = ctx.buffer(reserve=self.vertex_count * 24, dynamic=True)
-            self.skinned_vao = ctx.vertex_array(program, [
-                (self.skinned_vbo, "3f 3f", "in_position", "in_normal"),
-                (self.vbo, "24x 2f 4f 4i 4f", "in_uv", "in_color", "in_joints", "in_weights"),
-            ], index_buffer=self.ibo, index_element_size=4)
-        return self.skinned_vao
+        vao = self.skinned_vaos.get(program.glo)
+        if vao is None:
+            skinned = [a for a in ("in_position", "in_normal") if a in program]
+            rest = [a for a in ATTRS[2:] if a in program]
+            fmt = {"in_uv": "2f", "in_color": "4f", "in_joints": "4i", "in_weights": "4f"}
+            layout = " ".join(["24x"] + [fmt[a] if a in rest else _skip(fmt[a]) for a in ATTRS[2:]])
+            content = [(self.skinned_vbo, " ".join("3f" if a in skinned else "12x" for a in ATTRS[:2]), *skinned)]
+            if rest:
+                content.append((self.vbo, layout, *rest))
+            vao = ctx.vertex_array(program, content, index_buffer=self.ibo, index_element_size=4)
+            self.skinned_vaos[program.glo] = vao
+        return vao
 
     def release(self):
         for v in self.vaos.values():
             v.release()
-        if self.skinned_vao is not None:
-            self.skinned_vao.release()
+        for v in self.skinned_vaos.values():
+            v.release()
+        if self.skinned_vbo is not None:
             self.skinned_vbo.release()
         self.vbo.release()
         self.ibo.release()
@@ -90,9 +98,11 @@ def upload_primitive(ctx: moderngl.Context, prim: Primitive, dynamic: bool = Fal
                         material=prim.material, vaos={}, source=prim)
 
 
-def upload_texture(ctx: moderngl.Context, image: np.ndarray, max_size: int | None = None) -> moderngl.Texture:
+def upload_texture(ctx: moderngl.Context, image: np.ndarray, max_size: int | None = None,
+                   internal_format: int | None = None) -> moderngl.Texture:
     """A mipmapped RGBA texture; ``max_size`` first shrinks big images (Pillow, Lanczos), which
-    costs a one-frame render nothing visible and saves most of the mipmap building."""
+    costs a one-frame render nothing visible and saves most of the mipmap building.
+    ``internal_format``: e.g. GL_SRGB8_ALPHA8 for colour images the sampler decodes to linear."""
     if max_size and max(image.shape[:2]) > max_size:
         from PIL import Image
 
@@ -103,7 +113,7 @@ def upload_texture(ctx: moderngl.Context, image: np.ndarray, max_size: int | Non
     h, w = image.shape[:2]
     # GL's first row is the bottom, glTF UV (0,0) is the image's top-left: upload as is and
     # the v coordinate lands on the right row without flipping.
-    tex = ctx.texture((w, h), 4, np.ascontiguousarray(image, np.uint8).tobytes())
+    tex = ctx.texture((w, h), 4, np.ascontiguousarray(image, np.uint8).tobytes(), internal_format=internal_format)
     tex.build_mipmaps()
     tex.filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
     tex.repeat_x = tex.repeat_y = True

@@ -32,19 +32,19 @@ class Programs:
         return prog
 
     def mesh(self, palette_defines: dict, skinning: str, skinned: bool = True,
-             capture: bool = False) -> moderngl.Program:
+             capture: bool = False, frag: str = "lit.frag", frag_defines: dict | None = None) -> moderngl.Program:
         """The skinned (or, with ``skinned=False``, the static) mesh program."""
-        defines = dict(palette_defines)
+        defines = dict(palette_defines) | (frag_defines or {})
         defines["SKIN_DQS" if skinning == "dqs" else "SKIN_LBS"] = True
         if skinned:
             defines["SKINNED"] = True
         if capture:  # the skinning pass: world positions and normals into a buffer
             return self.get("skinned.vert", None, defines, varyings=("v_world", "v_normal"))
-        return self.get("skinned.vert", "lit.frag", defines)
+        return self.get("skinned.vert", frag, defines)
 
-    def passthrough(self) -> moderngl.Program:
+    def passthrough(self, frag: str = "lit.frag", frag_defines: dict | None = None) -> moderngl.Program:
         """Draws the output of the skinning pass."""
-        return self.get("skinned_passthrough.vert", "lit.frag")
+        return self.get("skinned_passthrough.vert", frag, frag_defines)
 
     def lines(self) -> moderngl.Program:
         return self.get("lines.vert", "lines.frag")

@@ -14,11 +14,14 @@ import numpy as np
 
 from ..anim.pose import Pose
 from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
+from . import pbr
 from .camera import OrbitCamera
-from .gpu_mesh import GpuPrimitive, interleave, upload_primitive, upload_texture
+from .gpu_mesh import GpuPrimitive, interleave, upload_primitive
 from .overlays import LineBatch, bone_lines, bone_pairs, grid_lines
 from .palette import PaletteStore, choose_storage, lbs_rows, ubo_capacity
 from .programs import Programs
+
+LOOKS = ("pbr", "fast")
 
 SKY = (0.30, 0.32, 0.38)
 GROUND = (0.11, 0.10, 0.09)
@@ -37,6 +40,12 @@ class RenderOptions:
     skeleton: bool = False
     grid: bool = True
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
+    # "pbr": glTF's metallic-roughness BRDF under the studio's image-based light, tone mapped,
+    # with a ground shadow; "fast": the key + fill + ambient of lit.frag
+    look: str = "pbr"
+    tone_map: str = "neutral"  # "neutral" (Khronos PBR Neutral) | "aces"
+    exposure: float = 0.0  # EV: colours x 2^exposure before the tone map
+    shadow: bool = True  # the soft ground shadow (pbr look)
 
 
 def _set(prog: moderngl.Program, name: str, value):
@@ -62,8 +71,9 @@ class ModelRenderer:
             (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
             for m in model.meshes if m.in_scene
         ]
-        self.textures = [None if m.base_color_texture is None
-                         else upload_texture(ctx, m.base_color_texture, max_texture_size) for m in model.materials]
+        self.textures = pbr.MaterialTextures(ctx, model.materials, max_texture_size)
+        self.blend_order = _blend_sort_points(self.meshes, model)
+        self._studio = self._shadow = None
         lines = self.programs.lines()
         self.grid = LineBatch(ctx, lines, 512)
         self.bones = LineBatch(ctx, lines, 256)
@@ -98,50 +108,20 @@ class ModelRenderer:
              ground: tuple[np.ndarray, np.ndarray] | None = None, index: int = 0):
         """Draw batch entry ``index`` of ``pose`` into the bound framebuffer."""
         ctx = self.ctx
+        view_proj = camera.view_projection(aspect)
+        self._prepare_vertices(pose, options, index)
+        look_pbr = options.look == "pbr" and options.heat_joint is None
+        if look_pbr and options.shadow and ground is not None:
+            self.shadow().render(lambda vp: self._draw_meshes(pose, vp, options, index, "caster"),
+                                 self.studio().key_direction, *ground)
         ctx.clear(*options.background, 1.0)
         ctx.enable(moderngl.DEPTH_TEST)
-        view_proj = camera.view_projection(aspect)
         if options.grid and ground is not None:
             self._draw_grid(view_proj, *ground)
-        skinning = options.skinning
-        if options.cpu_skinning:
-            self._cpu_skin_into_buffers(pose, options, index)
-        else:
-            self.upload_palettes(pose, skinning, index)
-            if self._cpu_dirty:  # restore the bind-pose vertices after a CPU-skinned frame
-                for _, prims in self.meshes:
-                    for gp in prims:
-                        gp.vbo.write(interleave(gp.source).tobytes())
-                self._cpu_dirty = False
-        prepass = options.skin_pass == "prepass" and not options.cpu_skinning
-        if prepass:
-            self._skinning_pass(options)
-        programs = {"static": self.program(skinning, False),
-                    "skinned": self.programs.passthrough() if prepass else self.program(skinning, True)}
-        for prog in programs.values():
-            _set_matrix(prog, "u_view_proj", view_proj)
-            _set(prog, "u_max_influences", int(options.max_influences))
-            _set(prog, "u_eye", tuple(camera.eye()))
-            self._set_lights(prog, camera)
+        if look_pbr and options.shadow and ground is not None:
+            self._shadow.draw(view_proj)
         ctx.wireframe = options.wireframe
-        for mesh, prims in self.meshes:
-            skinned = mesh.skin is not None and not options.cpu_skinning
-            prog = programs["skinned" if skinned else "static"]
-            heat = -1
-            if options.heat_joint is not None and mesh.skin is not None:
-                heat = int(self.skin_slot[mesh.skin][options.heat_joint])
-            _set(prog, "u_heat_joint", heat if mesh.skin is not None else -1)
-            _set(prog, "u_heat_map", options.heat_joint is not None)
-            if skinned and not prepass:
-                self.palettes[mesh.skin].bind(prog, 0)
-            elif not skinned:
-                model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
-                    else pose.world[index, mesh.node]
-                _set_matrix(prog, "u_model", model_matrix)
-            for gp in prims:
-                self._set_material(prog, gp.material)
-                vao = gp.skinned_draw_vao(ctx, prog) if skinned and prepass else gp.vao(ctx, prog)
-                vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+        self._draw_meshes(pose, view_proj, options, index, "pbr" if look_pbr else "fast", camera)
         ctx.wireframe = False
         ctx.disable(moderngl.CULL_FACE)
         if options.skeleton and len(self.bone_pairs):
@@ -149,6 +129,116 @@ class ModelRenderer:
             self.bones.set(bone_lines(pose.world[index], self.bone_pairs))
             self.bones.draw(view_proj)
             ctx.enable(moderngl.DEPTH_TEST)
+
+    def studio(self) -> pbr.StudioTextures:
+        if self._studio is None:
+            self._studio = pbr.StudioTextures(self.ctx)
+        return self._studio
+
+    def shadow(self):
+        if self._shadow is None:
+            from .ground_shadow import GroundShadow
+
+            self._shadow = GroundShadow(self.ctx, self.programs)
+        return self._shadow
+
+    def _prepare_vertices(self, pose: Pose, options: RenderOptions, index: int):
+        """Palettes up and the skinning pass (or the CPU reference skinned into the buffers)."""
+        if options.cpu_skinning:
+            self._cpu_skin_into_buffers(pose, options, index)
+            return
+        self.upload_palettes(pose, options.skinning, index)
+        if self._cpu_dirty:  # restore the bind-pose vertices after a CPU-skinned frame
+            for _, prims in self.meshes:
+                for gp in prims:
+                    gp.vbo.write(interleave(gp.source).tobytes())
+            self._cpu_dirty = False
+        if options.skin_pass == "prepass":
+            self._skinning_pass(options)
+
+    def _program_for(self, kind: str, skinned: bool, prepass: bool, options: RenderOptions,
+                     material: int | None) -> moderngl.Program:
+        """The program drawing one primitive: the fast look, the PBR variant its material needs,
+        or the shadow caster's coverage."""
+        if kind == "fast":
+            frag, defines = "lit.frag", None
+        elif kind == "caster":
+            frag, defines = "shadow_mask.frag", None
+        else:
+            mat = self.model.materials[material] if material is not None else None
+            frag = "pbr.frag"
+            defines = pbr.material_defines(mat, self._material_textures(material), options.tone_map)
+        if skinned and prepass:
+            return self.programs.passthrough(frag, defines)
+        return self.programs.mesh(self.palette_defines(options.skinning), options.skinning, skinned,
+                                  frag=frag, frag_defines=defines)
+
+    def _material_textures(self, material: int | None) -> dict:
+        return self.textures.per_material[material] if material is not None else {}
+
+    def _frame_uniforms(self, prog, view_proj, options: RenderOptions, kind: str, camera):
+        _set_matrix(prog, "u_view_proj", view_proj)
+        _set(prog, "u_max_influences", int(options.max_influences))
+        if camera is not None:
+            _set(prog, "u_eye", tuple(camera.eye()))
+        if kind == "fast":
+            self._set_lights(prog, camera)
+        elif kind == "pbr":
+            self.studio().bind(prog)
+            _set(prog, "u_exposure", float(2.0 ** options.exposure))
+
+    def _draw_meshes(self, pose: Pose, view_proj, options: RenderOptions, index: int, kind: str,
+                     camera: OrbitCamera | None = None):
+        """Every primitive with the ``kind`` of program: opaque first, then blended ones back to front."""
+        prepass = options.skin_pass == "prepass" and not options.cpu_skinning
+        ready = set()
+        items = [(mesh, gp) for mesh, prims in self.meshes for gp in prims]
+        blended = [] if kind != "pbr" else [it for it in items if self._blended(it[1].material)]
+        if blended:
+            order = self.blend_order.back_to_front(pose, index, camera.eye(), [id(gp) for _, gp in blended])
+            blended = [blended[i] for i in order]
+            items = [it for it in items if not self._blended(it[1].material)]
+        for pass_items, blend in ((items, False), (blended, True)):
+            if blend and pass_items:
+                self.ctx.enable(moderngl.BLEND)
+                self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+                self.ctx.fbo.depth_mask = False
+            for mesh, gp in pass_items:
+                skinned = mesh.skin is not None and not options.cpu_skinning
+                prog = self._program_for(kind, skinned, prepass, options, gp.material)
+                if prog.glo not in ready:
+                    self._frame_uniforms(prog, view_proj, options, kind, camera)
+                    ready.add(prog.glo)
+                self._draw_primitive(prog, mesh, gp, pose, options, index, kind, skinned and prepass)
+            if blend and pass_items:
+                self.ctx.disable(moderngl.BLEND)
+                self.ctx.fbo.depth_mask = True
+
+    def _blended(self, material: int | None) -> bool:
+        return material is not None and self.model.materials[material].alpha_mode == "BLEND"
+
+    def _draw_primitive(self, prog, mesh, gp: GpuPrimitive, pose: Pose, options: RenderOptions, index: int,
+                        kind: str, prepassed: bool):
+        skinned = mesh.skin is not None and not options.cpu_skinning
+        if kind == "fast":
+            heat = -1
+            if options.heat_joint is not None and mesh.skin is not None:
+                heat = int(self.skin_slot[mesh.skin][options.heat_joint])
+            _set(prog, "u_heat_joint", heat if mesh.skin is not None else -1)
+            _set(prog, "u_heat_map", options.heat_joint is not None)
+            self._set_material(prog, gp.material)
+        elif kind == "pbr":
+            mat = self.model.materials[gp.material] if gp.material is not None else None
+            self._cull(mat)
+            pbr.set_material(prog, mat, self._material_textures(gp.material))
+        if skinned and not prepassed:
+            self.palettes[mesh.skin].bind(prog, 0)
+        elif not skinned:
+            model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
+                else pose.world[index, mesh.node]
+            _set_matrix(prog, "u_model", model_matrix)
+        vao = gp.skinned_draw_vao(self.ctx, prog) if prepassed else gp.vao(self.ctx, prog)
+        vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
 
     def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
         """The CPU reference path: skin on the CPU and draw the result as static geometry."""
@@ -167,16 +257,19 @@ class ModelRenderer:
                 gp.vbo.write(interleave(src, positions=p, normals=n).tobytes())
         self._cpu_dirty = True
 
-    def _set_material(self, prog, material: int | None):
-        mat = self.model.materials[material] if material is not None else None
+    def _cull(self, mat):
         # glTF's single-sided default: cull back faces (half the fragments on closed meshes)
         if mat is not None and mat.double_sided:
             self.ctx.disable(moderngl.CULL_FACE)
         else:
             self.ctx.enable(moderngl.CULL_FACE)
+
+    def _set_material(self, prog, material: int | None):
+        mat = self.model.materials[material] if material is not None else None
+        self._cull(mat)
         factor = mat.base_color_factor if mat is not None else (0.8, 0.8, 0.8, 1.0)
         _set(prog, "u_base_color", tuple(map(float, factor)))
-        tex = self.textures[material] if material is not None else None
+        tex = self._material_textures(material).get("u_base_tex")
         _set(prog, "u_textured", tex is not None)
         if tex is not None:
             _set(prog, "u_texture", 1)
@@ -243,10 +336,43 @@ class ModelRenderer:
         for _, prims in self.meshes:
             for gp in prims:
                 gp.release()
-        for t in self.textures:
-            if t is not None:
-                t.release()
+        self.textures.release()
+        for extra in (self._studio, self._shadow):
+            if extra is not None:
+                extra.release()
         for p in self.palettes:
             p.release()
         self.grid.release()
         self.bones.release()
+
+
+class _BlendOrder:
+    """Where each blended primitive is, to draw them back to front: its bind-pose centre, moved
+    by its mesh node (static) or by the joint that carries most of its weight (skinned)."""
+
+    def __init__(self, points: dict[int, tuple[np.ndarray, int | None, int]]):
+        self.points = points
+
+    def back_to_front(self, pose: Pose, index: int, eye: np.ndarray, keys: list[int]) -> list[int]:
+        dist = []
+        for key in keys:
+            centre, skin, joint_or_node = self.points[key]
+            m = pose.palettes[skin][index, joint_or_node] if skin is not None else pose.world[index, joint_or_node]
+            dist.append(float(np.linalg.norm(m[:3, :3] @ centre + m[:3, 3] - eye)))
+        return list(np.argsort(dist)[::-1])
+
+
+def _blend_sort_points(meshes, model) -> _BlendOrder:
+    points = {}
+    for mesh, prims in meshes:
+        for gp in prims:
+            if gp.material is None or model.materials[gp.material].alpha_mode != "BLEND":
+                continue
+            src = gp.source
+            centre = src.positions.mean(axis=0)
+            if mesh.skin is not None and src.joints is not None:
+                totals = np.bincount(src.joints.reshape(-1), src.weights.reshape(-1))
+                points[id(gp)] = (centre, mesh.skin, int(np.argmax(totals)))
+            else:
+                points[id(gp)] = (centre, None, mesh.node)
+    return _BlendOrder(points)

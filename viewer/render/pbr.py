@@ -1,0 +1,120 @@
+"""The PBR look's GPU side: the studio's textures, each material's textures and uniforms.
+
+Texture units: 0 palette (skinned.vert), 1 base colour, 2 metallic-roughness, 3 normal,
+4 occlusion, 5 emissive, 6 environment, 7 BRDF LUT.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..model import Material
+from . import environment
+from .gpu_mesh import upload_texture
+
+SRGB8_ALPHA8 = 0x8C43
+SLOTS = (  # (Material field, sampler, unit, define, sRGB)
+    ("base_color_texture", "u_base_tex", 1, "HAS_BASE_TEX", True),
+    ("metallic_roughness_texture", "u_mr_tex", 2, "HAS_MR_TEX", False),
+    ("normal_texture", "u_normal_tex", 3, "HAS_NORMAL_TEX", False),
+    ("occlusion_texture", "u_occlusion_tex", 4, "HAS_OCCLUSION_TEX", False),
+    ("emissive_texture", "u_emissive_tex", 5, "HAS_EMISSIVE_TEX", True),
+)
+TONE_MAPS = ("neutral", "aces")
+DEFAULT_MATERIAL = Material(name="default")  # glTF's: white, metallic 1, roughness 1
+
+
+class StudioTextures:
+    """The environment chain, the BRDF LUT and the SH coefficients on the GPU."""
+
+    def __init__(self, ctx: moderngl.Context):
+        env = environment.studio()
+        h, w = env.levels[0].shape[:2]
+        self.env = ctx.texture((w, h), 3, env.levels[0].tobytes(), dtype="f2")
+        self.env.build_mipmaps(0, len(env.levels) - 1)
+        for k, level in enumerate(env.levels[1:], 1):
+            self.env.write(level.tobytes(), level=k)
+        self.env.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        self.env.repeat_x, self.env.repeat_y = True, False
+        self.lod_max = float(len(env.levels) - 1)
+        size = env.lut.shape[0]
+        self.lut = ctx.texture((size, size), 2, env.lut.tobytes(), dtype="f2")
+        self.lut.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.lut.repeat_x = self.lut.repeat_y = False
+        self.sh = np.ascontiguousarray(env.sh, np.float32)
+        self.key_direction = np.asarray(env.key_direction, np.float64)
+
+    def bind(self, prog: moderngl.Program):
+        if "u_env" in prog:
+            prog["u_env"].value = 6
+            self.env.use(6)
+        if "u_brdf_lut" in prog:
+            prog["u_brdf_lut"].value = 7
+            self.lut.use(7)
+        if "u_sh" in prog:
+            prog["u_sh"].write(self.sh.tobytes())
+        if "u_env_lod_max" in prog:
+            prog["u_env_lod_max"].value = self.lod_max
+
+    def release(self):
+        self.env.release()
+        self.lut.release()
+
+
+class MaterialTextures:
+    """Every material's textures, uploaded once per (image, colour space) however many share it."""
+
+    def __init__(self, ctx: moderngl.Context, materials: list[Material], max_size: int | None = None):
+        self.ctx, self.max_size = ctx, max_size
+        self._uploaded: dict[tuple[int, bool], moderngl.Texture] = {}
+        self._keep = []  # the images, so their ids stay theirs
+        self.per_material = [self._material(m) for m in materials]
+
+    def _material(self, m: Material) -> dict[str, moderngl.Texture]:
+        out = {}
+        for field, sampler, _, _, srgb in SLOTS:
+            image = getattr(m, field)
+            if image is None:
+                continue
+            key = (id(image), srgb)
+            if key not in self._uploaded:
+                self._keep.append(image)
+                self._uploaded[key] = upload_texture(self.ctx, image, self.max_size,
+                                                     SRGB8_ALPHA8 if srgb else None)
+            out[sampler] = self._uploaded[key]
+        return out
+
+    def release(self):
+        for t in self._uploaded.values():
+            t.release()
+
+
+def material_defines(m: Material | None, textures: dict, tone_map: str) -> dict:
+    """The pbr.frag variant a material needs."""
+    m = m or DEFAULT_MATERIAL
+    defines = {define: True for _, sampler, _, define, _ in SLOTS if sampler in textures}
+    if m.alpha_mode == "MASK":
+        defines["ALPHA_MASK"] = True
+    if m.double_sided:
+        defines["DOUBLE_SIDED"] = True
+    defines["TONE_ACES" if tone_map == "aces" else "TONE_NEUTRAL"] = True
+    return defines
+
+
+def set_material(prog: moderngl.Program, m: Material | None, textures: dict):
+    """The material's factors and textures into ``prog`` (a pbr.frag program)."""
+    m = m or DEFAULT_MATERIAL
+    emissive = tuple(float(e) * m.emissive_strength for e in m.emissive_factor)
+    values = {"u_base_color": tuple(map(float, m.base_color_factor)), "u_metallic": float(m.metallic_factor),
+              "u_roughness": float(m.roughness_factor), "u_emissive": emissive,
+              "u_normal_scale": float(m.normal_scale), "u_occlusion_strength": float(m.occlusion_strength),
+              "u_alpha_cutoff": float(m.alpha_cutoff), "u_opaque": m.alpha_mode != "BLEND"}
+    for name, value in values.items():
+        if name in prog:
+            prog[name].value = value
+    for _, sampler, unit, _, _ in SLOTS:
+        tex = textures.get(sampler)
+        if tex is not None and sampler in prog:
+            prog[sampler].value = unit
+            tex.use(unit)
