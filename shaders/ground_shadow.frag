@@ -8,5 +8,7 @@ out vec4 frag_color;
 void main() {
     vec2 e = min(v_uv, 1.0 - v_uv);
     float fade = clamp(min(e.x, e.y) * 12.0, 0.0, 1.0);
-    frag_color = vec4(0.0, 0.0, 0.0, texture(u_mask, v_uv).r * u_strength * fade);
+    float a = texture(u_mask, v_uv).r * u_strength * fade;
+    if (a < 0.004) discard;  // most of the square: no blending there
+    frag_color = vec4(0.0, 0.0, 0.0, a);
 }

@@ -34,7 +34,7 @@ uniform sampler2D u_normal_tex;
 uniform sampler2D u_occlusion_tex;
 uniform sampler2D u_emissive_tex;
 
-uniform sampler2D u_env;           // equirectangular, mip k = roughness k / u_env_lod_max
+uniform sampler2D u_env;           // equirectangular, sqrt-encoded, mip k = roughness k / u_env_lod_max
 uniform float u_env_lod_max;
 uniform sampler2D u_brdf_lut;      // (A, B): x = n.v, y = roughness
 uniform vec3 u_sh[9];              // irradiance / pi
@@ -54,7 +54,8 @@ vec3 irradiance(vec3 n) {
 vec3 environment(vec3 d, float roughness) {
     // the inverse of environment.py's equirect_directions
     vec2 uv = vec2(atan(d.x, -d.z) * (0.5 / PI) + 0.5, acos(clamp(d.y, -1.0, 1.0)) * (1.0 / PI));
-    return textureLod(u_env, uv, roughness * u_env_lod_max).rgb;  // row 0 (+y) uploaded first: t = v
+    vec3 e = textureLod(u_env, uv, roughness * u_env_lod_max).rgb;  // row 0 (+y) uploaded first: t = v
+    return e * e * 8.0;  // pbr.py's encode_environment: sqrt(L / ENV_RANGE)
 }
 
 #if defined(HAS_NORMAL_TEX)

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-VERSION = 2  # bump when the studio or the filtering changes: old caches are then ignored
+VERSION = 3  # bump when the studio or the filtering changes: old caches are then ignored
 BASE_WIDTH = 256  # level 0 is BASE_WIDTH x BASE_WIDTH / 2
 LEVELS = 6
 LUT_SIZE = 32
@@ -32,10 +32,10 @@ SAMPLES = 512
 # (direction towards the box, half-width, half-height, radiance): boxes are planar rectangles
 # seen through a gnomonic projection, with a feathered edge.
 SOFTBOXES = (
-    ((-0.55, 0.65, 0.55), 0.45, 0.30, 7.0),   # key: upper front-left
-    ((0.85, 0.25, 0.45), 0.35, 0.50, 1.0),    # fill: right, low
-    ((0.25, 0.45, -0.85), 0.12, 0.60, 5.0),   # rim: a tall strip behind
-    ((0.0, 1.0, 0.0), 0.55, 0.55, 1.0),       # top
+    ((-0.55, 0.65, 0.55), 0.45, 0.30, 5.0),   # key: upper front-left
+    ((0.85, 0.25, 0.45), 0.35, 0.50, 0.8),    # fill: right, low
+    ((0.25, 0.45, -0.85), 0.12, 0.60, 4.0),   # rim: a tall strip behind
+    ((0.0, 1.0, 0.0), 0.55, 0.55, 0.7),       # top
 )
 # Where the ground shadow falls from: between the key and the top box, so it pools under the feet.
 KEY_DIRECTION = np.array([-0.3, 1.0, 0.3]) / np.linalg.norm([-0.3, 1.0, 0.3])
@@ -52,7 +52,7 @@ class Environment:
 def studio_radiance(d: np.ndarray) -> np.ndarray:
     """Linear radiance (N, 3) of the studio towards unit directions ``d`` (N, 3)."""
     y = d[:, 1]
-    wall = 0.10 + 0.06 * np.sqrt(np.clip(y, 0, 1))
+    wall = 0.08 + 0.05 * np.sqrt(np.clip(y, 0, 1))
     floor = np.clip(-y * 6.0, 0.0, 1.0)  # a soft horizon into the darker floor
     grey = wall * (1 - floor) + 0.05 * floor
     out = np.repeat(grey[:, None], 3, axis=1) * np.array([1.0, 1.0, 1.02])

@@ -25,21 +25,38 @@ TONE_MAPS = ("neutral", "aces")
 DEFAULT_MATERIAL = Material(name="default")  # glTF's: white, metallic 1, roughness 1
 
 
+ENV_RANGE = 8.0  # the brightest radiance the 8-bit environment keeps (the key softbox is 5)
+
+
+def encode_environment(image: np.ndarray) -> np.ndarray:
+    """(H, W, 3) linear HDR -> (H, W, 4) uint8 holding sqrt(L / ENV_RANGE): 8 bits spent mostly on
+    the dim walls, and a smooth encoding, so the sampler's filtering stays free of the blotches a
+    per-texel exponent (RGBM) leaves between texels of different exponents."""
+    c = np.sqrt(np.clip(np.asarray(image, np.float32) / ENV_RANGE, 0.0, 1.0))
+    out = np.full(c.shape[:2] + (4,), 255, np.uint8)
+    out[..., :3] = np.rint(c * 255)
+    return out
+
+
 class StudioTextures:
     """The environment chain, the BRDF LUT and the SH coefficients on the GPU."""
 
     def __init__(self, ctx: moderngl.Context):
         env = environment.studio()
+        # RGBA8 textures: llvmpipe's fast filtering path (a float texture costs several times more
+        # per fetch); the HDR environment square-root encoded, the LUT in rg.
         h, w = env.levels[0].shape[:2]
-        self.env = ctx.texture((w, h), 3, env.levels[0].tobytes(), dtype="f2")
+        self.env = ctx.texture((w, h), 4, encode_environment(env.levels[0]).tobytes())
         self.env.build_mipmaps(0, len(env.levels) - 1)
         for k, level in enumerate(env.levels[1:], 1):
-            self.env.write(level.tobytes(), level=k)
+            self.env.write(encode_environment(level).tobytes(), level=k)
         self.env.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         self.env.repeat_x, self.env.repeat_y = True, False
         self.lod_max = float(len(env.levels) - 1)
         size = env.lut.shape[0]
-        self.lut = ctx.texture((size, size), 2, env.lut.tobytes(), dtype="f2")
+        lut = np.zeros((size, size, 4), np.uint8)
+        lut[..., :2] = np.clip(np.rint(env.lut.astype(np.float32) * 255), 0, 255)
+        self.lut = ctx.texture((size, size), 4, lut.tobytes())
         self.lut.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.lut.repeat_x = self.lut.repeat_y = False
         self.sh = np.ascontiguousarray(env.sh, np.float32)
