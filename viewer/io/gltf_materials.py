@@ -35,8 +35,7 @@ def read_material(ctx, index: int, mat) -> Material:
     if mat.emissiveFactor is not None:
         fields["emissive_factor"] = tuple(map(float, ctx.vector(mat.emissiveFactor, 3, f"{what} emissiveFactor")))
     fields["emissive_texture"] = _info_image(ctx, mat.emissiveTexture, what)
-    strength = (mat.extensions or {}).get("KHR_materials_emissive_strength") if isinstance(
-        mat.extensions, dict) else None
+    strength = _field(mat.extensions, "KHR_materials_emissive_strength")
     fields["emissive_strength"] = _number(ctx, _field(strength, "emissiveStrength"), 1.0,
                                           f"{what} emissiveStrength", 0.0, 1e6)
     fields.update(_alpha(ctx, mat, what))
@@ -52,8 +51,8 @@ def _alpha(ctx, mat, what: str) -> dict:
 
 
 def _field(obj, name: str):
-    """A property of a textureInfo / extension, whether pygltflib made it an object or left a dict."""
-    if obj is None:
+    """A member of a JSON object (a textureInfo, an extension); None when absent or not an object."""
+    if obj is None or isinstance(obj, str | int | float | list):
         return None
     return obj.get(name) if isinstance(obj, dict) else getattr(obj, name, None)
 

@@ -203,7 +203,7 @@ def studio() -> Environment:
         with np.load(path) as f:
             return Environment(levels=[f[f"level{k}"] for k in range(LEVELS)], sh=f["sh"], lut=f["lut"],
                                key_direction=f["key_direction"])
-    except (OSError, KeyError, ValueError):
+    except Exception:  # noqa: BLE001 - missing, truncated, foreign: any unreadable cache is recomputed
         pass
     env = compute()
     _save(env, path)
