@@ -57,6 +57,9 @@ class App:
         self.view.compare = bool(getattr(args, "compare", False))
         self.view.heat_map = bool(getattr(args, "heat_map", False))
         self.view.show_panel = not getattr(args, "no_panel", False)
+        for name in ("look", "tone_map", "exposure"):  # the render look, as in shot
+            if getattr(args, name, None) is not None:
+                setattr(self.view, name, getattr(args, name))
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
         self.ctx = self.window.ctx  # handed to the renderer; the app itself makes no GL calls
         fw, ww = self.window.framebuffer_size()[0], self.window.size()[0]
@@ -277,7 +280,8 @@ class App:
         v = self.view
         return RenderOptions(skinning=v.skinning, max_influences=v.max_influences, cpu_skinning=v.cpu_skinning,
                              skeleton=v.skeleton, grid=v.grid, background=v.background, wireframe=v.wireframe,
-                             heat_joint=v.selected_joint if v.heat_map else None)
+                             heat_joint=v.selected_joint if v.heat_map else None, look=v.look,
+                             tone_map=v.tone_map, exposure=v.exposure)
 
     def viewports(self, n: int) -> list[tuple[int, int, int, int]]:
         """GL viewports (x, y, w, h) in framebuffer pixels, right of the panel."""

@@ -20,6 +20,9 @@ class ViewState:
     compare: bool = False  # baked only | procedural only | both, side by side
     show_panel: bool = True
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
+    look: str = "pbr"  # pbr | fast (render.renderer.LOOKS)
+    tone_map: str = "neutral"  # neutral | aces (pbr look)
+    exposure: float = 0.0  # EV (pbr look)
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
     error: str | None = None  # the last load / preset error, shown in the panel

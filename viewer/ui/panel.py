@@ -18,6 +18,7 @@ from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout
 from .host import Host
+from .look_controls import look_controls
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
@@ -416,6 +417,7 @@ def _view_options(host: Host):
     _, view.bind_pose = _check("bind pose", view.bind_pose)
     _, view.heat_map = _check("weight heat map (selected bone)", view.heat_map)
     _, view.compare = _check("compare: baked | shake only | both", view.compare)
+    look_controls(view)
 
 
 def _bones(host: Host):
