@@ -57,7 +57,7 @@ class App:
         self.view.compare = bool(getattr(args, "compare", False))
         self.view.heat_map = bool(getattr(args, "heat_map", False))
         self.view.show_panel = not getattr(args, "no_panel", False)
-        for name in ("look", "tone_map", "exposure"):  # the render look, as in shot
+        for name in ("look", "tone_map", "exposure", "msaa"):  # the render look, as in shot
             if getattr(args, name, None) is not None:
                 setattr(self.view, name, getattr(args, name))
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
@@ -303,7 +303,7 @@ class App:
         if self.view.bind_pose:
             poses = [self._bind_pose(p) for p in poses]
         draw_views(self.ctx, self.renderer, self.window.framebuffer_size(), poses, viewports, camera,
-                   self._options(), self.bounds, self.view.background)
+                   self._options(), self.bounds, self.view.background, samples=self.view.msaa)
         self._view_proj = [(camera.view_projection(vp[2] / max(vp[3], 1)), vp, pose)
                            for pose, vp in zip(poses, viewports, strict=True)]
 

@@ -23,6 +23,7 @@ class ViewState:
     look: str = "pbr"  # pbr | fast (render.renderer.LOOKS)
     tone_map: str = "neutral"  # neutral | aces (pbr look)
     exposure: float = 0.0  # EV (pbr look)
+    msaa: int = 4  # samples per pixel of the window's scene (0: off)
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
     error: str | None = None  # the last load / preset error, shown in the panel

@@ -29,6 +29,9 @@ SHOTS = {
     "riggedfigure": (SHARED_MODELS / "gltf/khronos/RiggedFigure.glb", ["--time", "0.6", "--yaw", "60"]),
     "boxanimated": (SHARED_MODELS / "gltf/khronos/BoxAnimated.glb", ["--time", "1.2", "--pitch", "25"]),
     "tiny_x": (SHARED_MODELS / "x/tiny.x", ["--time", "0.4", "--yaw", "-20"]),
+    # the fast look (lit.frag) and the PBR look's other tone map
+    "cesiumman_fast": (SHARED_MODELS / "gltf/khronos/CesiumMan.glb", ["--time", "0.5", "--look", "fast"]),
+    "skater_walk_aces": (BUNDLED, ["--clip", "walk", "--time", "0.4", "--tone-map", "aces", "--exposure", "0.5"]),
 }
 
 

@@ -35,7 +35,10 @@ class ScreenTarget:
     def resolve(self):
         """The antialiased picture onto the default framebuffer, bound for the UI."""
         if self.samples >= 2 and self.target is not None:
-            self.ctx.copy_framebuffer(self.ctx.screen, self.target.fbo)
+            # resolve into a single-sampled buffer of the same format first: llvmpipe's resolve
+            # straight onto the window's framebuffer (another format) takes a slow path
+            self.ctx.copy_framebuffer(self.target.resolved, self.target.fbo)
+            self.ctx.copy_framebuffer(self.ctx.screen, self.target.resolved)
         self.ctx.screen.use()
 
     def release(self):

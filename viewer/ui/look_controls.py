@@ -1,4 +1,4 @@
-"""The panel's render-look widgets: PBR or fast shading, the tone map, exposure."""
+"""The panel's render-look widgets: PBR or fast shading, MSAA, the tone map, exposure."""
 
 from __future__ import annotations
 
@@ -11,13 +11,19 @@ TONE_MAPS = ("neutral", "aces")
 
 
 def look_controls(view) -> None:
-    """Edits ``view.look``, ``view.tone_map`` and ``view.exposure`` (a view_state.ViewState)."""
+    """Edits ``view.look``, ``view.msaa``, ``view.tone_map``, ``view.exposure`` (a view_state.ViewState)."""
     imgui.text("look")
     for look in LOOKS:
         imgui.same_line()
         if imgui.radio_button(look, view.look == look):
             view.look = look
         layout.mark(f"look {look}")
+    imgui.same_line()
+    imgui.text("  MSAA")
+    for samples in (0, 2, 4):
+        imgui.same_line()
+        if imgui.radio_button(f"{samples}x" if samples else "off", view.msaa == samples):
+            view.msaa = samples
     if view.look != "pbr":
         return
     imgui.same_line()
