@@ -26,8 +26,8 @@ vec3 heat(float w) {
 
 out vec4 frag_color;
 
-// Gamma 2 (square / square root) stands in for sRGB's 2.2 on the way out: close, and far
-// cheaper than pow() per pixel on a software rasteriser.
+// Gamma 2 (square / square root) stands in for sRGB's 2.2: close, and far cheaper
+// than pow() per pixel on a software rasteriser.
 vec3 to_linear(vec3 c) { return c * c; }
 
 void main() {
@@ -37,7 +37,7 @@ void main() {
         base = vec4(h * h, 1.0);  // to linear, like a texture
     } else if (u_textured) {
         vec4 t = texture(u_texture, v_uv);
-        base *= t;  // an sRGB texture: the sampler decodes it to linear
+        base *= vec4(to_linear(t.rgb), t.a);
     }
     vec3 n = normalize(v_normal);
     vec3 v = normalize(u_eye - v_world);

@@ -28,7 +28,7 @@ uniform bool u_opaque;             // OPAQUE and MASK write alpha 1
 uniform vec3 u_eye;
 uniform float u_exposure;          // linear multiplier, 2^EV
 
-uniform sampler2D u_base_tex;      // sRGB textures decode in the sampler
+uniform sampler2D u_base_tex;      // sRGB, decoded here (srgb_to_linear)
 uniform sampler2D u_mr_tex;
 uniform sampler2D u_normal_tex;
 uniform sampler2D u_occlusion_tex;
@@ -42,6 +42,12 @@ uniform vec3 u_sh[9];              // irradiance / pi
 out vec4 frag_color;
 
 const float PI = 3.14159265;
+
+// sRGB -> linear within 0.5% (a cubic fit of the piecewise curve): three multiply-adds, where
+// pow() costs a log and an exp per channel on a software rasteriser
+vec3 srgb_to_linear(vec3 c) {
+    return c * (c * (c * 0.305306011 + 0.682171111) + 0.012522878);
+}
 
 vec3 irradiance(vec3 n) {
     return max(u_sh[0] * 0.282095
@@ -102,7 +108,8 @@ vec3 tone_map(vec3 c) {
 void main() {
     vec4 base = u_base_color * v_color;
 #if defined(HAS_BASE_TEX)
-    base *= texture(u_base_tex, v_uv);
+    vec4 tex = texture(u_base_tex, v_uv);
+    base *= vec4(srgb_to_linear(tex.rgb), tex.a);
 #endif
 #if defined(ALPHA_MASK)
     if (base.a < u_alpha_cutoff) discard;
@@ -141,7 +148,7 @@ void main() {
     vec3 color = (diffuse + specular) * ao;
     vec3 emissive = u_emissive;
 #if defined(HAS_EMISSIVE_TEX)
-    emissive *= texture(u_emissive_tex, v_uv).rgb;
+    emissive *= srgb_to_linear(texture(u_emissive_tex, v_uv).rgb);
 #endif
     color += emissive;
     color = tone_map(color * u_exposure);

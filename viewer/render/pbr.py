@@ -13,13 +13,12 @@ from ..model import Material
 from . import environment
 from .gpu_mesh import upload_texture
 
-SRGB8_ALPHA8 = 0x8C43
-SLOTS = (  # (Material field, sampler, unit, define, sRGB)
-    ("base_color_texture", "u_base_tex", 1, "HAS_BASE_TEX", True),
-    ("metallic_roughness_texture", "u_mr_tex", 2, "HAS_MR_TEX", False),
-    ("normal_texture", "u_normal_tex", 3, "HAS_NORMAL_TEX", False),
-    ("occlusion_texture", "u_occlusion_tex", 4, "HAS_OCCLUSION_TEX", False),
-    ("emissive_texture", "u_emissive_tex", 5, "HAS_EMISSIVE_TEX", True),
+SLOTS = (  # (Material field, sampler, unit, define); colour images are decoded from sRGB in pbr.frag
+    ("base_color_texture", "u_base_tex", 1, "HAS_BASE_TEX"),
+    ("metallic_roughness_texture", "u_mr_tex", 2, "HAS_MR_TEX"),
+    ("normal_texture", "u_normal_tex", 3, "HAS_NORMAL_TEX"),
+    ("occlusion_texture", "u_occlusion_tex", 4, "HAS_OCCLUSION_TEX"),
+    ("emissive_texture", "u_emissive_tex", 5, "HAS_EMISSIVE_TEX"),
 )
 TONE_MAPS = ("neutral", "aces")
 DEFAULT_MATERIAL = Material(name="default")  # glTF's: white, metallic 1, roughness 1
@@ -80,26 +79,27 @@ class StudioTextures:
 
 
 class MaterialTextures:
-    """Every material's textures, uploaded once per (image, colour space) however many share it."""
+    """Every material's textures, uploaded once per image however many share it.
+
+    All plain RGBA8, sRGB ones included (decoded in the shader): one mipmap-building path for
+    every texture (llvmpipe compiles one per format at first use, ~70 ms), and its fast filtering."""
 
     def __init__(self, ctx: moderngl.Context, materials: list[Material], max_size: int | None = None):
         self.ctx, self.max_size = ctx, max_size
-        self._uploaded: dict[tuple[int, bool], moderngl.Texture] = {}
+        self._uploaded: dict[int, moderngl.Texture] = {}
         self._keep = []  # the images, so their ids stay theirs
         self.per_material = [self._material(m) for m in materials]
 
     def _material(self, m: Material) -> dict[str, moderngl.Texture]:
         out = {}
-        for field, sampler, _, _, srgb in SLOTS:
+        for field, sampler, _, _ in SLOTS:
             image = getattr(m, field)
             if image is None:
                 continue
-            key = (id(image), srgb)
-            if key not in self._uploaded:
+            if id(image) not in self._uploaded:
                 self._keep.append(image)
-                self._uploaded[key] = upload_texture(self.ctx, image, self.max_size,
-                                                     SRGB8_ALPHA8 if srgb else None)
-            out[sampler] = self._uploaded[key]
+                self._uploaded[id(image)] = upload_texture(self.ctx, image, self.max_size)
+            out[sampler] = self._uploaded[id(image)]
         return out
 
     def release(self):
@@ -110,7 +110,7 @@ class MaterialTextures:
 def material_defines(m: Material | None, textures: dict, tone_map: str) -> dict:
     """The pbr.frag variant a material needs."""
     m = m or DEFAULT_MATERIAL
-    defines = {define: True for _, sampler, _, define, _ in SLOTS if sampler in textures}
+    defines = {define: True for _, sampler, _, define in SLOTS if sampler in textures}
     if m.alpha_mode == "MASK":
         defines["ALPHA_MASK"] = True
     if m.double_sided:
@@ -130,7 +130,7 @@ def set_material(prog: moderngl.Program, m: Material | None, textures: dict):
     for name, value in values.items():
         if name in prog:
             prog[name].value = value
-    for _, sampler, unit, _, _ in SLOTS:
+    for _, sampler, unit, _ in SLOTS:
         tex = textures.get(sampler)
         if tex is not None and sampler in prog:
             prog[sampler].value = unit
