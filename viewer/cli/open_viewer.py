@@ -31,7 +31,8 @@ def add_arguments(p):
     p.add_argument("--look", default=None, choices=["pbr", "fast"], help="pbr (default) or fast shading")
     p.add_argument("--tone-map", default=None, choices=["neutral", "aces"], help="pbr look: the tone map")
     p.add_argument("--exposure", type=float, default=None, help="pbr look: exposure in EV")
-    p.add_argument("--msaa", type=int, default=None, choices=[0, 2, 4], help="samples per pixel (default 4)")
+    p.add_argument("--msaa", type=int, default=None, choices=[0, 2, 4, 8],
+                   help="samples per pixel of the scene (default 4; 0: off)")
     p.add_argument("--no-panel", action="store_true", help="start with the panel hidden (Tab toggles it)")
     p.add_argument("--record", metavar="DIR", help="write every frame to DIR/frame_NNNNN.png")
     p.add_argument("--screenshot-dir", default="out", help="where F12 writes PNGs (default out/)")

@@ -20,7 +20,7 @@ def look_controls(view) -> None:
         layout.mark(f"look {look}")
     imgui.same_line()
     imgui.text("  MSAA")
-    for samples in (0, 2, 4):
+    for samples in (0, 4):  # llvmpipe offers 4 samples only (2 would be 4)
         imgui.same_line()
         if imgui.radio_button(f"{samples}x" if samples else "off", view.msaa == samples):
             view.msaa = samples
