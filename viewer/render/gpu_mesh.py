@@ -57,6 +57,16 @@ class GpuPrimitive:
             self.skinned_vaos[program.glo] = vao
         return vao
 
+    def skinned_points_vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
+        """The skinning pass's output positions in vertex order (no index buffer): vertex splats."""
+        key = ("points", program.glo)
+        vao = self.skinned_vaos.get(key)
+        if vao is None:
+            self.skinned_draw_vao(ctx, program)  # makes the output buffer
+            vao = ctx.vertex_array(program, [(self.skinned_vbo, "3f 12x", "in_position")])
+            self.skinned_vaos[key] = vao
+        return vao
+
     def release(self):
         for v in self.vaos.values():
             v.release()

@@ -22,6 +22,9 @@ from .palette import PaletteStore, choose_storage, lbs_rows, ubo_capacity
 from .programs import Programs
 
 LOOKS = ("pbr", "fast")
+# a primitive with more vertices than this casts its ground shadow as vertex splats: dense enough
+# to cover its silhouette in the 64^2 coverage map, and 5x fewer vertices than its triangles
+SPLAT_VERTICES = 8192
 
 SKY = (0.30, 0.32, 0.38)
 GROUND = (0.11, 0.10, 0.09)
@@ -237,7 +240,22 @@ class ModelRenderer:
             model_matrix = np.eye(4) if (options.cpu_skinning and mesh.skin is not None) \
                 else pose.world[index, mesh.node]
             _set_matrix(prog, "u_model", model_matrix)
+        if kind == "caster" and gp.vertex_count > SPLAT_VERTICES:
+            points = gp.skinned_points_vao(self.ctx, prog) if prepassed else gp.vao(self.ctx, prog, indexed=False)
+            self.ctx.point_size = 2.0
+            points.render(moderngl.POINTS, vertices=gp.vertex_count)
+            return
         vao = gp.skinned_draw_vao(self.ctx, prog) if prepassed else gp.vao(self.ctx, prog)
+        mat = self.model.materials[gp.material] if gp.material is not None else None
+        if kind == "pbr" and mat is not None and mat.double_sided and mat.alpha_mode != "BLEND":
+            # front faces first, then back faces behind them fail the depth test before shading
+            self.ctx.enable(moderngl.CULL_FACE)
+            self.ctx.cull_face = "back"
+            vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+            self.ctx.cull_face = "front"
+            vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
+            self.ctx.cull_face = "back"
+            return
         vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
 
     def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
