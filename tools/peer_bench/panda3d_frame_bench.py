@@ -14,6 +14,11 @@ viewer's margin. Looks:
   and a shadow-casting light crashes Panda3D's headless EGL pipe here, so it draws no shadow:
   the figure favours Panda3D.
 
+``--msaa N`` asks for a multisampled framebuffer; with the ``auto`` look Panda3D's headless
+offscreen buffer here comes out pixel-identical to no MSAA (checked on CesiumMan), so only
+``--look pbr`` (simplepbr's own multisampled buffer) antialiases. simplepbr's hardware skinning
+also distorts CesiumMan here (its frames still cost what they cost).
+
 The timed part is one whole frame: the animation update, culling, the draws and reading the
 pixels back, as `viewer bench --render --readback` does. Prints one JSON line.
 """
