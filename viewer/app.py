@@ -142,8 +142,9 @@ class App:
                 setattr(self.view, flag, True)
         if getattr(args, "no_panel", False):
             self.view.show_panel = False
-        if getattr(args, "msaa", None) is not None:
-            self.view.msaa = int(args.msaa)
+        for name in ("look", "tone_map", "exposure", "msaa"):  # the render look, as in shot
+            if getattr(args, name, None) is not None:
+                setattr(self.view, name, getattr(args, name))
 
     # -- the session (ui.session) -------------------------------------------------------
 
@@ -486,7 +487,8 @@ class App:
         v = self.view
         return RenderOptions(skinning=v.skinning, max_influences=v.max_influences, cpu_skinning=v.cpu_skinning,
                              skeleton=v.skeleton, grid=v.grid, background=v.background, wireframe=v.wireframe,
-                             heat_joint=v.selected_joint if v.heat_map else None)
+                             heat_joint=v.selected_joint if v.heat_map else None, look=v.look,
+                             tone_map=v.tone_map, exposure=v.exposure)
 
     def viewports(self, n: int) -> list[tuple[int, int, int, int]]:
         """GL viewports (x, y, w, h) in framebuffer pixels: right of the panel, between the menu

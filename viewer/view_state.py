@@ -27,7 +27,10 @@ class ViewState:
     loop_range: tuple[float, float] | None = None  # the timeline's in / out, in clip seconds
     loop_clip: str | None = None  # the clip the range belongs to
     background: tuple[float, float, float] = (0.15, 0.16, 0.19)
-    msaa: int = 4  # samples per pixel of the scene (as `viewer shot`); 0 or 1: off
+    look: str = "pbr"  # pbr | fast (render.renderer.LOOKS)
+    tone_map: str = "neutral"  # neutral | aces (pbr look)
+    exposure: float = 0.0  # EV (pbr look)
+    msaa: int = 4  # samples per pixel of the window's scene (0: off)
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
     notices: list = field(default_factory=list)  # (level, text, time): ui.notify shows them over the scene

@@ -36,7 +36,7 @@ def still_layout(positions):
 
 
 def test_one_instance_matches_the_character_renderer(gl, model):
-    opts = RenderOptions(grid=False, background=BG)
+    opts = RenderOptions(grid=False, background=BG, look="fast")  # the crowd draws with the fast look
     camera = OrbitCamera(yaw=20, pitch=10).frame(*[np.array(v) for v in ([-0.6, 0, -0.6], [0.6, 1.8, 0.6])],
                                                   SIZE[0] / SIZE[1])
     anim = crowd_animation(model, still_layout([[0.0, 0.0, 0.0]]))

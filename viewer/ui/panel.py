@@ -19,6 +19,7 @@ from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout, timebase
 from .controls import NO_NAV
 from .host import Host
+from .look_controls import look_controls
 from .morph_panel import draw_morphs
 from .tips import TIPS
 
@@ -573,6 +574,7 @@ def _view_options(host: Host):
     changed, idx = _combo("anti-aliasing", idx, ["off", "2x MSAA", "4x MSAA", "8x MSAA"])
     if changed:
         view.msaa = samples[idx]
+    look_controls(view)
 
 
 def _bones(host: Host):

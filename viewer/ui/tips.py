@@ -4,6 +4,12 @@
 from __future__ import annotations
 
 TIPS = {
+    # the look
+    "look pbr": "glTF's metallic-roughness BRDF lit by a generated studio (image-based light), tone mapped, "
+                "with a soft ground shadow",
+    "look fast": "the fast look: a key, a fill and a hemisphere light on the base colour (no IBL, no shadow)",
+    "tone map": "HDR to the screen: Khronos PBR Neutral (keeps base colours) or ACES (filmic contrast)",
+    "exposure": "exposure in EV (stops): +1 doubles the light, -1 halves it",
     # the model
     "up axis": "the model's up axis: auto reads the file's axis metadata, else a standing figure is taller "
                "than deep; y / z / x name it and reload the model turned Y up",
