@@ -88,13 +88,22 @@ class Character:
         """The playback Engine for these options, every name checked (UsageError / ModelError)."""
         from .options import engine_for
 
+        clip = self.with_motion(clip, options)
         return engine_for(self.model, _namespace(clip, time, options))
+
+    def with_motion(self, clip, options: dict):
+        """Retarget ``options["motion"]`` (FILE[:CLIP]) onto this character once; the clip to play."""
+        if not options.get("motion"):
+            return clip
+        name = attach_motion(self.model, options["motion"], options.get("bone_map"))
+        return name if clip is None else clip
 
     def pose(self, clip: int | str | None = None, time: float = 0.0, **options) -> PoseResult:
         """The pose at ``time`` with the command line's animation options as keywords: interp, speed,
         loop, blend=("idle", 0.3), then / transition, crossfade / at / duration / warp, layer,
         additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
         spring.... ``clip``: index, name or "none" (default: the first clip)."""
+        clip = self.with_motion(clip, options)
         try:
             base = self.model.clip(clip) if clip is not None else (self.clips[0] if self.clips else None)
         except KeyError as e:
@@ -102,6 +111,36 @@ class Character:
         engine = self.engine(clip, time, **options)
         pose = engine.pose_at(float(time))
         return PoseResult(self, pose_arrays(self.model, pose), pose, float(time), base)
+
+
+def split_motion(spec: str) -> tuple[str, str | None]:
+    """FILE[:CLIP] -> (file, clip or None); a path that exists as written is a file."""
+    if Path(spec).exists():
+        return spec, None
+    head, sep, tail = spec.rpartition(":")
+    return (head, tail or None) if sep and head else (spec, None)
+
+
+def attach_motion(model, spec: str, bone_map: str | None = None) -> str:
+    """Load the motion file, retarget its clip onto ``model`` (added to model.clips, once per spec)
+    and return the new clip's name. ModelError / UsageError with one line on any problem."""
+    from .io import load as read
+    from .playback.motion import add_motion, read_overrides
+    from .playback.state import EngineError
+
+    cache = model.source.setdefault("motions", {})
+    key = (spec, bone_map)
+    if key in cache:
+        return cache[key]
+    path, clip = split_motion(spec)
+    source = read(Path(path))
+    try:
+        baked, bm = add_motion(model, source, clip, read_overrides(bone_map))
+    except EngineError as e:
+        raise ModelError(model.path, str(e)) from None
+    cache[key] = baked.name
+    model.source.setdefault("bone_maps", {})[baked.name] = (source, bm)
+    return baked.name
 
 
 @dataclass

@@ -45,6 +45,23 @@ def add_animation_arguments(p):
     g.add_argument("--spring-stiffness", type=float, default=120.0)
     g.add_argument("--spring-damping", type=float, default=8.0)
     g.add_argument("--spring-gravity", type=float, default=0.0)
+    add_motion_arguments(g)
+
+
+def add_motion_arguments(g):
+    """Motion from another file (retargeted), root motion, foot locking and look-at."""
+    g.add_argument("--motion", metavar="FILE[:CLIP]", default=None,
+                   help="play CLIP (default: the first) of another file (BVH, FBX, glTF, .x) retargeted "
+                        "onto this character; it becomes the default --clip")
+    g.add_argument("--bone-map", metavar="FILE.json", default=None,
+                   help="override the automatic bone map: {\"target joint\": \"source joint\" | null}")
+    g.add_argument("--root-motion", default="clip", choices=["clip", "in-place", "world"],
+                   help="the hips as keyed, held in place, or moving on through the world across loops")
+    g.add_argument("--foot-lock", type=float, nargs="?", const=1.0, default=0.0, metavar="W",
+                   help="lock the feet where the clip's contacts are detected (two-bone IK), weight W (1)")
+    g.add_argument("--look-at", metavar="X,Y,Z", default=None, help="aim the head and eyes at a world point")
+    g.add_argument("--look-weight", type=float, default=1.0)
+    g.add_argument("--follow", action="store_true", help="the camera follows the hips (render-anim, window)")
 
 
 def defaults() -> argparse.Namespace:
@@ -88,7 +105,27 @@ def state_from_args(args, model, default_mode: str = "once"):
         st.spring.stiffness = args.spring_stiffness
         st.spring.damping = args.spring_damping
         st.spring.gravity = args.spring_gravity
+    _motion_options(args, st)
     return st
+
+
+def _motion_options(args, st):
+    m = st.motion
+    m.root_motion = getattr(args, "root_motion", "clip")
+    m.foot_lock = float(getattr(args, "foot_lock", 0.0) or 0.0)
+    if not 0.0 <= m.foot_lock <= 1.0:
+        raise UsageError("--foot-lock must be between 0 and 1")
+    look = getattr(args, "look_at", None)
+    if look is not None:
+        try:
+            vals = [float(v) for v in (look.split(",") if isinstance(look, str) else look)]
+        except (TypeError, ValueError):
+            vals = []
+        if len(vals) != 3:
+            raise UsageError(f"--look-at {look!r}: expected X,Y,Z")
+        m.look_at = tuple(vals)
+    m.look_weight = float(getattr(args, "look_weight", 1.0))
+    m.follow = bool(getattr(args, "follow", False))
 
 
 def _actions(args, model) -> list:

@@ -21,6 +21,7 @@ COMMANDS = {
     "shot": "viewer.cli.shot",
     "bench": "viewer.cli.bench",
     "render-anim": "viewer.cli.render_anim",
+    "retarget-report": "viewer.cli.retarget_report",
 }
 
 

@@ -29,6 +29,12 @@ def load_model(path: str, args=None, report_warnings: bool = True):
     if report_warnings:  # printed by cli.main as `warning:` lines once the command has succeeded
         for w in model.warnings:
             warnings.warn(f"{model.path.name}: {w}", LoadWarning, stacklevel=2)
+    if args is not None and getattr(args, "motion", None):  # --motion: a retargeted clip, the default --clip
+        from ..api import attach_motion
+
+        name = attach_motion(model, args.motion, getattr(args, "bone_map", None))
+        if getattr(args, "clip", None) is None:
+            args.clip = name
     return model
 
 

@@ -73,6 +73,9 @@ class Engine:
         self._spring: SpringChain | None = None
         self._spring_key = None
         self.kernel = KernelPath(model)
+        from .motion_layers import MotionLayers
+
+        self.motion = MotionLayers(self)  # root motion, foot locking, look-at (after the mixer)
         self.path = "numpy"  # which path the last evaluation took, and why (the panel shows it)
 
     # -- lookups --------------------------------------------------------------------
@@ -150,7 +153,7 @@ class Engine:
     # -- evaluation -----------------------------------------------------------------
 
     def local_pose(self, t: float) -> LocalPose:
-        return self.mixer().local_pose(self.model.skeleton, t, self.state.interp)
+        return self.motion.apply(t, self.mixer().local_pose(self.model.skeleton, t, self.state.interp))
 
     def local_matrices(self, t: float, pose: LocalPose | None = None) -> np.ndarray:
         """(1, J, 4, 4) local matrices with the shake, triggered shakes and noise applied."""

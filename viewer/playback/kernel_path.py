@@ -64,6 +64,7 @@ class KernelPath:
             (self.static is not None, self.static),
             (st.spring.enabled, "springs"),
             (st.noise.enabled, "noise"),
+            (engine.motion.active(), "root motion / IK layers"),
             (st.interp != "auto", f"interpolation forced to {st.interp}"),
             (any(envelope(t - x.start, x.duration) > 0 for x in st.triggers), "a triggered shake"),
         ]

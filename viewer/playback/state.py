@@ -85,6 +85,20 @@ def _first_clip() -> list[Action]:
 
 
 @dataclass
+class MotionSettings:
+    """Root motion, IK and look-at layers (playback/motion_layers.py), after blending, before the shake."""
+
+    root_motion: str = "clip"  # clip (as keyed) | in-place (horizontal motion removed) | world (accumulated)
+    foot_lock: float = 0.0  # weight of foot locking from the clip's detected contacts (0: off)
+    look_at: tuple[float, float, float] | None = None  # a world point the head (and eyes) aim at
+    look_weight: float = 1.0
+    follow: bool = False  # the camera follows the hips (window, render-anim)
+
+
+ROOT_MOTIONS = ("clip", "in-place", "world")
+
+
+@dataclass
 class AnimState:
     time: float = 0.0  # the playback time in seconds; the clock (controller.Clock) moves it
     interp: str = "auto"  # auto | nearest | linear | cubic
@@ -97,6 +111,7 @@ class AnimState:
     triggers: list[Trigger] = field(default_factory=list)
     noise: NoiseParams = field(default_factory=NoiseParams)
     spring: SpringSettings = field(default_factory=SpringSettings)
+    motion: MotionSettings = field(default_factory=MotionSettings)
 
 
 # -- shake presets -------------------------------------------------------------------------

@@ -1,0 +1,109 @@
+"""Measure a retarget: mapping coverage, foot skate before / after locking, limb-direction agreement."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from .common import add_load_arguments, load_model
+
+
+def add_arguments(p):
+    p.add_argument("source", help="the motion file (BVH, FBX, glTF, .x)")
+    p.add_argument("target", help="the character")
+    p.add_argument("--clip", default=None, help="the source's clip (default: its first)")
+    p.add_argument("--bone-map", default=None, metavar="FILE.json")
+    p.add_argument("--frames", type=int, default=600, help="frames measured, evenly over the clip (default 600)")
+    p.add_argument("--shots", metavar="DIR", default=None, help="write side-by-side PNGs (source | target)")
+    p.add_argument("--json", action="store_true")
+    add_load_arguments(p)
+
+
+def measure(source, target, clip_name: str, frames: int) -> dict:
+    """Every measure of the issue for the motion clip ``clip_name`` already on ``target``."""
+    from ..anim.ik import foot_contacts
+    from ..anim.pose import evaluate
+    from ..anim.retarget import _yaw
+    from ..anim.retarget_measures import foot_skate, limb_angles
+    from ..options import defaults, engine_for
+
+    _, bm = target.source["bone_maps"][clip_name]
+    clip = target.clip(clip_name)
+    src_clip = source.clips[[f"{source.path.stem}/{c.name}" for c in source.clips].index(clip_name)]
+    times = np.linspace(0.0, clip.duration, max(frames, 2))
+    src = evaluate(source.skeleton, [], src_clip, times + src_clip.start).world
+    worlds = {}
+    for lock in (0.0, 1.0):
+        args = defaults()
+        args.clip, args.foot_lock = clip_name, lock
+        engine = engine_for(target, args)
+        worlds[lock] = np.concatenate([engine.pose_at(float(t)).world for t in times])
+    facing = _yaw(bm.source.forward, bm.target.forward)
+    angles = limb_angles(src, worlds[0.0], bm.source.joints, bm.target.joints, facing)
+    skate = {}
+    for side in ("left", "right"):
+        foot = bm.target.joints.get(f"{side}_foot")
+        if foot is None:
+            continue
+        raw, locked = worlds[0.0][:, foot, :3, 3], worlds[1.0][:, foot, :3, 3]
+        contact = foot_contacts(raw, times, bm.target.leg_length)
+        skate[side] = {"contact_share": float(contact.mean()), "raw_cm_s": foot_skate(raw, times, contact),
+                       "locked_cm_s": foot_skate(locked, times, contact)}
+    return {"source": source.path.name, "target": target.path.name, "clip": clip_name,
+            "coverage": bm.coverage(), "mapped_joints": len(bm.pairs), "frames": len(times),
+            "foot_skate": skate, "limb_angle_deg": angles,
+            "mean_limb_angle_deg": float(np.mean(list(angles.values()))) if angles else float("nan")}
+
+
+def run(args) -> int:
+    from ..api import attach_motion
+
+    source = load_model(args.source, args)
+    target = load_model(args.target, args)
+    spec = args.source if args.clip is None else f"{args.source}:{args.clip}"
+    name = attach_motion(target, spec, args.bone_map)
+    result = measure(source, target, name, args.frames)
+    if args.shots:
+        result["shots"] = side_by_side(source, target, name, args.shots)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print(f"{result['source']} -> {result['target']} ({name}): coverage {result['coverage']:.0%} "
+          f"({result['mapped_joints']} joints mapped), {result['frames']} frames")
+    for side, s in result["foot_skate"].items():
+        print(f"  {side} foot: contact {s['contact_share']:.0%} of frames, skate {s['raw_cm_s']:.2f} cm/s raw, "
+              f"{s['locked_cm_s']:.2f} cm/s locked")
+    print(f"  limb directions: mean {result['mean_limb_angle_deg']:.2f} deg "
+          + ", ".join(f"{k} {v:.2f}" for k, v in result["limb_angle_deg"].items()))
+    for path in result.get("shots", []):
+        print(f"  wrote {path}")
+    return 0
+
+
+def side_by_side(source, target, clip_name: str, folder: str, count: int = 4, size=(480, 480)) -> list[str]:
+    """PNGs of the source (its skeleton) and the target at ``count`` times of the clip, side by side."""
+    from pathlib import Path
+
+    from PIL import Image
+
+    from ..api import Character, render
+
+    out = Path(folder)
+    out.mkdir(parents=True, exist_ok=True)
+    clip = target.clip(clip_name)
+    src_clip = source.clips[0] if source.clips else None
+    times = [clip.duration * (k + 0.5) / count for k in range(count)]
+    # One character's frames, then the other's: a second headless view spoils the first's buffers.
+    tgt_char = Character(target)
+    right = [render(tgt_char, tgt_char.pose(clip_name, t), size=size) for t in times]
+    tgt_char._views.clear()
+    src_char = Character(source)
+    left = [render(src_char, src_char.pose(0, t + (src_clip.start if src_clip else 0.0)), size=size, skeleton=True)
+            for t in times]
+    paths = []
+    for k in range(count):
+        path = out / f"{source.path.stem}_on_{target.path.stem}_{k}.png"
+        Image.fromarray(np.hstack([left[k], right[k]])).save(path)
+        paths.append(str(path))
+    return paths

@@ -1,0 +1,189 @@
+"""Root motion, foot locking and look-at as layers on the blended local pose (before the shake).
+
+Engine.local_pose hands the mixer's pose (1, J, .) through ``apply``; with every layer off it
+is returned untouched. What each layer needs from a clip (the hips' path, the feet's contacts)
+is computed once per clip on the engine's skeleton and cached.
+
+Root motion (``MotionSettings.root_motion``), from the dominant base action:
+  clip      the hips move as keyed (a loop jumps back to its start);
+  in-place  the hips' horizontal displacement from the clip's first frame is removed;
+  world     each completed loop adds the clip's start-to-end displacement and heading change
+            (a rigid motion about +Y), so a walk walks on across loops.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..anim import quat
+from ..anim.bone_map import Humanoid, analyse
+from ..anim.hierarchy import local_matrices, local_to_world
+from ..anim.ik import Limb, foot_contacts, lock_track, look_at, pole_point, solve_limb
+from ..anim.retarget import bake_times
+from ..anim.sampling import LocalPose, sample
+from ..anim.transform import compose, decompose
+from .motion import skin_keep
+
+if TYPE_CHECKING:
+    from .engine import Engine
+
+SIDES = ("left", "right")
+
+
+class MotionLayers:
+    def __init__(self, engine: Engine):
+        self.engine = engine
+        self._human: Humanoid | None = None
+        self._clips: dict[int, dict] = {}
+
+    @property
+    def human(self) -> Humanoid:
+        if self._human is None:
+            self._human = analyse(self.engine.model.skeleton, skin_keep(self.engine.model))
+        return self._human
+
+    def active(self) -> bool:
+        m = self.engine.state.motion
+        return m.root_motion != "clip" or m.foot_lock > 0 or m.look_at is not None
+
+    def clip_facts(self, clip) -> dict:
+        """The hips' world path and each foot's lock track over the clip (cached per clip)."""
+        key = id(clip)
+        if key not in self._clips:
+            skel, h = self.engine.model.skeleton, self.human
+            times = bake_times(clip)
+            pose = sample(clip, skel, times)
+            world = local_to_world(skel, local_matrices(skel, pose.translation, pose.rotation, pose.scale))
+            facts = {"times": times, "clip": clip}
+            if "hips" in h.joints:
+                facts["hips"] = world[:, h.joints["hips"], :3, 3]
+                facts["yaw"] = _yaw_of(world[:, h.joints["hips"]], h.forward)
+            for side in SIDES:
+                foot = h.joints.get(f"{side}_foot")
+                if foot is not None:
+                    ankle = world[:, foot, :3, 3]
+                    facts[side] = lock_track(ankle, times, foot_contacts(ankle, times, h.leg_length))
+            self._clips[key] = facts
+        return self._clips[key]
+
+    def apply(self, t: float, pose: LocalPose) -> LocalPose:
+        if not self.active():
+            return pose
+        action = self.engine.mixer().current(t)
+        if action is None or "hips" not in self.human.joints:
+            return self._look(pose) if self.engine.state.motion.look_at is not None else pose
+        facts = self.clip_facts(action.clip)
+        rigid = self._root_rigid(action, t, facts)
+        pose = LocalPose(pose.translation.copy(), pose.rotation.copy(), pose.scale.copy())
+        if rigid is not None:
+            self._move_hips(pose, rigid)
+        m = self.engine.state.motion
+        if m.foot_lock > 0:
+            self._lock_feet(pose, action.time_at(t), facts, rigid, m.foot_lock)
+        if m.look_at is not None:
+            pose = self._look(pose)
+        return pose
+
+    # -- root motion ------------------------------------------------------------------
+
+    def _root_rigid(self, action, t: float, facts: dict) -> np.ndarray | None:
+        """The world rigid motion (4, 4) the hips get at t, or None for "clip"."""
+        mode = self.engine.state.motion.root_motion
+        clip = action.clip
+        if mode == "clip" or clip.duration <= clip.start:
+            return None
+        hips, times = facts["hips"], facts["times"]
+        u = action.time_at(t)
+        now = np.array([np.interp(u, times, hips[:, k]) for k in range(3)])
+        if mode == "in-place":
+            out = np.eye(4)
+            out[[0, 2], 3] = hips[0, [0, 2]] - now[[0, 2]]
+            return out
+        loops = int(np.floor((action.unwrapped_time(t) - clip.start) / (clip.duration - clip.start)))
+        if action.loop != "loop" or loops <= 0:
+            return np.eye(4)
+        step = _planar(hips[0], facts["yaw"][0], hips[-1], facts["yaw"][-1])
+        return np.linalg.matrix_power(step, loops)
+
+    def _move_hips(self, pose: LocalPose, rigid: np.ndarray) -> None:
+        skel = self.engine.model.skeleton
+        hips = self.human.joints["hips"]
+        parent = int(skel.parents[hips])
+        local = compose(pose.translation[:, hips], pose.rotation[:, hips], pose.scale[:, hips])
+        if parent >= 0:
+            pw = local_to_world(skel, local_matrices(skel, pose.translation, pose.rotation, pose.scale))[:, parent]
+            local = np.linalg.inv(pw) @ rigid @ pw @ local
+        else:
+            local = rigid @ local
+        t, r, s = decompose(local)
+        pose.translation[:, hips], pose.rotation[:, hips], pose.scale[:, hips] = t, r, s
+
+    # -- IK layers --------------------------------------------------------------------
+
+    def _lock_feet(self, pose: LocalPose, u: float, facts: dict, rigid, weight: float) -> None:
+        skel, h = self.engine.model.skeleton, self.human
+        world = _world(skel, pose)
+        k = int(np.argmin(np.abs(facts["times"] - u)))
+        for side in SIDES:
+            joints = [h.joints.get(f"{side}_{p}") for p in ("upperleg", "lowerleg", "foot")]
+            if None in joints or side not in facts:
+                continue
+            target, w = facts[side]
+            goal = target[k]
+            if rigid is not None:
+                goal = rigid[:3, :3] @ goal + rigid[:3, 3]
+            limb = Limb(*joints)
+            solve_limb(world, skel.parents, limb, goal[None], pole_point(world, limb, h.forward[None]),
+                       np.array([weight * w[k]]), pose.rotation)
+
+    def _look(self, pose: LocalPose) -> LocalPose:
+        skel, h, m = self.engine.model.skeleton, self.human, self.engine.state.motion
+        head = h.joints.get("head")
+        if head is None:
+            return pose
+        pose = LocalPose(pose.translation.copy(), pose.rotation.copy(), pose.scale.copy())
+        target = np.asarray(m.look_at, float)[None]
+        for joint in [head] + _eyes(skel, head):
+            world = _world(skel, pose)
+            rest_q = _rest_world_rotation(skel, joint)
+            fwd_local = quat.rotate(quat.conjugate(rest_q), h.forward)
+            look_at(world, skel.parents, joint, fwd_local, target, m.look_weight, np.radians(75.0), pose.rotation)
+        return pose
+
+
+def _world(skel, pose: LocalPose) -> np.ndarray:
+    return local_to_world(skel, local_matrices(skel, pose.translation, pose.rotation, pose.scale))
+
+
+def _rest_world_rotation(skel, joint: int) -> np.ndarray:
+    from ..anim.bone_map import rest_world
+    from ..anim.ik import world_rotation
+
+    return world_rotation(rest_world(skel)[joint])
+
+
+def _eyes(skel, head: int) -> list[int]:
+    return [j for j, n in enumerate(skel.names) if skel.parents[j] == head and "eye" in n.lower()]
+
+
+def _yaw_of(world: np.ndarray, forward: np.ndarray) -> np.ndarray:
+    """Heading (radians about +Y) of the hips' rest forward axis through a clip."""
+    r = world[:, :3, :3] / np.linalg.norm(world[:, :3, :3], axis=-2, keepdims=True)
+    rest = r[0]
+    fwd = np.einsum("fij,j->fi", r, rest.T @ forward)
+    return np.arctan2(fwd[:, 0], fwd[:, 2])
+
+
+def _planar(p0: np.ndarray, yaw0: float, p1: np.ndarray, yaw1: float) -> np.ndarray:
+    """The rigid motion about +Y taking the pose (p0, yaw0) to (p1, yaw1), heights unchanged."""
+    a = yaw1 - yaw0
+    c, s = np.cos(a), np.sin(a)
+    rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    out = np.eye(4)
+    out[:3, :3] = rot
+    flat0 = np.array([p0[0], 0.0, p0[2]])
+    flat1 = np.array([p1[0], 0.0, p1[2]])
+    out[:3, 3] = flat1 - rot @ flat0
+    return out
