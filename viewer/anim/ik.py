@@ -144,7 +144,8 @@ def lock_track(ankle: np.ndarray, times: np.ndarray, contact: np.ndarray,
     gap = np.maximum(t_start[None, :] - times[:, None], 0.0) + np.maximum(times[:, None] - t_end[None, :], 0.0)
     run = np.argmin(gap, axis=1)
     g = gap[np.arange(f), run]
-    weight = np.clip(1.0 - g / max(fade, 1e-9), 0.0, 1.0)
+    hold = 2.0 * float(np.median(np.diff(times))) if f > 1 else 0.0  # fully locked a frame or two beyond
+    weight = np.clip(1.0 - (g - hold) / max(fade, 1e-9), 0.0, 1.0)
     # Each run pinned at the mean of its ankle positions: the least reach asked of the leg.
     run_of_frame = np.cumsum(np.isin(np.arange(f), starts)) - 1
     inside = contact & (run_of_frame >= 0)

@@ -22,6 +22,7 @@ COMMANDS = {
     "bench": "viewer.cli.bench",
     "render-anim": "viewer.cli.render_anim",
     "retarget-report": "viewer.cli.retarget_report",
+    "export": "viewer.cli.export",
 }
 
 

@@ -1,0 +1,71 @@
+"""A Model (skeleton, skins, meshes, materials) and one baked clip as a .glb, through io/gltf_writer.
+
+Node i is skeleton joint i (so skins and channels index joints directly); every joint gets
+translation / rotation / scale channels, LINEAR, float32, which three.js and Blender both read.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+
+def write_model(model, path, clip_name: str, times, translation, rotation, scale) -> None:
+    from ..io.gltf_writer import GltfWriter
+
+    w = GltfWriter()
+    skel = model.skeleton
+    children: list[list[int]] = [[] for _ in skel.names]
+    for j, p in enumerate(skel.parents):
+        if p >= 0:
+            children[p].append(j)
+    for j, name in enumerate(skel.names):
+        w.node(name, translation=skel.rest_translation[j].tolist(), rotation=skel.rest_rotation[j].tolist(),
+               scale=skel.rest_scale[j].tolist(), children=children[j] or None)
+    materials = [_material(w, m) for m in model.materials]
+    for k, skin in enumerate(model.skins):
+        w.skin([int(j) for j in skin.joints], skin.inverse_bind, name=skin.name or None)
+    for mesh in model.meshes:
+        if not mesh.in_scene:
+            continue
+        prims = [_primitive(w, p, materials) for p in mesh.primitives]
+        w.doc.nodes[mesh.node].mesh = w.mesh(prims, name=mesh.name or None)
+        if mesh.skin is not None:
+            w.doc.nodes[mesh.node].skin = mesh.skin
+    w.scene([int(j) for j in np.flatnonzero(skel.parents < 0)])
+    if len(times) > 1:
+        channels = []
+        for j in range(skel.joint_count):
+            channels += [(j, "translation", times, translation[:, j], "LINEAR"),
+                         (j, "rotation", times, rotation[:, j], "LINEAR"),
+                         (j, "scale", times, scale[:, j], "LINEAR")]
+        w.animation(clip_name, channels)
+    w.save_glb(path)
+
+
+def _material(w, m) -> int:
+    png = None
+    if m.base_color_texture is not None:
+        from PIL import Image
+
+        buf = io.BytesIO()
+        Image.fromarray(np.asarray(m.base_color_texture, np.uint8)).save(buf, format="PNG")
+        png = buf.getvalue()
+    return w.material(m.name or "material", m.base_color_factor, png)
+
+
+def _primitive(w, p, materials) -> dict:
+    attrs = {"POSITION": w.accessor(np.asarray(p.positions, np.float32), min_max=True),
+             "NORMAL": w.accessor(np.asarray(p.normals, np.float32))}
+    if p.texcoords is not None:
+        attrs["TEXCOORD_0"] = w.accessor(np.asarray(p.texcoords, np.float32))
+    if p.colors is not None:
+        attrs["COLOR_0"] = w.accessor(np.asarray(p.colors, np.float32))
+    if p.joints is not None:
+        attrs["JOINTS_0"] = w.accessor(np.asarray(p.joints, np.uint16))
+        attrs["WEIGHTS_0"] = w.accessor(np.asarray(p.weights, np.float32))
+    out = {"attributes": attrs, "indices": w.accessor(np.asarray(p.indices, np.uint32))}
+    if p.material is not None and p.material < len(materials):
+        out["material"] = materials[p.material]
+    return out
