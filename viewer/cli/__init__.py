@@ -23,6 +23,7 @@ COMMANDS = {
     "render-anim": "viewer.cli.render_anim",
     "retarget-report": "viewer.cli.retarget_report",
     "export": "viewer.cli.export",
+    "map": "viewer.cli.map",
 }
 
 
