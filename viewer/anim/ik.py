@@ -44,7 +44,7 @@ def soft_reach(d: np.ndarray, reach: np.ndarray, soft: float = SOFT) -> np.ndarr
     that never quite straightens the chain."""
     band = np.maximum(soft * reach, 1e-9)
     hard = reach - band
-    return np.where(d <= hard, d, hard + band * (1.0 - np.exp(-(d - hard) / band)))
+    return np.where(d <= hard, d, hard + band * (1.0 - np.exp(-np.maximum(d - hard, 0.0) / band)))
 
 
 def two_bone(a, b, c, target, pole, soft: float = SOFT):
