@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from tests.conftest import ROOT, shared_model
-from viewer.anim.bone_map import build_map
 from viewer.anim.pose import evaluate
 from viewer.anim.retarget import bake_times, retarget, swing
 from viewer.io import load
+from viewer.playback.bone_map import build_map
 from viewer.playback.motion import add_motion, skin_keep
 
 

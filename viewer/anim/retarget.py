@@ -1,4 +1,6 @@
-"""Retargeting: a clip of one skeleton baked into a clip of another, through a BoneMap.
+"""Retargeting: a clip of one skeleton baked into a clip of another, through a bone map
+(playback/bone_map.BoneMap: ``pairs`` target joint -> source joint, ``slot``, and the two
+skeletons' humanoid facts ``source`` / ``target`` with ``joints``, ``forward``, ``leg_length``).
 
 In a common world frame, per mapped joint (sj -> tj), with F the yaw turning the source's
 facing onto the target's:
@@ -17,7 +19,6 @@ from __future__ import annotations
 import numpy as np
 
 from . import quat
-from .bone_map import BoneMap, rest_world
 from .clip import Channel, Clip, build_clip
 from .hierarchy import local_matrices, local_to_world
 from .sampling import LocalPose, sample
@@ -63,7 +64,15 @@ def swing(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.eye(3) + k + k @ k / (1.0 + c)
 
 
-def direction_child(bone_map: BoneMap, target: Skeleton, tj: int) -> int | None:
+def rest_world(skeleton: Skeleton) -> np.ndarray:
+    """(J, 4, 4) world matrices of the rest pose."""
+    local = local_matrices(skeleton, skeleton.rest_translation[None], skeleton.rest_rotation[None],
+                           skeleton.rest_scale[None])
+    return local_to_world(skeleton, local)[0]
+
+
+
+def direction_child(bone_map, target: Skeleton, tj: int) -> int | None:
     """The mapped target joint that gives tj its bone direction: the nearest mapped descendant,
     preferring the spine / neck for the trunk and the middle finger for a hand."""
     kids = [k for k in bone_map.pairs if k != tj and _nearest_mapped_ancestor(target, k, bone_map) == tj]
@@ -74,14 +83,14 @@ def direction_child(bone_map: BoneMap, target: Skeleton, tj: int) -> int | None:
     return (centre or middle or sorted(kids))[0]
 
 
-def _nearest_mapped_ancestor(skeleton: Skeleton, j: int, bone_map: BoneMap) -> int:
+def _nearest_mapped_ancestor(skeleton: Skeleton, j: int, bone_map) -> int:
     p = int(skeleton.parents[j])
     while p >= 0 and p not in bone_map.pairs:
         p = int(skeleton.parents[p])
     return p
 
 
-def alignments(bone_map: BoneMap, source: Skeleton, target: Skeleton, facing: np.ndarray) -> dict[int, np.ndarray]:
+def alignments(bone_map, source: Skeleton, target: Skeleton, facing: np.ndarray) -> dict[int, np.ndarray]:
     """A per mapped target joint: the swing of its rest bone onto the source's (turned by ``facing``);
     a joint without a mapped child inherits its nearest mapped ancestor's."""
     ps, pt = rest_world(source)[:, :3, 3], rest_world(target)[:, :3, 3]
@@ -99,7 +108,7 @@ def alignments(bone_map: BoneMap, source: Skeleton, target: Skeleton, facing: np
     return out
 
 
-def retarget(source: Skeleton, clip: Clip, target: Skeleton, bone_map: BoneMap, name: str | None = None,
+def retarget(source: Skeleton, clip: Clip, target: Skeleton, bone_map, name: str | None = None,
              fps: float | None = None, interp: str = "auto") -> Clip:
     """``clip`` (on ``source``) as a clip on ``target``: rotations of every mapped joint, the hips'
     translation, keyed at ``bake_times``."""
@@ -119,7 +128,7 @@ def _local(skeleton: Skeleton, pose: LocalPose) -> np.ndarray:
     return local_matrices(skeleton, pose.translation, pose.rotation, pose.scale)
 
 
-def retarget_frames(source: Skeleton, src_world: np.ndarray, target: Skeleton, bone_map: BoneMap) -> LocalPose:
+def retarget_frames(source: Skeleton, src_world: np.ndarray, target: Skeleton, bone_map) -> LocalPose:
     """Target local poses (F, Jt, .) for source world matrices (F, Js, 4, 4)."""
     hs, ht = bone_map.source, bone_map.target
     facing = _yaw(hs.forward, ht.forward)
@@ -134,27 +143,26 @@ def retarget_frames(source: Skeleton, src_world: np.ndarray, target: Skeleton, b
     world_r = np.empty_like(local_r)
     roots = np.flatnonzero(target.parents < 0)
     world_r[:, roots] = rt0[roots]
-    _root_desired(target, roots, desired, local_r, world_r, rt0)
+    _root_desired(roots, desired, local_r, world_r)
     for idx, par in target.levels:
         world_r[:, idx] = world_r[:, par] @ local_r[:, idx]
         for k, j in enumerate(idx):  # only the mapped joints of this level: few per level
             if j in desired:
                 local_r[:, j] = np.swapaxes(world_r[:, par[k]], -1, -2) @ desired[j]
                 world_r[:, j] = desired[j]
-    # Rest world rotations of unmapped roots carry their own (shear-free) rest scale: undo it.
     out = LocalPose(rest.translation.copy(), quat.from_matrix(local_r), rest.scale.copy())
     _place_hips(source, src_world, target, bone_map, facing, out)
     return out
 
 
-def _root_desired(target, roots, desired, local_r, world_r, rt0) -> None:
+def _root_desired(roots, desired, local_r, world_r) -> None:
     for j in roots:
         if j in desired:
             local_r[:, j] = desired[j]
             world_r[:, j] = desired[j]
 
 
-def _place_hips(source, src_world, target, bone_map: BoneMap, facing, out: LocalPose) -> None:
+def _place_hips(source, src_world, target, bone_map, facing, out: LocalPose) -> None:
     hs, ht = bone_map.source.joints.get("hips"), bone_map.target.joints.get("hips")
     if hs is None or ht is None:
         return

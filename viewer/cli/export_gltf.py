@@ -24,7 +24,7 @@ def write_model(model, path, clip_name: str, times, translation, rotation, scale
         w.node(name, translation=skel.rest_translation[j].tolist(), rotation=skel.rest_rotation[j].tolist(),
                scale=skel.rest_scale[j].tolist(), children=children[j] or None)
     materials = [_material(w, m) for m in model.materials]
-    for k, skin in enumerate(model.skins):
+    for skin in model.skins:
         w.skin([int(j) for j in skin.joints], skin.inverse_bind, name=skin.name or None)
     for mesh in model.meshes:
         if not mesh.in_scene:

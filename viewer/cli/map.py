@@ -18,7 +18,7 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from ..anim.bone_map import SLOTS
+    from ..playback.bone_map import SLOTS
     from ..playback.motion import bone_map_for, read_overrides
     from ..playback.state import EngineError
 

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..anim.bone_map import BoneMap, build_map
 from ..anim.clip import Clip
 from ..anim.retarget import retarget
 from ..model import Model
+from .bone_map import BoneMap, build_map
 from .state import EngineError
 
 

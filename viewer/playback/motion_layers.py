@@ -18,12 +18,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..anim import quat
-from ..anim.bone_map import Humanoid, analyse
 from ..anim.hierarchy import local_matrices, local_to_world
 from ..anim.ik import Limb, foot_contacts, lock_track, look_at, pole_point, solve_limb
 from ..anim.retarget import bake_times
 from ..anim.sampling import LocalPose, sample
 from ..anim.transform import compose, decompose
+from .bone_map import Humanoid, analyse
 from .motion import skin_keep
 
 if TYPE_CHECKING:
@@ -158,8 +158,8 @@ def _world(skel, pose: LocalPose) -> np.ndarray:
 
 
 def _rest_world_rotation(skel, joint: int) -> np.ndarray:
-    from ..anim.bone_map import rest_world
     from ..anim.ik import world_rotation
+    from ..anim.retarget import rest_world
 
     return world_rotation(rest_world(skel)[joint])
 

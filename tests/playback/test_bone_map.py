@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from tests.conftest import ROOT, shared_model
-from viewer.anim.bone_map import SLOTS, analyse, build_map, name_side, name_slot, normalise
 from viewer.io import load
+from viewer.playback.bone_map import SLOTS, analyse, build_map, name_side, name_slot, normalise
 from viewer.playback.motion import skin_keep
 
 

@@ -13,6 +13,7 @@ slot geometry gave it, 0.7 where the name says nothing, 0.4 where it says someth
 Joints outside the humanoid slots (fingers, twist bones, eyes) are paired by their name once
 namespaces, prefixes and separators are stripped (``mixamorig:LeftHandIndex1`` == ``LeftHandIndex1``).
 
+Names need ``re``, which viewer/anim (numpy only) does not take: so this lives in playback.
 Analysis runs once per skeleton at load time (a few Python passes over joints, not per frame).
 """
 
@@ -23,8 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .hierarchy import local_matrices, local_to_world
-from .skeleton import Skeleton
+from ..anim.retarget import rest_world
+from ..anim.skeleton import Skeleton
 
 CENTRE = ("hips", "spine", "chest", "neck", "head")
 LIMB = ("shoulder", "upperarm", "lowerarm", "hand", "upperleg", "lowerleg", "foot", "toes")
@@ -102,13 +103,6 @@ class Humanoid:
     problems: list[str] = field(default_factory=list)
 
 
-def rest_world(skeleton: Skeleton) -> np.ndarray:
-    """(J, 4, 4) world matrices of the rest pose."""
-    local = local_matrices(skeleton, skeleton.rest_translation[None], skeleton.rest_rotation[None],
-                           skeleton.rest_scale[None])
-    return local_to_world(skeleton, local)[0]
-
-
 def _children(parents: np.ndarray, keep: np.ndarray) -> list[list[int]]:
     kids: list[list[int]] = [[] for _ in parents]
     for j, p in enumerate(parents):
@@ -129,7 +123,7 @@ def _path(parents: np.ndarray, j: int) -> list[int]:
 def _meet(parents: np.ndarray, a: int, b: int) -> int:
     pa, pb = _path(parents, a), _path(parents, b)
     common = -1
-    for x, y in zip(pa, pb):
+    for x, y in zip(pa, pb, strict=False):
         if x != y:
             break
         common = x
@@ -270,7 +264,7 @@ def _frame(out: Humanoid, pos: np.ndarray) -> None:
     for s in ("left", "right"):
         chain = [j.get(f"{s}_{p}") for p in ("upperleg", "lowerleg", "foot")]
         if None not in chain:
-            legs.append(sum(np.linalg.norm(pos[a] - pos[b]) for a, b in zip(chain, chain[1:])))
+            legs.append(sum(np.linalg.norm(pos[a] - pos[b]) for a, b in zip(chain, chain[1:], strict=False)))
     out.leg_length = float(np.mean(legs)) if legs else float(np.ptp(pos[:, 1])) * 0.5 or 1.0
 
 
