@@ -134,6 +134,26 @@ class App:
         self.view.recent_files = remember(self.view.recent_files, path)
         print(f"opened {path}", flush=True)
 
+    def load_motion(self, spec: str | None) -> None:
+        """Retarget a clip of another file onto the open model and play it; a bad file keeps the model."""
+        if not spec:
+            return
+        from .io import load
+        from .playback import schedule
+        from .playback.motion import add_motion
+        from .playback.state import EngineError
+
+        path, _, clip = spec.rpartition(":") if ":" in spec and not Path(spec).exists() else (spec, "", "")
+        try:
+            source = load(Path(path))
+            baked, bm = add_motion(self.model, source, clip or None)
+        except (ModelError, EngineError) as e:
+            self.view.error = str(e)
+            return
+        self.model.source.setdefault("bone_maps", {})[baked.name] = (source, bm)
+        self.engine.state.actions = schedule.play(baked.name)
+        self.view.error = None
+
     def frame_camera(self):
         w, h = self.window.framebuffer_size()
         self.camera.frame(*self.bounds, aspect=max(w, 1) / max(h, 1))
@@ -362,6 +382,7 @@ class App:
             self.reset_camera()
         if actions.open_path:
             self.open(actions.open_path)
+        self.load_motion(getattr(actions, "load_motion", None))  # the panel's "load motion..."
         if actions.up_axis and actions.up_axis != self.up_axis:  # the panel's --up: reload turned
             self.args.up = self.up_axis = actions.up_axis
             self.open(str(self.model.path))

@@ -143,6 +143,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     _mixer(host, mem)
     _shake(host, actions, mem)
     _secondary(host)
+    __import__("viewer.ui.motion_panel", fromlist=["draw_motion"]).draw_motion(host, actions)
     _view_options(host)
     _bones(host)
     from .plots import draw_plots
