@@ -20,6 +20,7 @@ import numpy as np
 from .errors import ModelError
 from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
+from .playback.motion_layers import follow_camera
 from .playback.schedule import play
 from .view_state import ViewState
 
@@ -230,6 +231,7 @@ class App:
             poses = self._advance(0)
         t1 = time.perf_counter()
         self._record_shake()
+        self._followed = follow_camera(self.camera, self.engine, poses[0], getattr(self, "_followed", None))
         self._draw_scene(poses)
         t2 = time.perf_counter()
         self.ui.new_frame()

@@ -20,6 +20,7 @@ def run(args) -> int:
     from PIL import Image
 
     from ..playback.controller import Clock
+    from ..playback.motion_layers import follow_camera
     from .anim_options import engine_for
 
     if args.frames < 1 or args.fps <= 0:
@@ -36,9 +37,11 @@ def run(args) -> int:
     clock = Clock(engine)
     pose = engine.evaluate(engine.state.time)
     images = []
+    followed = None
     for k in range(args.frames):
         if k:
             pose = clock.tick(dt)
+        followed = follow_camera(camera, engine, pose, followed)  # --follow: the camera keeps the hips in view
         rgb = view.render(pose, camera, options, ground=ground)
         if gif:
             images.append(Image.fromarray(np.ascontiguousarray(rgb)))

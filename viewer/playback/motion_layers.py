@@ -153,6 +153,20 @@ class MotionLayers:
         return pose
 
 
+def follow_camera(camera, engine: Engine, pose, last: np.ndarray | None) -> np.ndarray | None:
+    """With ``motion.follow``: move ``camera.target`` by the hips' motion since ``last`` (their world
+    position at the previous frame); returns the position to pass next time (None when off)."""
+    hips = engine.motion.human.joints.get("hips") if engine.state.motion.follow else None
+    if hips is None:
+        return None
+    now = np.array(pose.world[0, hips, :3, 3], dtype=np.float64)
+    if not np.all(np.isfinite(now)):
+        return last
+    if last is not None:
+        camera.target = np.asarray(camera.target, np.float64) + (now - last)
+    return now
+
+
 def _world(skel, pose: LocalPose) -> np.ndarray:
     return local_to_world(skel, local_matrices(skel, pose.translation, pose.rotation, pose.scale))
 
