@@ -82,28 +82,45 @@ def run(args) -> int:
 
 
 def side_by_side(source, target, clip_name: str, folder: str, count: int = 4, size=(480, 480)) -> list[str]:
-    """PNGs of the source (its skeleton) and the target at ``count`` times of the clip, side by side."""
+    """PNGs of the source (its skeleton drawn over it) and the target at ``count`` times of the clip,
+    side by side, each framed on its own pose (the camera follows the character)."""
     from pathlib import Path
 
     from PIL import Image
-
-    from ..api import Character, render
 
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
     clip = target.clip(clip_name)
     src_clip = source.clips[0] if source.clips else None
     times = [clip.duration * (k + 0.5) / count for k in range(count)]
-    # One character's frames, then the other's: a second headless view spoils the first's buffers.
-    tgt_char = Character(target)
-    right = [render(tgt_char, tgt_char.pose(clip_name, t), size=size) for t in times]
-    tgt_char._views.clear()
-    src_char = Character(source)
-    left = [render(src_char, src_char.pose(0, t + (src_clip.start if src_clip else 0.0)), size=size, skeleton=True)
-            for t in times]
+    offset = src_clip.start if src_clip is not None else 0.0
+    right = _frames(target, clip_name, times, size, skeleton=False)
+    left = _frames(source, 0, [t + offset for t in times], size, skeleton=True)
     paths = []
     for k in range(count):
         path = out / f"{source.path.stem}_on_{target.path.stem}_{k}.png"
         Image.fromarray(np.hstack([left[k], right[k]])).save(path)
         paths.append(str(path))
     return paths
+
+
+def _frames(model, clip, times, size, skeleton: bool) -> list[np.ndarray]:
+    """One headless view per character (released after), a camera framed on each pose."""
+    from ..api import Character
+    from ..render.camera import OrbitCamera
+    from ..render.headless import HeadlessView
+    from ..render.renderer import RenderOptions
+
+    char = Character(model)
+    view = HeadlessView(model, size, samples=4, max_texture_size=512)
+    images = []
+    try:
+        for t in times:
+            pr = char.pose(clip, t)
+            pts = pr.positions if len(pr.positions) else pr.world[:, :3, 3]
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            camera = OrbitCamera(yaw=25.0, pitch=12.0).frame(lo, hi, aspect=size[0] / size[1])
+            images.append(view.render(pr.raw, camera, RenderOptions(skeleton=skeleton), ground=(lo, hi)))
+    finally:
+        view.release()
+    return images
