@@ -142,21 +142,16 @@ def analyse(skeleton: Skeleton, keep: np.ndarray | None = None) -> Humanoid:
         out.problems.append(f"only {len(leaves)} chain ends: not a humanoid")
         return out
     height = float(np.ptp(pos[keep, 1])) or 1.0
+    ground = float(pos[keep, 1].min())
     side_of = _sides(skeleton, pos, leaves, keep)
-    feet = {s: min((j for j in leaves if side_of[j] == s), key=lambda j: pos[j, 1], default=None)
-            for s in ("left", "right")}
-    hands = {}
-    for s, sign in (("left", 1.0), ("right", -1.0)):
-        cands = [j for j in leaves if side_of[j] == s and pos[j, 1] > pos[:, 1][keep].min() + 0.1 * height
-                 and j not in feet.values()]
-        hands[s] = max(cands, key=lambda j: sign * pos[j, 0], default=None)
-    if None in feet.values() or None in hands.values():
-        out.problems.append("no two feet and two hands found")
+    hands = _hands(parents, pos, leaves, side_of, ground + 0.5 * height)
+    if None in hands.values():
+        out.problems.append("no two hands found")
         return out
-    hips = _meet(parents, feet["left"], feet["right"])
     chest = _meet(parents, hands["left"], hands["right"])
-    if hips < 0 or chest < 0 or hips not in _path(parents, chest):
-        out.problems.append("the arms do not branch above the legs")
+    hips, feet = _hips_and_feet(parents, kids, pos, leaves, side_of, chest, 0.15 * height)
+    if hips is None:
+        out.problems.append("no two legs branch below the arms")
         return out
     top = max((j for j in range(len(parents)) if keep[j] and chest in _path(parents, j)
                and not any(h in _path(parents, j) for h in _arm_roots(parents, chest, hands))),
@@ -168,6 +163,37 @@ def analyse(skeleton: Skeleton, keep: np.ndarray | None = None) -> Humanoid:
     _confidence(out, skeleton)
     _frame(out, pos)
     return out
+
+
+def _hands(parents, pos, leaves, side_of, shoulder_height) -> dict:
+    """Per side the most lateral chain end that hangs from above ``shoulder_height`` (an arm, not a
+    knee pad, an IK pole or a foot control at the root)."""
+    hands = {}
+    for s, sign in (("left", 1.0), ("right", -1.0)):
+        cands = [j for j in leaves if side_of[j] == s and max(pos[k, 1] for k in _path(parents, j)) > shoulder_height]
+        hands[s] = max(cands, key=lambda j: sign * pos[j, 0], default=None)
+    return hands
+
+
+def _hips_and_feet(parents, kids, pos, leaves, side_of, chest: int, drop: float):
+    """The nearest joint below the chest from which a branch on each side reaches at least ``drop``
+    lower (the legs), and the lowest chain end of each of those branches (the feet)."""
+    spine = _path(parents, chest)
+    for depth in range(len(spine) - 2, -1, -1):  # from just below the chest down to the root
+        joint, above = spine[depth], spine[depth + 1]
+        feet = {}
+        for branch in kids[joint]:
+            if branch == above:
+                continue
+            ends = [j for j in leaves if branch in _path(parents, j)]
+            low = min(ends, key=lambda j: pos[j, 1], default=None)
+            if low is not None and pos[low, 1] < pos[joint, 1] - drop:
+                side = side_of[low]
+                if side not in feet or pos[low, 1] < pos[feet[side], 1]:
+                    feet[side] = low
+        if len(feet) == 2:
+            return joint, feet
+    return None, {}
 
 
 def _arm_roots(parents, chest, hands) -> list[int]:
@@ -209,6 +235,9 @@ def _centre(out: Humanoid, skeleton: Skeleton, parents, hips: int, chest: int, t
 
 
 def _leg(out: Humanoid, skeleton: Skeleton, pos: np.ndarray, chain: list[int], side: str) -> None:
+    if len(chain) == 2:  # thigh and shin only (the foot is elsewhere, an IK control, or absent)
+        out.joints[f"{side}_upperleg"], out.joints[f"{side}_lowerleg"] = chain
+        return
     if len(chain) < 3:
         return
     seg = np.linalg.norm(np.diff(pos[chain], axis=0), axis=1)
@@ -265,7 +294,8 @@ def _frame(out: Humanoid, pos: np.ndarray) -> None:
         chain = [j.get(f"{s}_{p}") for p in ("upperleg", "lowerleg", "foot")]
         if None not in chain:
             legs.append(sum(np.linalg.norm(pos[a] - pos[b]) for a, b in zip(chain, chain[1:], strict=False)))
-    out.leg_length = float(np.mean(legs)) if legs else float(np.ptp(pos[:, 1])) * 0.5 or 1.0
+    hips_height = float(pos[j["hips"], 1] - pos[:, 1].min()) if "hips" in j else 0.0
+    out.leg_length = float(np.mean(legs)) if legs else (hips_height or float(np.ptp(pos[:, 1])) * 0.5 or 1.0)
 
 
 @dataclass
