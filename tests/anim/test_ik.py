@@ -54,3 +54,29 @@ def test_contacts_locks_and_fades():
     target, weight = lock_track(ankle, times, contact, fade=0.1)
     assert np.allclose(target[times < 0.9], ankle[times < 1.0][:, :].mean(axis=0))
     assert np.all(weight[times < 0.99] == 1.0) and np.all(weight[times > 1.2] == 0.0)
+
+
+def test_solve_limbs_reaches_targets_for_a_batch_of_two_legs():
+    from viewer.anim.hierarchy import local_matrices, local_to_world
+    from viewer.anim.ik import Limbs, pole_points, solve_limbs
+    from viewer.anim.skeleton import Skeleton
+
+    # root, then two legs of (hip, knee, ankle), each bone 0.5 long, straight down with a slight bend
+    parents = np.array([-1, 0, 1, 2, 0, 4, 5])
+    t = np.array([[0, 1, 0], [0.1, 0, 0], [0, -0.5, 0.02], [0, -0.5, -0.02],
+                  [-0.1, 0, 0], [0, -0.5, 0.02], [0, -0.5, -0.02]], float)
+    skel = Skeleton(tuple("abcdefg"), parents, t, np.tile([0, 0, 0, 1.0], (7, 1)), np.ones((7, 3)))
+    n = 5
+    rng = np.random.default_rng(3)
+    rot = quat.normalize(np.tile([0, 0, 0, 1.0], (n, 7, 1)) + 0.1 * rng.normal(size=(n, 7, 4)))
+    tr, sc = np.repeat(t[None], n, 0), np.ones((n, 7, 3))
+    world = local_to_world(skel, local_matrices(skel, tr, rot, sc))
+    limbs = Limbs(np.array([1, 4]), np.array([2, 5]), np.array([3, 6]))
+    hip, ankle = world[:, [1, 4]][..., :3, 3], world[:, [3, 6]][..., :3, 3]
+    target = hip + 0.85 * (ankle - hip) + rng.normal(size=(n, 2, 3)) * 0.05  # within reach
+    ankle_q = quat.from_matrix(world[:, [3, 6]][..., :3, :3])
+    solve_limbs(world, skel.parents, limbs, target, pole_points(world, limbs, np.array([0, 0, 1.0])),
+                np.ones((n, 2)), rot, soft=0.0)
+    after = local_to_world(skel, local_matrices(skel, tr, rot, sc))
+    assert np.allclose(after[:, [3, 6]][..., :3, 3], target, atol=1e-7)
+    assert np.allclose(np.abs(np.sum(quat.from_matrix(after[:, [3, 6]][..., :3, :3]) * ankle_q, -1)), 1.0, atol=1e-7)

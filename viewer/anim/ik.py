@@ -48,9 +48,9 @@ def soft_reach(d: np.ndarray, reach: np.ndarray, soft: float = SOFT) -> np.ndarr
 
 
 def two_bone(a, b, c, target, pole, soft: float = SOFT):
-    """New knee / ankle positions and the world rotations (N, 4) to apply at a and at b.
+    """New knee / ankle positions and the world rotations (..., 4) to apply at a and at b.
 
-    a, b, c: (N, 3) root, mid and end joints; target: where c should go; pole: a point the
+    a, b, c: (..., 3) root, mid and end joints; target: where c should go; pole: a point the
     mid joint bends towards. Lengths are kept; the bend lies in the plane of a, target and pole.
     """
     l1 = np.linalg.norm(b - a, axis=-1)
@@ -58,28 +58,30 @@ def two_bone(a, b, c, target, pole, soft: float = SOFT):
     to_t = target - a
     d_raw = np.maximum(np.linalg.norm(to_t, axis=-1), 1e-9)
     d = np.clip(soft_reach(d_raw, l1 + l2, soft), np.abs(l1 - l2) + 1e-9, None)
-    axis = to_t / d_raw[:, None]
-    bend = pole - a
-    bend = bend - np.sum(bend * axis, -1, keepdims=True) * axis
-    fallback = (b - a) - np.sum((b - a) * axis, -1, keepdims=True) * axis
-    bend = np.where(np.linalg.norm(bend, axis=-1, keepdims=True) > 1e-9, bend, fallback)
+    axis = to_t / d_raw[..., None]
+    bend = _perpendicular(pole - a, axis)
+    bend = np.where(np.linalg.norm(bend, axis=-1, keepdims=True) > 1e-9, bend, _perpendicular(b - a, axis))
     bend /= np.maximum(np.linalg.norm(bend, axis=-1, keepdims=True), 1e-12)
     cos_a = np.clip((l1 * l1 + d * d - l2 * l2) / (2 * l1 * d), -1.0, 1.0)
-    knee = a + l1[:, None] * (cos_a[:, None] * axis + np.sqrt(1 - cos_a * cos_a)[:, None] * bend)
-    end = a + d[:, None] * axis
+    knee = a + l1[..., None] * (cos_a[..., None] * axis + np.sqrt(1 - cos_a * cos_a)[..., None] * bend)
+    end = a + d[..., None] * axis
     r_a = between(b - a, knee - a)
     c_after = knee + quat.rotate(r_a, c - b)
     r_b = between(c_after - knee, end - knee)
     return knee, end, r_a, r_b
 
 
-@dataclass(frozen=True)
-class Limb:
-    """Joint indices of a two-bone chain: upper (hip / shoulder), mid (knee / elbow), end."""
+def _perpendicular(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    return v - np.sum(v * axis, -1, keepdims=True) * axis
 
-    upper: int
-    mid: int
-    end: int
+
+@dataclass(frozen=True)
+class Limbs:
+    """Joint indices (L,) of L two-bone chains: upper (hip / shoulder), mid (knee / elbow), end."""
+
+    upper: np.ndarray
+    mid: np.ndarray
+    end: np.ndarray
 
 
 def world_rotation(world: np.ndarray) -> np.ndarray:
@@ -87,31 +89,30 @@ def world_rotation(world: np.ndarray) -> np.ndarray:
     return quat.from_matrix(r / np.linalg.norm(r, axis=-2, keepdims=True))
 
 
-def solve_limb(world: np.ndarray, parents: np.ndarray, limb: Limb, target: np.ndarray, pole: np.ndarray,
-               weight: np.ndarray, local_rotation: np.ndarray, soft: float = SOFT) -> None:
-    """Bend ``limb`` so its end reaches ``target`` (N, 3) at ``weight`` (N,), keeping the end's world
-    orientation; writes the three joints' local rotations (N, J, 4) in place."""
-    a, b, c = (world[:, j, :3, 3] for j in (limb.upper, limb.mid, limb.end))
-    goal = c + weight[:, None] * (target - c)
+def solve_limbs(world: np.ndarray, parents: np.ndarray, limbs: Limbs, target: np.ndarray, pole: np.ndarray,
+                weight: np.ndarray, local_rotation: np.ndarray, soft: float = SOFT) -> None:
+    """Bend every limb so its end reaches ``target`` (N, L, 3) at ``weight`` (N, L), keeping the end's
+    world orientation; writes the limbs' local rotations (N, J, 4) in place. One pass for all limbs."""
+    a, b, c = (world[:, j][..., :3, 3] for j in (limbs.upper, limbs.mid, limbs.end))
+    goal = c + weight[..., None] * (target - c)
     _, _, r_a, r_b = two_bone(a, b, c, goal, pole, soft)
-    qa, qb, qc = (world_rotation(world[:, j]) for j in (limb.upper, limb.mid, limb.end))
-    new_a = quat.multiply(r_a, qa)
-    new_b = quat.multiply(r_b, quat.multiply(r_a, qb))
+    joints = np.concatenate([limbs.upper, limbs.mid, limbs.end, parents[limbs.upper], parents[limbs.mid],
+                             parents[limbs.end]])
+    qa, qb, qc, pa, pb, pc = np.split(world_rotation(world[:, joints]), 6, axis=1)  # one conversion
+    r_ba = quat.multiply(r_b, r_a)
+    new_a, new_b = quat.multiply(r_a, qa), quat.multiply(r_ba, qb)
     # Joints between (twist bones) keep their local rotations: everything below a turns by r_a,
     # everything below b by r_b r_a.
-    parent_a = world_rotation(world[:, parents[limb.upper]])
-    parent_b = quat.multiply(r_a, world_rotation(world[:, parents[limb.mid]]))
-    parent_c = quat.multiply(r_b, quat.multiply(r_a, world_rotation(world[:, parents[limb.end]])))
-    local_rotation[:, limb.upper] = quat.multiply(quat.conjugate(parent_a), new_a)
-    local_rotation[:, limb.mid] = quat.multiply(quat.conjugate(parent_b), new_b)
-    local_rotation[:, limb.end] = quat.multiply(quat.conjugate(parent_c), qc)  # the end keeps its orientation
+    parent_b, parent_c = quat.multiply(r_a, pb), quat.multiply(r_ba, pc)
+    local_rotation[:, limbs.upper] = quat.multiply(quat.conjugate(pa), new_a)
+    local_rotation[:, limbs.mid] = quat.multiply(quat.conjugate(parent_b), new_b)
+    local_rotation[:, limbs.end] = quat.multiply(quat.conjugate(parent_c), qc)  # the end keeps its orientation
 
 
-def pole_point(world: np.ndarray, limb: Limb, forward: np.ndarray) -> np.ndarray:
-    """A pole in front of the mid joint along its current bend (forward for a straight chain)."""
-    a, b, c = (world[:, j, :3, 3] for j in (limb.upper, limb.mid, limb.end))
-    mid = 0.5 * (a + c)
-    out = b - mid
+def pole_points(world: np.ndarray, limbs: Limbs, forward: np.ndarray) -> np.ndarray:
+    """(N, L, 3) poles in front of each mid joint along its current bend (``forward`` for a straight chain)."""
+    a, b, c = (world[:, j][..., :3, 3] for j in (limbs.upper, limbs.mid, limbs.end))
+    out = b - 0.5 * (a + c)
     length = np.linalg.norm(b - a, axis=-1, keepdims=True)
     straight = np.linalg.norm(out, axis=-1, keepdims=True) < 1e-3 * length
     out = np.where(straight, forward, out / np.maximum(np.linalg.norm(out, axis=-1, keepdims=True), 1e-12))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 
 import numpy as np
 
@@ -33,12 +34,17 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     src_clip = source.clips[[f"{source.path.stem}/{c.name}" for c in source.clips].index(clip_name)]
     times = np.linspace(0.0, clip.duration, max(frames, 2))
     src = evaluate(source.skeleton, [], src_clip, times + src_clip.start).world
-    worlds = {}
+    worlds, frame_ms = {}, {}
     for lock in (0.0, 1.0):
         args = defaults()
         args.clip, args.foot_lock = clip_name, lock
         engine = engine_for(target, args)
-        worlds[lock] = np.concatenate([engine.pose_at(float(t)).world for t in times])
+        poses, spent = [], []
+        for t in times:
+            t0 = time.perf_counter()
+            poses.append(engine.pose_at(float(t)).world)
+            spent.append(time.perf_counter() - t0)
+        worlds[lock], frame_ms[lock] = np.concatenate(poses), 1e3 * float(np.median(spent))
     facing = _yaw(bm.source.forward, bm.target.forward)
     angles = limb_angles(src, worlds[0.0], bm.source.joints, bm.target.joints, facing)
     skate = {}
@@ -53,7 +59,8 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     return {"source": source.path.name, "target": target.path.name, "clip": clip_name,
             "coverage": bm.coverage(), "mapped_joints": len(bm.pairs), "frames": len(times),
             "foot_skate": skate, "limb_angle_deg": angles,
-            "mean_limb_angle_deg": float(np.mean(list(angles.values()))) if angles else float("nan")}
+            "mean_limb_angle_deg": float(np.mean(list(angles.values()))) if angles else float("nan"),
+            "frame_ms": {"raw": frame_ms[0.0], "foot_locked": frame_ms[1.0]}}
 
 
 def run(args) -> int:
@@ -62,8 +69,11 @@ def run(args) -> int:
     source = load_model(args.source, args)
     target = load_model(args.target, args)
     spec = args.source if args.clip is None else f"{args.source}:{args.clip}"
+    t0 = time.perf_counter()
     name = attach_motion(target, spec, args.bone_map)
+    bake_s = time.perf_counter() - t0
     result = measure(source, target, name, args.frames)
+    result["bake_s"] = bake_s
     if args.shots:
         result["shots"] = side_by_side(source, target, name, args.shots)
     if args.json:
@@ -76,6 +86,8 @@ def run(args) -> int:
               f"{s['locked_cm_s']:.2f} cm/s locked")
     print(f"  limb directions: mean {result['mean_limb_angle_deg']:.2f} deg "
           + ", ".join(f"{k} {v:.2f}" for k, v in result["limb_angle_deg"].items()))
+    print(f"  retarget (map + bake) {result['bake_s']:.2f} s; a frame (numpy reference, median) "
+          f"{result['frame_ms']['raw']:.2f} ms raw, {result['frame_ms']['foot_locked']:.2f} ms with foot locking")
     for path in result.get("shots", []):
         print(f"  wrote {path}")
     return 0

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..anim import quat
 from ..anim.hierarchy import local_matrices, local_to_world
-from ..anim.ik import Limb, foot_contacts, lock_track, look_at, pole_point, solve_limb
+from ..anim.ik import Limbs, foot_contacts, lock_track, look_at, pole_points, solve_limbs
 from ..anim.retarget import bake_times
 from ..anim.sampling import LocalPose, sample
 from ..anim.transform import compose, decompose
@@ -124,19 +124,20 @@ class MotionLayers:
 
     def _lock_feet(self, pose: LocalPose, u: float, facts: dict, rigid, weight: float) -> None:
         skel, h = self.engine.model.skeleton, self.human
-        world = _world(skel, pose)
+        sides = [side for side in SIDES if side in facts
+                 and all(f"{side}_{p}" in h.joints for p in ("upperleg", "lowerleg", "foot"))]
+        if not sides:
+            return
         k = int(np.argmin(np.abs(facts["times"] - u)))
-        for side in SIDES:
-            joints = [h.joints.get(f"{side}_{p}") for p in ("upperleg", "lowerleg", "foot")]
-            if None in joints or side not in facts:
-                continue
-            target, w = facts[side]
-            goal = target[k]
-            if rigid is not None:
-                goal = rigid[:3, :3] @ goal + rigid[:3, 3]
-            limb = Limb(*joints)
-            solve_limb(world, skel.parents, limb, goal[None], pole_point(world, limb, h.forward[None]),
-                       np.array([weight * w[k]]), pose.rotation)
+        goals = np.array([facts[side][0][k] for side in sides])  # (L, 3) lock targets
+        if rigid is not None:
+            goals = goals @ rigid[:3, :3].T + rigid[:3, 3]
+        weights = np.array([weight * facts[side][1][k] for side in sides])
+        parts = ("upperleg", "lowerleg", "foot")
+        limbs = Limbs(*(np.array([h.joints[f"{side}_{p}"] for side in sides]) for p in parts))
+        world = _world(skel, pose)
+        solve_limbs(world, skel.parents, limbs, goals[None], pole_points(world, limbs, h.forward), weights[None],
+                    pose.rotation)
 
     def _look(self, pose: LocalPose) -> LocalPose:
         skel, h, m = self.engine.model.skeleton, self.human, self.engine.state.motion
