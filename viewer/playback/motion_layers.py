@@ -13,6 +13,7 @@ Root motion (``MotionSettings.root_motion``), from the dominant base action:
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -73,6 +74,10 @@ class MotionLayers:
             return pose
         action = self.engine.mixer().current(t)
         if action is None or "hips" not in self.human.joints:
+            m = self.engine.state.motion
+            if "hips" not in self.human.joints and (m.foot_lock > 0 or m.root_motion != "clip"):
+                self._warn("root motion / foot lock: no humanoid hips found in this skeleton "
+                           f"({'; '.join(self.human.problems) or 'no legs'})")
             return self._look(pose) if self.engine.state.motion.look_at is not None else pose
         facts = self.clip_facts(action.clip)
         rigid = self._root_rigid(action, t, facts)
@@ -85,6 +90,12 @@ class MotionLayers:
         if m.look_at is not None:
             pose = self._look(pose)
         return pose
+
+    def _warn(self, message: str) -> None:
+        """Once per engine: to the panel (engine.warnings) and, as a Python warning, the command line."""
+        if message not in self.engine.warnings:
+            self.engine.warnings.append(message)
+            warnings.warn(message, stacklevel=3)
 
     # -- root motion ------------------------------------------------------------------
 
@@ -127,6 +138,7 @@ class MotionLayers:
         sides = [side for side in SIDES if side in facts
                  and all(f"{side}_{p}" in h.joints for p in ("upperleg", "lowerleg", "foot"))]
         if not sides:
+            self._warn("foot lock: no leg with a thigh, shin and foot found in this skeleton")
             return
         k = int(np.argmin(np.abs(facts["times"] - u)))
         goals = np.array([facts[side][0][k] for side in sides])  # (L, 3) lock targets
@@ -143,6 +155,7 @@ class MotionLayers:
         skel, h, m = self.engine.model.skeleton, self.human, self.engine.state.motion
         head = h.joints.get("head")
         if head is None:
+            self._warn("look-at: no head found in this skeleton")
             return pose
         pose = LocalPose(pose.translation.copy(), pose.rotation.copy(), pose.scale.copy())
         target = np.asarray(m.look_at, float)[None]
