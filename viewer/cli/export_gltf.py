@@ -1,7 +1,8 @@
 """A Model (skeleton, skins, meshes, materials) and one baked clip as a .glb, through io/gltf_writer.
 
-Node i is skeleton joint i (so skins and channels index joints directly); every joint gets
-translation / rotation / scale channels, LINEAR, float32, which three.js and Blender both read.
+Node i is skeleton joint i (so skins and channels index joints directly); each joint gets a LINEAR,
+float32 translation / rotation / scale channel wherever it moves off its rest value, which three.js
+and Blender both read (the Khronos glTF validator reports no errors).
 """
 
 from __future__ import annotations
@@ -35,13 +36,29 @@ def write_model(model, path, clip_name: str, times, translation, rotation, scale
             w.doc.nodes[mesh.node].skin = mesh.skin
     w.scene([int(j) for j in np.flatnonzero(skel.parents < 0)])
     if len(times) > 1:
-        channels = []
-        for j in range(skel.joint_count):
-            channels += [(j, "translation", times, translation[:, j], "LINEAR"),
-                         (j, "rotation", times, rotation[:, j], "LINEAR"),
-                         (j, "scale", times, scale[:, j], "LINEAR")]
-        w.animation(clip_name, channels)
+        w.animation(clip_name, _channels(model, times, translation, rotation, scale))
     w.save_glb(path)
+
+
+def _channels(model, times, translation, rotation, scale) -> list:
+    """A channel per joint and path, except where it would change nothing: a path that holds the rest
+    value all through (within 1e-7), and the nodes of skinned meshes (glTF ignores their transform)."""
+    skel = model.skeleton
+    skinned_nodes = {m.node for m in model.meshes if m.skin is not None}
+    skin_joints = {int(j) for s in model.skins for j in s.joints}
+    rest = {"translation": skel.rest_translation, "rotation": skel.rest_rotation, "scale": skel.rest_scale}
+    out = []
+    for j in range(skel.joint_count):
+        if j in skinned_nodes and j not in skin_joints:
+            continue
+        for path, values in (("translation", translation), ("rotation", rotation), ("scale", scale)):
+            keys = values[:, j]
+            still = np.abs(keys - rest[path][j]).max() <= 1e-7
+            if path == "rotation":  # q and -q are the same rotation
+                still = still or np.abs(keys + rest[path][j]).max() <= 1e-7
+            if not still:
+                out.append((j, path, times, keys, "LINEAR"))
+    return out
 
 
 def _material(w, m) -> int:
