@@ -56,3 +56,32 @@ def test_look_at_turns_the_head_towards_the_target():
     want = np.array([3.0, 1.6, 0.0]) - pos
     cos = fwd @ want / np.linalg.norm(fwd) / np.linalg.norm(want)
     assert cos > np.cos(np.radians(20))
+
+
+def test_world_mode_turns_and_moves_by_the_clip_each_loop():
+    """A clip walking 0.5 m along +Z while turning 90 degrees: after two loops the hips have been carried
+    by that rigid step twice (the second one turned by the first)."""
+    from viewer.anim import quat
+    from viewer.anim.clip import Channel, build_clip
+
+    model = load(ROOT / "assets" / "skater.glb")
+    skel = model.skeleton
+    hips = skel.index("pelvis")
+    times = np.linspace(0.0, 1.0, 11)
+    start = skel.rest_translation[hips]
+    trans = start + np.outer(times, [0.0, 0.0, 0.5])
+    turn = quat.multiply(quat.from_axis_angle(np.tile([0.0, 1.0, 0.0], (11, 1)), times * np.pi / 2),
+                         np.tile(skel.rest_rotation[hips], (11, 1)))
+    model.clips.append(build_clip("turn", [Channel(hips, "translation", "LINEAR", times, trans),
+                                           Channel(hips, "rotation", "LINEAR", times, turn)]))
+    args = defaults()
+    args.clip, args.root_motion = "turn", "world"
+    engine = engine_for(model, args, default_mode="loop")
+    p = engine.pose_at(2.5).world[0, hips, :3, 3]
+    # step: rotate 90 degrees about +Y around the start, then move 0.5 along +Z
+    c, s = 0.0, 1.0
+    rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    flat0 = np.array([start[0], 0.0, start[2]])
+    step = lambda x: rot @ (x - flat0) + flat0 + np.array([0.0, 0.0, 0.5])  # noqa: E731
+    half = start + np.array([0.0, 0.0, 0.25])
+    assert np.allclose(p, step(step(half)), atol=1e-6)
