@@ -31,9 +31,10 @@ ALLOWED = {
     "view_state": set(),
     "ui": {"anim", "playback", "view_state"},
     "app": {"anim", "errors", "io", "playback", "render", "ui", "view_state", "model"},
+    "crowd_app": {"anim", "app", "errors", "io", "playback", "render", "ui", "view_state", "model"},
     "options": {"errors", "playback"},
     "api": {"anim", "errors", "io", "model", "options", "playback", "render", "resources"},
-    "cli": {"anim", "api", "app", "errors", "io", "model", "options", "playback", "render", "resources"},
+    "cli": {"anim", "api", "app", "crowd_app", "errors", "io", "model", "options", "playback", "render", "resources"},
     "__init__": {"api", "errors", "model"},
     "__main__": {"cli"},
 }

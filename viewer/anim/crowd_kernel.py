@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
@@ -32,6 +33,25 @@ def _find(times, lo, hi, t):
     return a
 
 
+# D. Eberly, "A fast and accurate algorithm for computing SLERP" (JGT 2011): the slerp weights
+# sin((1-u) th) / sin th and sin(u th) / sin th as 8-term polynomials in u^2 and cos th - 1.
+_MU = 1.90110745351730037
+_EU = tuple([1.0 / (i * (2 * i + 1)) for i in range(1, 8)] + [_MU / (8 * 17)])
+_EV = tuple([i / (2 * i + 1) for i in range(1, 8)] + [_MU * 8 / 17])
+
+
+@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
+def _slerp_weights(u, dot):
+    """(weight of q0, weight of q1) for cos th = dot, with no acos, sin or division."""
+    xm1, d = dot - 1.0, 1.0 - u
+    u2, d2 = u * u, d * d
+    ct = cd = 1.0
+    for i in range(7, -1, -1):
+        ct = 1.0 + (_EU[i] * u2 - _EV[i]) * xm1 * ct
+        cd = 1.0 + (_EU[i] * d2 - _EV[i]) * xm1 * cd
+    return d * cd, u * ct
+
+
 @njit(cache=True, fastmath=True, error_model="numpy", inline="always")
 def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t, out):
     """Sample every channel of a clip at time t into ``out`` (its sampled-block layout).
@@ -45,9 +65,11 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
         lo, hi = lstart[line], lend[line]
         st = bstride[line]
         tc = min(max(t, times[lo]), times[hi - 1])
+        s0 = s1 = 0.0  # Catmull-Rom tangent scales (0 for a single key)
         if hi - lo < 2:
             b0 = lvoff[line]
             b1, u, dt = b0, 0.0, 0.0
+            bm = bp = b0
         else:
             step = lstep[line]
             if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
@@ -64,6 +86,14 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             u = min(max(u, 0.0), 1.0)
             b0 = lvoff[line] + (k - lo) * st
             b1 = b0 + st
+            if kinds[line, 8] > kinds[line, 6]:  # Catmull-Rom channels: the neighbour keys too
+                km, kp = max(k - 1, lo), min(k + 2, hi - 1)
+                bm, bp = lvoff[line] + (km - lo) * st, lvoff[line] + (kp - lo) * st
+                span0, span1 = times[k + 1] - times[km], times[kp] - times[k]
+                s0 = dt / span0 if span0 > 0 else 0.0
+                s1 = dt / span1 if span1 > 0 else 0.0
+            else:
+                bm = bp = b0
         so = sbase[line]
         e0, e1, e2, e3, e4, e5 = kinds[line, 0], kinds[line, 1], kinds[line, 2], kinds[line, 3], \
             kinds[line, 4], kinds[line, 5]
@@ -86,6 +116,9 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
                 x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
                 inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
                 wa, wb = wa * inv, wb * inv
+            elif dot > 0.7:  # up to 91 degrees apart: Eberly's polynomial, within 2e-8 of the weights
+                wa, wb = _slerp_weights(u, dot)
+                wb *= sign
             else:
                 # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
                 th = math.acos(min(dot, 1.0))
@@ -114,25 +147,62 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             inv = 1.0 / math.sqrt(n2)
             for d in range(4):
                 out[so + i + 4 + d] *= inv
+        near = b0 if u <= 0.5 else b1
+        for i in range(kinds[line, 5], kinds[line, 6]):  # NEAREST (--interp nearest)
+            out[so + i] = values[near + i]
+        _catmull_rom(values, kinds[line, 6], kinds[line, 7], kinds[line, 8], so, bm, b0, b1, bp, u, s0, s1, out)
+
+
+@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
+def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
+    """--interp cubic on keys without tangents: Hermite through the keys with finite-difference
+    tangents (sampling._catmull_rom); rotations with the four keys in one hemisphere."""
+    u2, u3 = u * u, u * u * u
+    h00, h10, h01, h11 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u, -2 * u3 + 3 * u2, u3 - u2
+    for i in range(e6, e7):
+        a, b = values[b0 + i], values[b1 + i]
+        out[so + i] = h00 * a + h10 * (b - values[bm + i]) * s0 + h01 * b + h11 * (values[bp + i] - a) * s1
+    for i in range(e7, e8, 4):
+        if u >= 1.0:
+            for d in range(4):
+                out[so + i + d] = values[b1 + i + d]
+            continue
+        dab = dam = dbp = 0.0
+        for d in range(4):
+            a = values[b0 + i + d]
+            dab += values[b1 + i + d] * a
+            dam += values[bm + i + d] * a
+        sb = -1.0 if dab < 0.0 else 1.0
+        for d in range(4):
+            dbp += values[bp + i + d] * values[b1 + i + d] * sb
+        sm = -1.0 if dam < 0.0 else 1.0
+        sp = -1.0 if dbp < 0.0 else 1.0
+        n2 = 0.0
+        for d in range(4):
+            a, b = values[b0 + i + d], values[b1 + i + d] * sb
+            v = h00 * a + h10 * (b - values[bm + i + d] * sm) * s0 + h01 * b + h11 * (values[bp + i + d] * sp - a) * s1
+            out[so + i + d] = v
+            n2 += v * v
+        inv = 1.0 / math.sqrt(n2)
+        for d in range(4):
+            out[so + i + d] *= inv
 
 
 @njit(cache=True, fastmath=True, error_model="numpy")
-def crowd_frame(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
                 b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
-                time_a, time_b, weight_b, shake, mod_level, mod_values, trig, trans, rot, unit,
-                rest, parents, needed, fixed_index, fixed_matrix, joints, inverse_bind, affine, pa, pb, world, out):
-    n_inst = time_a.shape[0]
+                time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
+                rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
+                pa, pb, world, trig, out):
+    """Instances lo..hi-1 into out, with one thread's scratch (pa, pb, world, trig)."""
     n_joint = parents.shape[0]
-    fixed_slot = np.full(n_joint, -1, np.int64)
-    for i in range(fixed_index.shape[0]):
-        fixed_slot[fixed_index[i]] = i
     # The sampled buffers end with the rest pose: unanimated channels map there, set once.
     tail_a, tail_b = pa.shape[0] - 10 * n_joint, pb.shape[0] - 10 * n_joint
     for j in range(n_joint):
         for c in range(10):
             pa[tail_a + 10 * j + c] = rest[j, c]
             pb[tail_b + 10 * j + c] = rest[j, c]
-    for n in range(n_inst):
+    for n in range(lo, hi):
         _sample(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, time_a[n], pa)
         _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, time_b[n], pb)
         wb = weight_b[n]
@@ -232,7 +302,27 @@ def crowd_frame(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase,
                                            + w2 * inverse_bind[k, 2, c] + w3 * inverse_bind[k, 3, c])
             for c in range(4):
                 out[n, k, 3, c] = inverse_bind[k, 3, c] if not affine else (1.0 if c == 3 else 0.0)
-    return out
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def crowd_parallel(chunks, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+                   b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
+                   time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
+                   rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
+                   pa, pb, world, trig, out):
+    """The instances split into ``chunks`` contiguous ranges, run by the threads of numba's pool.
+
+    Each range runs crowd_range with its own scratch row; an instance's arithmetic does not
+    depend on which range it falls in, so the result is the same for any thread count.
+    """
+    n = time_a.shape[0]
+    for c in prange(chunks):
+        crowd_range(n * c // chunks, n * (c + 1) // chunks,
+                    a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+                    b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
+                    time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
+                    rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
+                    pa[c], pb[c], world[c], trig[c], out)
 
 
 def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
@@ -245,29 +335,79 @@ def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
     return need
 
 
-class CrowdKernel:
-    """Holds the packed clips and scratch buffers; called like CrowdPipeline.evaluate."""
+def default_threads() -> int:
+    """The cores this process may run on: numba reads the affinity mask, not the machine's count."""
+    return max(1, numba.config.NUMBA_DEFAULT_NUM_THREADS)
 
-    def __init__(self, pipeline, packed_a, packed_b):
+
+def threading_layer() -> str:
+    """The numba threading layer the parallel kernel runs on (omp, tbb or workqueue)."""
+    return numba.threading_layer()
+
+
+# Instances per range: ranges are handed to threads as each finishes one (dynamic scheduling),
+# so a core taken by another process slows a frame by one range, not by half the crowd.
+RANGE = 32
+# Below this many joints per frame (about 0.5 ms on one core) waking the pool costs more than it
+# saves: a worker thread that has gone to sleep can take a scheduler slice to come back.
+MIN_PARALLEL_JOINTS = 6000
+
+
+class CrowdKernel:
+    """Holds the packed clips and per-thread scratch; called like CrowdPipeline.evaluate.
+
+    ``threads`` instances ranges run in parallel on numba's thread pool (started once, at the
+    first parallel call, then reused every frame); 1 runs the serial kernel with no pool at all.
+    """
+
+    def __init__(self, pipeline, packed_a, packed_b, threads: int | None = None):
         sk, skin = pipeline.skeleton, pipeline.skin
         self.p = pipeline
+        self.threads = threads_in_range(threads)
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
+        fixed_slot = np.full(sk.joint_count, -1, np.int64)
+        fixed_slot[sk.fixed_local_index.astype(np.int64)] = np.arange(len(sk.fixed_local_index))
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
-                       np.zeros((len(mod_values), 6)), pipeline.trans, pipeline.rot, pipeline.unit,
+                       np.asarray(pipeline.trans, np.float64), np.asarray(pipeline.rot, np.float64), pipeline.unit,
                        np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1),
                        sk.parents.astype(np.int64), _needed(sk.parents, skin.joints),
-                       sk.fixed_local_index.astype(np.int64), sk.fixed_local_matrix,
+                       fixed_slot, np.ascontiguousarray(sk.fixed_local_matrix, np.float64),
                        skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
                        bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
         self.clips = tuple(x for c in (packed_a, packed_b) for x in (
             c.lstart, c.lend, c.lstep, c.times, c.bstride, c.lvoff, c.sbase, c.kinds, c.values, c.joint_map))
-        self.scratch = (np.zeros(packed_a.sampled_size), np.zeros(packed_b.sampled_size),
-                        np.zeros((sk.joint_count, 4, 4)))
+        self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values))
+        self.scratch = self._scratch(1)
+
+    def _scratch(self, ranges: int):
+        """One scratch row per range, so ranges never share a buffer."""
+        a, b, j, m = self.sizes
+        return np.zeros((ranges, a)), np.zeros((ranges, b)), np.zeros((ranges, j, 4, 4)), np.zeros((ranges, m, 6))
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
         if out is None:
             out = np.empty((n, len(self.p.skin.joints), 4, 4), np.float32)
-        return crowd_frame(*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
-                           np.asarray(weight_b, np.float64), np.asarray(shake, np.float64),
-                           *self.static, *self.scratch, out)
+        args = (*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
+                np.asarray(weight_b, np.float64), np.asarray(shake, np.float64), *self.static)
+        ranges = -(-n // RANGE)
+        if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
+            pa, pb, world, trig = self.scratch
+            crowd_range(0, n, *args, pa[0], pb[0], world[0], trig[0], out)
+            return out
+        if len(self.scratch[0]) < ranges:
+            self.scratch = self._scratch(ranges)
+        numba.set_num_threads(self.threads)
+        with numba.parallel_chunksize(1):
+            crowd_parallel(ranges, *args, *self.scratch, out)
+        return out
+
+
+def threads_in_range(threads: int | None) -> int:
+    """``threads`` checked against numba's pool size (NUMBA_NUM_THREADS); None: default_threads()."""
+    limit = numba.config.NUMBA_NUM_THREADS
+    if threads is None:
+        return min(default_threads(), limit)
+    if not 1 <= threads <= limit:
+        raise ValueError(f"threads must be 1 to {limit} (NUMBA_NUM_THREADS), not {threads}")
+    return int(threads)
