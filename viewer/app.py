@@ -352,6 +352,7 @@ class App:
     def _overlays(self):
         from .ui import overlay
         from .ui.controls import clicked
+        from .ui.motion_panel import look_target_handle
 
         fw, fh = self.window.framebuffer_size()
         scale = self.window.size()[0] / max(fw, 1)  # framebuffer -> window (imgui) pixels
@@ -361,6 +362,8 @@ class App:
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
             if labels:
                 overlay.label(labels[k], window_vp[0] + 10, window_vp[1] + 28)
+            if k == 0:  # the look-at target, dragged in the first view
+                look_target_handle(self.engine.state, view_proj, window_vp)
             if self.view.skeleton and self.view.joint_names:
                 joints = self.renderer.bone_pairs.reshape(-1) if len(self.renderer.bone_pairs) \
                     else np.arange(self.model.skeleton.joint_count)

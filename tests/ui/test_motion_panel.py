@@ -35,3 +35,34 @@ def test_motion_section_lists_the_map_and_edits_the_state(gui, monkeypatch):  # 
     monkeypatch.setattr(imgui, "input_text", typed)
     assert frames(app, 1).load_motion == "walk.bvh"
     assert motion_panel._MEMORY["path"] == "walk.bvh"
+
+
+def test_screen_to_world_inverts_the_projection():
+    import numpy as np
+
+    from viewer.render.camera import OrbitCamera
+    from viewer.ui.motion_panel import screen_to_world
+    from viewer.ui.overlay import project
+
+    cam = OrbitCamera(yaw=30.0, pitch=10.0).frame(np.array([-1.0, 0, -1]), np.array([1.0, 2, 1]), aspect=1.5)
+    view_proj, viewport = cam.view_projection(1.5), (10.0, 20.0, 600.0, 400.0)
+    p = np.array([0.3, 1.2, -0.4])
+    x, y = project(view_proj, p[None], viewport)[0]
+    assert np.allclose(screen_to_world(view_proj, viewport, x, y, p), p, atol=1e-6)
+    q = screen_to_world(view_proj, viewport, x + 25.0, y, p)  # dragged sideways: same depth, moved
+    assert np.linalg.norm(q - p) > 1e-3 and abs(project(view_proj, q[None], viewport)[0][0] - x - 25.0) < 1e-6
+
+
+def test_look_target_handle_draws_in_a_frame(gui):  # noqa: F811
+    import numpy as np
+
+    from viewer.render.camera import OrbitCamera
+    from viewer.ui.motion_panel import look_target_handle
+
+    state = AnimState()
+    state.motion.look_at = (0.0, 1.0, 0.0)
+    cam = OrbitCamera().frame(np.array([-1.0, 0, -1]), np.array([1.0, 2, 1]), aspect=1.0)
+    imgui.new_frame()
+    look_target_handle(state, cam.view_projection(1.0), (0.0, 0.0, 640.0, 640.0))
+    imgui.render()
+    assert state.motion.look_at == (0.0, 1.0, 0.0)  # no drag, no change

@@ -1,9 +1,11 @@
 """The panel's Motion section: load motion... (another file retargeted onto this character), the bone
 map it used, root motion, foot locking, look-at and camera follow. Edits the AnimState's
-MotionSettings; a motion path is handed to the app as ``actions.load_motion``."""
+MotionSettings; a motion path is handed to the app as ``actions.load_motion``. The look-at target is
+also a dot in the viewport the mouse drags (``look_target_handle``)."""
 
 from __future__ import annotations
 
+import numpy as np
 from imgui_bundle import imgui
 
 from ..playback import schedule
@@ -40,3 +42,46 @@ def draw_motion(host, actions) -> None:
             for t, s in sorted(bm.pairs.items()):
                 imgui.text(f"{tn[t]} <- {sn[s]}  {bm.slot[t]} {bm.confidence[t]:.2f}")
             imgui.tree_pop()
+
+
+def screen_to_world(view_proj: np.ndarray, viewport, x: float, y: float, like: np.ndarray) -> np.ndarray:
+    """The world point under window pixel (x, y) at the depth of world point ``like`` (the inverse of
+    overlay.project along one view ray)."""
+    clip = view_proj @ np.append(like, 1.0)
+    depth = clip[2] / clip[3]
+    x0, y0, vw, vh = viewport
+    ndc = np.array([(x - x0) / vw * 2.0 - 1.0, 1.0 - (y - y0) / vh * 2.0, depth, 1.0])
+    p = np.linalg.inv(view_proj) @ ndc
+    return p[:3] / p[3]
+
+
+def look_target_handle(state, view_proj: np.ndarray, viewport, radius: float = 9.0) -> None:
+    """The look-at target as a dot in the viewport that the mouse drags (in the plane facing the
+    camera). A tiny ImGui window under it takes the mouse, so the drag does not orbit the camera."""
+    from .overlay import project
+
+    m = state.motion
+    if m.look_at is None:
+        return
+    target = np.asarray(m.look_at, np.float64)
+    x, y = project(view_proj, target[None], viewport)[0]
+    if not (np.isfinite(x) and np.isfinite(y)):
+        return
+    imgui.set_next_window_pos((float(x - radius), float(y - radius)))
+    imgui.set_next_window_size((2 * radius, 2 * radius))
+    flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.no_background | imgui.WindowFlags_.no_move
+             | imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_scroll_with_mouse)
+    imgui.push_style_var(imgui.StyleVar_.window_padding, (0.0, 0.0))
+    imgui.begin("##look target", None, flags)
+    imgui.invisible_button("##look drag", (2 * radius, 2 * radius))
+    if imgui.is_item_active() and imgui.is_mouse_dragging(imgui.MouseButton_.left):
+        mouse = imgui.get_mouse_pos()
+        m.look_at = tuple(float(v) for v in screen_to_world(view_proj, viewport, mouse.x, mouse.y, target))
+        _MEMORY["look"] = list(m.look_at)
+    hot = imgui.is_item_hovered() or imgui.is_item_active()
+    imgui.get_foreground_draw_list().add_circle_filled(
+        (float(x), float(y)), radius * (0.8 if hot else 0.6), imgui.get_color_u32((0.3, 0.9, 1.0, 0.9)))
+    if hot:
+        imgui.set_tooltip("look-at target: drag")
+    imgui.end()
+    imgui.pop_style_var()
