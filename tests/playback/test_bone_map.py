@@ -55,3 +55,31 @@ def test_overrides_replace_and_remove_pairs():
     assert skel.index("head") not in bm.pairs
     with pytest.raises(KeyError, match="no source joint named 'nope'"):
         build_map(skel, skel, overrides={"head": "nope"})
+
+
+@pytest.mark.parametrize("yaw_deg", [0.0, 90.0, 180.0, -135.0])
+def test_anonymous_turned_rig_is_mapped_by_geometry_alone(yaw_deg):
+    """The bundled skeleton with every name replaced and turned about +Y: the slots (and which side is
+    left) come from the geometry, the toes saying where forward is."""
+    import dataclasses
+
+    import numpy as np
+
+    from viewer.anim import quat
+
+    model = load(ROOT / "assets" / "skater.glb")
+    skel = model.skeleton
+    yaw = quat.from_axis_angle(np.array([0.0, 1.0, 0.0]), np.radians(yaw_deg))
+    roots = skel.parents < 0
+    rot, trans = skel.rest_rotation.copy(), skel.rest_translation.copy()
+    rot[roots] = quat.multiply(yaw, rot[roots])
+    trans[roots] = quat.rotate(np.broadcast_to(yaw, (roots.sum(), 4)), trans[roots])
+    anon = dataclasses.replace(skel, names=tuple(f"bone{j:02d}" for j in range(skel.joint_count)),
+                               rest_rotation=rot, rest_translation=trans)
+    h = analyse(anon, skin_keep(model))
+    for slot, name in (("left_hand", "hand_l"), ("right_foot", "foot_r"), ("left_lowerarm", "lowerarm_l"),
+                       ("hips", "pelvis"), ("head", "head"), ("right_toes", "toe_r")):
+        assert h.joints[slot] == skel.index(name), slot
+    want = quat.rotate(yaw, np.array([0.0, 0.0, 1.0]))
+    assert np.allclose(h.forward, want, atol=0.05)
+    assert all(0.69 < c < 0.71 for c in h.confidence.values())  # names say nothing

@@ -143,11 +143,13 @@ def analyse(skeleton: Skeleton, keep: np.ndarray | None = None) -> Humanoid:
         return out
     height = float(np.ptp(pos[keep, 1])) or 1.0
     ground = float(pos[keep, 1].min())
-    side_of = _sides(skeleton, pos, leaves, keep)
-    hands = _hands(parents, pos, leaves, side_of, ground + 0.5 * height)
+    centre = np.median(pos[keep], axis=0)
+    named = _named_sides(skeleton, leaves)
+    hands = _hands(parents, pos, leaves, named, centre, ground + 0.5 * height)
     if None in hands.values():
         out.problems.append("no two hands found")
         return out
+    side_of = _sides(named, pos, centre, hands["left"])
     chest = _meet(parents, hands["left"], hands["right"])
     hips, feet = _hips_and_feet(parents, kids, pos, leaves, side_of, chest, 0.15 * height)
     if hips is None:
@@ -160,19 +162,28 @@ def analyse(skeleton: Skeleton, keep: np.ndarray | None = None) -> Humanoid:
     for s in ("left", "right"):
         _leg(out, skeleton, pos, _path(parents, feet[s])[len(_path(parents, hips)):], s)
         _arm(out, skeleton, kids, _path(parents, hands[s])[len(_path(parents, chest)):], s)
+    if all(named[j] is None for j in leaves):
+        _facing_check(out, pos)
     _confidence(out, skeleton)
     _frame(out, pos)
     return out
 
 
-def _hands(parents, pos, leaves, side_of, shoulder_height) -> dict:
-    """Per side the most lateral chain end that hangs from above ``shoulder_height`` (an arm, not a
-    knee pad, an IK pole or a foot control at the root)."""
-    hands = {}
-    for s, sign in (("left", 1.0), ("right", -1.0)):
-        cands = [j for j in leaves if side_of[j] == s and max(pos[k, 1] for k in _path(parents, j)) > shoulder_height]
-        hands[s] = max(cands, key=lambda j: sign * pos[j, 0], default=None)
-    return hands
+def _hands(parents, pos, leaves, named: dict, centre: np.ndarray, shoulder_height: float) -> dict:
+    """The chain ends farthest out from the body's vertical centre line that hang from above
+    ``shoulder_height`` (arms, not a knee pad, an IK pole or a foot control at the root): per named
+    side, or, where names are silent, the farthest one and the farthest on the opposite half
+    (called left and right for now: ``_facing_check`` settles which is which)."""
+    cands = [j for j in leaves if max(pos[k, 1] for k in _path(parents, j)) > shoulder_height]
+    reach = {j: float(np.linalg.norm(_flat(pos[j] - centre))) for j in cands}
+    if any(named[j] is not None for j in cands):
+        return {s: max((j for j in cands if named[j] == s), key=reach.get, default=None) for s in ("left", "right")}
+    first = max(cands, key=reach.get, default=None)
+    if first is None:
+        return {"left": None, "right": None}
+    axis = _flat(pos[first] - centre)
+    other = max((j for j in cands if _flat(pos[j] - centre) @ axis < 0), key=reach.get, default=None)
+    return {"left": first, "right": other}
 
 
 def _hips_and_feet(parents, kids, pos, leaves, side_of, chest: int, drop: float):
@@ -201,20 +212,43 @@ def _arm_roots(parents, chest, hands) -> list[int]:
     return [_path(parents, h)[depth] for h in hands.values()]
 
 
-def _sides(skeleton: Skeleton, pos: np.ndarray, leaves: list[int], keep: np.ndarray) -> dict[int, str]:
-    """Each leaf's side: by the names on its path where they say, else by x against the centre."""
-    centre = float(np.median(pos[keep, 0]))
-    out = {}
+def _named_sides(skeleton: Skeleton, leaves: list[int]) -> dict[int, str | None]:
+    """Each leaf's side as the names on its path say (the nearest that says one), or None."""
+    out: dict[int, str | None] = {}
     for j in leaves:
-        side = None
-        for k in reversed(_path(skeleton.parents, j)):
-            side = name_side(skeleton.names[k])
-            if side is not None:
-                break
-        if side is None:
-            side = "left" if pos[j, 0] > centre else "right"
-        out[j] = side
+        out[j] = next((side for k in reversed(_path(skeleton.parents, j))
+                       if (side := name_side(skeleton.names[k])) is not None), None)
     return out
+
+
+def _flat(v: np.ndarray) -> np.ndarray:
+    return np.asarray(v, np.float64) * np.array([1.0, 0.0, 1.0])
+
+
+def _sides(named: dict, pos: np.ndarray, centre: np.ndarray, left_hand: int) -> dict[int, str]:
+    """Named sides where names say; otherwise the side of the left hand's half (about the centre line)."""
+    axis = _flat(pos[left_hand] - centre)
+    return {j: s if s is not None else ("left" if _flat(pos[j] - centre) @ axis > 0 else "right")
+            for j, s in named.items()}
+
+
+def _facing_check(out: Humanoid, pos: np.ndarray) -> None:
+    """Without side names: the toes point forward, so left is where (toes - ankle) x up points;
+    swap the provisional sides where they disagree (nothing to go by without toes: +Z is assumed)."""
+    j = out.joints
+    toes = [(j[f"{s}_foot"], j[f"{s}_toes"]) for s in ("left", "right") if f"{s}_toes" in j and f"{s}_foot" in j]
+    if toes and "left_upperleg" in j and "right_upperleg" in j:
+        forward = _flat(sum(pos[t] - pos[f] for f, t in toes))
+        left = np.cross([0.0, 1.0, 0.0], forward)  # up x forward: the character's left
+        across = _flat(pos[j["left_upperleg"]] - pos[j["right_upperleg"]])
+    elif "left_upperleg" in j and "right_upperleg" in j:
+        left = np.array([1.0, 0.0, 0.0])  # glTF's convention: facing +Z, left is +X
+        across = _flat(pos[j["left_upperleg"]] - pos[j["right_upperleg"]])
+    else:
+        return
+    if across @ left < 0:
+        out.joints = {(k.replace("left_", "@").replace("right_", "left_").replace("@", "right_")): v
+                      for k, v in j.items()}
 
 
 def _centre(out: Humanoid, skeleton: Skeleton, parents, hips: int, chest: int, top: int) -> None:
