@@ -52,3 +52,22 @@ def test_retargeted_motion_with_foot_lock_round_trips(tmp_path):
 def test_bad_fps_is_one_error_line(tmp_path):
     r = run_cli("export", ROOT / "assets" / "skater.glb", "--fps", "0", "--out", tmp_path / "x.glb")
     assert r.returncode == 2 and r.stderr.strip().startswith("error:") and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_x_file_with_several_roots_exports_under_one_root(tmp_path):
+    """glTF wants a skin's joints under one root: a .x with several root frames gets an export_root."""
+    src = shared_model("x/anim_test.x")
+    out = tmp_path / "x.glb"
+    r = run_cli("export", src, "--fps", "10", "--out", out)
+    assert r.returncode == 0, r.stderr
+    exported, model = load(out, up="y"), load(src)
+    assert "export_root" in exported.skeleton.names
+    engine = engine_for(model, defaults())
+    clip = exported.clips[0]
+    times = np.linspace(0.0, clip.duration, int(round(clip.duration * 10)) + 1)
+    start = engine.span()[0]
+    ours = np.concatenate([engine.pose_at(float(start + t)).world for t in times])
+    theirs = evaluate(exported.skeleton, exported.skins, clip, times).world
+    index = [exported.skeleton.names.index(n) for n in model.skeleton.names]
+    size = float(np.ptp(ours[..., :3, 3].reshape(-1, 3), axis=0).max())
+    assert np.abs(ours[..., :3, 3] - theirs[:, index][..., :3, 3]).max() <= 1e-5 * size

@@ -34,10 +34,24 @@ def write_model(model, path, clip_name: str, times, translation, rotation, scale
         w.doc.nodes[mesh.node].mesh = w.mesh(prims, name=mesh.name or None)
         if mesh.skin is not None:
             w.doc.nodes[mesh.node].skin = mesh.skin
-    w.scene([int(j) for j in np.flatnonzero(skel.parents < 0)])
+    roots = [int(j) for j in np.flatnonzero(skel.parents < 0)]
+    if any(not _common_root(skel, s.joints) for s in model.skins):  # glTF wants one: a node over them all
+        roots = [w.node("export_root", children=roots)]
+    w.scene(roots)
     if len(times) > 1:
         w.animation(clip_name, _channels(model, times, translation, rotation, scale))
     w.save_glb(path)
+
+
+def _common_root(skel, joints) -> bool:
+    """Whether the joints share an ancestor (glTF's SKIN_NO_COMMON_ROOT rule)."""
+    roots = set()
+    for j in joints:
+        j = int(j)
+        while skel.parents[j] >= 0:
+            j = int(skel.parents[j])
+        roots.add(j)
+    return len(roots) <= 1
 
 
 def _channels(model, times, translation, rotation, scale) -> list:
