@@ -20,6 +20,7 @@ import numpy as np
 from .errors import ModelError
 from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
+from .playback.motion_layers import follow_camera
 from .playback.schedule import play
 from .ui.notify import dismiss_errors, notify
 from .view_state import ViewState
@@ -254,6 +255,27 @@ class App:
         self.save_session()
         print(f"opened {path}", flush=True)
 
+    def load_motion(self, spec: str | None) -> None:
+        """Retarget a clip of another file onto the open model and play it; a bad file keeps the model."""
+        if not spec:
+            return
+        from .io import load
+        from .playback import schedule
+        from .playback.motion import add_motion
+        from .playback.state import EngineError
+
+        path, _, clip = spec.rpartition(":") if ":" in spec and not Path(spec).exists() else (spec, "", "")
+        try:
+            source = load(Path(path))
+            baked, bm = add_motion(self.model, source, clip or None)
+        except (ModelError, EngineError) as e:
+            notify(self.view, "error", f"error: {e}")
+            print(f"error: {e}", flush=True)
+            return
+        self.model.source.setdefault("bone_maps", {})[baked.name] = (source, bm)
+        self.engine.state.actions = schedule.play(baked.name)
+        notify(self.view, "info", f"playing {baked.name} on {self.model.path.name}")
+
     def frame_camera(self, bounds=None):
         """Aim at ``bounds`` (default: the whole clip's, as at load time) so that they fit."""
         w, h = self.window.framebuffer_size()
@@ -356,6 +378,7 @@ class App:
             poses = self._advance(0)
         t1 = time.perf_counter()
         self._record_shake()
+        self._followed = follow_camera(self.camera, self.engine, poses[0], getattr(self, "_followed", None))
         self._draw_scene(poses)
         t2 = time.perf_counter()
         self.ui.new_frame()
@@ -549,6 +572,7 @@ class App:
     def _overlays(self):
         from .ui import layout, overlay
         from .ui.controls import clicked
+        from .ui.motion_panel import look_target_handle
         from .ui.notify import draw_notices as notify_draw
 
         fw, fh = self.window.framebuffer_size()
@@ -564,6 +588,8 @@ class App:
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
             if labels:
                 overlay.label(labels[k], window_vp[0] + 10, window_vp[1] + 28)
+            if k == 0:  # the look-at target, dragged in the first view
+                look_target_handle(self.engine.state, view_proj, window_vp)
             if self.view.skeleton and self.view.joint_names:
                 joints = self.renderer.bone_pairs.reshape(-1) if len(self.renderer.bone_pairs) \
                     else np.arange(self.model.skeleton.joint_count)
@@ -600,6 +626,7 @@ class App:
             self.reset_camera()
         if actions.open_path:
             self.open(actions.open_path)
+        self.load_motion(getattr(actions, "load_motion", None))  # the panel's "load motion..."
         if actions.up_axis and actions.up_axis != self.up_axis:  # the panel's --up: reload turned
             self.args.up = self.up_axis = actions.up_axis
             self.open(str(self.model.path))

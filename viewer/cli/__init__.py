@@ -22,6 +22,9 @@ COMMANDS = {
     "bench": "viewer.cli.bench",
     "render-anim": "viewer.cli.render_anim",
     "crowd": "viewer.cli.crowd",
+    "retarget-report": "viewer.cli.retarget_report",
+    "export": "viewer.cli.export",
+    "map": "viewer.cli.map",
 }
 
 

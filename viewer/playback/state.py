@@ -92,6 +92,20 @@ def _first_clip() -> list[Action]:
 
 
 @dataclass
+class MotionSettings:
+    """Root motion, IK and look-at layers (playback/motion_layers.py), after blending, before the shake."""
+
+    root_motion: str = "clip"  # clip (as keyed) | in-place (horizontal motion removed) | world (accumulated)
+    foot_lock: float = 0.0  # weight of foot locking from the clip's detected contacts (0: off)
+    look_at: tuple[float, float, float] | None = None  # a world point the head (and eyes) aim at
+    look_weight: float = 1.0
+    follow: bool = False  # the camera follows the hips (window, render-anim)
+
+
+ROOT_MOTIONS = ("clip", "in-place", "world")
+
+
+@dataclass
 class AnimState:
     time: float = 0.0  # the playback time in seconds; the clock (controller.Clock) moves it
     interp: str = "auto"  # auto | nearest | linear | cubic
@@ -107,6 +121,7 @@ class AnimState:
     # Morph weights set by hand (the panel's sliders): flat slot (skeleton.morph) -> weight,
     # replacing what the clips and the mesh's defaults give.
     morph_overrides: dict[int, float] = field(default_factory=dict)
+    motion: MotionSettings = field(default_factory=MotionSettings)
 
 
 # -- shake presets -------------------------------------------------------------------------
