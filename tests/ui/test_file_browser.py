@@ -44,9 +44,8 @@ def test_ctrl_o_without_a_native_dialog_browses_and_opens(display, tmp_path):
         v.wait(lambda: "browser entry twist.glb" in v.layout(), 10, "the folder's files")
         shown = [k for k in v.layout() if k.startswith("browser entry")]
         assert "browser entry notes.txt" not in shown and "browser entry sub/" in shown
-        x, y = v.centre("browser entry twist.glb")
-        v.xdo("mousemove", str(x), str(y))
-        v.xdo("click", "--repeat", "2", "--delay", "80", "1")
+        v.click("browser entry twist.glb")  # select (a double-click opens too, but ImGui times it in frames:
+        v.click("browser Open")  # on a loaded machine two clicks can fall a second apart)
         v.wait(lambda: f"opened {folder / 'twist.glb'}" in v.output(), 20, "the model to open")
         assert v.state()["model"] == str(folder / "twist.glb")
         assert v.quit() == 0
