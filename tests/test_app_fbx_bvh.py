@@ -6,38 +6,42 @@ from __future__ import annotations
 import numpy as np
 
 from tests.conftest import shared_model
-from tests.test_app import BUNDLED, Viewer, display, pytestmark, scene  # noqa: F401  (fixture, skip mark)
+from tests.xwindow import BUNDLED, Viewer, needs_x
+
+pytestmark = needs_x  # the `display` fixture comes from tests/xwindow.py (a private Xvfb)
 
 
-def changed(a: np.ndarray, b: np.ndarray) -> float:
-    return float((np.abs(scene(a).astype(int) - scene(b).astype(int)).max(axis=2) > 16).mean())
+def changed(v: Viewer, a: np.ndarray, b: np.ndarray) -> float:
+    return float((np.abs(v.scene(a).astype(int) - v.scene(b).astype(int)).max(axis=2) > 16).mean())
 
 
-def test_a_bvh_then_a_broken_fbx(display, tmp_path):  # noqa: F811
+def test_a_bvh_then_a_broken_fbx(display, tmp_path):
     broken = tmp_path / "broken.fbx"
     broken.write_bytes(shared_model("fbx/mixamo.fbx").read_bytes()[:100_000])
     v = Viewer(display, tmp_path, str(shared_model("bvh/01_01.bvh")), "--paused", "--time", "3")
     try:
         figure = v.screenshot()
         background = np.array([0.15, 0.16, 0.19]) * 255
-        assert (np.abs(scene(figure) - background).max(axis=2) > 40).mean() > 0.002  # the bones are drawn
+        assert (np.abs(v.scene(figure) - background).max(axis=2) > 40).mean() > 0.002  # the bones are drawn
         v.open_path(broken)
         v.wait(lambda: "error: broken.fbx: cannot read FBX" in v.output(), 60, "the error message")
-        np.testing.assert_array_equal(scene(figure), scene(v.screenshot()))  # still the bone figure
+        v.wait(lambda: v.layout()["__shown__"]["notices"], 10, "the notice")
+        v.click("notice 0 close")  # the notice sits over the scene until dismissed
+        np.testing.assert_array_equal(v.scene(figure), v.scene(v.screenshot()))  # still the bone figure
         assert v.quit() == 0
     finally:
         v.kill()
     assert "Traceback" not in v.output()
 
 
-def test_an_fbx_opened_over_the_skater(display, tmp_path):  # noqa: F811
+def test_an_fbx_opened_over_the_skater(display, tmp_path):
     fbx = shared_model("fbx/mixamo.fbx")
     v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
     try:
         skater = v.screenshot()
         v.open_path(fbx)
         v.wait(lambda: f"opened {fbx}" in v.output(), 60, "the FBX")
-        assert changed(skater, v.screenshot()) > 0.005
+        assert changed(v, skater, v.screenshot()) > 0.005
         assert v.quit() == 0
     finally:
         v.kill()

@@ -4,10 +4,12 @@ RobotExpressive's Surprised slider changes the face on screen; releasing it rest
 import numpy as np
 
 from tests.conftest import shared_model
-from tests.test_app import Viewer, display, pytestmark, scene  # noqa: F401  (the display fixture, the skip)
+from tests.xwindow import Viewer, needs_x
+
+pytestmark = needs_x  # the `display` fixture comes from tests/xwindow.py (a private Xvfb)
 
 
-def test_a_morph_slider_changes_the_face(display, tmp_path):  # noqa: F811
+def test_a_morph_slider_changes_the_face(display, tmp_path):
     path = shared_model("gltf/threejs/RobotExpressive.glb")
     v = Viewer(display, tmp_path, str(path), "--clip", "Wave", "--time", "1.5", "--paused")
     try:
@@ -18,9 +20,9 @@ def test_a_morph_slider_changes_the_face(display, tmp_path):  # noqa: F811
         surprised = v.screenshot()
         v.click("morph hold Head/Surprised")  # released: the clip's weight again
         released = v.screenshot()
-        changed = np.abs(scene(surprised).astype(int) - scene(plain).astype(int)).max(axis=2) > 16
+        changed = np.abs(v.scene(surprised).astype(int) - v.scene(plain).astype(int)).max(axis=2) > 16
         assert changed.mean() > 0.001, "the Surprised target did not move the face"
-        np.testing.assert_array_equal(scene(released), scene(plain))
+        np.testing.assert_array_equal(v.scene(released), v.scene(plain))
         assert v.quit() == 0
     finally:
         v.kill()
