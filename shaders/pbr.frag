@@ -114,6 +114,11 @@ void main() {
 #if defined(ALPHA_MASK)
     if (base.a < u_alpha_cutoff) discard;
 #endif
+#if defined(UNLIT)
+    // KHR_materials_unlit: the base colour straight to the screen (no light, no tone map)
+    frag_color = vec4(pow(clamp(base.rgb, 0.0, 1.0), vec3(1.0 / 2.2)), u_opaque ? 1.0 : base.a);
+    return;
+#endif
     float metallic = u_metallic, roughness = u_roughness;
 #if defined(HAS_MR_TEX)
     vec4 mr = texture(u_mr_tex, v_uv);

@@ -37,6 +37,7 @@ class Material:
     alpha_mode: str = "OPAQUE"  # "OPAQUE" | "MASK" | "BLEND"
     alpha_cutoff: float = 0.5
     double_sided: bool = False
+    unlit: bool = False  # KHR_materials_unlit: the base colour as it is, no lighting
 
 
 @dataclass

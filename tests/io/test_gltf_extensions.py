@@ -182,3 +182,23 @@ def test_isolated_decoders_survive_crashes_and_hangs(tmp_path):
         run_isolated(_spin, None, model=tmp_path / "m", what="test decoder", timeout=0.5)
     with pytest.raises(ModelError, match="cannot decode this file .ZeroDivisionError"):
         run_isolated(lambda _: 1 / 0, None, model=tmp_path / "m", what="test decoder")
+
+
+def test_unlit_material_draws_its_base_colour(tmp_path):
+    import viewer
+
+    p, doc, blob = plain(tmp_path)
+    doc["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.0, 0.0, 1.0]},
+                         "extensions": {"KHR_materials_unlit": {}}, "doubleSided": True}]
+    doc["meshes"][0]["primitives"][0]["material"] = 0
+    doc["extensionsUsed"] = ["KHR_materials_unlit"]
+    path = save(tmp_path, "unlit.gltf", doc, [({"byteLength": len(blob)}, blob)])
+    character = viewer.load(path)
+    assert character.model.materials[0].unlit
+    assert "KHR_materials_unlit" in character.model.source["extensions"]["supported"]
+    image = viewer.render(character, character.pose(clip="none"), (160, 240), yaw=0, pitch=0, grid=False,
+                          shadow=False, background=(0, 0, 0), msaa=0)
+    drawn = image[image.max(axis=2) > 0]
+    assert len(drawn) > 200
+    # linear 0.5 on screen is 0.5 ** (1 / 2.2) = 186 / 255 wherever the quad is, whatever the light
+    assert np.all(np.abs(drawn[:, 0].astype(int) - 186) <= 2) and drawn[:, 1:].max() <= 2

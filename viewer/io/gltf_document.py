@@ -153,9 +153,11 @@ def _parse_json(path: Path, text: str) -> JsonObject:
 # Extensions the reader honours: quantized attributes are plain accessors to it (any component type,
 # normalized or not, the node transform dequantising); meshopt and Draco are decoded at load
 # (gltf_meshopt, gltf_draco); texture transforms are applied to the base colour's UVs; KTX2 images
-# are transcoded (ktx2).
+# are transcoded (ktx2); unlit and emissive-strength materials are read by gltf_materials and drawn by the
+# PBR look.
 SUPPORTED_EXTENSIONS = frozenset({"KHR_mesh_quantization", "EXT_meshopt_compression", "KHR_draco_mesh_compression",
-                                  "KHR_texture_transform", "KHR_texture_basisu"})
+                                  "KHR_texture_transform", "KHR_texture_basisu", "KHR_materials_unlit",
+                                  "KHR_materials_emissive_strength"})
 
 
 def _check_required_extensions(path: Path, gltf: JsonObject) -> None:

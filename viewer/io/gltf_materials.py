@@ -39,7 +39,9 @@ def read_material(ctx, index: int, mat) -> Material:
     fields["emissive_strength"] = _number(ctx, _field(strength, "emissiveStrength"), 1.0,
                                           f"{what} emissiveStrength", 0.0, 1e6)
     fields.update(_alpha(ctx, mat, what))
-    return Material(name=mat.name or f"material{index}", double_sided=bool(mat.doubleSided), **fields)
+    unlit = mat.extensions is not None and "KHR_materials_unlit" in mat.extensions
+    return Material(name=mat.name or f"material{index}", double_sided=bool(mat.doubleSided), unlit=unlit,
+                    **fields)
 
 
 def _alpha(ctx, mat, what: str) -> dict:

@@ -115,6 +115,8 @@ def material_defines(m: Material | None, textures: dict, tone_map: str) -> dict:
         defines["ALPHA_MASK"] = True
     if m.double_sided:
         defines["DOUBLE_SIDED"] = True
+    if m.unlit:
+        defines["UNLIT"] = True
     defines["TONE_ACES" if tone_map == "aces" else "TONE_NEUTRAL"] = True
     return defines
 
