@@ -165,7 +165,7 @@ class Viewer:
         x, y = self.centre(name)
         self.xdo("mousemove", str(x), str(y))
         self.xdo("keydown", "ctrl", "click", "1", "keyup", "ctrl")
-        self.xdo("key", "ctrl+a")
+        self.chord("ctrl", "a")
         self.xdo("type", value)
         self.xdo("key", "Return")
         self.xdo("mousemove", "900", "400")
@@ -191,7 +191,7 @@ class Viewer:
         """Type a path into the panel's "open path" field and press Enter."""
         self.click("open path")
         time.sleep(0.5)  # the field takes the keyboard on the frame after the click
-        self.xdo("key", "ctrl+a")  # replace what an earlier open left in the field
+        self.chord("ctrl", "a")  # replace what an earlier open left in the field (held, as a hand does)
         self.xdo("type", str(path))
         self.xdo("key", "Return")
         self.xdo("mousemove", "900", "400")

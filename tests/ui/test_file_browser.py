@@ -3,6 +3,8 @@ the extension filter, folders first, recent folders; driven in a real window."""
 
 from __future__ import annotations
 
+import time
+
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer.ui.file_browser import FILTERS, list_folder, recent_folders
 
@@ -37,8 +39,10 @@ def test_ctrl_o_without_a_native_dialog_browses_and_opens(display, tmp_path):
         v.chord("ctrl", "o")
         v.wait(lambda: "browser path" in v.layout(), 10, "the file browser")
         assert "browser entry skater.glb" in v.layout()  # it starts in the open model's folder
+        time.sleep(0.5)  # the modal settles where its layout says before it is clicked
         v.click("browser path")
-        v.xdo("key", "ctrl+a")
+        time.sleep(0.5)  # the field takes the keyboard on the frame after the click
+        v.chord("ctrl", "a")
         v.xdo("type", str(folder))
         v.xdo("key", "Return")
         v.wait(lambda: "browser entry twist.glb" in v.layout(), 10, "the folder's files")

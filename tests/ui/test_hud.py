@@ -53,9 +53,11 @@ def test_hud_help_and_undo(display, tmp_path):
         v.type_into_slider("amplitude", "0.6")
         v.chord("ctrl", "z")
         assert abs(v.state()["state"]["shake"]["amplitude"] - 0.3) < 1e-6
-        v.xdo("keydown", "ctrl", "keydown", "shift")
+        v.xdo("keydown", "ctrl")  # each modifier down over frames of its own, as a hand presses them
+        v.xdo("keydown", "shift")
         v.xdo("key", "z")
-        v.xdo("keyup", "shift", "keyup", "ctrl")
+        v.xdo("keyup", "shift")
+        v.xdo("keyup", "ctrl")
         assert abs(v.state()["state"]["shake"]["amplitude"] - 0.6) < 1e-6
         v.xdo("key", "Tab")
         assert "walk  frame 15 / 33" in v.layout()["__shown__"]["hud"]

@@ -14,7 +14,7 @@ import json
 import os
 from pathlib import Path
 
-from ..playback.state import Action, AnimState, NoiseParams, SpringSettings, Trigger, shake_from_dict
+from ..playback.state import Action, AnimState, MotionSettings, NoiseParams, SpringSettings, Trigger, shake_from_dict
 from ..view_state import ViewState
 from .files import config_dir
 
@@ -106,6 +106,11 @@ def state_from_dict(d: dict) -> AnimState:
     d["triggers"] = [_trigger(t) for t in d.get("triggers", [])]
     d["noise"] = NoiseParams(**_known(NoiseParams, d.get("noise", {})))
     d["spring"] = SpringSettings(**_known(SpringSettings, d.get("spring", {})))
+    motion = _known(MotionSettings, d.get("motion", {}))
+    motion["look_at"] = _tuple(motion.get("look_at"))
+    d["motion"] = MotionSettings(**motion)
+    # JSON object keys are strings: the morph slots are integers
+    d["morph_overrides"] = {int(k): float(v) for k, v in d.get("morph_overrides", {}).items()}
     return AnimState(**d)
 
 
