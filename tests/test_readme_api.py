@@ -57,3 +57,16 @@ def test_unknown_options_and_clips_are_one_line_errors():
         model.pose("moonwalk")
     with pytest.raises(ModelError, match="no clip named 'moonwalk'"):
         model.pose("walk", crossfade="moonwalk")
+
+
+def test_viewer_render_stays_the_function_once_the_render_package_is_imported():
+    import viewer
+    import viewer.render.renderer  # noqa: F401  (the package of the same name, imported by any render)
+
+    character = viewer.load(ROOT / "assets" / "skater.glb")
+    pose = character.pose(clip=0, time=0.5)
+    for _ in range(2):
+        assert viewer.render(character, pose, size=(64, 48)).shape == (48, 64, 3)
+    from viewer.render.renderer import RenderOptions
+
+    assert viewer.render.renderer.RenderOptions is RenderOptions

@@ -11,18 +11,51 @@ numba, no GL.
 
 from __future__ import annotations
 
+import importlib
+import sys
+import types
+
 __all__ = ["load", "render"]
 
 
-def load(path):
-    """Load any supported model file (.glb, .gltf, .x) as a viewer.api.Character."""
+def load(path, up: str = "auto", units="auto"):
+    """Load any supported model file (.glb, .gltf, .x, .fbx, .bvh) as a viewer.api.Character."""
     from .api import load as _load
 
-    return _load(path)
+    return _load(path, up=up, units=units)
 
 
-def render(character, pose, size=(640, 480), **options):
-    """Draw a pose headless: (height, width, 3) uint8 (see viewer.api.render)."""
-    from .api import render as _render
+class _Render:
+    """``viewer.render(character, pose, size=(640, 480), **options)``: draw a pose headless, a
+    (height, width, 3) uint8 image (see viewer.api.render).
 
-    return _render(character, pose, size, **options)
+    The name is also the ``viewer.render`` package (the moderngl code): importing it would
+    otherwise replace this function on the ``viewer`` module, so the package's modules are
+    reached through this object's attributes instead (``viewer.render.renderer``, ...).
+    """
+
+    def __call__(self, character, pose, size=(640, 480), **options):
+        from .api import render as _render
+
+        return _render(character, pose, size, **options)
+
+    def __getattr__(self, name: str):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(importlib.import_module(f"{__name__}.render"), name)
+
+    def __repr__(self) -> str:
+        return "<function viewer.render (and the viewer.render package)>"
+
+
+render = _Render()
+
+
+class _Package(types.ModuleType):
+    def __setattr__(self, name, value):
+        if name == "render" and isinstance(value, types.ModuleType):
+            return  # the import system binding the subpackage: keep the function (see _Render)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

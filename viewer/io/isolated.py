@@ -27,9 +27,9 @@ def run_isolated(fn, payload, *, model: Path, what: str, timeout: float = TIMEOU
     pid = os.fork()
     if pid == 0:  # the child: decode, send, leave without running the parent's exit handlers
         os.close(read_end)
-        _silence()  # whatever a crashing decoder prints must not add lines to the parent's one
         code = 0
         try:
+            _silence()  # whatever a crashing decoder prints must not add lines to the parent's one
             try:
                 message = ("ok", fn(payload))
             except Exception as e:  # the decoder's own error message, passed to the parent
@@ -43,6 +43,9 @@ def run_isolated(fn, payload, *, model: Path, what: str, timeout: float = TIMEOU
     os.close(write_end)
     try:
         data = _read_all(read_end, pid, timeout, model, what)
+    except BaseException:  # a time-out (the child is already reaped) or an interrupt: leave no child behind
+        _reap(pid)
+        raise
     finally:
         os.close(read_end)
     _, status = os.waitpid(pid, 0)
@@ -80,3 +83,12 @@ def _silence() -> None:
     os.dup2(devnull, 1)
     os.dup2(devnull, 2)
     os.close(devnull)
+
+
+def _reap(pid: int) -> None:
+    try:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    except (ProcessLookupError, ChildProcessError):
+        pass
+

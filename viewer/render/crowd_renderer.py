@@ -40,7 +40,9 @@ class CrowdPrimitive:
         self.indices = ctx.buffer((idx[None, :] + offsets).astype(np.uint32).tobytes())
         color = ("in_color",) if self.colored else ()
         self.skin_vao = ctx.vertex_array(self.skin_prog, [
-            (gp.vbo, "3f 3f 2f " + ("4f" if self.colored else "16x") + " 4i 4f", "in_position", "in_normal",
+            # the record's stride: eight-influence records carry JOINTS_1 / WEIGHTS_1 (the crowd skins with 4)
+            (gp.vbo, "3f 3f 2f " + ("4f" if self.colored else "16x") + " 4i 4f"
+             + (" 32x" if gp.source.influences == 8 else ""), "in_position", "in_normal",
              "in_uv", *color, "in_joints", "in_weights")])
         self.draw_vao = ctx.vertex_array(self.draw_prog, [
             (self.skinned, "3f 3f 2f" + (" 4f" if self.colored else ""), "in_position", "in_normal", "in_uv",

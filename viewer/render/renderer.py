@@ -32,6 +32,10 @@ SPLAT_VERTICES = 8192
 SKY = (0.30, 0.32, 0.38)
 GROUND = (0.11, 0.10, 0.09)
 
+# Texture units: 0 the palette (texture path), 1-5 the material's textures and 6-7 the studio (render.pbr),
+# 8-9 the morph targets' deltas and weights (vertex stage).
+MORPH_DELTAS_UNIT, MORPH_WEIGHTS_UNIT = 8, 9
+
 
 @dataclass
 class RenderOptions:
@@ -135,10 +139,10 @@ class ModelRenderer:
     def _bind_morph(self, prog: moderngl.Program, mesh_index: int, gp: GpuPrimitive):
         if gp.morph_deltas is None or "morph_deltas" not in prog:
             return
-        gp.morph_deltas.use(2)
-        self.morph_weights[mesh_index].use(3)
-        prog["morph_deltas"].value = 2
-        prog["morph_weights"].value = 3
+        gp.morph_deltas.use(MORPH_DELTAS_UNIT)
+        self.morph_weights[mesh_index].use(MORPH_WEIGHTS_UNIT)
+        prog["morph_deltas"].value = MORPH_DELTAS_UNIT
+        prog["morph_weights"].value = MORPH_WEIGHTS_UNIT
         _set(prog, "u_morph_count", self.morph_active[mesh_index])
         _set(prog, "u_vertex_count", gp.vertex_count)
 
@@ -198,13 +202,17 @@ class ModelRenderer:
             return
         self.upload_palettes(pose, options.skinning, index)
         self.upload_morph_weights(pose, index)
-        if self._cpu_dirty:  # restore the bind-pose vertices after a CPU-skinned frame
+        self._restore_bind_vertices()
+        if options.skin_pass == "prepass":
+            self._skinning_pass(options, pose, index)
+
+    def _restore_bind_vertices(self):
+        """The bind-pose vertices back in the buffers after a CPU-skinned frame wrote posed ones."""
+        if self._cpu_dirty:
             for _, prims in self.meshes:
                 for gp in prims:
                     gp.vbo.write(interleave(gp.source).tobytes())
             self._cpu_dirty = False
-        if options.skin_pass == "prepass":
-            self._skinning_pass(options, pose, index)
 
     def _program_for(self, kind: str, skinned: bool, prepassed: bool, options: RenderOptions,
                      gp: GpuPrimitive) -> moderngl.Program:
@@ -403,6 +411,7 @@ class ModelRenderer:
 
     def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
         """World positions the vertex shaders compute, per drawn primitive (transform feedback)."""
+        self._restore_bind_vertices()
         self.upload_palettes(pose, options.skinning, index)
         self.upload_morph_weights(pose, index)
         self._skinning_pass(options, pose, index)
