@@ -33,6 +33,7 @@ from . import geometry
 from .fbx_mesh import MeshBuilder
 from .fbx_worker import MAGIC
 from .files import MAX_FILE_BYTES, read_file
+from .reader_common import read_only, unique_names
 
 TIMEOUT_S = 60.0  # for the parse of any file, plus TIMEOUT_S_PER_MB per megabyte of it
 TIMEOUT_S_PER_MB = 1.0
@@ -315,14 +316,14 @@ class _Builder:
             stats["reduced_vertices"] += int((nonzero[cv] > 4).sum())
             stats["renormalized_vertices"] += int(off[cv].sum())
             stats["unweighted_vertices"] += int(empty[cv].sum())
-            out.append(Primitive(**{**prim.__dict__, "joints": _ro(j4[cv]), "weights": _ro(w4[cv])}))
+            out.append(Primitive(**{**prim.__dict__, "joints": read_only(j4[cv]), "weights": read_only(w4[cv])}))
         skin = Skin(name=info["skin"].get("name") or info["name"], joints=joints.astype(np.int32), inverse_bind=ibm)
         return out, skin
 
     # -- animation ----------------------------------------------------------------------
 
     def _clips(self):
-        clips, names = [], set()
+        kept = []  # (name, channels, morph) of the stacks that animate something
         for i, c in enumerate(self.meta.get("clips", [])):
             channels = []
             for path, name, width in (("t", "translation", 3), ("r", "rotation", 4), ("s", "scale", 3)):
@@ -342,14 +343,9 @@ class _Builder:
             if not channels and not morph:
                 self.warnings.append(f"animation stack {c['name']!r} animates nothing; skipped")
                 continue
-            name = c["name"] or f"take{i}"
-            base, k = name, 1
-            while name in names:
-                k += 1
-                name = f"{base}.{k}"
-            names.add(name)
-            clips.append(build_clip(name, channels, morph))
-        return clips
+            kept.append((c["name"] or f"take{i}", channels, morph))
+        names = unique_names(name for name, _, _ in kept)  # repeated stack names: the later renamed, linearly
+        return [build_clip(name, channels, morph) for name, (_, channels, morph) in zip(names, kept, strict=True)]
 
     def _morph_channels(self, i: int) -> list[MorphChannel]:
         """Per mesh node with animated blend channels, one weights channel (K, W) over all its shapes."""
@@ -437,12 +433,3 @@ def _influence_warnings(stats: dict, warnings: list[str]):
         warnings.append(f"{stats['unweighted_vertices']} skinned vertices had no weight; "
                         "they follow their mesh's node")
 
-
-def _ro(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
-def _f32(a):
-    return _ro(np.asarray(a, np.float32))

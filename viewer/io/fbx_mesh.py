@@ -14,6 +14,7 @@ import numpy as np
 
 from ..anim.mesh import Primitive
 from . import geometry
+from .reader_common import f32, read_only
 
 WIDTHS = {"pos": 3, "nrm": 3, "uv": 2, "col": 4}
 
@@ -90,10 +91,10 @@ class MeshBuilder:
             if mat is not None and not 0 <= mat < self.material_count:
                 mat = None
             prims.append(Primitive(
-                positions=_f32(positions[keep]), normals=_f32(normals[keep]),
-                indices=_ro(local.astype(np.uint32)),
-                texcoords=None if uvs is None else _f32(uvs[keep]),
-                colors=None if colors is None else _f32(colors[keep]), material=mat))
+                positions=f32(positions[keep]), normals=f32(normals[keep]),
+                indices=read_only(local.astype(np.uint32)),
+                texcoords=None if uvs is None else f32(uvs[keep]),
+                colors=None if colors is None else f32(colors[keep]), material=mat))
             sources.append(fbx_vertex[keep])
         return prims, sources
 
@@ -118,12 +119,3 @@ def _distinct(keys: np.ndarray):
         uniq, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     return inverse.reshape(-1), first
 
-
-def _ro(a):
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
-
-
-def _f32(a):
-    return _ro(np.asarray(a, np.float32))
