@@ -56,10 +56,13 @@ def handle_input(host, actions):
 
 
 def handle_mouse(host):
+    if not imgui.get_io().want_capture_mouse:
+        orbit(host.camera)
+
+
+def orbit(cam, max_distance: float = 1e4) -> None:
+    """Left drag orbits, right or middle drag pans, the wheel zooms ``cam`` (an OrbitCamera)."""
     io = imgui.get_io()
-    if io.want_capture_mouse:
-        return
-    cam = host.camera
     if imgui.is_mouse_dragging(imgui.MouseButton_.left):
         d = io.mouse_delta
         cam.yaw -= d.x * 0.4
@@ -71,7 +74,7 @@ def handle_mouse(host):
         k = cam.distance * 0.0015
         cam.target = cam.target - right * d.x * k + up * d.y * k
     if io.mouse_wheel:
-        cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e4))
+        cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, max_distance))
         cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
 
 

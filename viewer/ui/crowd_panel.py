@@ -6,24 +6,14 @@ from __future__ import annotations
 import numpy as np
 from imgui_bundle import imgui, implot
 
+from .controls import orbit
+
 
 def handle_crowd_input(app):
     """Mouse orbit / pan / zoom; Space pauses, Esc quits, F12 writes a screenshot."""
     io = imgui.get_io()
-    cam = app.camera
     if not io.want_capture_mouse:
-        if imgui.is_mouse_dragging(imgui.MouseButton_.left):
-            d = io.mouse_delta
-            cam.yaw -= d.x * 0.4
-            cam.pitch = float(np.clip(cam.pitch + d.y * 0.4, -89.0, 89.0))
-        if imgui.is_mouse_dragging(imgui.MouseButton_.right) or imgui.is_mouse_dragging(imgui.MouseButton_.middle):
-            d = io.mouse_delta
-            view = cam.view()
-            k = cam.distance * 0.0015
-            cam.target = cam.target - view[0, :3] * d.x * k + view[1, :3] * d.y * k
-        if io.mouse_wheel:
-            cam.distance = float(np.clip(cam.distance * (0.9 ** io.mouse_wheel), 1e-3, 1e5))
-            cam.near, cam.far = cam.distance * 0.01, cam.distance * 20
+        orbit(app.camera, max_distance=1e5)  # a crowd spreads further than one character
     if io.want_text_input:
         return
     key = imgui.Key
