@@ -51,10 +51,11 @@ class PackedClip:
     Key k of timeline l is one block of ``bstride[l]`` floats at lvoff[l] + k * bstride[l]
     holding every channel of that timeline, grouped by kind: block offsets
     kinds[l, i]:kinds[l, i+1] are kind i (STEP, LIN3, LINQ, CUB3, CUBQ, NEAR, CR3, CRQ; a
-    CUBICSPLINE channel is its in / value / out triple). Sampling writes a same-shaped block at
-    sbase[l] of a sampled buffer, which ends with the rest pose (10 values per joint);
-    ``joint_map[j]`` gives where joint j's translation, rotation and scale are read from,
-    sampled or rest. float64 like the reference (float32 storage measured 7% slower).
+    CUBICSPLINE channel is its in / value / out triple; LINQ holds the x of all its quaternions,
+    then the y, z and w, so that the kernel slerps them side by side). Sampling writes a
+    same-shaped block at sbase[l] of a sampled buffer, which ends with the rest pose (10 values
+    per joint); ``joint_map[j, c]`` is the slot joint j's component c (T xyz, R xyzw, S xyz) is
+    read from, sampled or rest. float64 like the reference (float32 storage measured 7% slower).
     """
 
     lstart: np.ndarray
@@ -66,7 +67,7 @@ class PackedClip:
     sbase: np.ndarray
     kinds: np.ndarray  # (L, 9) int64
     values: np.ndarray
-    joint_map: np.ndarray  # (J, 3) int64
+    joint_map: np.ndarray  # (J, 10) int64: the slot of each of a joint's T, R, S components
     sampled_size: int  # the sampled buffer's length, rest pose included
 
     @classmethod
@@ -89,24 +90,38 @@ class PackedClip:
                 value_at = vals.shape[1] // 3 if triples else 0
                 members[line_of[key]].append((kind, int(target), PATH_ID[tr.path], value_at, vals))
         kinds = np.zeros((len(lines), 9), np.int64)
-        rest_at = np.full((joint_count, 3), -1, np.int64)
+        slot_of = np.full((joint_count, 10), -1, np.int64)
         blocks, lvoff, sbase, bstride = [], [], [], []
         vpos = spos = 0
         for li, chans in enumerate(members):
             chans.sort(key=lambda ch: ch[0])  # stable: file order within a kind
-            pos = 0
-            for kind, target, path, value_at, vals in chans:
-                rest_at[target, path] = spos + pos + value_at
-                pos += vals.shape[1]
+            columns, pos = [], 0
+            for kind in range(8):
+                group = [ch for ch in chans if ch[0] == kind]
+                if not group:
+                    continue
+                if kind == LINQ:  # x of every channel, then y, z, w: the kernel slerps them side by side
+                    m = len(group)
+                    columns.append(np.stack([ch[4] for ch in group], axis=2).reshape(-1, 4 * m))
+                    for q, (_, target, _, _, _) in enumerate(group):
+                        slot_of[target, 3:7] = spos + pos + q + m * np.arange(4)
+                    pos += 4 * m
+                else:
+                    for _, target, path, value_at, vals in group:
+                        width = 4 if path == 1 else 3
+                        at = PATH_OFFSET[path]
+                        slot_of[target, at:at + width] = spos + pos + value_at + np.arange(width)
+                        columns.append(vals)
+                        pos += vals.shape[1]
                 kinds[li, kind + 1:] = pos
-            block = np.concatenate([ch[4] for ch in chans], axis=1)  # (K, width)
+            block = np.concatenate(columns, axis=1)  # (K, width)
             blocks.append(block.reshape(-1))
             lvoff.append(vpos)
             sbase.append(spos)
             bstride.append(pos)
             vpos += block.size
             spos += pos
-        rest = spos + 10 * np.arange(joint_count)[:, None] + np.array(PATH_OFFSET)
+        rest = spos + 10 * np.arange(joint_count)[:, None] + np.arange(10)
         counts = [len(t) for t in lines]
         lstart = np.concatenate([[0], np.cumsum(counts)[:-1]]) if lines else np.zeros(0)
         steps = []
@@ -122,7 +137,7 @@ class PackedClip:
                    times=np.concatenate(lines) if lines else np.zeros(0), bstride=ints(bstride), lvoff=ints(lvoff),
                    sbase=ints(sbase), kinds=kinds,
                    values=np.concatenate(blocks).astype(np.float64) if blocks else np.zeros(0),
-                   joint_map=np.where(rest_at >= 0, rest_at, rest), sampled_size=spos + 10 * joint_count)
+                   joint_map=np.where(slot_of >= 0, slot_of, rest), sampled_size=spos + 10 * joint_count)
 
 
 class CrowdPipeline:

@@ -1,14 +1,27 @@
 """The crowd frame as one compiled numba kernel (cached on disk after the first run).
 
-It does what CrowdPipeline.reference does, instance by instance inside
-compiled code: sample both clips (one key search per timeline, then each
-channel kind over a contiguous run of the key blocks: STEP, LINEAR with
-shortest-path slerp, CUBICSPLINE), blend in TRS with the rest pose under
-unanimated channels and quaternion signs aligned to the first clip, compose
-T @ R @ S, post-multiply the shake offset T(trans f u) Rz Ry Rx, walk the
-topologically ordered parents (skipping nodes no skin joint needs), and write
-world @ inverse_bind as float32. numpy stays the reference; this must agree
-(tests/anim/test_crowd.py).
+It does what CrowdPipeline.reference does, inside compiled code, for blocks of
+W instances at a time:
+
+1. each instance samples both clips into a row of its own (one key search per
+   timeline, then each channel kind over a contiguous run of the key blocks:
+   STEP, LINEAR translation / scale lerped and LINEAR rotations slerped side by
+   side, CUBICSPLINE, and the --interp overrides);
+2. per joint, the block's W lanes are gathered into one lane-major buffer, and
+   everything after is a loop over the lanes that LLVM turns into SIMD code:
+   the blend in TRS with quaternion signs aligned to the first clip, T @ R @ S,
+   the shake offset T(trans f u) Rz Ry Rx, world = world[parent] @ local
+   (skipping nodes no skin joint needs), and world @ inverse_bind;
+3. the palettes are written out as float32.
+
+Every lane goes through the same instructions whatever block or thread it lands
+in, so the result does not depend on the thread count. numpy stays the
+reference; this must agree with it (tests/anim/test_crowd.py).
+
+Two numba details keep the lane loops vectorised: their trip count is a run-time
+value (a literal 8 is unrolled into scalar code first), and every array they
+touch is a view indexed from 0 plus a constant, so no negative-index wrap-around
+hides the access pattern.
 """
 
 from __future__ import annotations
@@ -19,8 +32,12 @@ import numba
 import numpy as np
 from numba import njit, prange
 
+W = 8  # instances per block: the lanes of every per-joint loop
+U = np.uint64  # index casts: an unsigned index has no negative wrap-around to hide the access pattern
+FAST = dict(cache=True, fastmath=True, error_model="numpy", _nrt=False)
 
-@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
+
+@njit(inline="always", **FAST)
 def _find(times, lo, hi, t):
     """Index k in [lo, hi-2] with times[k] <= t < times[k+1] (t already clamped)."""
     a, b = lo, hi - 1
@@ -36,30 +53,110 @@ def _find(times, lo, hi, t):
 # D. Eberly, "A fast and accurate algorithm for computing SLERP" (JGT 2011): the slerp weights
 # sin((1-u) th) / sin th and sin(u th) / sin th as 8-term polynomials in u^2 and cos th - 1.
 _MU = 1.90110745351730037
-_EU = tuple([1.0 / (i * (2 * i + 1)) for i in range(1, 8)] + [_MU / (8 * 17)])
-_EV = tuple([i / (2 * i + 1) for i in range(1, 8)] + [_MU * 8 / 17])
+_U0, _U1, _U2, _U3, _U4, _U5, _U6 = (1.0 / (i * (2 * i + 1)) for i in range(1, 8))
+_V0, _V1, _V2, _V3, _V4, _V5, _V6 = (i / (2 * i + 1) for i in range(1, 8))
+_U7, _V7 = _MU / (8 * 17), _MU * 8 / 17
 
 
-@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
-def _slerp_weights(u, dot):
-    """(weight of q0, weight of q1) for cos th = dot, with no acos, sin or division."""
-    xm1, d = dot - 1.0, 1.0 - u
-    u2, d2 = u * u, d * d
-    ct = cd = 1.0
-    for i in range(7, -1, -1):
-        ct = 1.0 + (_EU[i] * u2 - _EV[i]) * xm1 * ct
-        cd = 1.0 + (_EU[i] * d2 - _EV[i]) * xm1 * cd
-    return d * cd, u * ct
+@njit(inline="always", **FAST)
+def _eberly(u2, xm1):
+    """sin(u th) / (u sin th) for u^2 = u2 and cos th - 1 = xm1, within 2e-8 up to 91 degrees.
+
+    Written out term by term: a loop over a tuple of coefficients keeps the caller from
+    vectorising."""
+    c = 1.0 + (_U7 * u2 - _V7) * xm1
+    c = 1.0 + (_U6 * u2 - _V6) * xm1 * c
+    c = 1.0 + (_U5 * u2 - _V5) * xm1 * c
+    c = 1.0 + (_U4 * u2 - _V4) * xm1 * c
+    c = 1.0 + (_U3 * u2 - _V3) * xm1 * c
+    c = 1.0 + (_U2 * u2 - _V2) * xm1 * c
+    c = 1.0 + (_U1 * u2 - _V1) * xm1 * c
+    return 1.0 + (_U0 * u2 - _V0) * xm1 * c
 
 
-@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
-def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t, out):
-    """Sample every channel of a clip at time t into ``out`` (its sampled-block layout).
+@njit(inline="always", **FAST)
+def _lerp(values, a0, a1, out, o, n, u):
+    """out[o + i] = lerp of values[a0 + i] and values[a1 + i]: LINEAR translations and scales."""
+    for i in range(n):
+        v0 = values[U(a0 + i)]
+        out[U(o + i)] = v0 + (values[U(a1 + i)] - v0) * u
+
+
+@njit(inline="always", **FAST)
+def _slerp(values, a0, a1, out, o, m, u):
+    """Slerp m quaternions stored x[m] y[m] z[m] w[m] (from values[a0:] to values[a1:], into out[o:])
+    on the shortest path, side by side.
+
+    Normalised lerp within 1.8 degrees (as quat.slerp), Eberly's polynomial otherwise. Returns
+    the smallest |cos| of the pairs' half angle: below 0.7 (over 91 degrees apart) the
+    polynomial is not accurate, and _slerp_far redoes those pairs.
+    """
+    d = 1.0 - u
+    end = u >= 1.0
+    closest = 1.0
+    for q in range(m):
+        x0, y0, z0, w0 = values[U(a0 + q)], values[U(a0 + m + q)], values[U(a0 + 2 * m + q)], values[U(a0 + 3 * m + q)]
+        x1, y1, z1, w1 = values[U(a1 + q)], values[U(a1 + m + q)], values[U(a1 + 2 * m + q)], values[U(a1 + 3 * m + q)]
+        dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
+        sign = -1.0 if dot < 0.0 else 1.0
+        dot = abs(dot)
+        near = dot > 0.9995
+        closest = min(closest, dot)
+        wa = d if near else d * _eberly(d * d, dot - 1.0)
+        wb = u if near else u * _eberly(u * u, dot - 1.0)
+        wa = 0.0 if end else wa
+        wb = (1.0 if end else wb) * sign
+        x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
+        inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w) if near and not end else 1.0
+        out[U(o + q)], out[U(o + m + q)] = x * inv, y * inv
+        out[U(o + 2 * m + q)], out[U(o + 3 * m + q)] = z * inv, w * inv
+    return closest
+
+
+@njit(**FAST)  # not inlined: it is rarely needed
+def _slerp_far(values, a0, a1, out, o, m, u):
+    """The pairs over 91 degrees apart, exactly: one acos and one sin / cos pair each."""
+    if u >= 1.0:
+        return
+    for q in range(m):
+        x0, y0, z0, w0 = values[a0 + q], values[a0 + m + q], values[a0 + 2 * m + q], values[a0 + 3 * m + q]
+        x1, y1, z1, w1 = values[a1 + q], values[a1 + m + q], values[a1 + 2 * m + q], values[a1 + 3 * m + q]
+        dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
+        sign = -1.0 if dot < 0.0 else 1.0
+        dot = abs(dot)
+        if dot > 0.7:
+            continue
+        # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th)
+        th = math.acos(min(dot, 1.0))
+        sn = math.sqrt(1.0 - dot * dot)
+        su, cu = math.sin(u * th), math.cos(u * th)
+        wa, wb = cu - dot * su / sn, su / sn * sign
+        out[o + q], out[o + m + q] = wa * x0 + wb * x1, wa * y0 + wb * y1
+        out[o + 2 * m + q], out[o + 3 * m + q] = wa * z0 + wb * z1, wa * w0 + wb * w1
+
+
+@njit(inline="always", **FAST)
+def _key(lo, hi, step, times, tc):
+    """The key interval k of a timeline with at least two keys, for clamped time tc."""
+    if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
+        k = lo + int((tc - times[lo]) / step)
+        k = min(max(k, lo), hi - 2)
+        while k < hi - 2 and times[k + 1] <= tc:
+            k += 1
+        while k > lo and times[k] > tc:
+            k -= 1
+        return k
+    return _find(times, lo, hi, tc)
+
+
+@njit(inline="always", **FAST)
+def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t, out, ob):
+    """Sample every channel of a clip at time t into out[ob:] (its sampled-block layout).
 
     Per timeline: find the key interval once, then run each channel kind over its contiguous
-    range of the key blocks (STEP copies, LIN3 lerps element-wise, LINQ slerps quaternion by
-    quaternion, CUB3 / CUBQ evaluate Hermite on (in, value, out) triples). A single-key
-    timeline reads key 0 twice with u = 0, which every kind turns into that key.
+    range of the key blocks (STEP copies, LINEAR lerps and slerps, CUB3 / CUBQ evaluate Hermite
+    on (in, value, out) triples, NEAR / CR3 / CRQ for --interp). A single-key timeline reads
+    key 0 twice with u = 0, which every kind turns into that key.
     """
     for line in range(lstart.shape[0]):
         lo, hi = lstart[line], lend[line]
@@ -71,16 +168,7 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             b1, u, dt = b0, 0.0, 0.0
             bm = bp = b0
         else:
-            step = lstep[line]
-            if step > 0.0:  # evenly keyed: a direct guess, then an exact fix-up
-                k = lo + int((tc - times[lo]) / step)
-                k = min(max(k, lo), hi - 2)
-                while k < hi - 2 and times[k + 1] <= tc:
-                    k += 1
-                while k > lo and times[k] > tc:
-                    k -= 1
-            else:
-                k = _find(times, lo, hi, tc)
+            k = _key(lo, hi, lstep[line], times, tc)
             dt = times[k + 1] - times[k]
             u = (tc - times[k]) / dt if dt > 0 else 0.0
             u = min(max(u, 0.0), 1.0)
@@ -94,66 +182,45 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
                 s1 = dt / span1 if span1 > 0 else 0.0
             else:
                 bm = bp = b0
-        so = sbase[line]
-        e0, e1, e2, e3, e4, e5 = kinds[line, 0], kinds[line, 1], kinds[line, 2], kinds[line, 3], \
-            kinds[line, 4], kinds[line, 5]
+        so = ob + sbase[line]
+        e0, e1, e2, e3 = kinds[line, 0], kinds[line, 1], kinds[line, 2], kinds[line, 3]
         src = b0 if u < 1.0 else b1
         for i in range(e0, e1):  # STEP
             out[so + i] = values[src + i]
-        for i in range(e1, e2):  # LINEAR translation / scale: element-wise
-            out[so + i] = values[b0 + i] + (values[b1 + i] - values[b0 + i]) * u
-        for i in range(e2, e3, 4):  # LINEAR rotation: slerp on the shortest path
-            x0, y0, z0, w0 = values[b0 + i], values[b0 + i + 1], values[b0 + i + 2], values[b0 + i + 3]
-            x1, y1, z1, w1 = values[b1 + i], values[b1 + i + 1], values[b1 + i + 2], values[b1 + i + 3]
-            dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
-            sign = 1.0
-            if dot < 0.0:
-                sign, dot = -1.0, -dot
-            if u >= 1.0:
-                wa, wb = 0.0, 1.0
-            elif dot > 0.9995:
-                wa, wb = 1.0 - u, u * sign
-                x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
-                inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
-                wa, wb = wa * inv, wb * inv
-            elif dot > 0.7:  # up to 91 degrees apart: Eberly's polynomial, within 2e-8 of the weights
-                wa, wb = _slerp_weights(u, dot)
-                wb *= sign
-            else:
-                # sin((1-u)th) = sin(th)cos(u th) - cos(th)sin(u th): one acos, one sin/cos pair
-                th = math.acos(min(dot, 1.0))
-                sn = math.sqrt(1.0 - dot * dot)
-                su, cu = math.sin(u * th), math.cos(u * th)
-                wa = cu - dot * su / sn
-                wb = su / sn * sign
-            out[so + i] = wa * x0 + wb * x1
-            out[so + i + 1] = wa * y0 + wb * y1
-            out[so + i + 2] = wa * z0 + wb * z1
-            out[so + i + 3] = wa * w0 + wb * w1
-        u2, u3 = u * u, u * u * u
-        h00, h10 = 2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * dt
-        h01, h11 = -2 * u3 + 3 * u2, (u3 - u2) * dt
-        for i in range(e3, e4, 9):  # CUBICSPLINE vec3: (in, value, out) per key; value slot out
-            for d in range(3):
-                out[so + i + 3 + d] = (h00 * values[b0 + i + 3 + d] + h10 * values[b0 + i + 6 + d]
-                                       + h01 * values[b1 + i + 3 + d] + h11 * values[b1 + i + d])
-        for i in range(e4, e5, 12):  # CUBICSPLINE rotation, normalised after
-            n2 = 0.0
-            for d in range(4):
-                v = (h00 * values[b0 + i + 4 + d] + h10 * values[b0 + i + 8 + d]
-                     + h01 * values[b1 + i + 4 + d] + h11 * values[b1 + i + d])
-                out[so + i + 4 + d] = v
-                n2 += v * v
-            inv = 1.0 / math.sqrt(n2)
-            for d in range(4):
-                out[so + i + 4 + d] *= inv
+        _lerp(values, b0 + e1, b1 + e1, out, so + e1, e2 - e1, u)
+        m = (e3 - e2) // 4
+        if m and _slerp(values, b0 + e2, b1 + e2, out, so + e2, m, u) <= 0.7:
+            _slerp_far(values, b0 + e2, b1 + e2, out, so + e2, m, u)
+        _cubicspline(values, kinds[line, 3], kinds[line, 4], kinds[line, 5], so, b0, b1, u, dt, out)
         near = b0 if u <= 0.5 else b1
         for i in range(kinds[line, 5], kinds[line, 6]):  # NEAREST (--interp nearest)
             out[so + i] = values[near + i]
         _catmull_rom(values, kinds[line, 6], kinds[line, 7], kinds[line, 8], so, bm, b0, b1, bp, u, s0, s1, out)
 
 
-@njit(cache=True, fastmath=True, error_model="numpy", inline="always")
+@njit(inline="always", **FAST)
+def _cubicspline(values, e3, e4, e5, so, b0, b1, u, dt, out):
+    """CUBICSPLINE channels: Hermite on the file's (in, value, out) triples; rotations normalised."""
+    u2, u3 = u * u, u * u * u
+    h00, h10 = 2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * dt
+    h01, h11 = -2 * u3 + 3 * u2, (u3 - u2) * dt
+    for i in range(e3, e4, 9):  # vec3: the value slot of the triple is written
+        for d in range(3):
+            out[so + i + 3 + d] = (h00 * values[b0 + i + 3 + d] + h10 * values[b0 + i + 6 + d]
+                                   + h01 * values[b1 + i + 3 + d] + h11 * values[b1 + i + d])
+    for i in range(e4, e5, 12):
+        n2 = 0.0
+        for d in range(4):
+            v = (h00 * values[b0 + i + 4 + d] + h10 * values[b0 + i + 8 + d]
+                 + h01 * values[b1 + i + 4 + d] + h11 * values[b1 + i + d])
+            out[so + i + 4 + d] = v
+            n2 += v * v
+        inv = 1.0 / math.sqrt(n2)
+        for d in range(4):
+            out[so + i + 4 + d] *= inv
+
+
+@njit(inline="always", **FAST)
 def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
     """--interp cubic on keys without tangents: Hermite through the keys with finite-difference
     tangents (sampling._catmull_rom); rotations with the four keys in one hemisphere."""
@@ -188,141 +255,209 @@ def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
             out[so + i + d] *= inv
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+# ---- the lane loops: each array a view indexed from 0, each row W lanes long --------------------
+
+@njit(inline="always", **FAST)
+def _gather(rows_a, rows_b, map_a, map_b, j, pose):
+    """pose rows 0-9: clip A's T xyz, R xyzw, S xyz of joint j for every lane; 10-19: clip B's."""
+    size_a, size_b = rows_a.shape[0] // W, rows_b.shape[0] // W
+    for c in range(10):
+        sa, sb = map_a[j, c], map_b[j, c]
+        for lane in range(W):  # a literal count: unrolled scalar moves, not (slow) gather instructions
+            pose[U(c * W + lane)] = rows_a[U(lane * size_a + sa)]
+            pose[U((10 + c) * W + lane)] = rows_b[U(lane * size_b + sb)]
+
+
+@njit(inline="always", **FAST)
+def _local(pose, weight, trig, g, fm, fs, tx, ty, tz, m, nl):
+    """m (12 rows): the blended local matrix, T R S or the fixed rest matrix, times the shake."""
+    for lane in range(nl):
+        wb = weight[U(lane)]
+        wa = 1.0 - wb
+        ax, ay, az, aw = pose[U(3 * W + lane)], pose[U(4 * W + lane)], pose[U(5 * W + lane)], pose[U(6 * W + lane)]
+        bx, by, bz, bw = pose[U(13 * W + lane)], pose[U(14 * W + lane)], pose[U(15 * W + lane)], pose[U(16 * W + lane)]
+        dot = ax * bx + ay * by + az * bz + aw * bw
+        ws = -wb if dot < 0.0 else wb  # B brought to A's hemisphere, then normalised
+        qx, qy, qz, qw = wa * ax + ws * bx, wa * ay + ws * by, wa * az + ws * bz, wa * aw + ws * bw
+        n2 = qx * qx + qy * qy + qz * qz + qw * qw
+        ok = n2 > 1e-24
+        inv = 1.0 / math.sqrt(n2 if ok else 1.0)
+        qx, qy, qz = (qx * inv, qy * inv, qz * inv) if ok else (0.0, 0.0, 0.0)
+        qw = qw * inv if ok else 1.0
+        sx = wa * pose[U(7 * W + lane)] + wb * pose[U(17 * W + lane)]
+        sy = wa * pose[U(8 * W + lane)] + wb * pose[U(18 * W + lane)]
+        sz = wa * pose[U(9 * W + lane)] + wb * pose[U(19 * W + lane)]
+        xx, yy, zz = qx * qx, qy * qy, qz * qz
+        xy, xz, yz = qx * qy, qx * qz, qy * qz
+        wx, wy, wz = qw * qx, qw * qy, qw * qz
+        m00, m01, m02 = (1 - 2 * (yy + zz)) * sx, 2 * (xy - wz) * sy, 2 * (xz + wy) * sz
+        m10, m11, m12 = 2 * (xy + wz) * sx, (1 - 2 * (xx + zz)) * sy, 2 * (yz - wx) * sz
+        m20, m21, m22 = 2 * (xz - wy) * sx, 2 * (yz + wx) * sy, (1 - 2 * (xx + yy)) * sz
+        m03 = wa * pose[U(lane)] + wb * pose[U(10 * W + lane)]
+        m13 = wa * pose[U(W + lane)] + wb * pose[U(11 * W + lane)]
+        m23 = wa * pose[U(2 * W + lane)] + wb * pose[U(12 * W + lane)]
+        if fs >= 0:  # a rest matrix with shear, kept exact (the same branch for every lane)
+            m00, m01, m02, m03 = fm[fs, 0, 0], fm[fs, 0, 1], fm[fs, 0, 2], fm[fs, 0, 3]
+            m10, m11, m12, m13 = fm[fs, 1, 0], fm[fs, 1, 1], fm[fs, 1, 2], fm[fs, 1, 3]
+            m20, m21, m22, m23 = fm[fs, 2, 0], fm[fs, 2, 1], fm[fs, 2, 2], fm[fs, 2, 3]
+        # the shake: local @ T(trans f u) @ Rz Ry Rx (f = 0 leaves local as it is)
+        cx, snx = trig[U(g + lane)], trig[U(g + W + lane)]
+        cy, sny = trig[U(g + 2 * W + lane)], trig[U(g + 3 * W + lane)]
+        cz, snz, f = trig[U(g + 4 * W + lane)], trig[U(g + 5 * W + lane)], trig[U(g + 6 * W + lane)]
+        o00, o01, o02 = cz * cy, cz * sny * snx - snz * cx, cz * sny * cx + snz * snx
+        o10, o11, o12 = snz * cy, snz * sny * snx + cz * cx, snz * sny * cx - cz * snx
+        o20, o21, o22 = -sny, cy * snx, cy * cx
+        o03, o13, o23 = tx * f, ty * f, tz * f
+        m[U(lane)] = m00 * o00 + m01 * o10 + m02 * o20
+        m[U(W + lane)] = m00 * o01 + m01 * o11 + m02 * o21
+        m[U(2 * W + lane)] = m00 * o02 + m01 * o12 + m02 * o22
+        m[U(3 * W + lane)] = m00 * o03 + m01 * o13 + m02 * o23 + m03
+        m[U(4 * W + lane)] = m10 * o00 + m11 * o10 + m12 * o20
+        m[U(5 * W + lane)] = m10 * o01 + m11 * o11 + m12 * o21
+        m[U(6 * W + lane)] = m10 * o02 + m11 * o12 + m12 * o22
+        m[U(7 * W + lane)] = m10 * o03 + m11 * o13 + m12 * o23 + m13
+        m[U(8 * W + lane)] = m20 * o00 + m21 * o10 + m22 * o20
+        m[U(9 * W + lane)] = m20 * o01 + m21 * o11 + m22 * o21
+        m[U(10 * W + lane)] = m20 * o02 + m21 * o12 + m22 * o22
+        m[U(11 * W + lane)] = m20 * o03 + m21 * o13 + m22 * o23 + m23
+
+
+@njit(inline="always", **FAST)
+def _chain(world, p, j, m, nl):
+    """world[j] = world[p] @ m, affine 3x4 per lane (12 rows of W for each joint)."""
+    for r in range(3):
+        a, b, c, d = 4 * r * W, (4 * r + 1) * W, (4 * r + 2) * W, (4 * r + 3) * W
+        pa, ja = p * 12 * W, j * 12 * W
+        for lane in range(nl):
+            w0, w1, w2, w3 = world[U(pa + a + lane)], world[U(pa + b + lane)], world[U(pa + c + lane)], \
+                world[U(pa + d + lane)]
+            world[U(ja + a + lane)] = w0 * m[U(lane)] + w1 * m[U(4 * W + lane)] + w2 * m[U(8 * W + lane)]
+            world[U(ja + b + lane)] = w0 * m[U(W + lane)] + w1 * m[U(5 * W + lane)] + w2 * m[U(9 * W + lane)]
+            world[U(ja + c + lane)] = w0 * m[U(2 * W + lane)] + w1 * m[U(6 * W + lane)] + w2 * m[U(10 * W + lane)]
+            world[U(ja + d + lane)] = w0 * m[U(3 * W + lane)] + w1 * m[U(7 * W + lane)] + w2 * m[U(11 * W + lane)] + w3
+
+
+@njit(inline="always", **FAST)
+def _palette(world, jj, ib, k, pal, nl):
+    """pal[k] = world[jj] @ inverse_bind[k], the top three rows (12 rows of W)."""
+    wj, pk = jj * 12 * W, k * 12 * W
+    for r in range(3):
+        for c in range(4):
+            i0, i1, i2, i3 = ib[k, 0, c], ib[k, 1, c], ib[k, 2, c], ib[k, 3, c]
+            e = pk + (4 * r + c) * W
+            w = wj + 4 * r * W
+            for lane in range(nl):
+                pal[U(e + lane)] = (world[U(w + lane)] * i0 + world[U(w + W + lane)] * i1
+                                    + world[U(w + 2 * W + lane)] * i2 + world[U(w + 3 * W + lane)] * i3)
+
+
+# Cody-Waite pi/2 in three parts and Cephes' minimax polynomials on [-pi/4, pi/4] (within an ulp
+# or two): numba calls libm's sincos one lane at a time, and the shake needs six per lane and level.
+_P1, _P2, _P3 = 2 * 7.85398125648498535156e-1, 2 * 3.77489470793079817668e-8, 2 * 2.69515142907905952645e-15
+_S0, _S1, _S2 = 1.58962301576546568060e-10, -2.50507477628578072866e-8, 2.75573136213857245213e-6
+_S3, _S4, _S5 = -1.98412698295895385996e-4, 8.33333333332211858878e-3, -1.66666666666666307295e-1
+_C0, _C1, _C2 = -1.13585365213876817300e-11, 2.08757008419747316778e-9, -2.75573141792967388112e-7
+_C3, _C4, _C5 = 2.48015872888517045348e-5, -1.38888888888730564116e-3, 4.16666666666665929218e-2
+SINCOS_LIMIT = 1e6  # radians: past this the three-part reduction loses bits, and libm is used
+
+
+@njit(inline="always", cache=True, error_model="numpy", _nrt=False)
+def _sincos(x):
+    """(cos x, sin x) for |x| < SINCOS_LIMIT, branch-free, so a loop of them vectorises."""
+    k = math.floor(x * (2 / math.pi) + 0.5)
+    r = ((x - k * _P1) - k * _P2) - k * _P3  # no reassociation allowed here (see _trig's flags)
+    z = r * r
+    sn = r + r * z * (((((_S0 * z + _S1) * z + _S2) * z + _S3) * z + _S4) * z + _S5)
+    cs = 1.0 - 0.5 * z + z * z * (((((_C0 * z + _C1) * z + _C2) * z + _C3) * z + _C4) * z + _C5)
+    q = k - 4.0 * math.floor(k * 0.25)  # the quadrant, 0 to 3
+    c = cs if q == 0.0 else (-sn if q == 1.0 else (-cs if q == 2.0 else sn))
+    s_ = sn if q == 0.0 else (cs if q == 1.0 else (-sn if q == 2.0 else -cs))
+    return c, s_
+
+
+# fast math without reassociation, which would fold the Cody-Waite reduction back into one step
+@njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf", "nsz", "arcp", "contract"})
+def _trig(shake, n0, cnt, mod_values, rot, trig, nl):
+    """Per modifier level and lane: cos / sin of the three shake angles and the factor f."""
+    for lv in range(mod_values.shape[0]):
+        g = lv * 7 * W
+        for lane in range(nl):
+            f = shake[min(n0 + lane, n0 + cnt - 1)] * mod_values[lv]  # lanes past the end repeat the last
+            for axis in range(3):
+                c, s_ = _sincos(rot[axis] * f)
+                trig[U(g + 2 * axis * W + lane)] = c
+                trig[U(g + (2 * axis + 1) * W + lane)] = s_
+            trig[U(g + 6 * W + lane)] = f
+        for lane in range(nl):  # the rare huge angle, exactly
+            f = trig[g + 6 * W + lane]
+            for axis in range(3):
+                if abs(rot[axis] * f) >= SINCOS_LIMIT:
+                    trig[g + 2 * axis * W + lane] = math.cos(rot[axis] * f)
+                    trig[g + (2 * axis + 1) * W + lane] = math.sin(rot[axis] * f)
+
+
+@njit(**FAST)
 def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
                 b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
-                rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
-                pa, pb, world, trig, out):
-    """Instances lo..hi-1 into out, with one thread's scratch (pa, pb, world, trig)."""
-    n_joint = parents.shape[0]
-    # The sampled buffers end with the rest pose: unanimated channels map there, set once.
-    tail_a, tail_b = pa.shape[0] - 10 * n_joint, pb.shape[0] - 10 * n_joint
-    for j in range(n_joint):
-        for c in range(10):
-            pa[tail_a + 10 * j + c] = rest[j, c]
-            pb[tail_b + 10 * j + c] = rest[j, c]
-    for n in range(lo, hi):
-        _sample(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, time_a[n], pa)
-        _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, time_b[n], pb)
-        wb = weight_b[n]
-        wa = 1.0 - wb
-        # the shake's sines and cosines once per distinct modifier (a handful), not per joint
-        for lv in range(mod_values.shape[0]):
-            f = shake[n] * mod_values[lv]
-            trig[lv, 0], trig[lv, 1] = 1.0, 0.0
-            trig[lv, 2], trig[lv, 3] = 1.0, 0.0
-            trig[lv, 4], trig[lv, 5] = 1.0, 0.0
-            if rot[0] != 0.0:
-                trig[lv, 0], trig[lv, 1] = math.cos(rot[0] * f), math.sin(rot[0] * f)
-            if rot[1] != 0.0:
-                trig[lv, 2], trig[lv, 3] = math.cos(rot[1] * f), math.sin(rot[1] * f)
-            if rot[2] != 0.0:
-                trig[lv, 4], trig[lv, 5] = math.cos(rot[2] * f), math.sin(rot[2] * f)
+                parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
+                rows_a, rows_b, world, trig, pal, weight, pose, m, out):
+    """Instances lo..hi-1 (lo a multiple of W) into out (N * K * 16, flat), with one thread's scratch.
+
+    rows_a / rows_b (W rows of the sampled size, flat) end with the rest pose, and world's last
+    joint slot holds the identity (every root's parent): CrowdKernel sets both once, when it
+    makes the scratch.
+    """
+    n_joint, n_skin = parents.shape[0], joints.shape[0]
+    size_a, size_b = rows_a.shape[0] // W, rows_b.shape[0] // W
+    tx, ty, tz = trans[0] * unit, trans[1] * unit, trans[2] * unit
+    nl = weight.shape[0]  # W, as a run-time value
+    for n0 in range(lo, hi, W):
+        cnt = min(W, hi - n0)  # lanes past the end compute on stale finite data, never written out
+        for lane in range(cnt):
+            _sample(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values,
+                    time_a[n0 + lane], rows_a, lane * size_a)
+            _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values,
+                    time_b[n0 + lane], rows_b, lane * size_b)
+            weight[lane] = weight_b[n0 + lane]
+        _trig(shake, n0, cnt, mod_values, rot, trig, nl)
         for j in range(n_joint):
             if not needed[j]:  # no skin joint below: nothing depends on it
                 continue
-            # blend in TRS space, B brought to A's hemisphere, then normalised
-            at, ar, as_ = a_map[j, 0], a_map[j, 1], a_map[j, 2]
-            bt, br, bs = b_map[j, 0], b_map[j, 1], b_map[j, 2]
-            dot = pa[ar] * pb[br] + pa[ar + 1] * pb[br + 1] + pa[ar + 2] * pb[br + 2] + pa[ar + 3] * pb[br + 3]
-            sgn = -1.0 if dot < 0.0 else 1.0
-            qx = wa * pa[ar] + wb * sgn * pb[br]
-            qy = wa * pa[ar + 1] + wb * sgn * pb[br + 1]
-            qz = wa * pa[ar + 2] + wb * sgn * pb[br + 2]
-            qw = wa * pa[ar + 3] + wb * sgn * pb[br + 3]
-            qn = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
-            if qn > 1e-12:
-                inv = 1.0 / qn
-                qx, qy, qz, qw = qx * inv, qy * inv, qz * inv, qw * inv
-            else:
-                qx, qy, qz, qw = 0.0, 0.0, 0.0, 1.0
-            sx = wa * pa[as_] + wb * pb[bs]
-            sy = wa * pa[as_ + 1] + wb * pb[bs + 1]
-            sz = wa * pa[as_ + 2] + wb * pb[bs + 2]
-            # local = T R S, kept in registers (scalars), not in a scratch matrix
-            xx, yy, zz = qx * qx, qy * qy, qz * qz
-            xy, xz, yz = qx * qy, qx * qz, qy * qz
-            wx, wy, wz = qw * qx, qw * qy, qw * qz
-            m00, m01, m02 = (1 - 2 * (yy + zz)) * sx, 2 * (xy - wz) * sy, 2 * (xz + wy) * sz
-            m10, m11, m12 = 2 * (xy + wz) * sx, (1 - 2 * (xx + zz)) * sy, 2 * (yz - wx) * sz
-            m20, m21, m22 = 2 * (xz - wy) * sx, 2 * (yz + wx) * sy, (1 - 2 * (xx + yy)) * sz
-            m03 = wa * pa[at] + wb * pb[bt]
-            m13 = wa * pa[at + 1] + wb * pb[bt + 1]
-            m23 = wa * pa[at + 2] + wb * pb[bt + 2]
-            fs = fixed_slot[j]
-            if fs >= 0:  # a rest matrix with shear, kept exact
-                fm = fixed_matrix[fs]
-                m00, m01, m02, m03 = fm[0, 0], fm[0, 1], fm[0, 2], fm[0, 3]
-                m10, m11, m12, m13 = fm[1, 0], fm[1, 1], fm[1, 2], fm[1, 3]
-                m20, m21, m22, m23 = fm[2, 0], fm[2, 1], fm[2, 2], fm[2, 3]
-            # the shake: local @ T(trans f u) @ Rz Ry Rx
-            lv = mod_level[j]
-            f = shake[n] * mod_values[lv]
-            if f != 0.0:
-                cx, snx, cy, sny, cz, snz = (trig[lv, 0], trig[lv, 1], trig[lv, 2], trig[lv, 3],
-                                             trig[lv, 4], trig[lv, 5])
-                o00, o01, o02 = cz * cy, cz * sny * snx - snz * cx, cz * sny * cx + snz * snx
-                o10, o11, o12 = snz * cy, snz * sny * snx + cz * cx, snz * sny * cx - cz * snx
-                o20, o21, o22 = -sny, cy * snx, cy * cx
-                o03, o13, o23 = trans[0] * f * unit, trans[1] * f * unit, trans[2] * f * unit
-                m00, m01, m02, m03 = (m00 * o00 + m01 * o10 + m02 * o20, m00 * o01 + m01 * o11 + m02 * o21,
-                                      m00 * o02 + m01 * o12 + m02 * o22, m00 * o03 + m01 * o13 + m02 * o23 + m03)
-                m10, m11, m12, m13 = (m10 * o00 + m11 * o10 + m12 * o20, m10 * o01 + m11 * o11 + m12 * o21,
-                                      m10 * o02 + m11 * o12 + m12 * o22, m10 * o03 + m11 * o13 + m12 * o23 + m13)
-                m20, m21, m22, m23 = (m20 * o00 + m21 * o10 + m22 * o20, m20 * o01 + m21 * o11 + m22 * o21,
-                                      m20 * o02 + m21 * o12 + m22 * o22, m20 * o03 + m21 * o13 + m22 * o23 + m23)
-            # world = world[parent] @ local (affine 3x4)
-            p = parents[j]
-            if p < 0:
-                world[j, 0, 0], world[j, 0, 1], world[j, 0, 2], world[j, 0, 3] = m00, m01, m02, m03
-                world[j, 1, 0], world[j, 1, 1], world[j, 1, 2], world[j, 1, 3] = m10, m11, m12, m13
-                world[j, 2, 0], world[j, 2, 1], world[j, 2, 2], world[j, 2, 3] = m20, m21, m22, m23
-            else:
-                for r in range(3):
-                    w0, w1, w2, w3 = world[p, r, 0], world[p, r, 1], world[p, r, 2], world[p, r, 3]
-                    world[j, r, 0] = w0 * m00 + w1 * m10 + w2 * m20
-                    world[j, r, 1] = w0 * m01 + w1 * m11 + w2 * m21
-                    world[j, r, 2] = w0 * m02 + w1 * m12 + w2 * m22
-                    world[j, r, 3] = w0 * m03 + w1 * m13 + w2 * m23 + w3
-        # palette = world[joint] @ inverse_bind, float32
-        for k in range(joints.shape[0]):
-            jj = joints[k]
-            for r in range(3):
-                w0, w1, w2, w3 = world[jj, r, 0], world[jj, r, 1], world[jj, r, 2], world[jj, r, 3]
-                if affine:  # inverse binds with a (0, 0, 0, 1) bottom row: 12 fewer products
-                    for c in range(3):
-                        out[n, k, r, c] = w0 * inverse_bind[k, 0, c] + w1 * inverse_bind[k, 1, c] \
-                            + w2 * inverse_bind[k, 2, c]
-                    out[n, k, r, 3] = w0 * inverse_bind[k, 0, 3] + w1 * inverse_bind[k, 1, 3] \
-                        + w2 * inverse_bind[k, 2, 3] + w3
-                else:
-                    for c in range(4):
-                        out[n, k, r, c] = (w0 * inverse_bind[k, 0, c] + w1 * inverse_bind[k, 1, c]
-                                           + w2 * inverse_bind[k, 2, c] + w3 * inverse_bind[k, 3, c])
-            for c in range(4):
-                out[n, k, 3, c] = inverse_bind[k, 3, c] if not affine else (1.0 if c == 3 else 0.0)
+            _gather(rows_a, rows_b, a_map, b_map, j, pose)
+            _local(pose, weight, trig, mod_level[j] * 7 * W, fixed_matrix, fixed_slot[j], tx, ty, tz, m, nl)
+            _chain(world, parents[j] if parents[j] >= 0 else n_joint, j, m, nl)
+        for k in range(n_skin):
+            _palette(world, joints[k], inverse_bind, k, pal, nl)
+        for lane in range(cnt):
+            o = (n0 + lane) * n_skin * 16
+            for k in range(n_skin):
+                for e in range(12):
+                    out[U(o + k * 16 + e)] = pal[U((k * 12 + e) * W + lane)]
+                for c in range(4):
+                    out[U(o + k * 16 + 12 + c)] = inverse_bind[k, 3, c]
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def crowd_parallel(chunks, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
+def crowd_parallel(ranges, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
                    b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                    time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
-                   rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
-                   pa, pb, world, trig, out):
-    """The instances split into ``chunks`` contiguous ranges, run by the threads of numba's pool.
+                   parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
+                   rows_a, rows_b, world, trig, pal, weight, pose, m, out):
+    """The instances in ``ranges`` ranges of RANGE, run by the threads of numba's pool.
 
-    Each range runs crowd_range with its own scratch row; an instance's arithmetic does not
-    depend on which range it falls in, so the result is the same for any thread count.
+    Each thread works in its own scratch (the leading axis, by thread id); an instance's
+    arithmetic does not depend on which range or thread it falls in.
     """
     n = time_a.shape[0]
-    for c in prange(chunks):
-        crowd_range(n * c // chunks, n * (c + 1) // chunks,
+    for c in prange(ranges):
+        t = numba.get_thread_id()
+        crowd_range(c * RANGE, min(n, (c + 1) * RANGE),
                     a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
                     b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                     time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
-                    rest, parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind, affine,
-                    pa[c], pb[c], world[c], trig[c], out)
+                    parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
+                    rows_a[t], rows_b[t], world[t], trig[t], pal[t], weight[t], pose[t], m[t], out)
 
 
 def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
@@ -345,9 +480,10 @@ def threading_layer() -> str:
     return numba.threading_layer()
 
 
-# Instances per range: ranges are handed to threads as each finishes one (dynamic scheduling),
-# so a core taken by another process slows a frame by one range, not by half the crowd.
-RANGE = 32
+# Instances per range (a multiple of W): ranges are handed to threads as each finishes one
+# (dynamic scheduling), so a core taken by another process slows a frame by one range, not by
+# half the crowd.
+RANGE = 4 * W
 # Below this many joints per frame (about 0.5 ms on one core) waking the pool costs more than it
 # saves: a worker thread that has gone to sleep can take a scheduler slice to come back.
 MIN_PARALLEL_JOINTS = 6000
@@ -356,7 +492,7 @@ MIN_PARALLEL_JOINTS = 6000
 class CrowdKernel:
     """Holds the packed clips and per-thread scratch; called like CrowdPipeline.evaluate.
 
-    ``threads`` instances ranges run in parallel on numba's thread pool (started once, at the
+    ``threads`` ranges of instances run in parallel on numba's thread pool (started once, at the
     first parallel call, then reused every frame); 1 runs the serial kernel with no pool at all.
     """
 
@@ -367,22 +503,31 @@ class CrowdKernel:
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
         fixed_slot = np.full(sk.joint_count, -1, np.int64)
         fixed_slot[sk.fixed_local_index.astype(np.int64)] = np.arange(len(sk.fixed_local_index))
+        fixed = np.ascontiguousarray(sk.fixed_local_matrix, np.float64).reshape(-1, 4, 4)
         self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
                        np.asarray(pipeline.trans, np.float64), np.asarray(pipeline.rot, np.float64), pipeline.unit,
-                       np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1),
-                       sk.parents.astype(np.int64), _needed(sk.parents, skin.joints),
-                       fixed_slot, np.ascontiguousarray(sk.fixed_local_matrix, np.float64),
-                       skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind),
-                       bool(np.all(skin.inverse_bind[:, 3] == [0.0, 0.0, 0.0, 1.0])))
+                       sk.parents.astype(np.int64), _needed(sk.parents, skin.joints), fixed_slot,
+                       fixed if len(fixed) else np.eye(4)[None],  # never empty: the kernel indexes slot 0
+                       skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind, np.float64))
         self.clips = tuple(x for c in (packed_a, packed_b) for x in (
             c.lstart, c.lend, c.lstep, c.times, c.bstride, c.lvoff, c.sbase, c.kinds, c.values, c.joint_map))
-        self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values))
+        self.rest = np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1).reshape(-1)
+        self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values), len(skin.joints))
         self.scratch = self._scratch(1)
 
-    def _scratch(self, ranges: int):
-        """One scratch row per range, so ranges never share a buffer."""
-        a, b, j, m = self.sizes
-        return np.zeros((ranges, a)), np.zeros((ranges, b)), np.zeros((ranges, j, 4, 4)), np.zeros((ranges, m, 6))
+    def _scratch(self, threads: int):
+        """One scratch set per thread (the leading axis): sampled rows ending with the rest pose,
+        world matrices with the identity after the last joint, and the lane buffers."""
+        a, b, j, m, k = self.sizes
+        rows_a, rows_b = np.zeros((threads, W, a)), np.zeros((threads, W, b))
+        rows_a[:, :, a - len(self.rest):] = self.rest
+        rows_b[:, :, b - len(self.rest):] = self.rest
+        rows_a, rows_b = rows_a.reshape(threads, -1), rows_b.reshape(threads, -1)
+        world = np.zeros((threads, j + 1, 12, W))
+        world[:, j, [0, 5, 10]] = 1.0
+        return (rows_a, rows_b, world.reshape(threads, -1), np.zeros((threads, m * 7 * W)),
+                np.zeros((threads, k * 12 * W)), np.zeros((threads, W)), np.zeros((threads, 20 * W)),
+                np.zeros((threads, 12 * W)))
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
@@ -392,14 +537,14 @@ class CrowdKernel:
                 np.asarray(weight_b, np.float64), np.asarray(shake, np.float64), *self.static)
         ranges = -(-n // RANGE)
         if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
-            pa, pb, world, trig = self.scratch
-            crowd_range(0, n, *args, pa[0], pb[0], world[0], trig[0], out)
+            crowd_range(0, n, *args, *(s[0] for s in self.scratch), out.reshape(-1))
             return out
-        if len(self.scratch[0]) < ranges:
-            self.scratch = self._scratch(ranges)
+        pool = numba.config.NUMBA_NUM_THREADS  # thread ids run up to the pool's size
+        if len(self.scratch[0]) < pool:
+            self.scratch = self._scratch(pool)
         numba.set_num_threads(self.threads)
         with numba.parallel_chunksize(1):
-            crowd_parallel(ranges, *args, *self.scratch, out)
+            crowd_parallel(ranges, *args, *self.scratch, out.reshape(-1))
         return out
 
 
