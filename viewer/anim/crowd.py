@@ -42,6 +42,44 @@ def _kind(interpolation: str, rotation: bool, mode: str) -> tuple[int, bool]:
     return STEP, False
 
 
+SIMD_RUN = 8  # LIN3 values and LINQ quaternions are padded to whole vector loops (no scalar tail)
+
+
+def _block_columns(chans: list, spos: int, slot_of: np.ndarray) -> tuple[list, np.ndarray]:
+    """One timeline's key-block columns grouped by kind, and the kinds row of offsets.
+
+    Records in ``slot_of`` where each channel's components land in the sampled buffer (which
+    starts at ``spos`` for this timeline). LINQ holds the x of every quaternion, then the y, z
+    and w; it and LIN3 are padded to a multiple of SIMD_RUN (identity quaternions, zeros).
+    """
+    chans = sorted(chans, key=lambda ch: ch[0])  # stable: file order within a kind
+    columns, pos, row = [], 0, np.zeros(9, np.int64)
+    for kind in range(8):
+        group = [ch for ch in chans if ch[0] == kind]
+        if kind == LINQ and group:
+            m = -(-len(group) // SIMD_RUN) * SIMD_RUN
+            quats = np.zeros((len(group[0][4]), 4, m))
+            quats[:, 3] = 1.0
+            quats[:, :, :len(group)] = np.stack([ch[4] for ch in group], axis=2)
+            columns.append(quats.reshape(-1, 4 * m))
+            for q, (_, target, _, _, _) in enumerate(group):
+                slot_of[target, 3:7] = spos + pos + q + m * np.arange(4)
+            pos += 4 * m
+        else:
+            for _, target, path, value_at, vals in group:
+                width = 4 if path == 1 else 3
+                at = PATH_OFFSET[path]
+                slot_of[target, at:at + width] = spos + pos + value_at + np.arange(width)
+                columns.append(vals)
+                pos += vals.shape[1]
+            if kind == LIN3 and (pos - row[LIN3]) % SIMD_RUN:
+                pad = SIMD_RUN - (pos - row[LIN3]) % SIMD_RUN
+                columns.append(np.zeros((len(group[0][4]), pad)))
+                pos += pad
+        row[kind + 1:] = pos
+    return columns, row
+
+
 @dataclass(frozen=True)
 class PackedClip:
     """Every channel of a clip as flat float64 / int64 arrays, laid out for the compiled kernel.
@@ -94,26 +132,8 @@ class PackedClip:
         blocks, lvoff, sbase, bstride = [], [], [], []
         vpos = spos = 0
         for li, chans in enumerate(members):
-            chans.sort(key=lambda ch: ch[0])  # stable: file order within a kind
-            columns, pos = [], 0
-            for kind in range(8):
-                group = [ch for ch in chans if ch[0] == kind]
-                if not group:
-                    continue
-                if kind == LINQ:  # x of every channel, then y, z, w: the kernel slerps them side by side
-                    m = len(group)
-                    columns.append(np.stack([ch[4] for ch in group], axis=2).reshape(-1, 4 * m))
-                    for q, (_, target, _, _, _) in enumerate(group):
-                        slot_of[target, 3:7] = spos + pos + q + m * np.arange(4)
-                    pos += 4 * m
-                else:
-                    for _, target, path, value_at, vals in group:
-                        width = 4 if path == 1 else 3
-                        at = PATH_OFFSET[path]
-                        slot_of[target, at:at + width] = spos + pos + value_at + np.arange(width)
-                        columns.append(vals)
-                        pos += vals.shape[1]
-                kinds[li, kind + 1:] = pos
+            columns, kinds[li] = _block_columns(chans, spos, slot_of)
+            pos = kinds[li, -1]
             block = np.concatenate(columns, axis=1)  # (K, width)
             blocks.append(block.reshape(-1))
             lvoff.append(vpos)

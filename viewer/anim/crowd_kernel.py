@@ -82,35 +82,36 @@ def _lerp(values, a0, a1, out, o, n, u):
         out[U(o + i)] = v0 + (values[U(a1 + i)] - v0) * u
 
 
-@njit(inline="always", **FAST)
+@njit(**FAST)  # a function of its own, so LLVM vectorises its loop on its own terms
 def _slerp(values, a0, a1, out, o, m, u):
     """Slerp m quaternions stored x[m] y[m] z[m] w[m] (from values[a0:] to values[a1:], into out[o:])
     on the shortest path, side by side.
 
     Normalised lerp within 1.8 degrees (as quat.slerp), Eberly's polynomial otherwise. Returns
-    the smallest |cos| of the pairs' half angle: below 0.7 (over 91 degrees apart) the
-    polynomial is not accurate, and _slerp_far redoes those pairs.
+    how many pairs are over 91 degrees apart, where the polynomial is not accurate: _slerp_far
+    redoes those.
     """
     d = 1.0 - u
     end = u >= 1.0
-    closest = 1.0
+    far = 0
     for q in range(m):
         x0, y0, z0, w0 = values[U(a0 + q)], values[U(a0 + m + q)], values[U(a0 + 2 * m + q)], values[U(a0 + 3 * m + q)]
         x1, y1, z1, w1 = values[U(a1 + q)], values[U(a1 + m + q)], values[U(a1 + 2 * m + q)], values[U(a1 + 3 * m + q)]
         dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
         sign = -1.0 if dot < 0.0 else 1.0
         dot = abs(dot)
+        far += 1 if dot <= 0.7 else 0  # an integer count: a float min() would keep the loop scalar
+        # every value computed, then chosen: a branch around the polynomial keeps the loop scalar
+        ea, eb = d * _eberly(d * d, dot - 1.0), u * _eberly(u * u, dot - 1.0)
         near = dot > 0.9995
-        closest = min(closest, dot)
-        wa = d if near else d * _eberly(d * d, dot - 1.0)
-        wb = u if near else u * _eberly(u * u, dot - 1.0)
-        wa = 0.0 if end else wa
-        wb = (1.0 if end else wb) * sign
+        wa = 0.0 if end else (d if near else ea)
+        wb = (1.0 if end else (u if near else eb)) * sign
         x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
-        inv = 1.0 / math.sqrt(x * x + y * y + z * z + w * w) if near and not end else 1.0
+        inv_n = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
+        inv = inv_n if near & (not end) else 1.0
         out[U(o + q)], out[U(o + m + q)] = x * inv, y * inv
         out[U(o + 2 * m + q)], out[U(o + 3 * m + q)] = z * inv, w * inv
-    return closest
+    return far
 
 
 @njit(**FAST)  # not inlined: it is rarely needed
@@ -189,7 +190,7 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             out[so + i] = values[src + i]
         _lerp(values, b0 + e1, b1 + e1, out, so + e1, e2 - e1, u)
         m = (e3 - e2) // 4
-        if m and _slerp(values, b0 + e2, b1 + e2, out, so + e2, m, u) <= 0.7:
+        if m and _slerp(values, b0 + e2, b1 + e2, out, so + e2, m, u):
             _slerp_far(values, b0 + e2, b1 + e2, out, so + e2, m, u)
         _cubicspline(values, kinds[line, 3], kinds[line, 4], kinds[line, 5], so, b0, b1, u, dt, out)
         near = b0 if u <= 0.5 else b1
@@ -269,10 +270,11 @@ def _gather(rows_a, rows_b, map_a, map_b, j, pose):
 
 
 @njit(inline="always", **FAST)
-def _local(pose, weight, trig, g, fm, fs, tx, ty, tz, m, nl):
-    """m (12 rows): the blended local matrix, T R S or the fixed rest matrix, times the shake."""
+def _local(pose, lanes, trig, g, fm, fs, tx, ty, tz, m, nl):
+    """m (12 rows): the blended local matrix, T R S or the fixed rest matrix, times the shake
+    (the lanes' weights of clip B are lanes[0:W])."""
     for lane in range(nl):
-        wb = weight[U(lane)]
+        wb = lanes[U(lane)]
         wa = 1.0 - wb
         ax, ay, az, aw = pose[U(3 * W + lane)], pose[U(4 * W + lane)], pose[U(5 * W + lane)], pose[U(6 * W + lane)]
         bx, by, bz, bw = pose[U(13 * W + lane)], pose[U(14 * W + lane)], pose[U(15 * W + lane)], pose[U(16 * W + lane)]
@@ -377,16 +379,20 @@ def _sincos(x):
 
 # fast math without reassociation, which would fold the Cody-Waite reduction back into one step
 @njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf", "nsz", "arcp", "contract"})
-def _trig(shake, n0, cnt, mod_values, rot, trig, nl):
-    """Per modifier level and lane: cos / sin of the three shake angles and the factor f."""
+def _trig(lanes, mod_values, rot, trig, nl):
+    """Per modifier level and lane: cos / sin of the three shake angles and the factor f
+    (the lanes' shake factors are lanes[W:2W])."""
+    r0, r1, r2 = rot[0], rot[1], rot[2]
     for lv in range(mod_values.shape[0]):
-        g = lv * 7 * W
+        g, mv = lv * 7 * W, mod_values[lv]
         for lane in range(nl):
-            f = shake[min(n0 + lane, n0 + cnt - 1)] * mod_values[lv]  # lanes past the end repeat the last
-            for axis in range(3):
-                c, s_ = _sincos(rot[axis] * f)
-                trig[U(g + 2 * axis * W + lane)] = c
-                trig[U(g + (2 * axis + 1) * W + lane)] = s_
+            f = lanes[U(W + lane)] * mv
+            c0, s0 = _sincos(r0 * f)
+            c1, s1 = _sincos(r1 * f)
+            c2, s2 = _sincos(r2 * f)
+            trig[U(g + lane)], trig[U(g + W + lane)] = c0, s0
+            trig[U(g + 2 * W + lane)], trig[U(g + 3 * W + lane)] = c1, s1
+            trig[U(g + 4 * W + lane)], trig[U(g + 5 * W + lane)] = c2, s2
             trig[U(g + 6 * W + lane)] = f
         for lane in range(nl):  # the rare huge angle, exactly
             f = trig[g + 6 * W + lane]
@@ -401,7 +407,7 @@ def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, 
                 b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                 time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
                 parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
-                rows_a, rows_b, world, trig, pal, weight, pose, m, out):
+                rows_a, rows_b, world, trig, pal, lanes, pose, m, out):
     """Instances lo..hi-1 (lo a multiple of W) into out (N * K * 16, flat), with one thread's scratch.
 
     rows_a / rows_b (W rows of the sampled size, flat) end with the rest pose, and world's last
@@ -411,7 +417,7 @@ def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, 
     n_joint, n_skin = parents.shape[0], joints.shape[0]
     size_a, size_b = rows_a.shape[0] // W, rows_b.shape[0] // W
     tx, ty, tz = trans[0] * unit, trans[1] * unit, trans[2] * unit
-    nl = weight.shape[0]  # W, as a run-time value
+    nl = lanes.shape[0] // 2  # W, as a run-time value
     for n0 in range(lo, hi, W):
         cnt = min(W, hi - n0)  # lanes past the end compute on stale finite data, never written out
         for lane in range(cnt):
@@ -419,13 +425,13 @@ def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, 
                     time_a[n0 + lane], rows_a, lane * size_a)
             _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values,
                     time_b[n0 + lane], rows_b, lane * size_b)
-            weight[lane] = weight_b[n0 + lane]
-        _trig(shake, n0, cnt, mod_values, rot, trig, nl)
+            lanes[lane], lanes[W + lane] = weight_b[n0 + lane], shake[n0 + lane]
+        _trig(lanes, mod_values, rot, trig, nl)
         for j in range(n_joint):
             if not needed[j]:  # no skin joint below: nothing depends on it
                 continue
             _gather(rows_a, rows_b, a_map, b_map, j, pose)
-            _local(pose, weight, trig, mod_level[j] * 7 * W, fixed_matrix, fixed_slot[j], tx, ty, tz, m, nl)
+            _local(pose, lanes, trig, mod_level[j] * 7 * W, fixed_matrix, fixed_slot[j], tx, ty, tz, m, nl)
             _chain(world, parents[j] if parents[j] >= 0 else n_joint, j, m, nl)
         for k in range(n_skin):
             _palette(world, joints[k], inverse_bind, k, pal, nl)
@@ -443,7 +449,7 @@ def crowd_parallel(ranges, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvof
                    b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                    time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
                    parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
-                   rows_a, rows_b, world, trig, pal, weight, pose, m, out):
+                   rows_a, rows_b, world, trig, pal, lanes, pose, m, out):
     """The instances in ``ranges`` ranges of RANGE, run by the threads of numba's pool.
 
     Each thread works in its own scratch (the leading axis, by thread id); an instance's
@@ -457,7 +463,7 @@ def crowd_parallel(ranges, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvof
                     b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
                     time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
                     parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
-                    rows_a[t], rows_b[t], world[t], trig[t], pal[t], weight[t], pose[t], m[t], out)
+                    rows_a[t], rows_b[t], world[t], trig[t], pal[t], lanes[t], pose[t], m[t], out)
 
 
 def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
@@ -526,7 +532,7 @@ class CrowdKernel:
         world = np.zeros((threads, j + 1, 12, W))
         world[:, j, [0, 5, 10]] = 1.0
         return (rows_a, rows_b, world.reshape(threads, -1), np.zeros((threads, m * 7 * W)),
-                np.zeros((threads, k * 12 * W)), np.zeros((threads, W)), np.zeros((threads, 20 * W)),
+                np.zeros((threads, k * 12 * W)), np.zeros((threads, 2 * W)), np.zeros((threads, 20 * W)),
                 np.zeros((threads, 12 * W)))
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
