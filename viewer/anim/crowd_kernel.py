@@ -33,6 +33,10 @@ import numpy as np
 from numba import njit, prange
 
 W = 8  # instances per block: the lanes of every per-joint loop
+# columns of a clip's line table (one row per timeline) and of the joint table: few arguments,
+# because numba's dispatch costs about 0.1 us for each
+LO, HI, STRIDE, VOFF, SBASE, KINDS = 0, 1, 2, 3, 4, 5  # KINDS..KINDS+8: the kind offsets
+PARENT, NEEDED, FIXED, LEVEL = 0, 1, 2, 3
 U = np.uint64  # index casts: an unsigned index has no negative wrap-around to hide the access pattern
 FAST = dict(cache=True, fastmath=True, error_model="numpy", _nrt=False)
 
@@ -151,7 +155,7 @@ def _key(lo, hi, step, times, tc):
 
 
 @njit(inline="always", **FAST)
-def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t, out, ob):
+def _sample(lines, lstep, times, values, t, out, ob):
     """Sample every channel of a clip at time t into out[ob:] (its sampled-block layout).
 
     Per timeline: find the key interval once, then run each channel kind over its contiguous
@@ -159,13 +163,12 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
     on (in, value, out) triples, NEAR / CR3 / CRQ for --interp). A single-key timeline reads
     key 0 twice with u = 0, which every kind turns into that key.
     """
-    for line in range(lstart.shape[0]):
-        lo, hi = lstart[line], lend[line]
-        st = bstride[line]
+    for line in range(lines.shape[0]):
+        lo, hi, st, voff = lines[line, LO], lines[line, HI], lines[line, STRIDE], lines[line, VOFF]
         tc = min(max(t, times[lo]), times[hi - 1])
         s0 = s1 = 0.0  # Catmull-Rom tangent scales (0 for a single key)
         if hi - lo < 2:
-            b0 = lvoff[line]
+            b0 = voff
             b1, u, dt = b0, 0.0, 0.0
             bm = bp = b0
         else:
@@ -173,18 +176,18 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
             dt = times[k + 1] - times[k]
             u = (tc - times[k]) / dt if dt > 0 else 0.0
             u = min(max(u, 0.0), 1.0)
-            b0 = lvoff[line] + (k - lo) * st
+            b0 = voff + (k - lo) * st
             b1 = b0 + st
-            if kinds[line, 8] > kinds[line, 6]:  # Catmull-Rom channels: the neighbour keys too
+            if lines[line, KINDS + 8] > lines[line, KINDS + 6]:  # Catmull-Rom channels: the neighbour keys too
                 km, kp = max(k - 1, lo), min(k + 2, hi - 1)
-                bm, bp = lvoff[line] + (km - lo) * st, lvoff[line] + (kp - lo) * st
+                bm, bp = voff + (km - lo) * st, voff + (kp - lo) * st
                 span0, span1 = times[k + 1] - times[km], times[kp] - times[k]
                 s0 = dt / span0 if span0 > 0 else 0.0
                 s1 = dt / span1 if span1 > 0 else 0.0
             else:
                 bm = bp = b0
-        so = ob + sbase[line]
-        e0, e1, e2, e3 = kinds[line, 0], kinds[line, 1], kinds[line, 2], kinds[line, 3]
+        so = ob + lines[line, SBASE]
+        e0, e1, e2, e3 = lines[line, KINDS], lines[line, KINDS + 1], lines[line, KINDS + 2], lines[line, KINDS + 3]
         src = b0 if u < 1.0 else b1
         for i in range(e0, e1):  # STEP
             out[so + i] = values[src + i]
@@ -192,11 +195,12 @@ def _sample(lstart, lend, lstep, times, bstride, lvoff, sbase, kinds, values, t,
         m = (e3 - e2) // 4
         if m and _slerp(values, b0 + e2, b1 + e2, out, so + e2, m, u):
             _slerp_far(values, b0 + e2, b1 + e2, out, so + e2, m, u)
-        _cubicspline(values, kinds[line, 3], kinds[line, 4], kinds[line, 5], so, b0, b1, u, dt, out)
+        _cubicspline(values, e3, lines[line, KINDS + 4], lines[line, KINDS + 5], so, b0, b1, u, dt, out)
         near = b0 if u <= 0.5 else b1
-        for i in range(kinds[line, 5], kinds[line, 6]):  # NEAREST (--interp nearest)
+        for i in range(lines[line, KINDS + 5], lines[line, KINDS + 6]):  # NEAREST (--interp nearest)
             out[so + i] = values[near + i]
-        _catmull_rom(values, kinds[line, 6], kinds[line, 7], kinds[line, 8], so, bm, b0, b1, bp, u, s0, s1, out)
+        _catmull_rom(values, lines[line, KINDS + 6], lines[line, KINDS + 7], lines[line, KINDS + 8], so, bm, b0, b1, bp,
+                     u, s0, s1, out)
 
 
 @njit(inline="always", **FAST)
@@ -379,10 +383,10 @@ def _sincos(x):
 
 # fast math without reassociation, which would fold the Cody-Waite reduction back into one step
 @njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf", "nsz", "arcp", "contract"})
-def _trig(lanes, mod_values, rot, trig, nl):
+def _trig(lanes, mod_values, axes, trig, nl):
     """Per modifier level and lane: cos / sin of the three shake angles and the factor f
     (the lanes' shake factors are lanes[W:2W])."""
-    r0, r1, r2 = rot[0], rot[1], rot[2]
+    r0, r1, r2 = axes[3], axes[4], axes[5]
     for lv in range(mod_values.shape[0]):
         g, mv = lv * 7 * W, mod_values[lv]
         for lane in range(nl):
@@ -397,16 +401,15 @@ def _trig(lanes, mod_values, rot, trig, nl):
         for lane in range(nl):  # the rare huge angle, exactly
             f = trig[g + 6 * W + lane]
             for axis in range(3):
-                if abs(rot[axis] * f) >= SINCOS_LIMIT:
-                    trig[g + 2 * axis * W + lane] = math.cos(rot[axis] * f)
-                    trig[g + (2 * axis + 1) * W + lane] = math.sin(rot[axis] * f)
+                a = axes[3 + axis] * f
+                if abs(a) >= SINCOS_LIMIT:
+                    trig[g + 2 * axis * W + lane] = math.cos(a)
+                    trig[g + (2 * axis + 1) * W + lane] = math.sin(a)
 
 
 @njit(**FAST)
-def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
-                b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
-                time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
-                parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
+def crowd_range(lo, hi, a_lines, a_lstep, a_times, a_values, a_map, b_lines, b_lstep, b_times, b_values, b_map,
+                time_a, time_b, weight_b, shake, joint_table, axes, mod_values, fixed_matrix, joints, inverse_bind,
                 rows_a, rows_b, world, trig, pal, lanes, pose, m, out):
     """Instances lo..hi-1 (lo a multiple of W) into out (N * K * 16, flat), with one thread's scratch.
 
@@ -414,25 +417,26 @@ def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, 
     joint slot holds the identity (every root's parent): CrowdKernel sets both once, when it
     makes the scratch.
     """
-    n_joint, n_skin = parents.shape[0], joints.shape[0]
+    n_joint, n_skin = joint_table.shape[0], joints.shape[0]
     size_a, size_b = rows_a.shape[0] // W, rows_b.shape[0] // W
-    tx, ty, tz = trans[0] * unit, trans[1] * unit, trans[2] * unit
-    nl = lanes.shape[0] // 2  # W, as a run-time value
+    tx, ty, tz = axes[0], axes[1], axes[2]
+    full = lanes.shape[0] // 2  # W, as a run-time value
     for n0 in range(lo, hi, W):
         cnt = min(W, hi - n0)  # lanes past the end compute on stale finite data, never written out
+        nl = full if cnt > W // 2 else W // 2  # a short block (one character) does half the lanes
         for lane in range(cnt):
-            _sample(a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values,
-                    time_a[n0 + lane], rows_a, lane * size_a)
-            _sample(b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values,
-                    time_b[n0 + lane], rows_b, lane * size_b)
+            _sample(a_lines, a_lstep, a_times, a_values, time_a[n0 + lane], rows_a, lane * size_a)
+            _sample(b_lines, b_lstep, b_times, b_values, time_b[n0 + lane], rows_b, lane * size_b)
             lanes[lane], lanes[W + lane] = weight_b[n0 + lane], shake[n0 + lane]
-        _trig(lanes, mod_values, rot, trig, nl)
+        _trig(lanes, mod_values, axes, trig, nl)
         for j in range(n_joint):
-            if not needed[j]:  # no skin joint below: nothing depends on it
+            if not joint_table[j, NEEDED]:  # no skin joint below: nothing depends on it
                 continue
             _gather(rows_a, rows_b, a_map, b_map, j, pose)
-            _local(pose, lanes, trig, mod_level[j] * 7 * W, fixed_matrix, fixed_slot[j], tx, ty, tz, m, nl)
-            _chain(world, parents[j] if parents[j] >= 0 else n_joint, j, m, nl)
+            _local(pose, lanes, trig, joint_table[j, LEVEL] * 7 * W, fixed_matrix, joint_table[j, FIXED], tx, ty, tz,
+                   m, nl)
+            p = joint_table[j, PARENT]
+            _chain(world, p if p >= 0 else n_joint, j, m, nl)
         for k in range(n_skin):
             _palette(world, joints[k], inverse_bind, k, pal, nl)
         for lane in range(cnt):
@@ -445,10 +449,8 @@ def crowd_range(lo, hi, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, 
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def crowd_parallel(ranges, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
-                   b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
-                   time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
-                   parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
+def crowd_parallel(ranges, a_lines, a_lstep, a_times, a_values, a_map, b_lines, b_lstep, b_times, b_values, b_map,
+                   time_a, time_b, weight_b, shake, joint_table, axes, mod_values, fixed_matrix, joints, inverse_bind,
                    rows_a, rows_b, world, trig, pal, lanes, pose, m, out):
     """The instances in ``ranges`` ranges of RANGE, run by the threads of numba's pool.
 
@@ -459,10 +461,8 @@ def crowd_parallel(ranges, a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvof
     for c in prange(ranges):
         t = numba.get_thread_id()
         crowd_range(c * RANGE, min(n, (c + 1) * RANGE),
-                    a_lstart, a_lend, a_lstep, a_times, a_bstride, a_lvoff, a_sbase, a_kinds, a_values, a_map,
-                    b_lstart, b_lend, b_lstep, b_times, b_bstride, b_lvoff, b_sbase, b_kinds, b_values, b_map,
-                    time_a, time_b, weight_b, shake, mod_level, mod_values, trans, rot, unit,
-                    parents, needed, fixed_slot, fixed_matrix, joints, inverse_bind,
+                    a_lines, a_lstep, a_times, a_values, a_map, b_lines, b_lstep, b_times, b_values, b_map,
+                    time_a, time_b, weight_b, shake, joint_table, axes, mod_values, fixed_matrix, joints, inverse_bind,
                     rows_a[t], rows_b[t], world[t], trig[t], pal[t], lanes[t], pose[t], m[t], out)
 
 
@@ -474,6 +474,13 @@ def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
             need[j] = True
             j = parents[j]
     return need
+
+
+def _line_table(c) -> np.ndarray:
+    """(L, 14) int64: a timeline's first and end key, block stride, key-block and sampled offsets,
+    then its nine kind offsets (PackedClip's arrays side by side)."""
+    return np.ascontiguousarray(np.column_stack([c.lstart, c.lend, c.bstride, c.lvoff, c.sbase,
+                                                 c.kinds.reshape(-1, 9)]).astype(np.int64).reshape(-1, 14))
 
 
 def default_threads() -> int:
@@ -510,16 +517,18 @@ class CrowdKernel:
         fixed_slot = np.full(sk.joint_count, -1, np.int64)
         fixed_slot[sk.fixed_local_index.astype(np.int64)] = np.arange(len(sk.fixed_local_index))
         fixed = np.ascontiguousarray(sk.fixed_local_matrix, np.float64).reshape(-1, 4, 4)
-        self.static = (mod_level.astype(np.int64), mod_values.astype(np.float64),
-                       np.asarray(pipeline.trans, np.float64), np.asarray(pipeline.rot, np.float64), pipeline.unit,
-                       sk.parents.astype(np.int64), _needed(sk.parents, skin.joints), fixed_slot,
+        joint_table = np.stack([sk.parents, _needed(sk.parents, skin.joints), fixed_slot, mod_level], axis=1)
+        axes = np.concatenate([np.asarray(pipeline.trans, np.float64) * pipeline.unit,
+                               np.asarray(pipeline.rot, np.float64)])
+        self.static = (joint_table.astype(np.int64), axes, mod_values.astype(np.float64),
                        fixed if len(fixed) else np.eye(4)[None],  # never empty: the kernel indexes slot 0
                        skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind, np.float64))
         self.clips = tuple(x for c in (packed_a, packed_b) for x in (
-            c.lstart, c.lend, c.lstep, c.times, c.bstride, c.lvoff, c.sbase, c.kinds, c.values, c.joint_map))
+            _line_table(c), c.lstep, c.times, c.values, c.joint_map))
         self.rest = np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1).reshape(-1)
         self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values), len(skin.joints))
         self.scratch = self._scratch(1)
+        self._serial = None
 
     def _scratch(self, threads: int):
         """One scratch set per thread (the leading axis): sampled rows ending with the rest pose,
@@ -539,11 +548,14 @@ class CrowdKernel:
         n = len(time_a)
         if out is None:
             out = np.empty((n, len(self.p.skin.joints), 4, 4), np.float32)
-        args = (*self.clips, np.asarray(time_a, np.float64), np.asarray(time_b, np.float64),
-                np.asarray(weight_b, np.float64), np.asarray(shake, np.float64), *self.static)
+        elif out.dtype != np.float32 or not out.flags.c_contiguous:
+            raise ValueError("out must be a C-contiguous float32 array")  # written through a flat view
+        f64 = np.float64
+        args = (*self.clips, np.asarray(time_a, f64), np.asarray(time_b, f64), np.asarray(weight_b, f64),
+                np.asarray(shake, f64), *self.static)
         ranges = -(-n // RANGE)
         if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
-            crowd_range(0, n, *args, *(s[0] for s in self.scratch), out.reshape(-1))
+            crowd_range(0, n, *args, *self.serial_scratch, out.reshape(-1))
             return out
         pool = numba.config.NUMBA_NUM_THREADS  # thread ids run up to the pool's size
         if len(self.scratch[0]) < pool:
@@ -552,6 +564,13 @@ class CrowdKernel:
         with numba.parallel_chunksize(1):
             crowd_parallel(ranges, *args, *self.scratch, out.reshape(-1))
         return out
+
+    @property
+    def serial_scratch(self) -> tuple:
+        """The first thread's scratch, for the serial kernel."""
+        if self._serial is None or self._serial[0].base is not self.scratch[0]:
+            self._serial = tuple(s[0] for s in self.scratch)
+        return self._serial
 
 
 def threads_in_range(threads: int | None) -> int:

@@ -13,16 +13,20 @@ from . import UsageError
 
 
 def polite_thread_pool():
-    """OpenMP workers that sleep between frames instead of spinning (unless OMP_WAIT_POLICY is set).
+    """OpenMP workers that spin briefly after a frame, then sleep (unless OMP_WAIT_POLICY or
+    GOMP_SPINCOUNT are set).
 
-    Set before numba loads its OpenMP layer. Spinning workers win a few microseconds a frame on
-    an idle machine but, where cores are shared (llvmpipe's rasteriser threads, other programs),
-    a frame waits for a worker the scheduler has pushed aside: 1000 CesiumMan at 2 threads on a
-    loaded 2-core machine measured 850-1470 ns/joint spinning, 260-320 passive.
+    Set before numba loads its OpenMP layer. Workers that spin for ever win a little on an idle
+    machine but, where cores are shared (llvmpipe's rasteriser threads, other programs), a frame
+    waits for a worker the scheduler has pushed aside: 1000 CesiumMan at 2 threads on a loaded
+    2-core machine measured 850-1470 ns/joint spinning, 260-320 passive. Workers that sleep at
+    once pay a wake-up every frame instead: on a quiet machine 58-73 ns/joint, against 43-54 with
+    a spin of 300000 polls (a fraction of a millisecond) before sleeping.
     """
     import os
 
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    os.environ.setdefault("GOMP_SPINCOUNT", "300000")
 
 
 def add_crowd_arguments(p, clip: bool = True):
