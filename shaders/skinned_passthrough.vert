@@ -9,6 +9,10 @@ in vec2 in_uv;
 in vec4 in_color;
 in ivec4 in_joints;    // bind-pose influences, for the heat map only
 in vec4 in_weights;
+#if defined(INFLUENCES8)
+in ivec4 in_joints1;   // influences 5..8 (the primitive's INFLUENCES8 switch)
+in vec4 in_weights1;
+#endif
 
 uniform mat4 u_view_proj;
 uniform int u_heat_joint;  // -1: off
@@ -25,5 +29,8 @@ void main() {
     v_uv = in_uv;
     v_color = in_color;
     v_heat = dot(in_weights, vec4(equal(in_joints, ivec4(u_heat_joint))));
+#if defined(INFLUENCES8)
+    v_heat += dot(in_weights1, vec4(equal(in_joints1, ivec4(u_heat_joint))));
+#endif
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

@@ -125,3 +125,50 @@ def test_prepass_direct_and_cpu_images_agree(gl, chain, rel):
     for other in images[1:]:
         assert (np.abs(images[0].astype(int) - other.astype(int)).max(2) > PIXEL).mean() <= FRACTION
     assert (np.abs(images[0].astype(int) - unmorphed.astype(int)).max(2) > PIXEL).mean() > 0.005
+
+
+
+def eight_equal_influences_model(path):
+    """A square on eight joints, every vertex 1/8 on each: joint 7 only ever sits in slots 5-8."""
+    from viewer.io.gltf_writer import GltfWriter
+
+    w = GltfWriter()
+    joints = [w.node(f"j{i}", translation=[0.0, 0.0, 0.0]) for i in range(8)]
+    root = w.node("root", children=joints)
+    g = np.linspace(-1.0, 1.0, 9)
+    xs, ys = np.meshgrid(g, g)
+    pos = np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], 1).astype(np.float32)
+    quads = np.array([[r * 9 + c, r * 9 + c + 1, (r + 1) * 9 + c] for r in range(8) for c in range(8)]
+                     + [[r * 9 + c + 1, (r + 1) * 9 + c + 1, (r + 1) * 9 + c] for r in range(8) for c in range(8)])
+    n = len(pos)
+    up = np.tile([[0, 0, 1.0]], (n, 1)).astype(np.float32)
+    attrs = {"POSITION": w.accessor(pos, min_max=True), "NORMAL": w.accessor(up),
+             "JOINTS_0": w.accessor(np.tile(np.arange(4, dtype=np.uint16), (n, 1))),
+             "WEIGHTS_0": w.accessor(np.full((n, 4), 0.125, np.float32)),
+             "JOINTS_1": w.accessor(np.tile(np.arange(4, 8, dtype=np.uint16), (n, 1))),
+             "WEIGHTS_1": w.accessor(np.full((n, 4), 0.125, np.float32))}
+    mesh = w.mesh([{"attributes": attrs, "indices": w.accessor(quads.astype(np.uint32).ravel())}])
+    skin = w.skin(joints, np.tile(np.eye(4), (8, 1, 1)))
+    w.scene([root, w.node("m", mesh=mesh, skin=skin)])
+    w.save_glb(path)
+    return load(path)
+
+
+def test_the_heat_map_of_eight_influences_is_the_same_in_the_pass_and_the_draw(gl, tmp_path):
+    """The passthrough reads influences 5-8 too: a joint weighted only there still shows."""
+    from viewer.render.camera import OrbitCamera
+
+    model = eight_equal_influences_model(tmp_path / "eight.glb")
+    assert model.meshes[0].primitives[0].influences == 8
+    cam = OrbitCamera().frame(np.array([-1.0, -1.0, 0.0]), np.array([1.0, 1.0, 0.0]), 4 / 3)
+    pose = evaluate(model.skeleton, model.skins, None, [0.0])
+    joint = int(model.skins[0].joints[7])
+    view = HeadlessView(model, (160, 120), samples=0, ctx=gl)
+    try:
+        heat = [view.render(pose, cam, RenderOptions(heat_joint=joint, skin_pass=p, look="fast"))
+                for p in ("prepass", "direct")]
+        plain = view.render(pose, cam, RenderOptions(look="fast"))
+    finally:
+        view.release()
+    assert (np.abs(heat[1].astype(int) - plain.astype(int)).max(2) > 8).mean() > 0.2  # the draw shows it
+    assert (np.abs(heat[0].astype(int) - heat[1].astype(int)).max(2) > 8).mean() <= 0.002  # so does the pass

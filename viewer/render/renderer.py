@@ -228,8 +228,9 @@ class ModelRenderer:
             mat = self.model.materials[material] if material is not None else None
             frag = "pbr.frag"
             defines = pbr.material_defines(mat, self._material_textures(material), options.tone_map)
-        if prepassed:
-            return self.programs.passthrough(frag, defines)
+        if prepassed:  # the heat map still reads all eight bind-pose influences
+            eight = {"INFLUENCES8": True} if gp.defines.get("INFLUENCES8") else {}
+            return self.programs.passthrough(frag, (defines or {}) | eight)
         return self.programs.mesh(self.palette_defines(options.skinning), options.skinning, skinned,
                                   extra=None if options.cpu_skinning else gp.defines, frag=frag,
                                   frag_defines=defines)
