@@ -125,3 +125,19 @@ def test_thread_count_is_checked():
     with pytest.raises(ValueError, match="threads must be 1 to"):
         CrowdPipeline(sk, skin, clip, clip, np.zeros(sk.joint_count), (0, 0, 0), (0, 0, 0), 1.0,
                       backend="numba", threads=numba.config.NUMBA_NUM_THREADS + 1)
+
+
+def test_out_and_inputs_are_checked_before_the_unchecked_kernel_writes():
+    model = load(resources.bundled_character())
+    sk, skin = model.skeleton, model.skins[0]
+    clip = model.clip("walk")
+    pipe = CrowdPipeline(sk, skin, clip, clip, shake_modifiers(sk, None, 0.3), (0.3, 1.0, -0.2), (0.05, 0.1, -0.08),
+                         0.017, backend="numba")
+    t = np.linspace(0, 1, 16)
+    k = len(skin.joints)
+    with pytest.raises(ValueError, match="shape"):
+        pipe.evaluate(t, t, t, t, np.zeros((8, k, 4, 4), np.float32))  # too small: would be written past
+    with pytest.raises(ValueError, match="one value per instance"):
+        pipe.evaluate(t, t[:1], t[:1], t[:1])
+    out = np.zeros((16, k, 4, 4), np.float32)
+    assert pipe.evaluate(t, t, t, t, out) is out

@@ -14,14 +14,15 @@ W instances at a time:
    (skipping nodes no skin joint needs), and world @ inverse_bind;
 3. the palettes are written out as float32.
 
-Every lane goes through the same instructions whatever block or thread it lands
-in, so the result does not depend on the thread count. numpy stays the
-reference; this must agree with it (tests/anim/test_crowd.py).
+Ranges are whole multiples of W, so an instance's lane (its index mod W) and
+its block's width are the same on the serial and the parallel path: the result
+does not depend on the thread count (a test). numpy stays the reference; this
+must agree with it (tests/anim/test_crowd.py).
 
-Two numba details keep the lane loops vectorised: their trip count is a run-time
-value (a literal 8 is unrolled into scalar code first), and every array they
-touch is a view indexed from 0 plus a constant, so no negative-index wrap-around
-hides the access pattern.
+What keeps the lane loops vectorised (ARCHITECTURE.md): a run-time trip count
+(a literal 8 is unrolled into scalar code first), flat buffers indexed through
+unsigned casts (a signed index carries numba's negative-index wrap-around, which
+turns loads into gathers), no views, and no reference counting (_nrt=False).
 """
 
 from __future__ import annotations
@@ -64,7 +65,8 @@ _U7, _V7 = _MU / (8 * 17), _MU * 8 / 17
 
 @njit(inline="always", **FAST)
 def _eberly(u2, xm1):
-    """sin(u th) / (u sin th) for u^2 = u2 and cos th - 1 = xm1, within 2e-8 up to 91 degrees.
+    """sin(u th) / (u sin th) for u^2 = u2 and cos th - 1 = xm1, within 6e-8 for cos th >= 0.7
+    (quaternions up to 46 degrees apart, rotations up to 91).
 
     Written out term by term: a loop over a tuple of coefficients keeps the caller from
     vectorising."""
@@ -91,9 +93,9 @@ def _slerp(values, a0, a1, out, o, m, u):
     """Slerp m quaternions stored x[m] y[m] z[m] w[m] (from values[a0:] to values[a1:], into out[o:])
     on the shortest path, side by side.
 
-    Normalised lerp within 1.8 degrees (as quat.slerp), Eberly's polynomial otherwise. Returns
-    how many pairs are over 91 degrees apart, where the polynomial is not accurate: _slerp_far
-    redoes those.
+    Normalised lerp where |cos th| > 0.9995 (as quat.slerp), Eberly's polynomial otherwise.
+    Returns how many pairs have |cos th| <= 0.7 (rotations over 91 degrees apart), where the
+    polynomial is not accurate: _slerp_far redoes those.
     """
     d = 1.0 - u
     end = u >= 1.0
@@ -260,7 +262,7 @@ def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
             out[so + i + d] *= inv
 
 
-# ---- the lane loops: each array a view indexed from 0, each row W lanes long --------------------
+# ---- the lane loops: flat buffers of rows W lanes long, indexed through unsigned casts ------------
 
 @njit(inline="always", **FAST)
 def _gather(rows_a, rows_b, map_a, map_b, j, pose):
@@ -546,10 +548,14 @@ class CrowdKernel:
 
     def __call__(self, time_a, time_b, weight_b, shake, out=None):
         n = len(time_a)
+        shape = (n, len(self.p.skin.joints), 4, 4)
+        if not len(time_b) == len(weight_b) == len(shake) == n:
+            raise ValueError("time_a, time_b, weight_b and shake must have one value per instance")
         if out is None:
-            out = np.empty((n, len(self.p.skin.joints), 4, 4), np.float32)
-        elif out.dtype != np.float32 or not out.flags.c_contiguous:
-            raise ValueError("out must be a C-contiguous float32 array")  # written through a flat view
+            out = np.empty(shape, np.float32)
+        elif out.shape != shape or out.dtype != np.float32 or not out.flags.c_contiguous:
+            # the kernel writes through a flat view, with no bounds checks
+            raise ValueError(f"out must be a C-contiguous float32 array of shape {shape}")
         f64 = np.float64
         args = (*self.clips, np.asarray(time_a, f64), np.asarray(time_b, f64), np.asarray(weight_b, f64),
                 np.asarray(shake, f64), *self.static)

@@ -25,8 +25,9 @@ def polite_thread_pool():
     """
     import os
 
-    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-    os.environ.setdefault("GOMP_SPINCOUNT", "300000")
+    if "OMP_WAIT_POLICY" not in os.environ:  # a policy the user chose is kept as it is
+        os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
+        os.environ.setdefault("GOMP_SPINCOUNT", "300000")
 
 
 def add_crowd_arguments(p, clip: bool = True):
