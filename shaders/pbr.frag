@@ -16,6 +16,9 @@ in vec3 v_normal;
 in vec2 v_uv;
 in vec4 v_color;
 in float v_heat;
+#if defined(TANGENT)
+in vec4 v_tangent;  // the file's tangent, skinned: xyz and the bitangent's sign w
+#endif
 
 uniform vec4 u_base_color;
 uniform float u_metallic;
@@ -64,8 +67,21 @@ vec3 environment(vec3 d, float roughness) {
     return e * e * 8.0;  // pbr.py's encode_environment: sqrt(L / ENV_RANGE)
 }
 
-#if defined(HAS_NORMAL_TEX)
-// Tangent frame from screen-space derivatives (no tangent attribute needed; Schüler's cotangent
+#if defined(HAS_NORMAL_TEX) && defined(TANGENT)
+// The file's tangent frame, as glTF defines it: t made orthogonal to the interpolated normal,
+// b = cross(n, t) * w; on a back face the whole frame turns over (as the Khronos sample viewer).
+vec3 mapped_normal(vec3 n) {
+    float facing = gl_FrontFacing ? 1.0 : -1.0;
+    vec3 nf = n * facing;  // the front face's normal
+    vec3 t = v_tangent.xyz - nf * dot(nf, v_tangent.xyz);
+    t *= inversesqrt(max(dot(t, t), 1e-20));
+    vec3 b = cross(nf, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
+    vec3 m = texture(u_normal_tex, v_uv).xyz * 2.0 - 1.0;
+    m.xy *= u_normal_scale;
+    return normalize(mat3(t * facing, b * facing, n) * m);
+}
+#elif defined(HAS_NORMAL_TEX)
+// Tangent frame from screen-space derivatives (files without tangents; Schüler's cotangent
 // frame): t follows +u, b the image's up (-v, as glTF's normal maps store +Y), so mirrored UVs stay right.
 vec3 mapped_normal(vec3 n) {
     vec3 dp1 = dFdx(v_world), dp2 = dFdy(v_world);

@@ -6,7 +6,8 @@
 //   SKIN_LBS | SKIN_DQS               linear blend or dual-quaternion skinning
 //   SKINNED                           absent: the static path (node-animated meshes)
 //   INFLUENCES8                       JOINTS_1 / WEIGHTS_1: eight influences per vertex
-//   MORPH, MORPH_STRIDE 1 | 2         morph targets (position, or position and normal deltas)
+//   MORPH, MORPH_STRIDE 1 | 2 | 3     morph targets (position, + normal, + tangent deltas)
+//   TANGENT                           the file's tangents (xyz, handedness w), skinned like the surface
 // Separate variants rather than runtime branches: on a software rasteriser
 // (llvmpipe) every lane pays for both sides of a branch.
 // The palette is a flat array of vec4: LBS stores each joint's matrix as its four
@@ -40,9 +41,14 @@ in vec4 in_weights1;
   #define INFLUENCES 4  // the common case pays nothing for the eight-influence path
 #endif
 
+#if defined(TANGENT)
+in vec4 in_tangent;
+out vec4 v_tangent;           // skinned xyz (unnormalised), w the handedness: b = cross(n, t) * w
+#endif
+
 #if defined(MORPH)
 // Every target's deltas in one RGBA32F texture: texel (t * V + v) * MORPH_STRIDE + k (k = 0 the
-// position delta, 1 the normal delta), rows of textureSize().x texels; the non-zero weights as
+// position delta, 1 the normal delta, 2 the tangent delta), rows of textureSize().x texels; the non-zero weights as
 // (target, weight) texels of an RG32F texture, rows the same way, u_morph_count of them. Any
 // number of targets, no uniform limit, and only the active ones cost anything.
 uniform sampler2D morph_deltas;
@@ -56,7 +62,7 @@ vec4 row_fetch(sampler2D tex, int i) {
 }
 
 // Before skinning, as glTF orders it; the same sum as viewer/anim/morph.py.
-void morph(inout vec3 position, inout vec3 normal) {
+void morph(inout vec3 position, inout vec3 normal, inout vec3 tangent) {
     for (int k = 0; k < u_morph_count; ++k) {
         vec2 tw = row_fetch(morph_weights, k).xy;  // (target, weight), exact below 2^24 targets
         float w = tw.y;
@@ -64,6 +70,9 @@ void morph(inout vec3 position, inout vec3 normal) {
         position += w * row_fetch(morph_deltas, base).xyz;
 #if MORPH_STRIDE > 1
         normal += w * row_fetch(morph_deltas, base + 1).xyz;
+#endif
+#if MORPH_STRIDE > 2
+        tangent += w * row_fetch(morph_deltas, base + 2).xyz;
 #endif
     }
 }
@@ -115,7 +124,10 @@ mat3 cofactor(mat3 m) {
 }
 
 #if defined(SKIN_DQS)
-void skin(vec3 p_in, vec3 n_in, out vec3 position, out vec3 normal) {
+// t_in: a direction in the surface (the tangent), moved like the surface; handed: -1 where the
+// skinning mirrors (the tangent's w flips with it), else 1.
+void skin(vec3 p_in, vec3 n_in, vec3 t_in, out vec3 position, out vec3 normal, out vec3 tangent,
+          out float handed) {
     vec4 w0, w1;
     limited_weights(w0, w1);
     ivec4 j1 = joints1();
@@ -140,13 +152,17 @@ void skin(vec3 p_in, vec3 n_in, out vec3 position, out vec3 normal) {
     position = p + 2.0 * cross(real.xyz, cross(real.xyz, p) + real.w * p) + t;
     vec3 n = n_in / scale;
     normal = n + 2.0 * cross(real.xyz, cross(real.xyz, n) + real.w * n);
+    vec3 d = t_in * scale;
+    tangent = d + 2.0 * cross(real.xyz, cross(real.xyz, d) + real.w * d);
+    handed = 1.0;
 }
 #else
 mat4 bone(int j) {
     return mat4(palette_fetch(j, 0), palette_fetch(j, 1), palette_fetch(j, 2), palette_fetch(j, 3));
 }
 
-void skin(vec3 p_in, vec3 n_in, out vec3 position, out vec3 normal) {
+void skin(vec3 p_in, vec3 n_in, vec3 t_in, out vec3 position, out vec3 normal, out vec3 tangent,
+          out float handed) {
     vec4 w0, w1;
     limited_weights(w0, w1);
     mat4 m = w0.x * bone(in_joints.x) + w0.y * bone(in_joints.y)
@@ -157,25 +173,36 @@ void skin(vec3 p_in, vec3 n_in, out vec3 position, out vec3 normal) {
 #endif
     position = (m * vec4(p_in, 1.0)).xyz;
     mat3 basis = mat3(m);
-    normal = cofactor(basis) * n_in * sign(determinant(basis));
+    handed = sign(determinant(basis));
+    normal = cofactor(basis) * n_in * handed;
+    tangent = basis * t_in;
 }
 #endif
 
 void main() {
-    vec3 position, normal;
-    vec3 p_in = in_position, n_in = in_normal;
+    vec3 position, normal, tangent;
+    float handed;
+    vec3 p_in = in_position, n_in = in_normal, t_in = vec3(0.0);
+#if defined(TANGENT)
+    t_in = in_tangent.xyz;
+#endif
 #if defined(MORPH)
-    morph(p_in, n_in);
+    morph(p_in, n_in, t_in);
 #endif
 #if defined(SKINNED)
-    skin(p_in, n_in, position, normal);
+    skin(p_in, n_in, t_in, position, normal, tangent, handed);
 #else
     position = (u_model * vec4(p_in, 1.0)).xyz;
     mat3 basis = mat3(u_model);
-    normal = cofactor(basis) * n_in * sign(determinant(basis));
+    handed = sign(determinant(basis));
+    normal = cofactor(basis) * n_in * handed;
+    tangent = basis * t_in;
 #endif
     v_world = position;
     v_normal = normal;
+#if defined(TANGENT)
+    v_tangent = vec4(tangent, in_tangent.w * handed);
+#endif
     v_uv = in_uv;
     v_color = in_color;
     v_heat = dot(in_weights, vec4(equal(in_joints, ivec4(u_heat_joint))));

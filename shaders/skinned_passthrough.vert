@@ -5,6 +5,10 @@
 
 in vec3 in_position;   // skinned, world space
 in vec3 in_normal;     // skinned, unnormalised
+#if defined(TANGENT)
+in vec4 in_tangent;    // skinned xyz, handedness w
+out vec4 v_tangent;
+#endif
 in vec2 in_uv;
 in vec4 in_color;
 in ivec4 in_joints;    // bind-pose influences, for the heat map only
@@ -26,6 +30,9 @@ out float v_heat;
 void main() {
     v_world = in_position;
     v_normal = in_normal;
+#if defined(TANGENT)
+    v_tangent = in_tangent;
+#endif
     v_uv = in_uv;
     v_color = in_color;
     v_heat = dot(in_weights, vec4(equal(in_joints, ivec4(u_heat_joint))));

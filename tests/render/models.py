@@ -159,3 +159,24 @@ def morph_chain_model(path=None, joints: int = 10, influences: int = 8, targets:
     if path is not None:
         w.save_glb(path)
     return w
+
+
+def tangent_chain_model(path=None) -> GltfWriter:
+    """morph_chain_model with the file's tangents: TANGENT around the tube (mixed along it, the
+    handedness w alternating) and TANGENT deltas on every target, so the tangents are morphed,
+    then skinned with eight influences."""
+    w = morph_chain_model(None)
+    prim = w.doc.meshes[0].primitives[0]
+    pos, _, _ = tube(2.0, 0.1, 21, 12)  # chain_model's tube (10 joints)
+    around = np.stack([-pos[:, 2], np.zeros(len(pos)), pos[:, 0]], axis=1)
+    around[np.linalg.norm(around, axis=1) < 1e-6] = (1.0, 0.0, 0.0)  # the caps' centres, on the axis
+    t = around / np.linalg.norm(around, axis=1, keepdims=True) + np.array([0.0, 0.3, 0.0])
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    hand = np.where(np.arange(len(pos)) % 2, -1.0, 1.0)[:, None]
+    prim.attributes.TANGENT = w.accessor(np.concatenate([t, hand], axis=1).astype(np.float32))
+    rng = np.random.default_rng(11)
+    for target in prim.targets:
+        target["TANGENT"] = w.accessor(rng.normal(0, 0.1, t.shape).astype(np.float32))
+    if path is not None:
+        w.save_glb(path)
+    return w

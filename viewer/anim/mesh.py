@@ -20,6 +20,7 @@ class Primitive:
     weights: np.ndarray | None = None  # (V, 4) or (V, 8) float32, sum 1, largest first
     material: int | None = None
     targets: MorphTargets | None = None  # morph target deltas, applied before skinning
+    tangents: np.ndarray | None = None  # (V, 4) float32: unit xyz and handedness w = +-1 (the file's)
 
     @property
     def vertex_count(self) -> int:

@@ -35,4 +35,5 @@ def cluster_lod(prim: Primitive, cells: int = 48, uv_cells: int = 12) -> Primiti
     pick = lambda a: None if a is None else np.ascontiguousarray(a[first])  # noqa: E731
     return replace(prim, positions=pick(prim.positions), normals=pick(prim.normals),
                    indices=np.ascontiguousarray(tris.reshape(-1), np.uint32), texcoords=pick(prim.texcoords),
-                   colors=pick(prim.colors), joints=pick(prim.joints), weights=pick(prim.weights))
+                   colors=pick(prim.colors), joints=pick(prim.joints), weights=pick(prim.weights),
+                   tangents=pick(prim.tangents))

@@ -92,3 +92,16 @@ def morph_primitive(prim, weights: np.ndarray | None):
         return np.asarray(prim.positions, np.float64), np.asarray(prim.normals, np.float64)
     return (apply(prim.positions, targets.positions, weights),
             apply(prim.normals, targets.normals, weights))
+
+
+def morph_tangents(prim, weights: np.ndarray | None) -> np.ndarray | None:
+    """Morphed (..., V, 4) tangents (xyz plus the target's TANGENT deltas, w kept), or None when the
+    primitive has no tangents; unnormalised, as the shader leaves them before skinning."""
+    if prim.tangents is None:
+        return None
+    t = np.asarray(prim.tangents, np.float64)
+    targets = prim.targets
+    if targets is None or weights is None or targets.tangents is None:
+        return t.copy()
+    xyz = apply(t[:, :3], targets.tangents, weights)
+    return np.concatenate([xyz, np.broadcast_to(t[:, 3:], xyz.shape[:-1] + (1,))], axis=-1)

@@ -77,10 +77,8 @@ def dual_quaternions(palette: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.stack([r, dual, s4], axis=-2), dtype=np.float32)
 
 
-def cpu_skin_dqs(positions, joints, weights, dq, normals=None):
-    """Dual-quaternion skinning reference, the same arithmetic as the DQS vertex shader."""
-    from . import quat
-
+def _blend_dual_quaternions(joints, weights, dq):
+    """Per-vertex (real, dual, scale), blended in the first influence's hemisphere and normalised."""
     dq = np.asarray(dq, np.float64)
     g = dq[..., joints, :, :]  # (..., V, 4, 3, 4)
     w = np.asarray(weights, np.float64)
@@ -91,7 +89,14 @@ def cpu_skin_dqs(positions, joints, weights, dq, normals=None):
     dual = np.einsum("...vi,...vij->...vj", ws, g[..., 1, :])
     scale = np.einsum("...vi,...vij->...vj", w, g[..., 2, :])[..., :3]
     length = np.linalg.norm(real, axis=-1, keepdims=True)
-    real, dual = real / length, dual / length
+    return real / length, dual / length, scale
+
+
+def cpu_skin_dqs(positions, joints, weights, dq, normals=None):
+    """Dual-quaternion skinning reference, the same arithmetic as the DQS vertex shader."""
+    from . import quat
+
+    real, dual, scale = _blend_dual_quaternions(joints, weights, dq)
     p = np.asarray(positions, np.float64) * scale
     rv, rw = real[..., :3], real[..., 3:]
     t = 2.0 * (rw * dual[..., :3] - dual[..., 3:] * rv + np.cross(rv, dual[..., :3]))
@@ -100,3 +105,29 @@ def cpu_skin_dqs(positions, joints, weights, dq, normals=None):
         return out, None
     n = quat.rotate(real, np.asarray(normals, np.float64) / scale)
     return out, n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.where(length > 1e-20, v / np.where(length > 1e-20, length, 1.0), 0.0)
+
+
+def skin_tangents(tangents, joints, weights, palette) -> np.ndarray:
+    """Linear blend skinning of (..., V, 4) tangents: xyz by the blended matrix (a direction in the
+    surface moves with it, no cofactor), normalised; w flipped where the matrix mirrors, so the
+    bitangent cross(n, t) * w still follows the surface (as skinned.vert)."""
+    basis = blend_matrices(palette, joints, weights)[..., :3, :3]
+    t = np.asarray(tangents, np.float64)
+    xyz = np.einsum("...vij,...vj->...vi", basis, t[..., :3])
+    w = t[..., 3:] * np.where(np.linalg.det(basis) < 0, -1.0, 1.0)[..., None]
+    return np.concatenate([_unit(xyz), np.broadcast_to(w, xyz.shape[:-1] + (1,))], axis=-1)
+
+
+def skin_tangents_dqs(tangents, joints, weights, dq) -> np.ndarray:
+    """Dual-quaternion skinning of (..., V, 4) tangents: scaled, rotated, normalised; w kept."""
+    from . import quat
+
+    real, _, scale = _blend_dual_quaternions(joints, weights, dq)
+    t = np.asarray(tangents, np.float64)
+    xyz = quat.rotate(real, t[..., :3] * scale)
+    return np.concatenate([_unit(xyz), np.broadcast_to(t[..., 3:], xyz.shape[:-1] + (1,))], axis=-1)

@@ -25,7 +25,8 @@ def summarize(model) -> dict:
             "in_scene": m.in_scene,
             "primitives": [{"vertices": p.vertex_count, "triangles": len(p.indices) // 3,
                             "material": p.material, "skinned": p.skinned,
-                            "textured": p.texcoords is not None} for p in m.primitives],
+                            "textured": p.texcoords is not None, "tangents": p.tangents is not None}
+                           for p in m.primitives],
             "vertices": m.vertex_count,
             "morph_targets": list(m.target_names),
             "morph_weights": [float(w) for w in skel.morph.rest[skel.morph.slots(m.node)]]
@@ -84,8 +85,10 @@ def run(args) -> int:
     for m in info["meshes"]:
         where = "" if m["in_scene"] else " (not in the scene)"
         skin = f", skin {m['skin']}" if m["skin"] is not None else ""
+        tangents = sum(p["tangents"] for p in m["primitives"])
+        tangents = f", tangents in the file on {tangents} of them" if tangents else ""
         print(f"  mesh {m['name']!r} on node {m['node']}{skin}: {len(m['primitives'])} primitives, "
-              f"{m['vertices']} vertices{where}")
+              f"{m['vertices']} vertices{tangents}{where}")
         if m["morph_targets"]:
             targets = ", ".join(f"{n!r} {w:g}" for n, w in zip(m["morph_targets"], m["morph_weights"], strict=True))
             print(f"    {len(m['morph_targets'])} morph targets (default weights): {targets}")

@@ -108,6 +108,7 @@ def _primitive(ctx, prim, what: str, joint_count: int, material_count: int) -> P
         normals = geometry.unit(_float_attr(ctx, normal_index, 3, f"{what} NORMAL", v))
     else:
         normals = geometry.smooth_normals(positions, indices)
+    tangents = _tangents(ctx, attrs, what, v)
     texcoords = _base_color_texcoords(ctx, attrs, prim.material, what, v)
     colors = None
     if _attribute(attrs, "COLOR_0") is not None:
@@ -126,7 +127,17 @@ def _primitive(ctx, prim, what: str, joint_count: int, material_count: int) -> P
         joints=None if joints is None else read_only(joints.astype(np.uint16)),
         weights=None if weights is None else f32(weights), material=material,
         targets=gltf_morph.read_targets(ctx, prim, what, v),
+        tangents=None if tangents is None else f32(tangents),
     )
+
+
+def _tangents(ctx, attrs, what, v) -> np.ndarray | None:
+    """TANGENT (VEC4: xyz and the bitangent's sign w) with unit xyz and w exactly +-1, or None."""
+    index = _attribute(attrs, "TANGENT")
+    if index is None:
+        return None
+    t = _float_attr(ctx, index, 4, f"{what} TANGENT", v)
+    return np.concatenate([geometry.unit(t[:, :3]), np.where(t[:, 3:] < 0, -1.0, 1.0)], axis=1)
 
 
 def _float_attr(ctx, index, width, what, count=None) -> np.ndarray:

@@ -78,18 +78,24 @@ class GltfWriter:
         self.doc.skins.append(g.Skin(joints=joints, inverseBindMatrices=ibm, name=name))
         return len(self.doc.skins) - 1
 
-    def material(self, name: str, base_color=(1, 1, 1, 1), texture_png: bytes | None = None) -> int:
+    def material(self, name: str, base_color=(1, 1, 1, 1), texture_png: bytes | None = None,
+                 normal_png: bytes | None = None) -> int:
         pbr = g.PbrMetallicRoughness(baseColorFactor=list(map(float, base_color)),
                                      metallicFactor=0.0, roughnessFactor=0.8)
         if texture_png is not None:
-            view = self.buffer_view(texture_png)
-            self.doc.images.append(g.Image(bufferView=view, mimeType="image/png"))
-            self.doc.samplers.append(g.Sampler(magFilter=g.LINEAR, minFilter=g.LINEAR))
-            self.doc.textures.append(g.Texture(source=len(self.doc.images) - 1,
-                                               sampler=len(self.doc.samplers) - 1))
-            pbr.baseColorTexture = g.TextureInfo(index=len(self.doc.textures) - 1)
-        self.doc.materials.append(g.Material(name=name, pbrMetallicRoughness=pbr))
+            pbr.baseColorTexture = g.TextureInfo(index=self._texture(texture_png))
+        mat = g.Material(name=name, pbrMetallicRoughness=pbr)
+        if normal_png is not None:
+            mat.normalTexture = g.NormalMaterialTexture(index=self._texture(normal_png))
+        self.doc.materials.append(mat)
         return len(self.doc.materials) - 1
+
+    def _texture(self, png: bytes) -> int:
+        view = self.buffer_view(png)
+        self.doc.images.append(g.Image(bufferView=view, mimeType="image/png"))
+        self.doc.samplers.append(g.Sampler(magFilter=g.LINEAR, minFilter=g.LINEAR))
+        self.doc.textures.append(g.Texture(source=len(self.doc.images) - 1, sampler=len(self.doc.samplers) - 1))
+        return len(self.doc.textures) - 1
 
     def animation(self, name: str, channels: list[tuple[int, str, np.ndarray, np.ndarray, str]]) -> int:
         """channels: (node, path, times (K,), values (K, D) or (K*3, D) cubic, interpolation)."""

@@ -203,7 +203,7 @@ def _check_targets(prim, what: str, count: int, weight_bound: float, fail) -> fl
 
 def _check_primitive(prim, what: str, skin_joints: int, material_count: int, skinned: bool, fail) -> float:
     v = prim.vertex_count
-    for name in ("positions", "normals", "texcoords", "colors", "weights"):
+    for name in ("positions", "normals", "texcoords", "colors", "weights", "tangents"):
         a = getattr(prim, name)
         if a is not None:
             if len(a) != v:

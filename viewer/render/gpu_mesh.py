@@ -11,7 +11,7 @@ from ..anim.mesh import Primitive
 
 ATTRS = ("in_position", "in_normal", "in_uv", "in_color", "in_joints", "in_weights", "in_joints1", "in_weights1")
 FORMATS = {"in_position": "3f", "in_normal": "3f", "in_uv": "2f", "in_color": "4f", "in_joints": "4i",
-           "in_weights": "4f", "in_joints1": "4i", "in_weights1": "4f"}
+           "in_weights": "4f", "in_joints1": "4i", "in_weights1": "4f", "in_tangent": "4f"}
 MORPH_ROW = 4096  # texels per row of the morph textures (any GL 3.3 allows 4096)
 
 
@@ -25,14 +25,21 @@ class GpuPrimitive:
     vaos: dict  # program id -> VertexArray
     # CPU-side data kept for --cpu-skinning re-uploads
     source: Primitive
-    skinned_vbo: moderngl.Buffer | None = None  # the skinning pass's output: (V, 6) float32
+    skinned_vbo: moderngl.Buffer | None = None  # the skinning pass's output: (V, captured_floats) float32
     skinned_vaos: dict = field(default_factory=dict)  # program id -> VertexArray over skinned_vbo
     morph_deltas: moderngl.Texture | None = None  # every target's deltas (shaders/skinned.vert)
 
     @property
     def attributes(self) -> tuple[str, ...]:
-        """The record's attributes: eight influences add JOINTS_1 / WEIGHTS_1."""
-        return ATTRS if self.source.influences == 8 else ATTRS[:6]
+        """The record's attributes: eight influences add JOINTS_1 / WEIGHTS_1, the file's tangents
+        TANGENT (last)."""
+        base = ATTRS if self.source.influences == 8 else ATTRS[:6]
+        return base + ("in_tangent",) if self.source.tangents is not None else base
+
+    @property
+    def captured_floats(self) -> int:
+        """Floats per vertex the skinning pass writes: position, normal (and the tangent)."""
+        return 10 if self.source.tangents is not None else 6
 
     @property
     def defines(self) -> dict:
@@ -40,9 +47,11 @@ class GpuPrimitive:
         out = {}
         if self.source.influences == 8:
             out["INFLUENCES8"] = True
+        if self.source.tangents is not None:
+            out["TANGENT"] = True
         if self.morph_deltas is not None:
             out["MORPH"] = True
-            out["MORPH_STRIDE"] = 2 if self.source.targets.normals is not None else 1
+            out["MORPH_STRIDE"] = _morph_stride(self.source)
         return out
 
     def vao(self, ctx: moderngl.Context, program: moderngl.Program,
@@ -61,15 +70,19 @@ class GpuPrimitive:
 
     def skinned_draw_vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
         """Draws the skinning pass's output with ``program``, uv and colour from the bind-pose buffer."""
+        floats = self.captured_floats
         if self.skinned_vbo is None:
-            self.skinned_vbo = ctx.buffer(reserve=self.vertex_count * 24, dynamic=True)
+            self.skinned_vbo = ctx.buffer(reserve=self.vertex_count * 4 * floats, dynamic=True)
         vao = self.skinned_vaos.get(program.glo)
         if vao is None:
-            skinned = [a for a in ("in_position", "in_normal") if a in program]
-            record = self.attributes[2:]  # the bind-pose record past position and normal
-            rest = [a for a in record if a in program]
+            captured = ("in_position", "in_normal", "in_tangent")[:2 + (floats > 6)]
+            skinned = [a for a in captured if a in program]
+            # the bind-pose record past position and normal (its own tangent is not the posed one)
+            record = list(self.attributes[2:])
+            rest = [a for a in record if a in program and a != "in_tangent"]
             layout = " ".join(["24x"] + [FORMATS[a] if a in rest else _skip(FORMATS[a]) for a in record])
-            content = [(self.skinned_vbo, " ".join("3f" if a in skinned else "12x" for a in ATTRS[:2]), *skinned)]
+            content = [(self.skinned_vbo, " ".join(FORMATS[a] if a in skinned else _skip(FORMATS[a])
+                                                   for a in captured), *skinned)]
             if rest:
                 content.append((self.vbo, layout, *rest))
             vao = ctx.vertex_array(program, content, index_buffer=self.ibo, index_element_size=4)
@@ -82,7 +95,8 @@ class GpuPrimitive:
         vao = self.skinned_vaos.get(key)
         if vao is None:
             self.skinned_draw_vao(ctx, program)  # makes the output buffer
-            vao = ctx.vertex_array(program, [(self.skinned_vbo, "3f 12x", "in_position")])
+            skip = 4 * (self.captured_floats - 3)
+            vao = ctx.vertex_array(program, [(self.skinned_vbo, f"3f {skip}x", "in_position")])
             self.skinned_vaos[key] = vao
         return vao
 
@@ -104,14 +118,18 @@ def _skip(fmt: str) -> str:
     return f"{4 * n}x"
 
 
-def interleave(prim: Primitive, positions=None, normals=None) -> np.ndarray:
+def interleave(prim: Primitive, positions=None, normals=None, tangents=None) -> np.ndarray:
     """One interleaved float32/int32 record per vertex (defaults where the file has none)."""
     v = prim.vertex_count
     fields = [("p", "<f4", 3), ("n", "<f4", 3), ("uv", "<f4", 2), ("c", "<f4", 4), ("j", "<i4", 4),
               ("w", "<f4", 4)]
     if prim.influences == 8:
         fields += [("j1", "<i4", 4), ("w1", "<f4", 4)]
+    if prim.tangents is not None:
+        fields += [("t", "<f4", 4)]
     rec = np.zeros(v, dtype=fields)
+    if prim.tangents is not None:
+        rec["t"] = prim.tangents if tangents is None else tangents
     rec["p"] = prim.positions if positions is None else positions
     rec["n"] = prim.normals if normals is None else normals
     if prim.texcoords is not None:
@@ -147,13 +165,24 @@ def row_texture(ctx: moderngl.Context, texels: np.ndarray, components: int) -> m
     return tex
 
 
+def _morph_stride(prim: Primitive) -> int:
+    """Texels per target and vertex: the position delta, the normal's, the tangent's (used only
+    where the primitive has tangents of its own)."""
+    t = prim.targets
+    if prim.tangents is not None and t.tangents is not None:
+        return 3
+    return 2 if t.normals is not None else 1
+
+
 def _morph_texture(ctx: moderngl.Context, prim: Primitive) -> moderngl.Texture | None:
-    """The deltas as texels (t * V + v) * stride + k: position (k = 0), then normal (k = 1) if any."""
+    """The deltas as texels (t * V + v) * stride + k: position (k = 0), normal (1), tangent (2)."""
     targets = prim.targets
     if targets is None or targets.count == 0:
         return None
-    parts = [targets.positions] + ([targets.normals] if targets.normals is not None else [])
-    deltas = np.stack(parts, axis=2).reshape(-1, 3)  # (T, V, stride, 3) flattened
+    stride = _morph_stride(prim)
+    zeros = np.zeros_like(targets.positions)
+    parts = [targets.positions, targets.normals if targets.normals is not None else zeros, targets.tangents]
+    deltas = np.stack(parts[:stride], axis=2).reshape(-1, 3)  # (T, V, stride, 3) flattened
     texels = np.concatenate([deltas, np.zeros((len(deltas), 1), np.float32)], axis=1)
     return row_texture(ctx, texels, 4)
 

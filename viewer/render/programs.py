@@ -40,8 +40,9 @@ class Programs:
         defines["SKIN_DQS" if skinning == "dqs" else "SKIN_LBS"] = True
         if skinned:
             defines["SKINNED"] = True
-        if capture:  # the skinning pass: world positions and normals into a buffer
-            return self.get("skinned.vert", None, defines, varyings=("v_world", "v_normal"))
+        if capture:  # the skinning pass: world positions, normals (and tangents) into a buffer
+            varyings = ("v_world", "v_normal") + (("v_tangent",) if defines.get("TANGENT") else ())
+            return self.get("skinned.vert", None, defines, varyings=varyings)
         return self.get("skinned.vert", frag, defines)
 
     def passthrough(self, frag: str = "lit.frag", frag_defines: dict | None = None) -> moderngl.Program:

@@ -13,9 +13,9 @@ import moderngl
 import numpy as np
 
 from ..anim.mesh import SkinnedMesh
-from ..anim.morph import morph_primitive
+from ..anim.morph import morph_primitive, morph_tangents
 from ..anim.pose import Pose
-from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
+from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences, skin_tangents, skin_tangents_dqs
 from . import pbr
 from .bone_figure import bone_figure
 from .camera import OrbitCamera
@@ -228,12 +228,13 @@ class ModelRenderer:
             mat = self.model.materials[material] if material is not None else None
             frag = "pbr.frag"
             defines = pbr.material_defines(mat, self._material_textures(material), options.tone_map)
-        if prepassed:  # the heat map still reads all eight bind-pose influences
-            eight = {"INFLUENCES8": True} if gp.defines.get("INFLUENCES8") else {}
-            return self.programs.passthrough(frag, (defines or {}) | eight)
+        if prepassed:  # the pass's tangents, and all eight bind-pose influences for the heat map
+            keep = {k: True for k in ("INFLUENCES8", "TANGENT") if gp.defines.get(k)}
+            return self.programs.passthrough(frag, (defines or {}) | keep)
+        # the CPU path draws posed vertices as they are, tangents included
+        extra = {k: True for k in ("TANGENT",) if gp.defines.get(k)} if options.cpu_skinning else gp.defines
         return self.programs.mesh(self.palette_defines(options.skinning), options.skinning, skinned,
-                                  extra=None if options.cpu_skinning else gp.defines, frag=frag,
-                                  frag_defines=defines)
+                                  extra=extra, frag=frag, frag_defines=defines)
 
     def _material_textures(self, material: int | None) -> dict:
         return self.textures.per_material[material] if material is not None else {}
@@ -336,13 +337,16 @@ class ModelRenderer:
             for gp in prims:
                 src = gp.source
                 p, n = morph_primitive(src, w)  # morph, then skin (static meshes: morph only)
+                t = morph_tangents(src, w)
                 if mesh.skin is not None:
                     joints, weights = limit_influences(src.joints, src.weights, options.max_influences)
                     if dq is not None:
                         p, n = cpu_skin_dqs(p, joints, weights, dq[mesh.skin], n)
+                        t = None if t is None else skin_tangents_dqs(t, joints, weights, dq[mesh.skin])
                     else:
                         p, n = cpu_skin(p, joints, weights, pals[mesh.skin], n)
-                gp.vbo.write(interleave(src, positions=p, normals=n).tobytes())
+                        t = None if t is None else skin_tangents(t, joints, weights, pals[mesh.skin])
+                gp.vbo.write(interleave(src, positions=p, normals=n, tangents=t).tobytes())
         self._cpu_dirty = True
 
     def _cull(self, mat):
@@ -412,6 +416,11 @@ class ModelRenderer:
 
     def capture_positions(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
         """World positions the vertex shaders compute, per drawn primitive (transform feedback)."""
+        return [v[:, :3].copy() for v in self.capture_vertices(pose, options, index)]
+
+    def capture_vertices(self, pose: Pose, options: RenderOptions, index: int = 0) -> list[np.ndarray]:
+        """What the vertex shaders compute per drawn primitive (transform feedback): (V, 6) world
+        positions and normals, (V, 10) with the tangents (xyz, handedness w) where there are any."""
         self._restore_bind_vertices()
         self.upload_palettes(pose, options.skinning, index)
         self.upload_morph_weights(pose, index)
@@ -419,17 +428,17 @@ class ModelRenderer:
         out = []
         for mi, (mesh, prims) in enumerate(self.meshes):
             if self._in_pass(mesh):
-                out += [np.frombuffer(gp.skinned_vbo.read(), np.float32).reshape(-1, 6)[:, :3].copy()
+                out += [np.frombuffer(gp.skinned_vbo.read(), np.float32).reshape(-1, gp.captured_floats).copy()
                         for gp in prims]
                 continue
             for gp in prims:
                 static = self.program(options.skinning, False, capture=True, extra=gp.defines)
                 _set_matrix(static, "u_model", pose.world[index, mesh.node])
                 self._bind_morph(static, mi, gp)
-                buf = self.ctx.buffer(reserve=gp.vertex_count * 24)
+                buf = self.ctx.buffer(reserve=gp.vertex_count * 4 * gp.captured_floats)
                 gp.vao(self.ctx, static, indexed=False).transform(buf, moderngl.POINTS,
                                                                   vertices=gp.vertex_count)
-                out.append(np.frombuffer(buf.read(), np.float32).reshape(-1, 6)[:, :3].copy())
+                out.append(np.frombuffer(buf.read(), np.float32).reshape(-1, gp.captured_floats).copy())
                 buf.release()
         return out
 
