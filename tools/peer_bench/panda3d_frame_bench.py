@@ -85,6 +85,15 @@ def frame(base, actor, size, yaw=25.0, pitch=12.0, fov_y=35.0, margin=1.12):
     base.camera.lookAt(center)
 
 
+def _differs(a, b, step: int = 7) -> bool:
+    """Whether two screenshots differ anywhere on a sparse grid of pixels."""
+    for y in range(0, a.getYSize(), step):
+        for x in range(0, a.getXSize(), step):
+            if (a.getXel(x, y) - b.getXel(x, y)).length() > 0.05:
+                return True
+    return False
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("model")
@@ -114,7 +123,7 @@ def main():
     if anims:
         actor.loop(anims[0])
     light(base, args.look, args.msaa)
-    image = PNMImage()
+    image, first = PNMImage(), PNMImage()
     times = []
     for k in range(args.warmup + args.frames):
         start = time.perf_counter()
@@ -122,12 +131,16 @@ def main():
         base.win.getScreenshot(image)  # the pixels back: the frame is finished
         if k >= args.warmup:
             times.append(time.perf_counter() - start)
+        if k == args.warmup:
+            first.copyFrom(image)
     if args.out:
         image.write(Filename.fromOsSpecific(os.path.abspath(args.out)))
     ms = np.array(times) * 1e3
     print(json.dumps({"engine": "panda3d", "look": args.look, "model": os.path.basename(args.model),
                       "size": args.size, "msaa": args.msaa, "renderer": base.win.getGsg().getDriverRenderer(),
                       "hardware_animated_vertices": True, "frames": args.frames,
+                      # a self-check: does the character move between the first and the last frame?
+                      "animated": _differs(first, image),
                       "ms_per_frame_median": round(float(np.median(ms)), 3),
                       "ms_per_frame_p95": round(float(np.percentile(ms, 95)), 3)}))
 
