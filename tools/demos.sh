@@ -25,4 +25,25 @@ from PIL import Image
 a, b = Image.open('$OUT/twist_lbs.png'), Image.open('$OUT/twist_dqs.png')
 w = Image.new('RGB', (a.width + b.width, a.height)); w.paste(a, (0, 0)); w.paste(b, (a.width, 0))
 w.save('$OUT/twist_lbs_vs_dqs.png')"
-echo "wrote $(ls "$OUT"/*.gif | wc -l) GIFs and twist_lbs_vs_dqs.png to $OUT"
+# The look before and after PBR: the fast look (top row) and the default PBR look (bottom) on the
+# bundled character and the shared models that are there
+models="assets/skater.glb"
+for m in gltf/khronos/CesiumMan.glb gltf/threejs/RobotExpressive.glb gltf/threejs/Xbot.glb gltf/threejs/Horse.glb; do
+  [ -f "../shared/models/$m" ] && models="$models ../shared/models/$m"
+done
+i=0
+for m in $models; do
+  for look in fast pbr; do
+    .venv/bin/viewer shot "$m" --look $look --size 320x320 --out "$OUT/look_${i}_$look.png" >/dev/null
+  done
+  i=$((i + 1))
+done
+.venv/bin/python -c "
+from PIL import Image
+n = $i
+sheet = Image.new('RGB', (320 * n, 640))
+for k in range(n):
+    for row, look in enumerate(('fast', 'pbr')):
+        sheet.paste(Image.open(f'$OUT/look_{k}_{look}.png'), (320 * k, 320 * row))
+sheet.save('$OUT/look_fast_vs_pbr.png')"
+echo "wrote $(ls "$OUT"/*.gif | wc -l) GIFs, twist_lbs_vs_dqs.png and look_fast_vs_pbr.png to $OUT"
