@@ -69,3 +69,23 @@ def test_opening_a_good_file_switches_the_model(display, tmp_path):
         assert v.quit() == 0
     finally:
         v.kill()
+
+
+@needs_x
+def test_a_still_frame_is_drawn_with_msaa_when_moving_frames_are_not(display, tmp_path):
+    """--msaa 0 (llvmpipe's default): a paused frame gets 4x all the same, the same pixels as --msaa 4;
+    --still-msaa 0 keeps it aliased."""
+    scenes = {}
+    for name, flags in (("still", ()), ("never", ("--still-msaa", "0")), ("always", ("--msaa", "4"))):
+        (tmp_path / name).mkdir()
+        v = Viewer(display, tmp_path / name, str(BUNDLED), "--clip", "walk", "--time", "0.2", "--paused",
+                   "--msaa", "0", *flags, still_msaa=True)
+        try:
+            v.settle(5)
+            scenes[name] = v.scene(v.screenshot()).astype(int)
+            assert v.quit() == 0
+        finally:
+            v.kill()
+    edges = (np.abs(scenes["still"] - scenes["never"]).max(axis=2) > 24).mean()
+    assert 0.0005 < edges < 0.05, f"{edges:.4f} of the pixels changed: anti-aliasing touches the edges only"
+    assert (np.abs(scenes["still"] - scenes["always"]).max(axis=2) > 4).mean() < 0.0005

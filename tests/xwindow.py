@@ -51,8 +51,10 @@ def display():
 
 
 class Viewer:
-    def __init__(self, display: str, tmp: Path, *args: str, session: bool = False):
-        """``session``: let the app read and write its session (under tmp/config); off, --no-session."""
+    def __init__(self, display: str, tmp: Path, *args: str, session: bool = False, still_msaa: bool = False):
+        """``session``: let the app read and write its session (under tmp/config); off, --no-session.
+        ``still_msaa``: keep the app's anti-aliasing of still frames, which otherwise is off so that
+        a screenshot's pixels do not depend on how many frames it came after a change."""
         self.display, self.tmp = display, tmp
         self.layout_path = tmp / "layout.json"
         self.shots = tmp / "shots"
@@ -61,7 +63,7 @@ class Viewer:
         self.layout_path.unlink(missing_ok=True)  # a second viewer in the same folder: not the first's rects
         # the pointer where the window will be, so the window has the keyboard from its first frame
         subprocess.run(["xdotool", "mousemove", "900", "400"], env=self.env, check=True, timeout=20)
-        flags = [] if session else ["--no-session"]
+        flags = ([] if session else ["--no-session"]) + ([] if still_msaa else ["--still-msaa", "0"])
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "viewer", *args, *flags, "--layout-dump", str(self.layout_path),
              "--screenshot-dir", str(self.shots), "--size", "1280x720"],

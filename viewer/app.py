@@ -63,6 +63,26 @@ def ui_scale(window) -> float:
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
 
 
+STILL_FRAMES = 2  # frames the same as the one before them, then still_msaa draws the next
+
+
+def scene_key(poses, viewports, camera, options, size, background) -> bytes:
+    """A digest of everything the scene's pixels depend on: the poses (world matrices, palettes,
+    morph weights), the views, the camera and the render options."""
+    import hashlib
+
+    h = hashlib.blake2b(digest_size=16)
+    for pose in poses:
+        h.update(np.ascontiguousarray(pose.world).tobytes())
+        for pal in pose.palettes:
+            h.update(np.ascontiguousarray(pal).tobytes())
+        if pose.morph_weights is not None:
+            h.update(np.ascontiguousarray(pose.morph_weights).tobytes())
+    h.update(repr((viewports, size, background, options)).encode())
+    h.update(np.ascontiguousarray(camera.view_projection(1.0), np.float64).tobytes())
+    return h.digest()
+
+
 def default_msaa(renderer: str) -> int:
     """4x as `shot` on a GPU; off on a software rasterizer, where 4x costs ~100 ms a frame at
     1280x720 (the View panel and --msaa turn it on there)."""
@@ -130,6 +150,7 @@ class App:
         self.timeline = TimelineView()
         self.history = History()
         self.scene_target = None  # render.screen.SceneTarget, made on the first frame
+        self._scene_key, self._still = None, 0  # what the last frame drew, and for how many frames
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
         self._view_from_args(args)
@@ -143,7 +164,7 @@ class App:
                 setattr(self.view, flag, True)
         if getattr(args, "no_panel", False):
             self.view.show_panel = False
-        for name in ("look", "tone_map", "exposure", "msaa"):  # the render look, as in shot
+        for name in ("look", "tone_map", "exposure", "msaa", "still_msaa"):  # the render look, as in shot
             if getattr(args, name, None) is not None:
                 setattr(self.view, name, getattr(args, name))
 
@@ -535,10 +556,25 @@ class App:
         if self.scene_target is None:
             self.scene_target = SceneTarget(self.ctx)
         size = self.window.framebuffer_size()
-        draw_views(self.ctx, self.renderer, size, poses, viewports, camera, self._options(), self.bounds,
-                   self.view.background, self.scene_target.get(size, self.view.msaa))
+        options = self._options()
+        samples = self._scene_samples(poses, viewports, camera, options, size)
+        draw_views(self.ctx, self.renderer, size, poses, viewports, camera, options, self.bounds,
+                   self.view.background, self.scene_target.get(size, samples))
         self._view_proj = [(camera.view_projection(vp[2] / max(vp[3], 1)), vp, pose)
                            for pose, vp in zip(poses, viewports, strict=True)]
+
+    def _scene_samples(self, poses, viewports, camera, options, size) -> int:
+        """MSAA samples for this frame: the View setting, or, where it is off (the default on a
+        software rasteriser, where 4x costs a moving frame 10-20 ms), still_msaa once the scene
+        has stayed the same for STILL_FRAMES frames: a paused pose is smooth, playback stays fast."""
+        v = self.view
+        if v.msaa > 1 or v.still_msaa <= 1:
+            self._still = 0
+            return v.msaa
+        key = scene_key(poses, viewports, camera, options, size, v.background)
+        self._still = self._still + 1 if key == self._scene_key else 0
+        self._scene_key = key
+        return v.still_msaa if self._still >= STILL_FRAMES else 0
 
     def _camera_for(self, aspect: float):
         """The user's camera, backed off so the model still fits a narrower (compare) viewport."""

@@ -31,6 +31,7 @@ class ViewState:
     tone_map: str = "neutral"  # neutral | aces (pbr look)
     exposure: float = 0.0  # EV (pbr look)
     msaa: int = 4  # samples per pixel of the window's scene (0: off)
+    still_msaa: int = 4  # samples for a frame the same as the last one, where msaa is off (0: never)
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
     notices: list = field(default_factory=list)  # (level, text, time): ui.notify shows them over the scene

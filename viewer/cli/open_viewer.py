@@ -42,6 +42,9 @@ def add_arguments(p):
                    help="start clean: neither restore nor save ~/.config/viewer/session.json")
     p.add_argument("--msaa", type=int, default=None,
                    help="anti-aliasing samples per pixel in the window (0 or 1: off; default 4, off on llvmpipe)")
+    p.add_argument("--still-msaa", type=int, default=None, metavar="SAMPLES",
+                   help="where --msaa is off: samples for a frame that stays the same (paused, nothing "
+                        "moving; default 4, 0: never)")
     p.add_argument("--layout-dump", metavar="FILE", help=argparse.SUPPRESS)  # widget rects, for the tests
     p.add_argument("--out", default=None, help="headless fallback: PNG path (default: out/<model>.png)")
     add_animation_arguments(p)

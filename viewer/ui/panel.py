@@ -575,6 +575,10 @@ def _view_options(host: Host):
     changed, idx = _combo("anti-aliasing", idx, ["off", "2x MSAA", "4x MSAA", "8x MSAA"])
     if changed:
         view.msaa = samples[idx]
+    if view.msaa <= 1:
+        changed, still = _check("4x MSAA on a still frame", view.still_msaa > 1)
+        if changed:
+            view.still_msaa = 4 if still else 0
     look_controls(view)
 
 

@@ -68,4 +68,6 @@ TIPS = {
     "compare: baked | shake only | both": "three views on one clock: the clip, the procedural layers over the rest "
                                           "pose, both",
     "anti-aliasing": "samples per pixel (MSAA) for the scene, as `viewer shot --msaa`",
+    "4x MSAA on a still frame": "with anti-aliasing off, a frame that shows what the last two showed (paused, "
+                                "nothing moving) is drawn with 4 samples per pixel",
 }
