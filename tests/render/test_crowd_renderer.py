@@ -82,3 +82,34 @@ def test_every_instance_of_a_grid_is_drawn_and_culling_drops_only_unseen_ones(gl
     assert np.array_equal(culled, view.read_rgb())
     assert np.any(culled > 0)
     view.release()
+
+
+def test_a_model_with_tangents_and_eight_influences_draws_as_the_character_renderer(gl, tmp_path):
+    """The crowd reads the same vertex records: their stride past the weights (JOINTS_1 / WEIGHTS_1,
+    the file's tangents) must be skipped, not read as the next vertex."""
+    from tests.render.models import tangent_chain_model
+    from viewer.anim.bounds import animated_bounds
+
+    tangent_chain_model(tmp_path / "chain.glb")
+    chain = load(tmp_path / "chain.glb")
+    prim = chain.meshes[0].primitives[0]
+    assert prim.tangents is not None and prim.influences == 8
+    clip = chain.clips[0]
+    opts = RenderOptions(grid=False, background=BG, look="fast")
+    lo, hi = animated_bounds(chain, clip)
+    camera = OrbitCamera(yaw=20, pitch=10).frame(lo, hi, SIZE[0] / SIZE[1])
+    none = CrowdShake(np.zeros(chain.skeleton.joint_count), (0, 0, 0), (0, 0, 0), 0.0, 0.0)
+    anim = CrowdAnimation(chain.skeleton, chain.skins[0], [clip], still_layout([[0.0, 0.0, 0.0]]), none, 0.01)
+    t = float(anim.clip_times(0.4, np.array([0]))[0])
+    crowd_view = HeadlessCrowd(chain, SIZE, 1, samples=0, ctx=gl)
+    crowd_view.draw(anim.palettes(0.4, np.array([0])), camera, opts)
+    got = crowd_view.read_rgb().astype(int)
+    crowd_view.release()
+    pose = evaluate(chain.skeleton, chain.skins, clip, [t])
+    pose.morph_weights = np.zeros_like(pose.morph_weights)  # the crowd does not morph
+    single = HeadlessView(chain, SIZE, samples=0, ctx=gl)
+    want = single.render(pose, camera, opts).astype(int)
+    single.release()
+    drawn = np.any(want > 0, axis=-1)
+    assert drawn.mean() > 0.003
+    assert np.mean(np.abs(got - want).max(axis=-1) > 24) < 0.1 * drawn.mean()

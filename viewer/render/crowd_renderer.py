@@ -14,7 +14,7 @@ import numpy as np
 
 from ..anim.mesh_lod import cluster_lod
 from .camera import OrbitCamera
-from .gpu_mesh import upload_primitive
+from .gpu_mesh import FORMATS, upload_primitive
 from .renderer import ModelRenderer, RenderOptions, _set, _set_matrix
 
 # what the skinning pass captures per vertex: 8 floats, 12 where the primitive has vertex colours
@@ -39,10 +39,12 @@ class CrowdPrimitive:
         offsets = (np.arange(capacity, dtype=np.uint32) * np.uint32(v))[:, None]
         self.indices = ctx.buffer((idx[None, :] + offsets).astype(np.uint32).tobytes())
         color = ("in_color",) if self.colored else ()
+        # the record's stride: past the weights, eight-influence records carry JOINTS_1 / WEIGHTS_1
+        # (the crowd skins with 4) and a file's tangents (the crowd's fast look has no normal maps)
+        tail = sum(4 * int(FORMATS[a][0]) for a in gp.attributes[6:])
         self.skin_vao = ctx.vertex_array(self.skin_prog, [
-            # the record's stride: eight-influence records carry JOINTS_1 / WEIGHTS_1 (the crowd skins with 4)
             (gp.vbo, "3f 3f 2f " + ("4f" if self.colored else "16x") + " 4i 4f"
-             + (" 32x" if gp.source.influences == 8 else ""), "in_position", "in_normal",
+             + (f" {tail}x" if tail else ""), "in_position", "in_normal",
              "in_uv", *color, "in_joints", "in_weights")])
         self.draw_vao = ctx.vertex_array(self.draw_prog, [
             (self.skinned, "3f 3f 2f" + (" 4f" if self.colored else ""), "in_position", "in_normal", "in_uv",
