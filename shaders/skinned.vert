@@ -154,7 +154,7 @@ void skin(vec3 p_in, vec3 n_in, vec3 t_in, out vec3 position, out vec3 normal, o
     normal = n + 2.0 * cross(real.xyz, cross(real.xyz, n) + real.w * n);
     vec3 d = t_in * scale;
     tangent = d + 2.0 * cross(real.xyz, cross(real.xyz, d) + real.w * d);
-    handed = 1.0;
+    handed = sign(scale.x * scale.y * scale.z);  // a mirror is a negative scale here
 }
 #else
 mat4 bone(int j) {

@@ -84,8 +84,9 @@ def scene_key(poses, viewports, camera, options, size, background) -> bytes:
 
 
 def default_msaa(renderer: str) -> int:
-    """4x as `shot` on a GPU; off on a software rasterizer, where 4x costs ~100 ms a frame at
-    1280x720 (the View panel and --msaa turn it on there)."""
+    """4x as `shot` on a GPU; off on a software rasterizer, where 4x costs a moving frame 10-20 ms
+    at 1280x720 (still frames get ViewState.still_msaa; the View panel and --msaa turn it on for
+    every frame)."""
     return 0 if any(s in renderer.lower() for s in SOFTWARE_RENDERERS) else 4
 
 

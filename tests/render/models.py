@@ -177,6 +177,24 @@ def tangent_chain_model(path=None) -> GltfWriter:
     rng = np.random.default_rng(11)
     for target in prim.targets:
         target["TANGENT"] = w.accessor(rng.normal(0, 0.1, t.shape).astype(np.float32))
+    # UVs and a bumpy normal map, so the PBR draw programs read the tangents (the linker drops an
+    # attribute nothing uses)
+    uv = np.stack([np.arctan2(pos[:, 2], pos[:, 0]) / (2 * np.pi) + 0.5, pos[:, 1] / 2.0], axis=1)
+    prim.attributes.TEXCOORD_0 = w.accessor(uv.astype(np.float32))
+    prim.material = w.material("bumpy", normal_png=_normal_map_png(rng))
     if path is not None:
         w.save_glb(path)
     return w
+
+
+def _normal_map_png(rng, size: int = 16) -> bytes:
+    """A random bumpy tangent-space normal map (z up), PNG."""
+    import io
+
+    from PIL import Image
+
+    n = np.concatenate([rng.normal(0, 0.4, (size, size, 2)), np.ones((size, size, 1))], axis=2)
+    n /= np.linalg.norm(n, axis=2, keepdims=True)
+    png = io.BytesIO()
+    Image.fromarray(((n * 0.5 + 0.5) * 255).astype(np.uint8)).save(png, "PNG")
+    return png.getvalue()

@@ -82,6 +82,14 @@ def test_morphed_skinned_tangents_gpu_equal_cpu(gl, chain, skinning):
         assert np.array_equal(got[:, 3], want[:, 3])
         # the deltas and the skinning both matter: the bind-pose tangents are far from these
         assert np.abs(got[:, :3] - prim.tangents[:, :3]).max() > 0.05
+    # every joint mirrored (x -> -x): the handedness flips on the GPU as in the reference
+    pose = evaluate(chain.skeleton, chain.skins, chain.clips[0], [0.37])
+    pose.palettes[0] = np.diag([-1.0, 1.0, 1.0, 1.0]) @ pose.palettes[0]
+    got = captured_tangents(gl, chain, pose, options)
+    want = np.concatenate(reference_tangents(chain, pose, options))
+    assert np.abs(got[:, :3] - want[:, :3]).max() < 1e-5
+    assert np.array_equal(got[:, 3], want[:, 3])
+    assert np.array_equal(want[:, 3], -prim.tangents[:, 3])
 
 
 def test_morphed_static_tangents_gpu_equal_cpu(gl):
@@ -138,7 +146,8 @@ def test_normal_maps_follow_the_files_tangents(gl, tmp_path):
 
 def test_the_three_drawing_paths_agree_with_tangents(gl, chain):
     """The pass + passthrough, the draw's own vertex shader and the CPU path all carry the
-    tangents in their vertex layouts (a wrong stride would scramble the image)."""
+    tangents in their vertex layouts (a wrong stride would scramble the image): the chain has a
+    normal map, so the PBR programs read them."""
     from tests.render.test_cpu_vs_gpu_images import FRACTION, PIXEL
     from viewer.anim.bounds import animated_bounds
     from viewer.render.camera import OrbitCamera
@@ -151,7 +160,39 @@ def test_the_three_drawing_paths_agree_with_tangents(gl, chain):
     try:
         images = [view.render(pose, cam, RenderOptions(**o), ground=(lo, hi))
                   for o in ({}, {"skin_pass": "direct"}, {"cpu_skinning": True})]
+        programs = [p for p in view.renderer.programs._cache.values() if "in_tangent" in p]
     finally:
         view.release()
+    assert len(programs) >= 2  # the passthrough and the direct draw both read the tangents
     for other in images[1:]:
         assert (np.abs(images[0].astype(int) - other.astype(int)).max(2) > PIXEL).mean() <= FRACTION
+
+
+def test_dqs_flips_the_handedness_of_a_mirrored_joint():
+    """A joint scaled by -1 along x: the bitangent b = cross(n, t) * w must follow the surface
+    (M b) under DQS as under LBS."""
+    pal = np.diag([-1.0, 1.0, 1.0, 1.0])[None]
+    t = np.array([[0.0, 0.0, 1.0, 1.0]])
+    n = np.array([[1.0, 0.0, 0.0]])
+    b = np.cross(n, t[:, :3]) * t[:, 3:]
+    joints, weights = np.zeros((1, 4), int), np.array([[1.0, 0, 0, 0]])
+    lbs = skin_tangents(t, joints, weights, pal)
+    dqs = skin_tangents_dqs(t, joints, weights, dual_quaternions(pal))
+    for skinned in (lbs, dqs):
+        n2 = np.array([[-1.0, 0.0, 0.0]])  # the skinned normal (cofactor, kept facing out)
+        np.testing.assert_allclose(np.cross(n2, skinned[:, :3]) * skinned[:, 3:], b @ pal[0, :3, :3].T, atol=1e-12)
+
+
+def test_tangents_without_normals_or_of_the_wrong_shape_are_ignored(tmp_path):
+    pos = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+    up = np.tile([[0, 0, 1.0]], (3, 1))
+    for name, attrs in (("no_normals", {"TANGENT": np.tile([[1.0, 0, 0, 1]], (3, 1))}),
+                        ("vec3", {"NORMAL": up, "TANGENT": np.tile([[1.0, 0, 0]], (3, 1))})):
+        w = GltfWriter()
+        prim = {"attributes": {"POSITION": w.accessor(pos, min_max=True),
+                               **{k: w.accessor(v.astype(np.float32)) for k, v in attrs.items()}}}
+        w.scene([w.node("m", mesh=w.mesh([prim]))])
+        w.save_glb(tmp_path / f"{name}.glb")
+        model = load(tmp_path / f"{name}.glb")
+        assert model.meshes[0].primitives[0].tangents is None
+        assert any("TANGENT has shape" in m for m in model.warnings) == (name == "vec3")

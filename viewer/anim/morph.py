@@ -101,7 +101,7 @@ def morph_tangents(prim, weights: np.ndarray | None) -> np.ndarray | None:
         return None
     t = np.asarray(prim.tangents, np.float64)
     targets = prim.targets
-    if targets is None or weights is None or targets.tangents is None:
+    if targets is None or weights is None:
         return t.copy()
-    xyz = apply(t[:, :3], targets.tangents, weights)
+    xyz = apply(t[:, :3], targets.tangents, weights)  # (..., V, 3): the base alone without deltas
     return np.concatenate([xyz, np.broadcast_to(t[:, 3:], xyz.shape[:-1] + (1,))], axis=-1)

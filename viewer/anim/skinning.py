@@ -124,10 +124,12 @@ def skin_tangents(tangents, joints, weights, palette) -> np.ndarray:
 
 
 def skin_tangents_dqs(tangents, joints, weights, dq) -> np.ndarray:
-    """Dual-quaternion skinning of (..., V, 4) tangents: scaled, rotated, normalised; w kept."""
+    """Dual-quaternion skinning of (..., V, 4) tangents: scaled, rotated, normalised; w flipped
+    where the blended scale mirrors (decompose keeps a mirror as a negative scale)."""
     from . import quat
 
     real, _, scale = _blend_dual_quaternions(joints, weights, dq)
     t = np.asarray(tangents, np.float64)
     xyz = quat.rotate(real, t[..., :3] * scale)
-    return np.concatenate([_unit(xyz), np.broadcast_to(t[..., 3:], xyz.shape[:-1] + (1,))], axis=-1)
+    w = t[..., 3:] * np.where(np.prod(scale, axis=-1) < 0, -1.0, 1.0)[..., None]
+    return np.concatenate([_unit(xyz), np.broadcast_to(w, xyz.shape[:-1] + (1,))], axis=-1)

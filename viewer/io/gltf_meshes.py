@@ -108,7 +108,8 @@ def _primitive(ctx, prim, what: str, joint_count: int, material_count: int) -> P
         normals = geometry.unit(_float_attr(ctx, normal_index, 3, f"{what} NORMAL", v))
     else:
         normals = geometry.smooth_normals(positions, indices)
-    tangents = _tangents(ctx, attrs, what, v)
+    # glTF: without normals, the file's tangents MUST be ignored (the normals are made here)
+    tangents = _tangents(ctx, attrs, what, v) if normal_index is not None else None
     texcoords = _base_color_texcoords(ctx, attrs, prim.material, what, v)
     colors = None
     if _attribute(attrs, "COLOR_0") is not None:
@@ -136,7 +137,10 @@ def _tangents(ctx, attrs, what, v) -> np.ndarray | None:
     index = _attribute(attrs, "TANGENT")
     if index is None:
         return None
-    t = _float_attr(ctx, index, 4, f"{what} TANGENT", v)
+    t = ctx.acc.read(index, as_float=True, what=f"{what} TANGENT")
+    if t.shape != (v, 4):  # not what glTF allows: drawn without it (screen-space frames), as before
+        ctx.warn_once(f"tangent {index}", f"{what} TANGENT has shape {t.shape}, not ({v}, 4): ignored")
+        return None
     return np.concatenate([geometry.unit(t[:, :3]), np.where(t[:, 3:] < 0, -1.0, 1.0)], axis=1)
 
 

@@ -267,6 +267,9 @@ class ModelRenderer:
                 self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
                 self.ctx.fbo.depth_mask = False
             for mi, mesh, gp in pass_items:
+                # glTF: a node whose world matrix mirrors turns its triangles' winding round
+                mirrored = mesh.skin is None and np.linalg.det(pose.world[index, mesh.node, :3, :3]) < 0
+                self.ctx.front_face = "cw" if mirrored else "ccw"
                 skinned = mesh.skin is not None and not options.cpu_skinning
                 prepassed = prepass and self._in_pass(mesh)  # already in world space: the passthrough draws it
                 prog = self._program_for(kind, skinned, prepassed, options, gp)
@@ -277,6 +280,7 @@ class ModelRenderer:
             if blend and pass_items:
                 self.ctx.disable(moderngl.BLEND)
                 self.ctx.fbo.depth_mask = True
+        self.ctx.front_face = "ccw"
 
     def _blended(self, material: int | None) -> bool:
         return material is not None and self.model.materials[material].alpha_mode == "BLEND"
