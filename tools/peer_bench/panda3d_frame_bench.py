@@ -85,15 +85,6 @@ def frame(base, actor, size, yaw=25.0, pitch=12.0, fov_y=35.0, margin=1.12):
     base.camera.lookAt(center)
 
 
-def _differs(a, b, step: int = 7) -> bool:
-    """Whether two screenshots differ anywhere on a sparse grid of pixels."""
-    for y in range(0, a.getYSize(), step):
-        for x in range(0, a.getXSize(), step):
-            if (a.getXel(x, y) - b.getXel(x, y)).length() > 0.05:
-                return True
-    return False
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("model")
@@ -111,6 +102,7 @@ def main():
     from direct.actor.Actor import Actor
     from direct.showbase.ShowBase import ShowBase
     from panda3d.core import Filename, PNMImage
+    from panda3d_render_bench import differs  # run as a script: its folder is on the path
 
     base = ShowBase()
     actor = Actor(Filename.fromOsSpecific(os.path.abspath(args.model)))
@@ -140,7 +132,7 @@ def main():
                       "size": args.size, "msaa": args.msaa, "renderer": base.win.getGsg().getDriverRenderer(),
                       "hardware_animated_vertices": True, "frames": args.frames,
                       # a self-check: does the character move between the first and the last frame?
-                      "animated": _differs(first, image),
+                      "animated": differs(first, image),
                       "ms_per_frame_median": round(float(np.median(ms)), 3),
                       "ms_per_frame_p95": round(float(np.percentile(ms, 95)), 3)}))
 

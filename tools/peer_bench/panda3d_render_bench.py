@@ -88,7 +88,7 @@ def build_scene(base, args, size):
     base.camera.lookAt(center)
 
 
-def _differs(a, b, step: int = 7) -> bool:
+def differs(a, b, step: int = 7) -> bool:
     """Whether two screenshots differ anywhere on a sparse grid of pixels."""
     for y in range(0, a.getYSize(), step):
         for x in range(0, a.getXSize(), step):
@@ -136,7 +136,7 @@ def main():
                       "size": args.size, "renderer": gsg.getDriverRenderer(),
                       "hardware_animated_vertices": not args.software_skinning,
                       # a self-check: do the characters move between the first and the last frame?
-                      "animated": _differs(first, image),
+                      "animated": differs(first, image),
                       "ms_per_frame_median": round(float(np.median(ms)), 3),
                       "ms_per_frame_p95": round(float(np.percentile(ms, 95)), 3),
                       # CPU time of all the process's threads (llvmpipe's too): the work, whatever the load
