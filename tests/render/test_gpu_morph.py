@@ -6,53 +6,12 @@ import pytest
 
 from tests.conftest import shared_model
 from tests.render.models import morph_chain_model
-from viewer.anim.morph import morph_primitive
+from tests.render.test_gpu_skinning import compare, reference
 from viewer.anim.pose import evaluate
-from viewer.anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
-from viewer.anim.transform import transform_points
+from viewer.anim.skinning import cpu_skin, limit_influences
 from viewer.io import load
 from viewer.render.headless import HeadlessView
 from viewer.render.renderer import RenderOptions
-
-REL = 1e-5  # relative to the model's extent, as the bones' test
-
-
-def reference(model, pose, options):
-    layout = model.skeleton.morph
-    out = []
-    for mesh in model.meshes:
-        if not mesh.in_scene:
-            continue
-        w = pose.morph_weights[0, layout.slots(mesh.node)] if mesh.target_count else None
-        for prim in mesh.primitives:
-            p, _ = morph_primitive(prim, w)
-            if mesh.skin is None:
-                out.append(transform_points(pose.world[0, mesh.node], p))
-                continue
-            j, wt = limit_influences(prim.joints, prim.weights, options.max_influences)
-            if options.skinning == "dqs":
-                p, _ = cpu_skin_dqs(p, j, wt, dual_quaternions(pose.palettes[mesh.skin][0]))
-            else:
-                p, _ = cpu_skin(p, j, wt, pose.palettes[mesh.skin][0])
-            out.append(p)
-    return out
-
-
-def compare(gl, model, clip, time, options, pose=None):
-    pose = pose or evaluate(model.skeleton, model.skins, clip, [time])
-    view = HeadlessView(model, (32, 32), samples=0, ctx=gl)
-    try:
-        got = view.renderer.capture_positions(pose, options)
-    finally:
-        view.release()
-    want = reference(model, pose, options)
-    assert len(got) == len(want)
-    scale = max(float(np.abs(np.concatenate(want)).max()), 1e-6)
-    for g, r in zip(got, want, strict=True):
-        assert np.abs(g).max() > 0, "transform feedback returned zeros"
-        err = np.abs(g - r).max()
-        assert err <= REL * scale, f"max error {err} vs allowed {REL * scale}"
-    return want
 
 
 @pytest.mark.parametrize("rel", ["khronos/SimpleMorph/SimpleMorph.gltf",

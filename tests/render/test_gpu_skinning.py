@@ -6,6 +6,7 @@ import pytest
 from tests.conftest import shared_model
 from tests.render.models import chain_model
 from viewer import resources
+from viewer.anim.morph import morph_primitive
 from viewer.anim.pose import evaluate
 from viewer.anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences
 from viewer.anim.transform import transform_points
@@ -16,26 +17,39 @@ from viewer.render.renderer import RenderOptions
 REL = 1e-5  # relative to the model's extent
 
 
-def reference(model, pose, options):
-    out = []
+def drawn_primitives(model, pose):
+    """(mesh, primitive, its morph weights or None) for every primitive the renderer draws, in
+    the order its capture returns them."""
+    layout = model.skeleton.morph
     for mesh in model.meshes:
         if not mesh.in_scene:
             continue
+        w = pose.morph_weights[0, layout.slots(mesh.node)] if mesh.target_count else None
         for prim in mesh.primitives:
-            if mesh.skin is None:
-                out.append(transform_points(pose.world[0, mesh.node], prim.positions))
-                continue
-            j, w = limit_influences(prim.joints, prim.weights, options.max_influences)
-            if options.skinning == "dqs":
-                p, _ = cpu_skin_dqs(prim.positions, j, w, dual_quaternions(pose.palettes[mesh.skin][0]))
-            else:
-                p, _ = cpu_skin(prim.positions, j, w, pose.palettes[mesh.skin][0])
-            out.append(p)
+            yield mesh, prim, w
+
+
+def reference(model, pose, options):
+    """The CPU reference's world positions: morph, then skin (or place by the node)."""
+    out = []
+    for mesh, prim, w in drawn_primitives(model, pose):
+        p, _ = morph_primitive(prim, w)
+        if mesh.skin is None:
+            out.append(transform_points(pose.world[0, mesh.node], p))
+            continue
+        j, wt = limit_influences(prim.joints, prim.weights, options.max_influences)
+        if options.skinning == "dqs":
+            p, _ = cpu_skin_dqs(p, j, wt, dual_quaternions(pose.palettes[mesh.skin][0]))
+        else:
+            p, _ = cpu_skin(p, j, wt, pose.palettes[mesh.skin][0])
+        out.append(p)
     return out
 
 
-def compare(gl, model, clip, time, options, palette="auto"):
-    pose = evaluate(model.skeleton, model.skins, clip, [time])
+def compare(gl, model, clip, time, options, palette="auto", pose=None):
+    """GPU (transform feedback) equals the CPU reference within REL of the model's extent; the
+    reference's positions are returned."""
+    pose = pose or evaluate(model.skeleton, model.skins, clip, [time])
     view = HeadlessView(model, (32, 32), samples=0, palette=palette, ctx=gl)
     try:
         got = view.renderer.capture_positions(pose, options)
@@ -45,9 +59,10 @@ def compare(gl, model, clip, time, options, palette="auto"):
     assert len(got) == len(want)
     scale = max(float(np.abs(np.concatenate(want)).max()), 1e-6)
     for g, r in zip(got, want, strict=True):
-        assert np.abs(g) .max() > 0, "transform feedback returned zeros"
+        assert np.abs(g).max() > 0, "transform feedback returned zeros"
         err = np.abs(g - r).max()
         assert err <= REL * scale, f"max error {err} vs allowed {REL * scale}"
+    return want
 
 
 @pytest.mark.parametrize("time", [0.0, 0.37, 1.1])

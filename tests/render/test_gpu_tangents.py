@@ -8,6 +8,7 @@ import pytest
 
 from tests.conftest import shared_model
 from tests.render.models import tangent_chain_model
+from tests.render.test_gpu_skinning import drawn_primitives
 from viewer.anim.morph import morph_tangents
 from viewer.anim.pose import evaluate
 from viewer.anim.skinning import dual_quaternions, limit_influences, skin_tangents, skin_tangents_dqs
@@ -18,24 +19,19 @@ from viewer.render.renderer import RenderOptions
 
 
 def reference_tangents(model, pose, options):
-    layout = model.skeleton.morph
     out = []
-    for mesh in model.meshes:
-        if not mesh.in_scene:
+    for mesh, prim, w in drawn_primitives(model, pose):
+        t = morph_tangents(prim, w)
+        if mesh.skin is None:
+            m = pose.world[0, mesh.node, :3, :3]
+            xyz = t[:, :3] @ m.T
+            hand = t[:, 3:] * np.sign(np.linalg.det(m))
+            out.append(np.concatenate([xyz / np.linalg.norm(xyz, axis=1, keepdims=True), hand], axis=1))
             continue
-        w = pose.morph_weights[0, layout.slots(mesh.node)] if mesh.target_count else None
-        for prim in mesh.primitives:
-            t = morph_tangents(prim, w)
-            if mesh.skin is None:
-                m = pose.world[0, mesh.node, :3, :3]
-                xyz = t[:, :3] @ m.T
-                hand = t[:, 3:] * np.sign(np.linalg.det(m))
-                out.append(np.concatenate([xyz / np.linalg.norm(xyz, axis=1, keepdims=True), hand], axis=1))
-                continue
-            j, wt = limit_influences(prim.joints, prim.weights, options.max_influences)
-            pal = pose.palettes[mesh.skin][0]
-            out.append(skin_tangents_dqs(t, j, wt, dual_quaternions(pal)) if options.skinning == "dqs"
-                       else skin_tangents(t, j, wt, pal))
+        j, wt = limit_influences(prim.joints, prim.weights, options.max_influences)
+        pal = pose.palettes[mesh.skin][0]
+        out.append(skin_tangents_dqs(t, j, wt, dual_quaternions(pal)) if options.skinning == "dqs"
+                   else skin_tangents(t, j, wt, pal))
     return out
 
 
