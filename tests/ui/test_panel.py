@@ -90,9 +90,8 @@ def test_every_section_on_models_without_skins_or_clips(gui, tmp_path):
         frames(app, 2)
 
 
-def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
-    model = load(resources.bundled_character())
-    app = fake_app(model, AnimState(actions=play("walk")))
+def shown_clips(monkeypatch) -> list[str]:
+    """The clip the panel's "clip" combo shows, appended frame by frame."""
     shown = []
     combo = panel._combo
 
@@ -102,6 +101,13 @@ def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
         return combo(label, current, items)
 
     monkeypatch.setattr(panel, "_combo", spy)
+    return shown
+
+
+def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
+    model = load(resources.bundled_character())
+    app = fake_app(model, AnimState(actions=play("walk")))
+    shown = shown_clips(monkeypatch)
     mem = panel.PanelMemory(target_clip=2, fade_duration=0.25)  # ride
     monkeypatch.setattr(panel, "_button", lambda label: label == "Cross-fade now")
     imgui.new_frame()
@@ -116,15 +122,7 @@ def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
 def test_after_play_after_clip_the_panel_shows_each_clip_in_turn(gui, monkeypatch):
     model = load(resources.bundled_character())
     app = fake_app(model, AnimState(actions=play("walk")))
-    shown = []
-    combo = panel._combo
-
-    def spy(label, current, items):
-        if label == "clip":
-            shown.append(items[current])
-        return combo(label, current, items)
-
-    monkeypatch.setattr(panel, "_combo", spy)
+    shown = shown_clips(monkeypatch)
     mem = panel.PanelMemory(target_clip=2, fade_duration=0.2)  # walk (1.1 s), then ride
     monkeypatch.setattr(panel, "_button", lambda label: label == "Play after clip")
     imgui.new_frame()
