@@ -529,8 +529,7 @@ class CrowdKernel:
             _line_table(c), c.lstep, c.times, c.values, c.joint_map))
         self.rest = np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1).reshape(-1)
         self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values), len(skin.joints))
-        self.scratch = self._scratch(1)
-        self._serial = None
+        self._use_scratch(1)
 
     def _scratch(self, threads: int):
         """One scratch set per thread (the leading axis): sampled rows ending with the rest pose,
@@ -565,18 +564,16 @@ class CrowdKernel:
             return out
         pool = numba.config.NUMBA_NUM_THREADS  # thread ids run up to the pool's size
         if len(self.scratch[0]) < pool:
-            self.scratch = self._scratch(pool)
+            self._use_scratch(pool)
         numba.set_num_threads(self.threads)
         with numba.parallel_chunksize(1):
             crowd_parallel(ranges, *args, *self.scratch, out.reshape(-1))
         return out
 
-    @property
-    def serial_scratch(self) -> tuple:
-        """The first thread's scratch, for the serial kernel."""
-        if self._serial is None or self._serial[0].base is not self.scratch[0]:
-            self._serial = tuple(s[0] for s in self.scratch)
-        return self._serial
+    def _use_scratch(self, threads: int):
+        """Scratch for ``threads`` threads, and the first thread's (the serial kernel's) as views."""
+        self.scratch = self._scratch(threads)
+        self.serial_scratch = tuple(s[0] for s in self.scratch)
 
 
 def threads_in_range(threads: int | None) -> int:

@@ -231,8 +231,9 @@ class ModelRenderer:
         if prepassed:  # the pass's tangents, and all eight bind-pose influences for the heat map
             keep = {k: True for k in ("INFLUENCES8", "TANGENT") if gp.defines.get(k)}
             return self.programs.passthrough(frag, (defines or {}) | keep)
-        # the CPU path draws posed vertices as they are, tangents included
-        extra = {k: True for k in ("TANGENT",) if gp.defines.get(k)} if options.cpu_skinning else gp.defines
+        extra = gp.defines
+        if options.cpu_skinning:  # the CPU path draws posed vertices as they are, tangents included
+            extra = {"TANGENT": True} if gp.defines.get("TANGENT") else None
         return self.programs.mesh(self.palette_defines(options.skinning), options.skinning, skinned,
                                   extra=extra, frag=frag, frag_defines=defines)
 
