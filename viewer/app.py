@@ -11,6 +11,7 @@ frames come, so what you see at a given time is what `viewer pose` computes.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import time
 from collections import deque
 from pathlib import Path
@@ -69,8 +70,6 @@ STILL_FRAMES = 2  # frames the same as the one before them, then still_msaa draw
 def scene_key(poses, viewports, camera, options, size, background) -> bytes:
     """A digest of everything the scene's pixels depend on: the poses (world matrices, palettes,
     morph weights), the views, the camera and the render options."""
-    import hashlib
-
     h = hashlib.blake2b(digest_size=16)
     for pose in poses:
         h.update(np.ascontiguousarray(pose.world).tobytes())
