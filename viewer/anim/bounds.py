@@ -21,13 +21,22 @@ def animated_bounds(model, clip, samples: int = 12, mode: str = "auto") -> tuple
         times = np.array([0.0 if clip is None else clip.start])
     else:
         times = np.linspace(clip.start, clip.duration, samples)
+    lo, hi = posed_extents(model, clip, times, mode)
+    return lo.min(0), hi.max(0)
+
+
+def posed_extents(model, clip, times, mode: str = "auto",
+                  points: int = MAX_POINTS_PER_MESH) -> tuple[np.ndarray, np.ndarray]:
+    """Per time (N, 3) min and max of the drawn vertices (morphed, then skinned), at most ``points`` of
+    each primitive; the joints' positions where nothing is drawn."""
+    times = np.atleast_1d(np.asarray(times, np.float64))
     pose = evaluate(model.skeleton, model.skins, clip, times, mode)
-    lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    lo, hi = np.full((len(times), 3), np.inf), np.full((len(times), 3), -np.inf)
     for mesh in model.meshes:
         if not mesh.in_scene:
             continue
         for prim in mesh.primitives:
-            step = max(1, prim.vertex_count // MAX_POINTS_PER_MESH)
+            step = max(1, prim.vertex_count // points)
             pos = prim.positions[::step]
             if prim.targets is not None and mesh.target_count:  # (N, V, 3): one morph per time
                 w = pose.morph_weights[:, model.skeleton.morph.slots(mesh.node)]
@@ -36,9 +45,10 @@ def animated_bounds(model, clip, samples: int = 12, mode: str = "auto") -> tuple
                 p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin])
             else:
                 p = transform_points(pose.world[:, mesh.node, None], pos if pos.ndim == 3 else pos[None])
-            lo = np.minimum(lo, p.reshape(-1, 3).min(0))
-            hi = np.maximum(hi, p.reshape(-1, 3).max(0))
-    if not np.all(np.isfinite(lo)):  # nothing drawn: frame the joints instead
-        pts = pose.world[..., :3, 3].reshape(-1, 3)
-        lo, hi = pts.min(0), pts.max(0)
+            p = np.broadcast_to(p, (len(times),) + p.shape[-2:])
+            lo = np.minimum(lo, p.min(1))
+            hi = np.maximum(hi, p.max(1))
+    if not np.all(np.isfinite(lo)):  # nothing drawn: the joints instead
+        pts = pose.world[..., :3, 3]
+        lo, hi = pts.min(1), pts.max(1)
     return lo, hi

@@ -11,11 +11,24 @@ from __future__ import annotations
 
 import os
 import stat
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import ModelError
 
 MAX_FILE_BYTES = 2 << 30  # refuse anything larger than 2 GiB up front
+_recorders: list[list[Path]] = []  # open recording_reads() lists
+
+
+@contextmanager
+def recording_reads():
+    """Every file read_file reads inside the block, in order (the audit hashes what a model references)."""
+    seen: list[Path] = []
+    _recorders.append(seen)
+    try:
+        yield seen
+    finally:
+        _recorders.remove(seen)
 
 
 def read_file(path: Path, model: Path) -> bytes:
@@ -43,6 +56,8 @@ def read_file(path: Path, model: Path) -> bytes:
                 break
             chunks.append(chunk)
             left -= len(chunk)
+        for seen in _recorders:
+            seen.append(Path(path))
         return b"".join(chunks)
     except OSError as e:
         raise ModelError(model, f"cannot read {shown}: {e.strerror or e}") from None
