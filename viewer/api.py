@@ -70,12 +70,34 @@ def _namespace(clip, time: float, options: dict) -> argparse.Namespace:
     return ns
 
 
+MAX_VIEWS = 3  # headless views a character keeps (one per size, msaa, palette), least recent dropped
+
+
 @dataclass
 class Character:
-    """A loaded model: its skeleton, skins, meshes and clips (``model``), posed on request."""
+    """A loaded model: its skeleton, skins, meshes and clips (``model``), posed on request.
+
+    ``render`` uploads the model to the GPU once per image size and keeps it for the next frame;
+    ``close()`` (or the end of a ``with viewer.load(...) as c:`` block) releases those buffers,
+    textures and shaders at once, and a character that is simply dropped releases them when it
+    is garbage-collected. A closed character can still pose, and render again (uploading anew).
+    """
 
     model: object  # viewer.model.Model
-    _views: dict = field(default_factory=dict, repr=False)
+    _views: dict = field(default_factory=dict, repr=False)  # (size, msaa, palette) -> HeadlessView
+
+    def close(self) -> None:
+        """Release every GPU resource this character's renders made."""
+        views = list(self._views.values())
+        self._views.clear()
+        for view in views:
+            view.release()
+
+    def __enter__(self) -> Character:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     @property
     def clips(self) -> list:
@@ -288,25 +310,34 @@ def render(character: Character, pose: PoseResult, size: tuple[int, int] = (640,
     background=(r, g, b), max_influences, cpu_skinning, skin_pass, look="pbr" | "fast",
     tone_map="neutral" | "aces", exposure=EV, shadow=True).
     """
-    from .render.context import ContextError
-    from .render.headless import HeadlessView
     from .render.renderer import RenderOptions
 
     size = (int(size[0]), int(size[1]))
     if not (16 <= size[0] <= 8192 and 16 <= size[1] <= 8192):
         raise UsageError(f"size {size}: each side must be 16 to 8192 pixels")
-    model = character.model
-    camera, ground = camera_for(model, pose.clip, size, yaw, pitch, distance)
-    key = (size, msaa, palette)
-    view = character._views.get(key)
+    camera, ground = camera_for(character.model, pose.clip, size, yaw, pitch, distance)
+    view = _view(character, size, msaa, palette)
+    return view.render(pose.raw, camera, RenderOptions(**options), ground=ground)
+
+
+def _view(character: Character, size: tuple[int, int], msaa: int, palette: str):
+    """The character's view for (size, msaa, palette), made on first use; at most MAX_VIEWS kept,
+    the least recently used released first (a notebook trying sizes does not pile up uploads)."""
+    from .render.context import ContextError
+    from .render.headless import HeadlessView
+
+    views, key = character._views, (size, msaa, palette)
+    view = views.pop(key, None)
     if view is None:
+        while len(views) >= MAX_VIEWS:
+            views.pop(next(iter(views))).release()
         try:
             # textures no larger than the image: one frame of a whole character cannot show more
-            view = HeadlessView(model, size, samples=msaa, palette=palette,
+            view = HeadlessView(character.model, size, samples=msaa, palette=palette,
                                 max_texture_size=max(256, 1 << (max(size) - 1).bit_length() - 1))
         except ContextError as e:
             raise UsageError(str(e)) from None
         except ValueError as e:
-            raise ModelError(model.path, str(e)) from None
-        character._views[key] = view
-    return view.render(pose.raw, camera, RenderOptions(**options), ground=ground)
+            raise ModelError(character.model.path, str(e)) from None
+    views[key] = view  # last: the most recently used
+    return view

@@ -16,11 +16,6 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    import numpy as np
-    from PIL import Image
-
-    from ..playback.controller import Clock
-    from ..playback.motion_layers import follow_camera
     from .anim_options import engine_for
 
     if args.frames < 1 or args.fps <= 0:
@@ -31,7 +26,23 @@ def run(args) -> int:
     gif = out.suffix.lower() == ".gif"
     if not gif:
         out.mkdir(parents=True, exist_ok=True)
-    view = open_view(model, size, args)
+    with open_view(model, size, args) as view:  # released on the way out, an error included
+        images = _frames(args, engine, view, camera, options, ground, out if not gif else None)
+    if gif:
+        images[0].save(out, save_all=True, append_images=images[1:], duration=int(round(1000 * (1.0 / args.fps))),
+                       loop=0, optimize=False)
+    print(f"{out}: {args.frames} frames at {args.fps:g} fps")
+    return 0
+
+
+def _frames(args, engine, view, camera, options, ground, folder: Path | None) -> list:
+    """Each frame rendered: saved into ``folder`` as it comes, or returned (for the GIF)."""
+    import numpy as np
+    from PIL import Image
+
+    from ..playback.controller import Clock
+    from ..playback.motion_layers import follow_camera
+
     dt = 1.0 / args.fps
     # the first frame settles springs from 0 like `pose`; then the clock's real-time steps of 1/fps
     clock = Clock(engine)
@@ -42,13 +53,9 @@ def run(args) -> int:
         if k:
             pose = clock.tick(dt)
         followed = follow_camera(camera, engine, pose, followed)  # --follow: the camera keeps the hips in view
-        rgb = view.render(pose, camera, options, ground=ground)
-        if gif:
-            images.append(Image.fromarray(np.ascontiguousarray(rgb)))
+        image = Image.fromarray(np.ascontiguousarray(view.render(pose, camera, options, ground=ground)))
+        if folder is None:
+            images.append(image)
         else:
-            Image.fromarray(np.ascontiguousarray(rgb)).save(out / f"frame_{k:04d}.png", compress_level=1)
-    if gif:
-        images[0].save(out, save_all=True, append_images=images[1:], duration=int(round(1000 * dt)),
-                       loop=0, optimize=False)
-    print(f"{out}: {args.frames} frames at {args.fps:g} fps")
-    return 0
+            image.save(folder / f"frame_{k:04d}.png", compress_level=1)
+    return images

@@ -110,11 +110,11 @@ def run(args) -> int:
     from ..render.offscreen import save_png
 
     model, clip, size, camera, options, ground = prepare(args)  # checks the options first
-    character = api.Character(model)
     anim = {k: v for k, v in vars(args).items() if k in vars(api.animation_defaults()) and k not in ("clip", "time")}
-    pose = character.pose(args.clip, args.time, **anim)
-    rgb = api.render(character, pose, size, args.yaw, args.pitch, args.distance, msaa=args.msaa,
-                     palette=args.palette, **dataclasses.asdict(options))
+    with api.Character(model) as character:  # its GPU upload released once the frame is read
+        pose = character.pose(args.clip, args.time, **anim)
+        rgb = api.render(character, pose, size, args.yaw, args.pitch, args.distance, msaa=args.msaa,
+                         palette=args.palette, **dataclasses.asdict(options))
     try:
         save_png(rgb, args.out)
     except OSError as e:

@@ -9,6 +9,8 @@ instances are in the palette array, packed from row 0.
 
 from __future__ import annotations
 
+import weakref
+
 import moderngl
 import numpy as np
 
@@ -78,13 +80,25 @@ class CrowdRenderer:
         self.ctx, self.model, self.capacity, self.joints = ctx, model, capacity, joints
         # materials, textures, the grid and the lights as the single-character renderer has them
         self.base = ModelRenderer(ctx, model, max_texture_size=max_texture_size)
-        self.palette = ctx.texture((4 * joints, capacity), 4, dtype="f4")
+        self.palette = None
+        self.prims, self.lod_sources, self.lod_prims = [], [], []
+        try:
+            self._upload(lod)
+        except BaseException:  # what was made goes with it (the base's programs too)
+            self.release()
+            raise
+
+    def _upload(self, lod: bool):
+        ctx, capacity = self.ctx, self.capacity
+        self.palette = ctx.texture((4 * self.joints, capacity), 4, dtype="f4")
         self.palette.filter = (moderngl.NEAREST, moderngl.NEAREST)
         skinned = [gp for mesh, prims in self.base.meshes if mesh.skin == 0 for gp in prims]
-        self.prims = [CrowdPrimitive(ctx, gp, self.base.programs, capacity) for gp in skinned]
+        for gp in skinned:
+            self.prims.append(CrowdPrimitive(ctx, gp, self.base.programs, capacity))
         # the coarse copies for distant instances (anim/mesh_lod.py), uploaded once
-        self.lod_sources = [upload_primitive(ctx, cluster_lod(gp.source)) for gp in skinned] if lod else []
-        self.lod_prims = [CrowdPrimitive(ctx, gp, self.base.programs, capacity) for gp in self.lod_sources]
+        for gp in skinned if lod else ():
+            self.lod_sources.append(upload_primitive(ctx, cluster_lod(gp.source)))
+            self.lod_prims.append(CrowdPrimitive(ctx, self.lod_sources[-1], self.base.programs, capacity))
 
     def upload(self, palettes: np.ndarray) -> int:
         """palettes (M, K, 4, 4) float32 -> rows 0..M-1 of the palette texture; returns M."""
@@ -125,25 +139,35 @@ class CrowdRenderer:
         ctx.disable(moderngl.CULL_FACE)
 
     def release(self):
+        """Every GL object of the crowd and its base renderer; safe to call twice."""
         for p in (*self.prims, *self.lod_prims, *self.lod_sources):
             p.release()
-        self.palette.release()
+        self.prims, self.lod_prims, self.lod_sources = [], [], []
+        if self.palette is not None:
+            self.palette.release()
         self.base.release()
 
 
 class HeadlessCrowd:
-    """A crowd renderer on an EGL context and an offscreen target (shots, frames, the bench)."""
+    """A crowd renderer and an offscreen target on the process's EGL context (shots, frames, the
+    bench); it owns both, released as a ``HeadlessView`` is (``release``, ``with``, or collected)."""
 
     def __init__(self, model, size: tuple[int, int], capacity: int, samples: int = 4,
                  max_texture_size: int | None = None, ctx: moderngl.Context | None = None, lod: bool = True):
-        from .context import headless_context
+        from .context import shared_context
+        from .headless import release_all
         from .offscreen import Offscreen
 
-        self.ctx = ctx or headless_context()
+        self.ctx = ctx or shared_context()
         self.size = size
         self.target = Offscreen(self.ctx, size, samples)
-        self.target.use()  # a bound framebuffer also makes transform feedback work on EGL
-        self.renderer = CrowdRenderer(self.ctx, model, capacity, max_texture_size, lod)
+        try:
+            self.target.use()  # a bound framebuffer also makes transform feedback work on EGL
+            self.renderer = CrowdRenderer(self.ctx, model, capacity, max_texture_size, lod)
+        except BaseException:
+            self.target.release()
+            raise
+        self._finalizer = weakref.finalize(self, release_all, self.renderer, self.target)
 
     def draw(self, palettes, camera: OrbitCamera, options: RenderOptions, ground=None, near: int | None = None):
         self.target.use()
@@ -154,5 +178,10 @@ class HeadlessCrowd:
         return self.target.read_rgb()
 
     def release(self):
-        self.renderer.release()
-        self.target.release()
+        self._finalizer()
+
+    def __enter__(self) -> HeadlessCrowd:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()

@@ -11,14 +11,19 @@ class Offscreen:
         self.ctx, self.size = ctx, size
         samples = min(samples, int(ctx.info.get("GL_MAX_SAMPLES", 0) or 0)) if samples > 1 else 0
         self.samples = samples
-        self.color = ctx.renderbuffer(size, 4, samples=samples)
-        self.depth = ctx.depth_renderbuffer(size, samples=samples)
-        self.fbo = ctx.framebuffer([self.color], self.depth)
-        if samples:
-            self.resolved_color = ctx.renderbuffer(size, 4)
-            self.resolved = ctx.framebuffer([self.resolved_color])
-        else:
-            self.resolved = self.fbo
+        self.color = self.depth = self.fbo = self.resolved_color = self.resolved = None
+        try:
+            self.color = ctx.renderbuffer(size, 4, samples=samples)
+            self.depth = ctx.depth_renderbuffer(size, samples=samples)
+            self.fbo = ctx.framebuffer([self.color], self.depth)
+            if samples:
+                self.resolved_color = ctx.renderbuffer(size, 4)
+                self.resolved = ctx.framebuffer([self.resolved_color])
+            else:
+                self.resolved = self.fbo
+        except BaseException:  # e.g. a size beyond this GL's limit: nothing made stays behind
+            self.release()
+            raise
 
     def use(self):
         self.fbo.use()
@@ -32,11 +37,9 @@ class Offscreen:
         return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1]
 
     def release(self):
-        for obj in (self.fbo, self.color, self.depth):
-            obj.release()
-        if self.samples:
-            self.resolved.release()
-            self.resolved_color.release()
+        for obj in (self.resolved, self.resolved_color, self.fbo, self.color, self.depth):
+            if obj is not None:
+                obj.release()
 
 
 def save_png(rgb: np.ndarray, path) -> None:

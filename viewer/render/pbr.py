@@ -88,7 +88,11 @@ class MaterialTextures:
         self.ctx, self.max_size = ctx, max_size
         self._uploaded: dict[int, moderngl.Texture] = {}
         self._keep = []  # the images, so their ids stay theirs
-        self.per_material = [self._material(m) for m in materials]
+        try:
+            self.per_material = [self._material(m) for m in materials]
+        except BaseException:  # a bad image half-way: what was uploaded goes with it
+            self.release()
+            raise
 
     def _material(self, m: Material) -> dict[str, moderngl.Texture]:
         out = {}
@@ -105,6 +109,7 @@ class MaterialTextures:
     def release(self):
         for t in self._uploaded.values():
             t.release()
+        self._uploaded.clear()
 
 
 def material_defines(m: Material | None, textures: dict, tone_map: str) -> dict:

@@ -14,6 +14,10 @@ def _with_defines(source: str, defines: dict[str, object]) -> str:
 
 
 class Programs:
+    """The shader variants one renderer uses, compiled on first use and released with it: the
+    variants are few (palette size, skinning, the material's switches), so the cache is bounded by
+    what one model draws and lives as long as its renderer."""
+
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self._cache: dict[tuple, moderngl.Program] = {}
@@ -51,3 +55,8 @@ class Programs:
 
     def lines(self) -> moderngl.Program:
         return self.get("lines.vert", "lines.frag")
+
+    def release(self):
+        for prog in self._cache.values():
+            prog.release()
+        self._cache.clear()

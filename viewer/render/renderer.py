@@ -69,14 +69,37 @@ def _set_matrix(prog: moderngl.Program, name: str, m: np.ndarray):
 
 
 class ModelRenderer:
+    """One model's GPU side: its buffers, textures, palettes and shader variants, drawn per frame.
+
+    It owns every GL object it makes (its ``Programs`` too, unless handed one): ``release`` frees
+    them all, and a constructor that fails half-way frees what it made, so a model closed or
+    replaced leaves nothing on the context."""
+
     def __init__(self, ctx: moderngl.Context, model, palette: str = "auto",
                  programs: Programs | None = None, max_texture_size: int | None = None):
         self.ctx, self.model = ctx, model
+        self._own_programs = programs is None
         self.programs = programs or Programs(ctx)
-        self.meshes: list[tuple[object, list[GpuPrimitive]]] = [
-            (m, [upload_primitive(ctx, p, dynamic=True) for p in m.primitives])
-            for m in model.meshes if m.in_scene
-        ]
+        self.meshes: list[tuple[object, list[GpuPrimitive]]] = []
+        self.palettes: list[PaletteStore] = []
+        self.morph_weights: dict[int, moderngl.Texture] = {}
+        self.textures = self.grid = self.bones = None
+        self._studio = self._shadow = None
+        try:
+            self._upload(model, palette, max_texture_size)
+        except BaseException:
+            self.release()
+            raise
+        self._grid_key = None
+        self._cpu_dirty = False
+
+    def _upload(self, model, palette: str, max_texture_size: int | None):
+        ctx = self.ctx
+        for m in model.meshes:
+            if m.in_scene:
+                prims = []
+                self.meshes.append((m, prims))
+                prims.extend(upload_primitive(ctx, p, dynamic=True) for p in m.primitives)
         skins = list(model.skins)
         self.figure_skin = None
         if not self.meshes:  # a bare skeleton (BVH): draw it as solid bones, skinned like any mesh
@@ -87,14 +110,15 @@ class ModelRenderer:
         max_joints = max((len(s.joints) for s in skins), default=1)
         self.storage = choose_storage(ctx, max_joints, palette)
         capacity = ubo_capacity(max_joints)
-        self.palettes = [PaletteStore(ctx, len(s.joints), self.storage, capacity) for s in skins]
+        for s in skins:
+            self.palettes.append(PaletteStore(ctx, len(s.joints), self.storage, capacity))
         # one weights texture per morphed mesh, rewritten each frame (its deltas live per primitive)
-        self.morph_weights = {i: row_texture(ctx, np.zeros((m.target_count, 2), np.float32), 2)
-                              for i, (m, _) in enumerate(self.meshes) if m.target_count}
+        for i, (m, _) in enumerate(self.meshes):
+            if m.target_count:
+                self.morph_weights[i] = row_texture(ctx, np.zeros((m.target_count, 2), np.float32), 2)
         self.morph_active = {i: 0 for i in self.morph_weights}  # non-zero weights per morphed mesh
         self.textures = pbr.MaterialTextures(ctx, model.materials, max_texture_size)
         self.blend_order = _blend_sort_points(self.meshes, model)
-        self._studio = self._shadow = None
         lines = self.programs.lines()
         self.grid = LineBatch(ctx, lines, 512)
         self.bones = LineBatch(ctx, lines, 256)
@@ -108,8 +132,6 @@ class ModelRenderer:
             slot = np.full(skel.joint_count, -1, np.int32)
             slot[s.joints] = np.arange(len(s.joints), dtype=np.int32)
             self.skin_slot.append(slot)
-        self._grid_key = None
-        self._cpu_dirty = False
 
     # -- per frame ------------------------------------------------------------------
 
@@ -448,19 +470,19 @@ class ModelRenderer:
         return out
 
     def release(self):
+        """Every GL object of this renderer; safe to call twice (the second finds nothing)."""
         for _, prims in self.meshes:
             for gp in prims:
                 gp.release()
-        self.textures.release()
-        for extra in (self._studio, self._shadow):
-            if extra is not None:
-                extra.release()
-        for p in self.palettes:
-            p.release()
-        for t in self.morph_weights.values():
-            t.release()
-        self.grid.release()
-        self.bones.release()
+        self.meshes = []
+        for obj in (self.textures, self._studio, self._shadow, self.grid, self.bones,
+                    *self.palettes, *self.morph_weights.values()):
+            if obj is not None:
+                obj.release()
+        self.palettes, self.morph_weights = [], {}
+        self.textures = self.grid = self.bones = self._studio = self._shadow = None
+        if self._own_programs:
+            self.programs.release()
 
 
 class _BlendOrder:
