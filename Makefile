@@ -8,8 +8,8 @@ STAMP  := $(VENV)/.installed
 # no GPU), Xvfb for the real-window tests, xdotool to drive that window, and
 # assimp-utils: an independent .x and BVH reader the tests compare poses with; nodejs and npm
 # run three.js (FBXLoader, GLTFLoader, BVHLoader), the independent FBX, morph-target and BVH reference
-# (installed by npm into .venv/node_three).
-APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm
+# (installed by npm into .venv/node_three); chromium and its driver open the audit's report page.
+APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm chromium chromium-driver
 THREE_DIR := $(VENV)/node_three
 
 .PHONY: venv run test system-deps node-deps lint goldens character demos clean

@@ -34,8 +34,10 @@ ALLOWED = {
     "crowd_app": {"anim", "app", "errors", "io", "playback", "render", "ui", "view_state", "model"},
     "options": {"errors", "playback"},
     "api": {"anim", "errors", "io", "model", "options", "playback", "render", "resources"},
-    "cli": {"anim", "api", "app", "crowd_app", "errors", "io", "model", "options", "playback", "render", "resources"},
-    "__init__": {"api", "errors", "model"},
+    "audit": {"anim", "api", "errors", "io", "model", "options", "playback", "render", "resources"},
+    "cli": {"anim", "api", "app", "audit", "crowd_app", "errors", "io", "model", "options", "playback", "render",
+            "resources"},
+    "__init__": {"api", "audit", "errors", "model"},
     "__main__": {"cli"},
 }
 

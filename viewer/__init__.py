@@ -15,7 +15,7 @@ import importlib
 import sys
 import types
 
-__all__ = ["load", "render"]
+__all__ = ["audit", "load", "render"]
 
 
 def load(path, up: str = "auto", units="auto"):
@@ -25,36 +25,56 @@ def load(path, up: str = "auto", units="auto"):
     return _load(path, up=up, units=units)
 
 
-class _Render:
-    """``viewer.render(character, pose, size=(640, 480), **options)``: draw a pose headless, a
-    (height, width, 3) uint8 image (see viewer.api.render).
+class _FunctionAndPackage:
+    """A function of the API that shares its name with a subpackage (``viewer.render``,
+    ``viewer.audit``): importing the package would otherwise replace the function on the ``viewer``
+    module, so the package's modules are reached through this object's attributes instead
+    (``viewer.render.renderer``, ``viewer.audit.records``, ...)."""
 
-    The name is also the ``viewer.render`` package (the moderngl code): importing it would
-    otherwise replace this function on the ``viewer`` module, so the package's modules are
-    reached through this object's attributes instead (``viewer.render.renderer``, ...).
-    """
+    package = ""
+
+    def __getattr__(self, name: str):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(importlib.import_module(f"{__name__}.{self.package}"), name)
+
+    def __repr__(self) -> str:
+        return f"<function viewer.{self.package} (and the viewer.{self.package} package)>"
+
+
+class _Render(_FunctionAndPackage):
+    """``viewer.render(character, pose, size=(640, 480), **options)``: draw a pose headless, a
+    (height, width, 3) uint8 image (see viewer.api.render)."""
+
+    package = "render"
 
     def __call__(self, character, pose, size=(640, 480), **options):
         from .api import render as _render
 
         return _render(character, pose, size, **options)
 
-    def __getattr__(self, name: str):
-        if name.startswith("__"):
-            raise AttributeError(name)
-        return getattr(importlib.import_module(f"{__name__}.render"), name)
 
-    def __repr__(self) -> str:
-        return "<function viewer.render (and the viewer.render package)>"
+class _Audit(_FunctionAndPackage):
+    """``viewer.audit(paths, out="out/audit", jobs=None, scheduler=None, thumbnails="still", ...)``:
+    audit every model under ``paths`` as ``viewer audit`` does; the viewer.audit.Report (see
+    viewer.audit.run.audit for every option)."""
+
+    package = "audit"
+
+    def __call__(self, paths, **options):
+        from .audit.run import audit as _audit
+
+        return _audit(paths, **options)
 
 
 render = _Render()
+audit = _Audit()
 
 
 class _Package(types.ModuleType):
     def __setattr__(self, name, value):
-        if name == "render" and isinstance(value, types.ModuleType):
-            return  # the import system binding the subpackage: keep the function (see _Render)
+        if name in ("render", "audit") and isinstance(value, types.ModuleType):
+            return  # the import system binding the subpackage: keep the function (see _FunctionAndPackage)
         super().__setattr__(name, value)
 
 

@@ -25,6 +25,7 @@ COMMANDS = {
     "retarget-report": "viewer.cli.retarget_report",
     "export": "viewer.cli.export",
     "map": "viewer.cli.map",
+    "audit": "viewer.cli.audit",
 }
 
 

@@ -1,0 +1,92 @@
+"""The audit of one file, as a worker runs it: load, every check, figures, thumbnails.
+
+Returns plain data (a dict for AssetRecord plus the thumbnails' bytes and the referenced files'
+hashes), so that it crosses a pipe or a Dask connection unchanged.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+from pathlib import Path
+
+from ..errors import ModelError
+from .check_keys import check_keys
+from .check_motion import measure_clip
+from .check_skeleton import check_skeleton
+from .check_skin import check_skin
+from .classify import error_code, warning_findings
+from .figures import check_materials, figures
+from .records import AssetRecord, Finding
+
+
+def content_hash(data: bytes) -> str:
+    return hashlib.blake2b(data, digest_size=16).hexdigest()
+
+
+def file_hash(path: str | Path) -> str:
+    """The content hash of a file, streamed (a library's files may be large)."""
+    h = hashlib.blake2b(digest_size=16)
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def audit_asset(path: str, thumbnails: str = "still") -> dict:
+    """{"record": AssetRecord as a dict, "refs": {path: hash}, "images": {"still": png, "clips": {...}}}."""
+    from ..api import Character
+    from ..io import load
+    from ..io.files import recording_reads
+
+    t0 = time.perf_counter()
+    record = AssetRecord(path=path, format=Path(path).suffix.lower().lstrip("."))
+    refs: dict[str, str] = {}
+    try:
+        record.hash = file_hash(path)
+    except OSError as e:
+        record.status = "failed"
+        record.findings.append(Finding.of("load.error", f"{Path(path).name}: cannot read ({e.strerror or e})"))
+        return _result(record, refs, {}, t0)
+    try:
+        with recording_reads() as seen:
+            model = load(path)
+    except ModelError as e:
+        record.status = "failed"
+        record.findings.append(Finding.of(error_code(str(e)), str(e)))
+        return _result(record, refs, {}, t0)
+    refs = {str(p): file_hash(p) for p in dict.fromkeys(seen) if Path(p).resolve() != Path(path).resolve()}
+    record.format = model.format
+    images = {}
+    _check(model, record)
+    if thumbnails != "none":
+        from .thumbnails import render_thumbnails
+
+        try:
+            images = render_thumbnails(Character(model), thumbnails)
+        except ModelError as e:
+            record.findings.append(Finding.of("load.error", f"cannot be drawn: {e}"))
+    return _result(record, refs, images, t0)
+
+
+def _check(model, record: AssetRecord) -> None:
+    from .facts import gather
+
+    facts = gather(model)
+    record.figures = figures(model)
+    record.figures["height"] = facts.height
+    found = warning_findings(model.warnings) + check_skin(model) + check_skeleton(model, facts)
+    found += check_materials(model)
+    for clip in model.clips:
+        found += check_keys(model, clip)
+        stats, clip_findings = measure_clip(model, clip, facts)
+        stats["keys"] = int(sum(len(t.times) for t in (*clip.tracks, *clip.morph_tracks)))
+        stats["channels"] = clip.channel_count
+        record.clips.append(stats)
+        found += clip_findings
+    record.findings = found
+
+
+def _result(record: AssetRecord, refs: dict, images: dict, t0: float) -> dict:
+    record.seconds = time.perf_counter() - t0
+    return {"record": record.to_dict(), "refs": refs, "images": images}

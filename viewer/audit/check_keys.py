@@ -1,0 +1,71 @@
+"""Checks of a clip's raw keys: duration, order, finiteness, unit and hemisphere of rotations, scale."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .records import Finding
+
+UNIT_TOLERANCE = 1e-3  # |q| within this of 1: exporters write 6-7 significant digits
+
+
+def check_keys(model, clip) -> list[Finding]:
+    out = []
+    keyed = [len(t.times) for t in clip.tracks] + [len(m.times) for m in clip.morph_channels]
+    if sum(keyed) and clip.duration <= clip.start:
+        out.append(Finding.of("clip.duration", f"lasts {clip.duration - clip.start:g} s: every key is at "
+                              f"t = {clip.start:g} s, so it plays as a still pose", clip=clip.name))
+    names = model.skeleton.names
+    for track in clip.tracks:
+        values = track.values[:, 1] if track.values.ndim == 3 else track.values  # cubic: the key values
+        if not np.all(np.isfinite(values)):
+            out.append(Finding.of("clip.nan", f"{track.path} keys hold NaN or infinite values", clip=clip.name))
+            continue
+        order = _out_of_order(track)
+        if order is not None:
+            out.append(Finding.of("clip.keys-order", f"{track.path} keys of {names[order]!r} are not in time order",
+                                  clip=clip.name, joint=names[order]))
+        if track.path == "rotation":
+            out += _rotations(clip, track, values, names)
+        elif track.path == "scale":
+            out += _scales(clip, track, values, model.skeleton.rest_scale, names)
+    return out
+
+
+def _out_of_order(track) -> int | None:
+    for c, (a, b) in enumerate(zip(track.offsets[:-1], track.offsets[1:], strict=True)):
+        if b - a > 1 and np.any(np.diff(track.times[a:b]) <= 0):
+            return int(track.targets[c])
+    return None
+
+
+def _rotations(clip, track, values, names) -> list[Finding]:
+    out = []
+    norm = np.linalg.norm(values, axis=-1)
+    off = np.abs(norm - 1.0) > UNIT_TOLERANCE
+    if off.any():
+        k = int(np.argmax(np.abs(norm - 1.0)))
+        joint = names[int(track.targets[np.searchsorted(track.offsets, k, side="right") - 1])]
+        out.append(Finding.of("clip.quat-norm", f"{int(off.sum())} rotation keys are not unit (worst |q| = "
+                              f"{norm[k]:.4g}, on {joint!r})", clip=clip.name, joint=joint))
+    flips = []
+    for c, (a, b) in enumerate(zip(track.offsets[:-1], track.offsets[1:], strict=True)):
+        if b - a > 1 and track.interpolation != "STEP":
+            dots = np.sum(values[a:b - 1] * values[a + 1:b], axis=-1)
+            if np.any(dots < -0.5):  # near -q of its neighbour: a lerp without a sign fix spins the long way
+                flips.append(names[int(track.targets[c])])
+    if flips:
+        out.append(Finding.of("clip.quat-flip", f"{len(flips)} joints have consecutive keys in opposite "
+                              f"hemispheres: " + ", ".join(map(repr, flips[:5])), clip=clip.name, joint=flips[0]))
+    return out
+
+
+def _scales(clip, track, values, rest_scale, names) -> list[Finding]:
+    rest = np.repeat(rest_scale[track.targets], np.diff(track.offsets), axis=0)
+    moved = np.abs(values - rest).max(axis=-1) > 1e-4
+    if not moved.any():
+        return []  # constant scale tracks at the rest value: exporters write them, nothing moves
+    joints = sorted({names[int(track.targets[c])] for c in np.searchsorted(track.offsets, np.flatnonzero(moved),
+                                                                            side="right") - 1})
+    return [Finding.of("clip.scale-keys", f"scales {len(joints)} joints: " + ", ".join(map(repr, joints[:5])),
+                       clip=clip.name, joint=joints[0])]

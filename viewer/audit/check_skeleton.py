@@ -1,0 +1,78 @@
+"""Skeleton checks: duplicate names, several roots, zero-length bones, units, a figure lying down."""
+
+from __future__ import annotations
+
+import re
+from collections import Counter
+
+import numpy as np
+
+from .records import Finding
+
+# unique_names' suffix (".2", ".3", ...): not Blender's ".001", which is a distinct name in the file
+_RENAMED = re.compile(r"^(.*)\.([2-9]|[1-9]\d+)$")
+MIN_HEIGHT, MAX_HEIGHT = 0.05, 50.0  # metres: outside this a character is almost surely in the wrong unit
+
+
+def check_skeleton(model, facts) -> list[Finding]:
+    """``facts``: the asset's shared measures (audit.facts.Facts)."""
+    out = _duplicates(model.skeleton.names) + _roots(model) + _zero_bones(model, facts)
+    height = facts.height
+    if height > 0 and not (MIN_HEIGHT <= height <= MAX_HEIGHT):
+        out.append(Finding.of("skeleton.units", f"the figure is {height:.4g} units tall: {height * 100:.3g} cm "
+                              "if the unit is a metre"))
+    humanoid = facts.humanoid
+    if humanoid is not None and "hips" in humanoid.joints and "head" in humanoid.joints:
+        spine = facts.rest[humanoid.joints["head"], :3, 3] - facts.rest[humanoid.joints["hips"], :3, 3]
+        angle = float(np.degrees(np.arccos(np.clip(spine[1] / max(np.linalg.norm(spine), 1e-12), -1, 1))))
+        if angle > 45.0:
+            out.append(Finding.of("skeleton.lying-down", f"hips to head is {angle:.0f} degrees from up "
+                                  f"(up: {model.source.get('up', 'Y')})"))
+    return out
+
+
+def _duplicates(names) -> list[Finding]:
+    counts = Counter(names)
+    taken = set(names)
+    dup = sorted({n for n, c in counts.items() if c > 1})
+    dup += sorted({m.group(1) for n in names if (m := _RENAMED.match(n)) and m.group(1) in taken} - set(dup))
+    if not dup:
+        return []
+    shown = ", ".join(repr(n) for n in dup[:8]) + (f" and {len(dup) - 8} more" if len(dup) > 8 else "")
+    return [Finding.of("skeleton.duplicate-names", f"{len(dup)} names used by several joints: {shown}",
+                       joint=dup[0])]
+
+
+def _roots(model) -> list[Finding]:
+    parents = model.skeleton.parents
+    out = []
+    for skin in model.skins:
+        inside = set(int(j) for j in skin.joints)
+        roots = []
+        for j in skin.joints:  # a root: no ancestor of it is a joint of the same skin
+            p = int(parents[j])
+            while p >= 0 and p not in inside:
+                p = int(parents[p])
+            if p < 0:
+                roots.append(int(j))
+        if len(roots) > 1:
+            names = ", ".join(repr(model.skeleton.names[j]) for j in roots[:6])
+            out.append(Finding.of("skeleton.roots", f"skin {skin.name!r} has {len(roots)} roots: {names}"))
+    return out
+
+
+def _zero_bones(model, facts) -> list[Finding]:
+    """Skin joints at their (skin-joint) parent's position, within 1e-5 of the figure's height."""
+    if not model.skins or facts.height <= 0:
+        return []
+    joints = np.unique(np.concatenate([s.joints for s in model.skins]))
+    parents = model.skeleton.parents[joints]
+    has = np.isin(parents, joints)
+    pos = facts.rest[:, :3, 3]
+    gap = np.linalg.norm(pos[joints[has]] - pos[parents[has]], axis=-1)
+    zero = joints[has][gap < 1e-5 * facts.height]
+    if not len(zero):
+        return []
+    names = [model.skeleton.names[j] for j in zero]
+    return [Finding.of("skeleton.zero-bone", f"{len(zero)} joints sit on their parent: "
+                       + ", ".join(map(repr, names[:6])) + ("..." if len(names) > 6 else ""), joint=names[0])]

@@ -1,0 +1,16 @@
+"""report.html: one self-contained page over the report's data (inline script and style, no network;
+thumbnails by relative path, so the folder can be opened as it is or copied whole)."""
+
+from __future__ import annotations
+
+import json
+from importlib.resources import files
+
+PLACEHOLDER = "__REPORT_DATA__"
+
+
+def html_page(data: dict) -> str:
+    template = files("viewer.audit").joinpath("report_template.html").read_text(encoding="utf-8")
+    # inside <script> only "</" can end the element early; JSON allows "<\/" for it
+    payload = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    return template.replace(PLACEHOLDER, payload)
