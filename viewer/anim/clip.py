@@ -93,6 +93,8 @@ class Clip:
     start: float = 0.0  # the smallest key time
     # The morph channels packed as tracks of path "weights", one per (interpolation, W).
     morph_tracks: tuple[Track, ...] = ()
+    # Rotation keys the file stored off unit length (by more than 1e-3), renormalised here.
+    off_unit_rotations: int = 0
 
     @property
     def channel_count(self) -> int:
@@ -115,6 +117,7 @@ def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChan
     channels = list(channels)
     morph = tuple(morph)
     tracks = []
+    off_unit = 0
     for path in PATHS:
         for interp in INTERPOLATIONS:
             group = [c for c in channels if c.path == path and c.interpolation == interp]
@@ -126,7 +129,9 @@ def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChan
             values = np.concatenate([np.asarray(c.values, np.float64) for c in group])
             if path == "rotation" and interp != "CUBICSPLINE":
                 # Some files store keys slightly off unit length.
-                values = values / np.linalg.norm(values, axis=-1, keepdims=True)
+                norms = np.linalg.norm(values, axis=-1, keepdims=True)
+                off_unit += int(np.sum(np.abs(norms - 1.0) > 1e-3))
+                values = values / norms
             tracks.append(
                 Track(
                     path=path,
@@ -150,4 +155,4 @@ def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChan
     duration = max((float(np.max(t)) for t in all_times if len(t)), default=0.0)
     start = min((float(np.min(t)) for t in all_times if len(t)), default=0.0)
     return Clip(name=name, duration=duration, tracks=tuple(tracks), morph_channels=morph, start=start,
-                morph_tracks=tuple(morph_tracks))
+                morph_tracks=tuple(morph_tracks), off_unit_rotations=off_unit)

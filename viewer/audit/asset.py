@@ -53,7 +53,7 @@ def audit_asset(path: str, thumbnails: str = "still") -> dict:
             model = load(path)
     except ModelError as e:
         record.status = "failed"
-        record.findings.append(Finding.of(error_code(str(e)), str(e)))
+        record.findings.append(Finding.of(error_code(str(e), path), str(e)))
         return _result(record, refs, {}, t0)
     refs = {str(p): file_hash(p) for p in dict.fromkeys(seen) if Path(p).resolve() != Path(path).resolve()}
     record.format = model.format

@@ -6,8 +6,6 @@ import numpy as np
 
 from .records import Finding
 
-UNIT_TOLERANCE = 1e-3  # |q| within this of 1: exporters write 6-7 significant digits
-
 
 def check_keys(model, clip) -> list[Finding]:
     out = []
@@ -15,6 +13,9 @@ def check_keys(model, clip) -> list[Finding]:
     if sum(keyed) and clip.duration <= clip.start:
         out.append(Finding.of("clip.duration", f"lasts {clip.duration - clip.start:g} s: every key is at "
                               f"t = {clip.start:g} s, so it plays as a still pose", clip=clip.name))
+    if clip.off_unit_rotations:  # counted as the clip was built: the keys are unit by now
+        out.append(Finding.of("clip.quat-norm", f"{clip.off_unit_rotations} rotation keys were not unit "
+                              "quaternions (renormalised on load)", clip=clip.name))
     names = model.skeleton.names
     for track in clip.tracks:
         values = track.values[:, 1] if track.values.ndim == 3 else track.values  # cubic: the key values
@@ -26,7 +27,7 @@ def check_keys(model, clip) -> list[Finding]:
             out.append(Finding.of("clip.keys-order", f"{track.path} keys of {names[order]!r} are not in time order",
                                   clip=clip.name, joint=names[order]))
         if track.path == "rotation":
-            out += _rotations(clip, track, values, names)
+            out += _flips(clip, track, values, names)
         elif track.path == "scale":
             out += _scales(clip, track, values, model.skeleton.rest_scale, names)
     return out
@@ -39,16 +40,8 @@ def _out_of_order(track) -> int | None:
     return None
 
 
-def _rotations(clip, track, values, names) -> list[Finding]:
-    out = []
-    norm = np.linalg.norm(values, axis=-1)
-    off = np.abs(norm - 1.0) > UNIT_TOLERANCE
-    if off.any():
-        k = int(np.argmax(np.abs(norm - 1.0)))
-        joint = names[int(track.targets[np.searchsorted(track.offsets, k, side="right") - 1])]
-        out.append(Finding.of("clip.quat-norm", f"{int(off.sum())} rotation keys are not unit (worst |q| = "
-                              f"{norm[k]:.4g}, on {joint!r})", clip=clip.name, joint=joint))
-    flips = []
+def _flips(clip, track, values, names) -> list[Finding]:
+    out, flips = [], []
     for c, (a, b) in enumerate(zip(track.offsets[:-1], track.offsets[1:], strict=True)):
         if b - a > 1 and track.interpolation != "STEP":
             dots = np.sum(values[a:b - 1] * values[a + 1:b], axis=-1)

@@ -11,6 +11,9 @@ from .records import Finding
 
 # unique_names' suffix (".2", ".3", ...): not Blender's ".001", which is a distinct name in the file
 _RENAMED = re.compile(r"^(.*)\.([2-9]|[1-9]\d+)$")
+_S = float(np.sqrt(0.5))
+TURNS = {"+Z": np.array([-_S, 0, 0, _S]), "-Z": np.array([_S, 0, 0, _S]),  # each turns its axis to +Y
+         "+X": np.array([0, 0, _S, _S]), "-X": np.array([0, 0, -_S, _S]), "-Y": np.array([1.0, 0, 0, 0])}
 MIN_HEIGHT, MAX_HEIGHT = 0.05, 50.0  # metres: outside this a character is almost surely in the wrong unit
 
 
@@ -21,14 +24,41 @@ def check_skeleton(model, facts) -> list[Finding]:
     if height > 0 and not (MIN_HEIGHT <= height <= MAX_HEIGHT):
         out.append(Finding.of("skeleton.units", f"the figure is {height:.4g} units tall: {height * 100:.3g} cm "
                               "if the unit is a metre"))
-    humanoid = facts.humanoid
-    if humanoid is not None and "hips" in humanoid.joints and "head" in humanoid.joints:
-        spine = facts.rest[humanoid.joints["head"], :3, 3] - facts.rest[humanoid.joints["hips"], :3, 3]
-        angle = float(np.degrees(np.arccos(np.clip(spine[1] / max(np.linalg.norm(spine), 1e-12), -1, 1))))
-        if angle > 45.0:
-            out.append(Finding.of("skeleton.lying-down", f"hips to head is {angle:.0f} degrees from up "
-                                  f"(up: {model.source.get('up', 'Y')})"))
+    lying = _lying_axis(model, facts)
+    if lying:
+        out.append(Finding.of("skeleton.lying-down", f"the figure stands along {lying}, not Y (up: "
+                              f"{model.source.get('up', 'Y')}); --up or the exporter's up axis fixes it"))
     return out
+
+
+def _spine_angle(rest, humanoid) -> float | None:
+    """Degrees between +Y and the hips-to-head direction of a humanoid (None without both)."""
+    if humanoid is None or "hips" not in humanoid.joints or "head" not in humanoid.joints:
+        return None
+    spine = rest[humanoid.joints["head"], :3, 3] - rest[humanoid.joints["hips"], :3, 3]
+    return float(np.degrees(np.arccos(np.clip(spine[1] / max(np.linalg.norm(spine), 1e-12), -1, 1))))
+
+
+def _lying_axis(model, facts) -> str | None:
+    """The axis a skinned figure stands along when that is not +Y: its humanoid spine, or, where it
+    maps as a humanoid only once turned (the mapping reads heights along Y), the turn that maps it."""
+    from ..anim.retarget import rest_world
+    from ..io.up_axis import turn_skeleton
+    from ..playback.bone_map import analyse
+
+    if facts.keep is None:
+        return None
+    angle = _spine_angle(facts.rest, facts.humanoid)
+    if angle is not None:
+        return None if angle <= 45.0 else "another axis"
+    roots = np.flatnonzero(model.skeleton.parents < 0)
+    for axis, q in TURNS.items():
+        turned = turn_skeleton(model.skeleton, roots, q)
+        h = analyse(turned, facts.keep)
+        angle = None if h.problems else _spine_angle(rest_world(turned), h)
+        if angle is not None and angle <= 30.0:
+            return axis
+    return None
 
 
 def _duplicates(names) -> list[Finding]:

@@ -7,6 +7,7 @@ one real line of each.
 
 from __future__ import annotations
 
+import json
 import re
 
 from .records import Finding
@@ -43,6 +44,26 @@ def warning_findings(warnings: list[str]) -> list[Finding]:
     return out
 
 
-def error_code(message: str) -> str:
-    """The code of a load error's one line (load.error when no rule says more)."""
+def error_code(message: str, path: str | None = None) -> str:
+    """The code of a load error's one line (load.error when no rule says more). glTF names a bad
+    accessor by index; the document then says whether an animation reads it."""
+    m = re.search(r"accessor (\d+) contains NaN", message)
+    if m and path and int(m.group(1)) in _animation_accessors(path):
+        return "clip.nan"
     return next((c for c, rule in ERROR_RULES if re.search(rule, message)), "load.error")
+
+
+def _animation_accessors(path: str) -> set[int]:
+    """The accessors a glTF document's animation samplers read (empty for anything unreadable)."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(20)
+            if head[:4] == b"glTF":
+                size = int.from_bytes(head[12:16], "little")
+                doc = json.loads(f.read(min(size, 64 << 20)))
+            else:
+                doc = json.loads(head + f.read(64 << 20))
+        return {int(v) for a in doc.get("animations", []) for s in a.get("samplers", [])
+                for v in (s.get("input"), s.get("output")) if isinstance(v, (int, float))}
+    except (OSError, ValueError, TypeError, AttributeError):
+        return set()

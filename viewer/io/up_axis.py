@@ -89,13 +89,13 @@ def apply_up(model, up: str = "auto"):
         return model
     q = TO_Y_UP[axis]
     roots = np.flatnonzero(model.skeleton.parents < 0)
-    model.skeleton = _turn_skeleton(model.skeleton, roots, q)
+    model.skeleton = turn_skeleton(model.skeleton, roots, q)
     model.clips = [_turn_clip(c, roots, q) for c in model.clips]
     model.source["up_axis"] = "y"
     return model
 
 
-def _turn_skeleton(skel: Skeleton, roots: np.ndarray, q: np.ndarray) -> Skeleton:
+def turn_skeleton(skel: Skeleton, roots: np.ndarray, q: np.ndarray) -> Skeleton:
     t = skel.rest_translation.copy()
     r = skel.rest_rotation.copy()
     t[roots] = quat.rotate(q, t[roots])
