@@ -33,6 +33,26 @@ def test_retarget_report_json_meets_the_issue(tmp_path):
         assert side["locked_cm_s"] <= side["raw_cm_s"] / 3.0
 
 
+def test_retarget_report_gives_the_floor_offset_beside_skate_and_angles():
+    """The target's lowest point against the source's (shares of their heights, and in metres), in the
+    JSON and in the text: CMU's walk on the bundled character stands on the floor (it floated ~1 m)."""
+    bvh = shared_model("bvh/01_01.bvh")
+    r = run_cli("retarget-report", bvh, SKATER, "--json", "--frames", "200")
+    assert r.returncode == 0, r.stderr
+    f = json.loads(r.stdout)["floor"]
+    assert f["source_points"] == "joints" and f["target_points"] == "vertices"
+    assert 1.2 < f["source_height_m"] < 1.8 and 1.6 < f["target_height_m"] < 2.0
+    assert abs(f["offset_share"]) < 0.05 and abs(f["offset_m"]) < 0.05 * f["target_height_m"]
+    assert np.isclose(f["offset_share"], f["target_share"] - f["source_share"])
+    assert np.isclose(f["target_share"], f["target_lowest_m"] / f["target_height_m"])
+    r = run_cli("retarget-report", bvh, SKATER, "--frames", "200")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    floor = next(line for line in lines if line.strip().startswith("floor:"))
+    assert "offset" in floor and " m)" in floor and "of its height" in floor
+    assert any("limb directions" in line for line in lines) and any("skate" in line for line in lines)
+
+
 def test_motion_on_pose_moves_the_character_like_the_source(tmp_path):
     bvh = shared_model("bvh/01_01.bvh")
     out0, out1 = tmp_path / "a.npz", tmp_path / "b.npz"

@@ -9,7 +9,9 @@ the source joint's rotation away from its rest (in world, so rolls and parents d
 applied to the target joint's rest, after A, the swing that points the target's rest bone
 (towards its mapped child) along the source's rest bone: a T-pose source drives an A-pose target
 from a T-pose, and limb directions agree. The root (hips) moves by the source's displacement
-from its rest, turned by F and scaled by the ratio of leg lengths. Unmapped joints (fingers the
+from its rest (at the thighs' roots), turned by F and scaled by the ratio of leg lengths; heights
+map above the floor, from the source's rest and the target turned into it, both stood on the
+floor (so a BVH's rest, hanging about the origin, lifts nothing). Unmapped joints (fingers the
 source lacks, twist bones, extras) keep their rest local transform; mapped joints keep the
 target's own bone lengths. All frames at once: one vectorised step per depth level.
 """
@@ -130,8 +132,15 @@ def _local(skeleton: Skeleton, pose: LocalPose) -> np.ndarray:
 
 def retarget_frames(source: Skeleton, src_world: np.ndarray, target: Skeleton, bone_map) -> LocalPose:
     """Target local poses (F, Jt, .) for source world matrices (F, Js, 4, 4)."""
-    hs, ht = bone_map.source, bone_map.target
-    facing = _yaw(hs.forward, ht.forward)
+    facing = _yaw(bone_map.source.forward, bone_map.target.forward)
+    frames = np.concatenate([src_world, rest_world(source)[None]])  # + the source's rest, for the hips
+    out = _rotations(source, frames, target, bone_map, facing)
+    _place_hips(frames, target, bone_map, facing, out)
+    return LocalPose(out.translation[:-1], out.rotation[:-1], out.scale[:-1])
+
+
+def _rotations(source: Skeleton, src_world: np.ndarray, target: Skeleton, bone_map, facing) -> LocalPose:
+    """The target's rest with every mapped joint turned to R_t(f), frame by frame."""
     align = alignments(bone_map, source, target, facing)
     rs0, rt0 = rotations(rest_world(source)), rotations(rest_world(target))
     rs = rotations(src_world)
@@ -150,9 +159,7 @@ def retarget_frames(source: Skeleton, src_world: np.ndarray, target: Skeleton, b
             if j in desired:
                 local_r[:, j] = np.swapaxes(world_r[:, par[k]], -1, -2) @ desired[j]
                 world_r[:, j] = desired[j]
-    out = LocalPose(rest.translation.copy(), quat.from_matrix(local_r), rest.scale.copy())
-    _place_hips(source, src_world, target, bone_map, facing, out)
-    return out
+    return LocalPose(rest.translation.copy(), quat.from_matrix(local_r), rest.scale.copy())
 
 
 def _root_desired(roots, desired, local_r, world_r) -> None:
@@ -162,20 +169,43 @@ def _root_desired(roots, desired, local_r, world_r) -> None:
             world_r[:, j] = desired[j]
 
 
-def _place_hips(source, src_world, target, bone_map, facing, out: LocalPose) -> None:
+def _place_hips(src_world, target, bone_map, facing, out: LocalPose) -> None:
+    """The target's hips moved so its pelvis (``_pelvis``) follows the source's, turned by the facing
+    and scaled by leg lengths. Heights map above the floor from a pose both stand in alike: the
+    source's rest (the last frame) and the target turned into it, each stood on the floor
+    (``_lift``). The target's own rest would do only where the two rests agree: a BVH's hangs about
+    the origin (its standing height came in as a displacement), legs splayed and feet flat."""
     hs, ht = bone_map.source.joints.get("hips"), bone_map.target.joints.get("hips")
     if hs is None or ht is None:
         return
     scale = bone_map.target.leg_length / max(bone_map.source.leg_length, 1e-9)
-    ps0, pt0 = rest_world(source)[hs, :3, 3], rest_world(target)[ht, :3, 3]
-    want = pt0 + scale * (src_world[:, hs, :3, 3] - ps0) @ facing.T  # (F, 3) world
+    world = local_to_world(target, _local(target, out))  # the hips still at their rest translation
+    ps, pt = _pelvis(bone_map.source, src_world), _pelvis(bone_map.target, world)  # (F + 1, 3)
+    want = pt[-1] + scale * (ps - ps[-1]) @ facing.T
+    want[:, 1] += _lift(bone_map.target, world[-1]) - scale * _lift(bone_map.source, src_world[-1])
+    hips = world[:, ht, :3, 3] + want - pt  # (F + 1, 3) world
     parent = int(target.parents[ht])
     if parent < 0:
-        out.translation[:, ht] = want
+        out.translation[:, ht] = hips
         return
-    world = local_to_world(target, _local(target, out))
     inv = np.linalg.inv(world[:, parent])
-    out.translation[:, ht] = np.einsum("fij,fj->fi", inv[:, :3, :3], want) + inv[:, :3, 3]
+    out.translation[:, ht] = np.einsum("fij,fj->fi", inv[:, :3, :3], hips) + inv[:, :3, 3]
+
+
+def _pelvis(humanoid, world: np.ndarray) -> np.ndarray:
+    """(F, 3) where the legs hang from: the middle of the thighs' roots (else the hips joint). The
+    leg-length scale holds from there down; from the hips joint, a pelvis tilt would move the
+    thighs by each rig's own hips-to-thigh offset, lifting or sinking the feet."""
+    legs = [humanoid.joints[k] for k in ("left_upperleg", "right_upperleg") if k in humanoid.joints]
+    return world[:, legs if len(legs) == 2 else [humanoid.joints["hips"]]][..., :3, 3].mean(axis=1)
+
+
+def _lift(humanoid, world: np.ndarray) -> float:
+    """How far the pose ``world`` (J, 4, 4) rises to stand on the floor as the rest stands: its soles
+    ``clearance`` above y = 0 (0: the pose as it is, without soles)."""
+    if not humanoid.soles:
+        return 0.0
+    return humanoid.clearance - float(world[list(humanoid.soles), 1, 3].min())
 
 
 def _continuous(q: np.ndarray) -> np.ndarray:

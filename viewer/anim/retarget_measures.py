@@ -1,4 +1,5 @@
-"""Measures of a retarget (for ``viewer retarget-report``): limb-direction agreement and foot skate.
+"""Measures of a retarget (for ``viewer retarget-report``): limb-direction agreement, foot skate and
+the floor (the lowest point over the clip, as a share of the height, against the source's).
 
 Pure numpy over frames (F, J, 4, 4). A limb direction is the world vector from a humanoid joint
 to the next one down its chain (upper arm -> forearm -> hand, thigh -> shin -> foot, hips -> spine
@@ -8,6 +9,10 @@ to the next one down its chain (upper arm -> forearm -> hand, thigh -> shin -> f
 from __future__ import annotations
 
 import numpy as np
+
+from .bounds import posed_extents
+
+CHUNK = 50  # poses skinned at once: (CHUNK, V, 4, 4, 4) blend matrices stay small
 
 LIMBS = [(f"{s}_{a}", f"{s}_{b}") for s in ("left", "right")
          for a, b in (("upperarm", "lowerarm"), ("lowerarm", "hand"), ("upperleg", "lowerleg"), ("lowerleg", "foot"))]
@@ -39,3 +44,23 @@ def foot_skate(points: np.ndarray, times: np.ndarray, contact: np.ndarray, unit_
     if not contact.any():
         return 0.0
     return float(horizontal_speed(points, times)[contact].mean() * unit_cm)
+
+
+def lowest_and_height(model, clip, times) -> tuple[float, float, str]:
+    """The lowest drawn point of ``model`` over ``clip`` at ``times``, its rest pose's height and what
+    was measured: "vertices" (morphed, skinned), or "joints" for a bare skeleton (a BVH)."""
+    lo = min(float(posed_extents(model, clip, times[k:k + CHUNK], points=4000)[0][:, 1].min())
+             for k in range(0, len(times), CHUNK))
+    rest_lo, rest_hi = posed_extents(model, None, [0.0], points=4000)
+    drawn = any(m.in_scene and m.primitives for m in model.meshes)  # as posed_extents decides
+    return lo, float(rest_hi[0, 1] - rest_lo[0, 1]), "vertices" if drawn else "joints"
+
+
+def floor_offset(source: tuple[float, float, str], target: tuple[float, float, str]) -> dict:
+    """Source and target (``lowest_and_height`` each): their lowest points as shares of their heights,
+    and how far the target's lies from the source's share (above: +), as a share and in metres."""
+    (s_lo, s_h, s_kind), (t_lo, t_h, t_kind) = source, target
+    s_share, t_share = s_lo / max(s_h, 1e-9), t_lo / max(t_h, 1e-9)
+    return {"source_lowest_m": s_lo, "source_height_m": s_h, "source_points": s_kind, "source_share": s_share,
+            "target_lowest_m": t_lo, "target_height_m": t_h, "target_points": t_kind, "target_share": t_share,
+            "offset_share": t_share - s_share, "offset_m": (t_share - s_share) * t_h}

@@ -1,4 +1,5 @@
-"""Measure a retarget: mapping coverage, foot skate before / after locking, limb-direction agreement."""
+"""Measure a retarget: mapping coverage, foot skate before / after locking, limb-direction agreement,
+the floor offset (the target's lowest point against the source's, as shares of their heights)."""
 
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     from ..anim.ik import foot_contacts
     from ..anim.pose import evaluate
     from ..anim.retarget import _yaw
-    from ..anim.retarget_measures import foot_skate, limb_angles
+    from ..anim.retarget_measures import floor_offset, foot_skate, limb_angles, lowest_and_height
     from ..options import defaults, engine_for
 
     _, bm = target.source["bone_maps"][clip_name]
@@ -59,6 +60,8 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     return {"source": source.path.name, "target": target.path.name, "clip": clip_name,
             "coverage": bm.coverage(), "mapped_joints": len(bm.pairs), "frames": len(times),
             "foot_skate": skate, "limb_angle_deg": angles,
+            "floor": floor_offset(lowest_and_height(source, src_clip, times + src_clip.start),
+                                  lowest_and_height(target, clip, times)),
             "mean_limb_angle_deg": float(np.mean(list(angles.values()))) if angles else float("nan"),
             "frame_ms": {"raw": frame_ms[0.0], "foot_locked": frame_ms[1.0]}}
 
@@ -86,6 +89,10 @@ def run(args) -> int:
               f"{s['locked_cm_s']:.2f} cm/s locked")
     print(f"  limb directions: mean {result['mean_limb_angle_deg']:.2f} deg "
           + ", ".join(f"{k} {v:.2f}" for k, v in result["limb_angle_deg"].items()))
+    f = result["floor"]
+    print(f"  floor: lowest point {f['target_share']:+.1%} of its height on the target ({f['target_points']}, "
+          f"{f['target_lowest_m']:+.3f} m), {f['source_share']:+.1%} on the source ({f['source_points']}, "
+          f"{f['source_lowest_m']:+.3f} m): offset {f['offset_share']:+.1%} ({f['offset_m']:+.3f} m)")
     print(f"  retarget (map + bake) {result['bake_s']:.2f} s; a frame (numpy reference, median) "
           f"{result['frame_ms']['raw']:.2f} ms raw, {result['frame_ms']['foot_locked']:.2f} ms with foot locking")
     for path in result.get("shots", []):

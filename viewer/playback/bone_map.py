@@ -100,6 +100,8 @@ class Humanoid:
     confidence: dict[str, float] = field(default_factory=dict)
     forward: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
     leg_length: float = 1.0
+    soles: tuple[int, ...] = ()  # the lowest chain end of each leg: what stands on the floor
+    clearance: float = 0.0  # how far above the floor the soles stand in the rest (see _clearance)
     problems: list[str] = field(default_factory=list)
 
 
@@ -166,7 +168,16 @@ def analyse(skeleton: Skeleton, keep: np.ndarray | None = None) -> Humanoid:
         _facing_check(out, pos)
     _confidence(out, skeleton)
     _frame(out, pos)
+    out.soles = tuple(sorted(feet.values()))
+    out.clearance = _clearance(float(pos[list(out.soles), 1].min()))
     return out
+
+
+def _clearance(lowest: float) -> float:
+    """The rest's soles' height above y = 0, the floor a clip's world puts the feet on (glTF, FBX, a
+    BVH's motion); 0 for a rest that reaches below it. A BVH's rest is its OFFSETs, the root's
+    usually 0 0 0: it hangs about the origin while its motion stands on the floor."""
+    return max(0.0, lowest)
 
 
 def _hands(parents, pos, leaves, named: dict, centre: np.ndarray, shoulder_height: float) -> dict:
