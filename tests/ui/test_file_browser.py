@@ -31,6 +31,25 @@ def test_folders_first_then_the_filtered_files(tmp_path):
     assert recent_folders(files) == [str(folder)]
 
 
+def test_every_format_the_readers_take_is_a_model_and_has_its_own_filter(tmp_path):
+    """FBX and BVH open like glTF and .x (the readers take them), so the browser must show them: under
+    Models and each on its own."""
+    from viewer.io import SUFFIXES
+
+    folder = _tree(tmp_path)
+    (folder / "dance.FBX").write_bytes(b"")
+    (folder / "walk.bvh").write_text("HIERARCHY\n")
+    assert set(FILTERS[0][1]) == set(SUFFIXES)
+    models = ["sub", "dance.FBX", "Old.X", "twist.glb", "walk.bvh"]
+    assert [e.name for e in list_folder(folder, FILTERS[0][1])] == models
+    alone = {label.split(" (")[0]: suffixes for label, suffixes in FILTERS}
+    assert [e.name for e in list_folder(folder, alone["FBX"])] == ["sub", "dance.FBX"]
+    assert [e.name for e in list_folder(folder, alone["BVH motion"])] == ["sub", "walk.bvh"]
+    for label, suffixes in FILTERS[1:-1]:  # each label names what it lists
+        assert all(s in label for s in suffixes)
+    assert set().union(*(s for _, s in FILTERS[1:-1])) == set(SUFFIXES)
+
+
 @needs_x
 def test_ctrl_o_without_a_native_dialog_browses_and_opens(display, tmp_path):
     folder = _tree(tmp_path)

@@ -18,8 +18,11 @@ from imgui_bundle import imgui
 from . import layout
 
 TITLE = "Open a model"
-FILTERS = [("Models (.glb .gltf .x)", (".glb", ".gltf", ".x")), ("glTF (.glb .gltf)", (".glb", ".gltf")),
-           ("DirectX (.x)", (".x",)), ("All files", ())]
+# Every suffix viewer.io reads (ui may not import io: tests/ui/test_file_browser.py keeps them equal).
+_KINDS = [("glTF", (".glb", ".gltf")), ("FBX", (".fbx",)), ("BVH motion", (".bvh",)), ("DirectX", (".x",))]
+FILTERS = [(f"{label} ({' '.join(suffixes)})", suffixes)
+           for label, suffixes in [("Models", tuple(s for _, group in _KINDS for s in group))] + _KINDS]
+FILTERS.append(("All files", ()))
 
 
 @dataclass
