@@ -1,0 +1,129 @@
+"""A whole run through the local pool: the report's records, thumbnails, resume from the cache,
+Ctrl+C keeping what finished, and the command line's exits."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+import viewer
+from tests.audit.defects import chain, write_defects
+from tests.conftest import ROOT, run_cli
+from viewer.audit.records import SCHEMA, Report
+
+
+@pytest.fixture(scope="module")
+def library(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("library")
+    expected = write_defects(folder / "defects")
+    gltf = folder / "split" / "chain.gltf"  # a .gltf with its buffer beside it: a referenced file
+    gltf.parent.mkdir()
+    chain().save_gltf(gltf, embed=False, bin_name="chain.bin")
+    expected[str(gltf)] = set()
+    (folder / "notes.txt").write_text("not a model: skipped by the folder search")
+    return folder, expected
+
+
+@pytest.fixture(scope="module")
+def first_run(library, tmp_path_factory):
+    folder, _ = library
+    out = tmp_path_factory.mktemp("audit")
+    return out, viewer.audit([str(folder)], out=out, jobs=2, thumbnails="still")
+
+
+def test_every_asset_once_with_its_codes(library, first_run):
+    _, expected = library
+    _, report = first_run
+    assert sorted(a.path for a in report.assets) == sorted(expected)
+    for a in report.assets:
+        assert {f.code for f in a.findings} == expected[a.path], a.path
+        assert not a.cached and a.hash
+
+
+def test_report_json_and_thumbnails(first_run):
+    out, report = first_run
+    data = json.loads((out / "report.json").read_text())
+    assert data["schema"] == SCHEMA and len(data["assets"]) == len(report.assets)
+    assert Report.from_dict(data).summary() == report.summary()
+    for a in data["assets"]:
+        still = out / a["thumbnails"]["still"]
+        assert still.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (out / "report.html").read_text().count('id="report-data"') == 1
+
+
+def test_a_second_run_takes_unchanged_files_from_the_cache(library, first_run, tmp_path):
+    folder, _ = library
+    out, report = first_run
+    again = viewer.audit([str(folder)], out=out, jobs=2)
+    assert all(a.cached for a in again.assets)
+    assert [a.to_dict()["findings"] for a in again.assets] == [a.to_dict()["findings"] for a in report.assets]
+    # change a referenced file: only its model is audited again
+    bin_path = folder / "split" / "chain.bin"
+    original = bin_path.read_bytes()
+    try:
+        bin_path.write_bytes(original[:-4] + b"\x00\x00\x80\x7f")  # the last float becomes +inf
+        third = viewer.audit([str(folder)], out=out, jobs=1)
+    finally:
+        bin_path.write_bytes(original)
+    redone = [a for a in third.assets if not a.cached]
+    assert [a.path for a in redone] == [str(folder / "split" / "chain.gltf")]
+    assert redone[0].status == "failed"
+    fresh = viewer.audit([str(folder)], out=out, jobs=2, resume=False)
+    assert not any(a.cached for a in fresh.assets)
+
+
+def test_fail_on_levels(first_run):
+    _, report = first_run
+    assert report.fails("error")  # mirrored_root.glb's skin.joint-scale is an error
+    assert report.fails("warning") and not report.fails("never")
+    clean = Report(assets=[a for a in report.assets if a.worst is None])
+    assert clean.assets and not clean.fails("warning")
+
+
+def test_cli_exit_codes_and_json(library, tmp_path):
+    folder, expected = library
+    clean = folder / "defects" / "clean.glb"
+    done = run_cli("audit", clean, "--out", tmp_path / "a", "--thumbnails", "none", "--json")
+    assert done.returncode == 0, done.stderr
+    data = json.loads(done.stdout)
+    assert data["summary"]["assets"] == 1 and data["assets"][0]["findings"] == []
+    broken = folder / "defects" / "mirrored_root.glb"
+    assert run_cli("audit", broken, "--out", tmp_path / "b", "--thumbnails", "none").returncode == 1
+    assert run_cli("audit", broken, "--out", tmp_path / "b", "--fail-on", "never").returncode == 0
+    missing = run_cli("audit", tmp_path / "nowhere", "--out", tmp_path / "c")
+    assert missing.returncode == 2 and missing.stderr.strip() == f"error: {tmp_path / 'nowhere'}: no such file or folder"
+    glob = run_cli("audit", f"{folder}/**/*.gltf", "--out", tmp_path / "d", "--thumbnails", "none", "--json")
+    assert [a["path"] for a in json.loads(glob.stdout)["assets"]] == [str(folder / "split" / "chain.gltf")]
+
+
+def test_ctrl_c_keeps_what_finished(tmp_path):
+    folder = tmp_path / "many"
+    folder.mkdir()
+    for k in range(40):
+        chain(names=[f"j{k}_{i}" for i in range(4)]).save_glb(folder / f"c{k:02d}.glb")  # 40 distinct files
+    out = tmp_path / "out"
+    env = dict(os.environ)
+    env.pop("DISPLAY", None)
+    proc = subprocess.Popen([sys.executable, "-m", "viewer", "audit", str(folder), "--out", str(out), "--jobs", "1"],
+                            stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=ROOT, env=env)
+    lines = []
+    for line in proc.stderr:  # plain progress lines (not a terminal): stop after the third asset
+        lines.append(line)
+        if len(lines) == 3:
+            proc.send_signal(signal.SIGINT)
+            break
+    proc.stderr.close()
+    assert proc.wait(timeout=30) == 130
+    kept = json.loads((out / "report.json").read_text())
+    assert kept["interrupted"] and 3 <= len(kept["assets"]) < 40
+    assert len(list((out / "cache").glob("*.json"))) == len(kept["assets"])
+    t0 = time.perf_counter()
+    rest = viewer.audit([str(folder)], out=out, jobs=2, thumbnails="still")
+    assert sum(a.cached for a in rest.assets) == len(kept["assets"]) and len(rest.assets) == 40
+    assert time.perf_counter() - t0 < 120
