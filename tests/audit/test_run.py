@@ -97,7 +97,8 @@ def test_cli_exit_codes_and_json(library, tmp_path):
     assert run_cli("audit", broken, "--out", tmp_path / "b", "--thumbnails", "none").returncode == 1
     assert run_cli("audit", broken, "--out", tmp_path / "b", "--fail-on", "never").returncode == 0
     missing = run_cli("audit", tmp_path / "nowhere", "--out", tmp_path / "c")
-    assert missing.returncode == 2 and missing.stderr.strip() == f"error: {tmp_path / 'nowhere'}: no such file or folder"
+    assert missing.returncode == 2
+    assert missing.stderr.strip() == f"error: {tmp_path / 'nowhere'}: no such file or folder"
     glob = run_cli("audit", f"{folder}/**/*.gltf", "--out", tmp_path / "d", "--thumbnails", "none", "--json")
     assert [a["path"] for a in json.loads(glob.stdout)["assets"]] == [str(folder / "split" / "chain.gltf")]
 
