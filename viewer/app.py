@@ -23,7 +23,7 @@ from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
 from .playback.motion_layers import follow_camera
 from .playback.schedule import play
-from .ui.notify import dismiss_errors, notify
+from .ui.notify import dismiss_errors, model_warnings, notify
 from .view_state import ViewState
 
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
@@ -268,8 +268,7 @@ class App:
         self.history = type(self.history)()  # the old model's steps name its clips and joints
         old.release()
         dismiss_errors(self.view)
-        for w in model.warnings[:5]:
-            notify(self.view, "warning", w if w.startswith("warning") else f"warning: {w}")
+        model_warnings(self.view, model.path.name, model.warnings)
         from .ui.files import remember
 
         self.view.recent_files = remember(self.view.recent_files, path)

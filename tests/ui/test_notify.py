@@ -28,6 +28,50 @@ def test_the_shake_plot_fits_its_values():
     assert lo < -1.5 and hi > 2.0 and hi - lo < 4.5
 
 
+def test_a_models_warnings_name_its_file_and_go_with_it():
+    from viewer.ui.notify import model_warnings, notify
+    from viewer.view_state import ViewState
+
+    view = ViewState()
+    notify(view, "info", "saved the shake preset")
+    model_warnings(view, "dance.fbx", ["texture 'skin' not loaded; drawn untextured", "warning: odd scale"])
+    texts = [n[1] for n in view.notices]
+    assert "warning: dance.fbx: texture 'skin' not loaded; drawn untextured" in texts
+    assert "warning: dance.fbx: odd scale" in texts and "saved the shake preset" in texts
+    model_warnings(view, "walk.bvh", ["BVH units: cmu (guessed)"])
+    assert [n[1] for n in view.notices if "warning" in n[1]] == ["warning: walk.bvh: BVH units: cmu (guessed)"]
+    model_warnings(view, "skater.glb", [])
+    assert [n[1] for n in view.notices] == ["saved the shake preset"]
+
+
+def test_opening_a_model_replaces_the_last_ones_warnings(monkeypatch, tmp_path):
+    """App.open in process (no window: the renderer and the camera stubbed): a BVH's warning names the
+    file, and opening the bundled character clears it."""
+    from types import SimpleNamespace
+
+    from tests.conftest import shared_model
+    from viewer.app import App
+    from viewer.io import load
+    from viewer.playback.engine import Engine
+    from viewer.ui.undo import History
+    from viewer.view_state import ViewState
+
+    monkeypatch.setattr("viewer.ui.files.recent_path", lambda: tmp_path / "recent.json")
+    app = App.__new__(App)
+    app.args, app.view, app.history = SimpleNamespace(up="auto", units="auto"), ViewState(), History()
+    app.model = load(BUNDLED)
+    app.engine, app.renderer = Engine(app.model), SimpleNamespace(release=lambda: None)
+    monkeypatch.setattr(App, "_setup_model", lambda self, model: None)
+    monkeypatch.setattr(App, "save_session", lambda self: None)
+    bvh = shared_model("bvh/01_01.bvh")
+    app.open(str(bvh))
+    assert app.model.path.name == "01_01.bvh" and app.model.warnings
+    warned = [n[1] for n in app.view.notices if n[0] != "info"]
+    assert warned and all(w.startswith("warning: 01_01.bvh: ") for w in warned)
+    app.open(str(BUNDLED))
+    assert app.model.path == BUNDLED and not [n for n in app.view.notices if "01_01.bvh" in n[1]]
+
+
 @needs_x
 def test_an_error_is_a_dismissible_notice_that_leaves_the_panel_in_place(display, tmp_path):
     broken = tmp_path / "broken.glb"

@@ -2,6 +2,7 @@
 
 They never move the panel. Errors and warnings stay until dismissed (x) or until
 the same message is replaced; confirmations ("saved ...") fade after a few seconds.
+A model's warnings (level "file") name their file and go when another model opens.
 The list lives in ViewState.notices as plain (level, text, time) entries.
 """
 
@@ -10,6 +11,7 @@ from __future__ import annotations
 import time
 
 COLOURS = {"error": (1.0, 0.5, 0.45, 1.0), "warning": (1.0, 0.82, 0.45, 1.0), "info": (0.7, 0.92, 0.7, 1.0)}
+COLOURS["file"] = COLOURS["warning"]  # a warning about the open model's file
 INFO_SECONDS = 4.0
 MAX_SHOWN = 5
 
@@ -24,6 +26,15 @@ def notify(view, level: str, text: str) -> None:
 def dismiss_errors(view) -> None:
     """A later success clears the errors that it answers (a good file after a bad one)."""
     view.notices[:] = [n for n in view.notices if n[0] != "error"]
+
+
+def model_warnings(view, name: str, warnings, limit: int = 5) -> None:
+    """The open model's warnings (its first ``limit``), each naming its file, in place of the last
+    model's: those spoke of a file no longer on screen."""
+    view.notices[:] = [n for n in view.notices if n[0] != "file"]
+    for w in list(warnings)[:limit]:
+        w = w.removeprefix("warning:").strip()
+        notify(view, "file", f"warning: {name}: {w}")
 
 
 def draw_notices(view, right: float, top: float, scale: float = 1.0) -> None:
