@@ -21,6 +21,43 @@ def test_ticks_stay_apart_however_dense_the_keys():
     assert [nice_frame_step(f, 1000) for f in (10, 100, 500, 3000)] == [1, 10, 50, 200]
 
 
+def _fbx_like_clip():
+    """Two joints keyed at the same 30 fps frames, one track's times rounded through float32 the way
+    an FBX take's curves disagree (by up to ~1e-6 s at 17 s)."""
+    from viewer.anim.clip import Channel, build_clip
+
+    t = np.arange(506) / 30.0
+    rot = np.tile([0.0, 0.0, 0.0, 1.0], (len(t), 1))
+    return build_clip("take", [Channel(0, "rotation", "LINEAR", t, rot),
+                               Channel(1, "translation", "LINEAR", t.astype(np.float32).astype(float),
+                                       np.zeros((len(t), 3)))]), len(t)
+
+
+def test_keys_a_hair_apart_are_one_key_so_the_timeline_shows_them():
+    """FBX showed "963 keys (every 5642979th shown ...)" and one tick: the curves' times, a float32
+    rounding apart, counted twice, and the 7e-9 s between twins set the thinning."""
+    from viewer.ui import timebase
+
+    clip, frames = _fbx_like_clip()
+    keys = timebase.key_times(clip)
+    assert len(keys) == frames and timebase.clip_rate(clip) == 30.0
+    shown, every = thinned(keys, clip.start, clip.duration, 1200.0)
+    assert every == 2 and len(shown) == frames // 2 + frames % 2
+    assert len(timebase.joint_key_times(clip, 1)) == frames
+    assert len(clip.key_times) == frames  # stepping key to key (playback.controller) uses the same keys
+
+
+def test_the_shared_fbx_takes_keys_are_its_frames():
+    from tests.conftest import shared_model
+    from viewer.io import load
+    from viewer.ui import timebase
+
+    clip = load(shared_model("fbx/mixamo.fbx")).clips[0]
+    keys = timebase.key_times(clip)
+    assert len(keys) == timebase.frame_count(clip) == 506
+    assert thinned(keys, clip.start, clip.duration, 1200.0)[1] <= 2
+
+
 @needs_x
 def test_the_timeline_scrubs_in_frames_and_holds_a_loop_range(display, tmp_path):
     v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused", "--select", "chest")

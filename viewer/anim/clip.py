@@ -15,6 +15,9 @@ import numpy as np
 
 PATHS = ("translation", "rotation", "scale")
 INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
+# Key times closer than this (relative, at least 1 us) are one key: above float32's rounding
+# (6e-8), far below any frame step (1/240 s).
+SAME_KEY = 1e-6
 
 
 def _ro(a, dtype=None) -> np.ndarray:
@@ -109,7 +112,16 @@ class Clip:
     def key_times(self) -> np.ndarray:
         """Every distinct key time of the clip, sorted (for timeline ticks and stepping)."""
         parts = [t.times for t in self.tracks] + [m.times for m in self.morph_channels]
-        return np.unique(np.concatenate(parts)) if parts else np.zeros(0)
+        return distinct_times(np.concatenate(parts)) if parts else np.zeros(0)
+
+
+def distinct_times(times: np.ndarray) -> np.ndarray:
+    """Sorted key times, those within ``SAME_KEY`` of the one before dropped: an FBX take's curves
+    key the same frames at times a float32 rounding apart, which counted each frame twice."""
+    t = np.unique(np.asarray(times, np.float64))
+    if len(t) < 2:
+        return t
+    return t[np.concatenate([[True], np.diff(t) > SAME_KEY * np.maximum(1.0, np.abs(t[1:]))])]
 
 
 def build_clip(name: str, channels: Iterable[Channel], morph: Iterable[MorphChannel] = ()) -> Clip:

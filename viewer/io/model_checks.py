@@ -54,9 +54,7 @@ def _finite(a, what: str, fail) -> None:
 
 
 def _check_skeleton(skel, fail) -> None:
-    j = skel.joint_count
-    if j == 0:
-        fail("no nodes: nothing to show")
+    j = skel.joint_count  # none is valid (a glTF document may hold no scene): `info` describes it
     if j > MAX_NODES:
         fail(f"{j} nodes, more than the {MAX_NODES} this viewer evaluates per frame")
     if len(skel.levels) > MAX_DEPTH:

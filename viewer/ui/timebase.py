@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..anim.clip import distinct_times
+
 COMMON_RATES = (8, 10, 12, 15, 20, 24, 25, 30, 48, 50, 60, 90, 100, 120, 240)
 DEFAULT_RATE = 30.0  # a clip with a single key, or keys at no regular spacing
 
@@ -72,7 +74,7 @@ def joint_key_times(clip, joint: int) -> np.ndarray:
     for track in clip.tracks:
         for c in np.flatnonzero(track.targets == joint):
             parts.append(track.times[track.offsets[c]:track.offsets[c + 1]])
-    return np.unique(np.concatenate(parts)) if parts else np.zeros(0)
+    return distinct_times(np.concatenate(parts)) if parts else np.zeros(0)
 
 
 def clip_summary(clip) -> str:
