@@ -33,6 +33,13 @@ def load(path: str | Path, up: str = "auto", units: str | float = "auto") -> Cha
     return Character(read(Path(path), up=up, units=units))
 
 
+def check_showable(model) -> None:
+    """ModelError, one line, for a model with nothing to pose or draw: a valid glTF document may
+    hold no scene and no nodes (``viewer info`` describes it; pose, shot and the rest refuse it)."""
+    if model.skeleton.joint_count == 0:
+        raise ModelError(model.path, "nothing to show: the file has no nodes")
+
+
 def _option_value(key: str, value):
     """An API value as the command line would spell it (lists stay lists for repeatable options)."""
     if key == "shake" and isinstance(value, dict):
@@ -128,6 +135,7 @@ class Character:
         additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
         spring..., morph={"Head:Surprised": 1.0} (weights by hand). ``clip``: index, name or "none"
         (default: the first clip)."""
+        check_showable(self.model)
         clip = self.with_motion(clip, options)
         try:
             base = self.model.clip(clip) if clip is not None else (self.clips[0] if self.clips else None)

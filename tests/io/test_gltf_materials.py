@@ -64,7 +64,7 @@ def test_the_spec_defaults(tmp_path):
 @pytest.mark.parametrize("material,fragment", [
     ({"pbrMetallicRoughness": {"metallicFactor": "shiny"}}, "metallicFactor"),
     ({"normalTexture": {"index": 0, "scale": [1]}}, "normalTexture.scale"),
-    ({"normalTexture": {"index": 7}}, "texture 7"),
+    ({"normalTexture": {"index": 7}}, "normalTexture.index is 7"),
     ({"emissiveFactor": [1, 2]}, "emissiveFactor"),
     ({"alphaCutoff": None, "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": "x"}}},
      "emissiveStrength"),

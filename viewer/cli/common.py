@@ -19,13 +19,18 @@ def load_options(args) -> dict:
     return {"up": getattr(args, "up", "auto"), "units": getattr(args, "units", "auto")}
 
 
-def load_model(path: str, args=None, report_warnings: bool = True):
-    """The model at ``path``; its load warnings go to stderr as ``warning: FILE: ...`` lines."""
+def load_model(path: str, args=None, report_warnings: bool = True, showable: bool = True):
+    """The model at ``path``; its load warnings go to stderr as ``warning: FILE: ...`` lines.
+    ``showable``: refuse a model with nothing to pose or draw (no nodes), as every command but
+    ``info`` must."""
     import warnings
 
+    from ..api import check_showable
     from ..io import load
 
     model = load(Path(path), **load_options(args))
+    if showable:
+        check_showable(model)
     if report_warnings:  # printed by cli.main as `warning:` lines once the command has succeeded
         for w in model.warnings:
             warnings.warn(f"{model.path.name}: {w}", LoadWarning, stacklevel=2)

@@ -59,7 +59,7 @@ def summarize(model) -> dict:
 
 
 def run(args) -> int:
-    model = load_model(args.model, args, report_warnings=False)
+    model = load_model(args.model, args, report_warnings=False, showable=False)  # an empty file is described
     info = summarize(model)
     if args.json:
         print(json.dumps(info, indent=2))

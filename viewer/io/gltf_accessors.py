@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import ModelError
 from .budget import Budget
-from .gltf_document import Document
+from .gltf_document import Document, buffer_data
 
 COMPONENT_DTYPES = {
     5120: np.dtype(np.int8),
@@ -130,7 +130,7 @@ class AccessorReader:
             raise ModelError(self.path, f"{vname} uses buffer {buf_index!r}, which does not exist")
         offset = _int(view.byteOffset or 0, f"{vname} byteOffset", self.path)
         length = _int(view.byteLength, f"{vname} byteLength", self.path, 1)
-        buf = self.doc.buffers[buf_index]
+        buf = buffer_data(self.path, self.doc.buffers, buf_index, vname)
         if offset + length > len(buf):
             raise ModelError(self.path, f"{vname} reads past buffer {buf_index} "
                                         f"(needs {offset + length} bytes, has {len(buf)})")

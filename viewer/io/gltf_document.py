@@ -61,7 +61,7 @@ class JsonObject:
 class Document:
     path: Path
     gltf: JsonObject
-    buffers: list[bytes]
+    buffers: list[bytes | None]  # None: a buffer with no uri outside a GLB's binary chunk (buffer_data)
     is_glb: bool
     # bufferViews stored compressed (EXT_meshopt_compression), decoded: view index -> bytes
     decoded_views: dict[int, bytes] = field(default_factory=dict)
@@ -87,7 +87,7 @@ def read_document(path: str | Path, budget: Budget | None = None) -> Document:
     _check_required_extensions(path, gltf)
     buffers = [_load_buffer(path, gltf, i, blob) for i in range(len(gltf.buffers or []))]
     if budget is not None:
-        budget.add_input(sum(len(b) for b in buffers if b is not blob))
+        budget.add_input(sum(len(b) for b in buffers if b is not blob and b is not None))
     from .gltf_meshopt import decode_views
 
     return Document(path=path, gltf=gltf, buffers=buffers, is_glb=is_glb,
@@ -122,11 +122,24 @@ def _split_glb(path: Path, data: bytes) -> tuple[str, bytes | None]:
                 raise ModelError(path, f"GLB JSON chunk is not UTF-8 ({e.reason})") from None
         elif chunk_type == CHUNK_BIN and blob is None:
             blob = chunk
-        offset = start + ((chunk_len + 3) & ~3)
+        offset = _next_chunk(data, start + chunk_len, length)
         n += 1
     if text is None:
         raise ModelError(path, "GLB has no JSON chunk")
     return text, blob
+
+
+def _next_chunk(data: bytes, end: int, length: int) -> int:
+    """Where the chunk after one ending at ``end`` starts: the next 4-byte boundary, as the spec
+    pads, unless only the unpadded offset holds a chunk header (a writer that did not pad the
+    JSON), which is then read as it is."""
+    aligned = (end + 3) & ~3
+    if aligned == end or end + 8 > length:
+        return aligned
+    known = (CHUNK_JSON, CHUNK_BIN)
+    at_aligned = aligned + 8 <= length and struct.unpack_from("<I", data, aligned + 4)[0] in known
+    at_end = struct.unpack_from("<I", data, end + 4)[0] in known
+    return end if at_end and not at_aligned else aligned
 
 
 def _parse_json(path: Path, text: str) -> JsonObject:
@@ -182,27 +195,36 @@ def resolve_uri(model: Path, uri: str, what: str) -> Path:
 def read_uri(model: Path, uri: str, what: str) -> bytes:
     """Bytes of a data: URI or of a file next to the model."""
     if uri.startswith("data:"):
-        if ";base64," not in uri[:200]:
-            raise ModelError(model, f"{what} data URI is not base64")
-        # base64 after the first comma: glTF allows application/octet-stream,
-        # application/gltf-buffer and image media types.
-        try:
-            return _decode_base64(uri)
-        except ValueError as e:
-            raise ModelError(model, f"{what} data URI is not valid base64 ({e})") from None
+        return _data_uri(model, uri, what)
     target = resolve_uri(model, uri, what)
     return read_file(target, model)
 
 
-def _decode_base64(uri: str) -> bytes:
-    payload = uri.split(",", 1)[1]
+def _data_uri(model: Path, uri: str, what: str) -> bytes:
+    """RFC 2397: ``data:[<media type>][;base64],<data>``; without ``;base64`` the data are
+    percent-encoded octets. glTF allows application/octet-stream, application/gltf-buffer and the
+    image media types; the type is not checked (the bytes are)."""
+    header, comma, payload = uri[5:].partition(",")
+    if not comma:
+        raise ModelError(model, f"{what} data URI has no ',' before its data")
+    if not header.lower().endswith(";base64"):
+        return urllib.parse.unquote_to_bytes(payload)
     try:
         return base64.b64decode(payload, validate=False)
     except binascii.Error as e:
-        raise ValueError(str(e)) from None
+        raise ModelError(model, f"{what} data URI is not valid base64 ({e})") from None
 
 
-def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) -> bytes:
+def buffer_data(model: Path, buffers: list[bytes | None], index: int, what: str) -> bytes:
+    """The bytes of buffer ``index`` that ``what`` reads; ModelError where the buffer has none."""
+    data = buffers[index]
+    if data is None:
+        raise ModelError(model, f"{what} reads buffer {index}, which has no uri and the file has no GLB "
+                                "binary chunk")
+    return data
+
+
+def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) -> bytes | None:
     buf = gltf.buffers[index]
     length = buf.byteLength
     if not isinstance(length, int) or isinstance(length, bool) or length < 0:
@@ -212,9 +234,11 @@ def _load_buffer(model: Path, gltf: JsonObject, index: int, blob: bytes | None) 
     if is_fallback_buffer(buf):  # only the placeholder of meshopt-compressed views: never read
         return b""
     if buf.uri is None:
-        if blob is None:
-            raise ModelError(model, f"buffer {index} has no uri and the file has no GLB binary chunk")
-        data = blob
+        if blob is None:  # valid while nothing reads it (an extension's placeholder, an unused buffer)
+            return None
+        # the chunk may be up to 3 bytes longer than the buffer (its padding); a writer that counted
+        # the padding in byteLength but did not write it leaves it up to 3 bytes shorter: zeros
+        data = blob if len(blob) >= length or len(blob) + 3 < length else blob + bytes(length - len(blob))
         source = "the GLB binary chunk"
     else:
         data = read_uri(model, buf.uri, f"buffer {index}")

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from ..errors import ModelError
 from .budget import Budget
+from .gltf_document import buffer_data
 from .isolated import run_isolated
 
 EXTENSION = "EXT_meshopt_compression"
@@ -25,7 +26,7 @@ def is_fallback_buffer(buffer) -> bool:
     return bool(ext is not None and ext.get("fallback"))
 
 
-def decode_views(model: Path, gltf, buffers: list[bytes], budget: Budget | None) -> dict[int, bytes]:
+def decode_views(model: Path, gltf, buffers: list[bytes | None], budget: Budget | None) -> dict[int, bytes]:
     """{view index: decoded bytes} for every compressed bufferView of the document."""
     jobs = []
     for vi, view in enumerate(gltf.bufferViews or []):
@@ -44,7 +45,7 @@ def decode_views(model: Path, gltf, buffers: list[bytes], budget: Budget | None)
     return {vi: data for (vi, *_), data in zip(jobs, decoded, strict=True)}
 
 
-def _job(model: Path, vi: int, ext, buffers: list[bytes]):
+def _job(model: Path, vi: int, ext, buffers: list[bytes | None]):
     what = f"bufferView {vi} ({EXTENSION})"
     bi, offset, length = ext.buffer, ext.byteOffset or 0, ext.byteLength
     count, stride, mode, filt = ext.count, ext.byteStride, ext.mode, ext.filter or "NONE"
@@ -53,15 +54,16 @@ def _job(model: Path, vi: int, ext, buffers: list[bytes]):
     for name, v in (("byteOffset", offset), ("byteLength", length), ("count", count), ("byteStride", stride)):
         if not isinstance(v, int) or isinstance(v, bool) or v < 0:
             raise ModelError(model, f"{what} {name} is {v!r}, expected an integer >= 0")
-    if offset + length > len(buffers[bi]):
+    data = buffer_data(model, buffers, bi, what)
+    if offset + length > len(data):
         raise ModelError(model, f"{what} reads past buffer {bi} (needs {offset + length} bytes, has "
-                                f"{len(buffers[bi])})")
+                                f"{len(data)})")
     if mode not in MODES or filt not in FILTERS:
         raise ModelError(model, f"{what} has mode {mode!r} / filter {filt!r}, not a meshopt mode and filter")
     if not 1 <= stride <= 256 or (mode == "ATTRIBUTES" and stride % 4) or \
             (mode != "ATTRIBUTES" and stride not in (2, 4)):
         raise ModelError(model, f"{what} byteStride {stride} is not valid for mode {mode}")
-    return bytes(buffers[bi][offset:offset + length]), count, stride, mode, filt
+    return bytes(data[offset:offset + length]), count, stride, mode, filt
 
 
 def _decode_all(jobs) -> list[bytes]:

@@ -90,7 +90,9 @@ SCHEMA = {
     }),
     "materials": ListOf({
         "name": STR, "doubleSided": BOOL,
-        "pbrMetallicRoughness": {"baseColorFactor": Vec(4), "baseColorTexture": TEXTURE_INFO},
+        "pbrMetallicRoughness": {"baseColorFactor": Vec(4), "baseColorTexture": TEXTURE_INFO,
+                                 "metallicRoughnessTexture": TEXTURE_INFO},
+        "normalTexture": TEXTURE_INFO, "occlusionTexture": TEXTURE_INFO, "emissiveTexture": TEXTURE_INFO,
         "extensions": {"KHR_materials_unlit": {}, "KHR_materials_emissive_strength": {"emissiveStrength": NUM}},
     }),
     "textures": ListOf({"source": Ref("images"),
@@ -108,62 +110,74 @@ def validate(path, gltf: JsonObject) -> None:
 
 
 class _Walker:
+    """Checks each value against its spec and returns it normalised: an integer written as a
+    float (``2.0``: JSON has one number type, and some writers print every number so) becomes the
+    int the builders index with, written back into the document."""
+
     def __init__(self, path, sizes: dict[str, int]):
         self.path, self.sizes = path, sizes
 
     def fail(self, where: str, problem: str):
         raise ModelError(self.path, f"invalid glTF: {where or 'the document'} {problem}")
 
-    def value(self, v, spec, where: str) -> None:
+    def value(self, v, spec, where: str):
         if isinstance(spec, dict):
             self.object(v, spec, where)
         elif isinstance(spec, ListOf):
             if not isinstance(v, list):
                 self.fail(where, f"is {_kind(v)}, expected an array")
             for i, item in enumerate(v):
-                self.value(item, spec.item, f"{where}[{i}]")
+                v[i] = self.value(item, spec.item, f"{where}[{i}]")
         elif isinstance(spec, MapOf):
             if not isinstance(v, JsonObject):
                 self.fail(where, f"is {_kind(v)}, expected an object")
             for key in v._members:
-                self.value(v[key], spec.value, f"{where}.{key}")
+                v._members[key] = self.value(v[key], spec.value, f"{where}.{key}")
         elif isinstance(spec, Ref):
-            self.integer(v, where)
+            v = self.integer(v, where)
             size = self.sizes.get(spec.collection, 0)
             if v >= size:
                 self.fail(where, f"is {v}, but there are {size} {spec.collection}")
         elif isinstance(spec, Vec):
-            if not isinstance(v, list) or not all(_is_number(x) for x in v):
-                self.fail(where, f"is {_kind(v)}, expected an array of numbers")
-            if spec.length is not None and len(v) != spec.length:
-                self.fail(where, f"has {len(v)} numbers, expected {spec.length}")
-            if not all(math.isfinite(x) for x in v):
-                self.fail(where, "holds a NaN or infinite number")
+            self.vector(v, spec, where)
         else:
-            self.scalar(v, spec, where)
+            return self.scalar(v, spec, where)
+        return v
 
     def object(self, v, spec: dict, where: str) -> None:
         if not isinstance(v, JsonObject):
             self.fail(where, f"is {_kind(v)}, expected an object")
         for key, sub in spec.items():
             if key in v:
-                self.value(v[key], sub, f"{where}.{key}" if where else key)
+                v._members[key] = self.value(v[key], sub, f"{where}.{key}" if where else key)
 
-    def integer(self, v, where: str) -> None:
+    def vector(self, v, spec: Vec, where: str) -> None:
+        if not isinstance(v, list) or not all(_is_number(x) for x in v):
+            self.fail(where, f"is {_kind(v)}, expected an array of numbers")
+        if spec.length is not None and len(v) != spec.length:
+            self.fail(where, f"has {len(v)} numbers, expected {spec.length}")
+        if not all(math.isfinite(x) for x in v):
+            self.fail(where, "holds a NaN or infinite number")
+
+    def integer(self, v, where: str) -> int:
+        if isinstance(v, float) and v.is_integer():
+            v = int(v)
         if isinstance(v, bool) or not isinstance(v, int):
             self.fail(where, f"is {_kind(v)}, expected an integer")
         if not 0 <= v < MAX_INT:
             self.fail(where, f"is {v}, expected an integer from 0 to 2^53")
+        return v
 
-    def scalar(self, v, spec: str, where: str) -> None:
+    def scalar(self, v, spec: str, where: str):
         if spec == INT:
-            self.integer(v, where)
-        elif spec == STR and not isinstance(v, str):
+            return self.integer(v, where)
+        if spec == STR and not isinstance(v, str):
             self.fail(where, f"is {_kind(v)}, expected a string")
         elif spec == BOOL and not isinstance(v, bool):
             self.fail(where, f"is {_kind(v)}, expected true or false")
         elif spec == NUM and not (_is_number(v) and math.isfinite(v)):
             self.fail(where, f"is {_kind(v)}, expected a finite number")
+        return v
 
 
 def _is_number(v) -> bool:
