@@ -157,3 +157,29 @@ def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0)) -> str:
              '\tC: "OP",903,902, "d|DeformPercent"']
     return (HEADER_7.format(unit=100.0, **Y_UP) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
             + "Connections:  {\n" + "\n".join(conns) + "\n}\n")
+
+
+def fbx74_rotating_chain(depth: int, step: float = 10.0) -> str:
+    """A chain of ``depth`` nodes ``step`` cm apart (with rotation and scaling pivots), the last one
+    a triangle, every node turning about X over 2 s: the reader bakes translation, rotation and
+    scale keys for each (an FBX rig's shape, deep where its pivots are nodes of their own)."""
+    nodes = [{"id": 100 + k, "name": f"n{k}", "parent": 100 + k - 1 if k else 0,
+              "props": {"Lcl Translation": (0, step, 0), "RotationPivot": (0, step / 2, 0),
+                        "ScalingPivot": (0, step / 2, 0)}, "mesh": k == depth - 1} for k in range(depth)]
+    text = fbx74(nodes, rotation_curve={"node": 100, "axis": "X", "times": [0, 1, 2], "degrees": [0, 90, 180]})
+    objects, conns = [], []
+    for k in range(1, depth):  # one more curve per node, on the first's layer (901)
+        node, curve = 5000 + 2 * k, 5001 + 2 * k
+        objects += [f'\tAnimationCurveNode: {node}, "AnimCurveNode::R", "" {{\n\t\tProperties70:  {{\n'
+                    '\t\t\tP: "d|X", "Number", "", "A",0\n\t\t\tP: "d|Y", "Number", "", "A",0\n'
+                    '\t\t\tP: "d|Z", "Number", "", "A",0\n\t\t}\n\t}',
+                    f'\tAnimationCurve: {curve}, "AnimCurve::", "" {{\n\t\tDefault: 0\n\t\tKeyVer: 4009\n'
+                    f'\t\tKeyTime: *3 {{\n\t\t\ta: 0,{KTIME},{2 * KTIME}\n\t\t}}\n'
+                    '\t\tKeyValueFloat: *3 {\n\t\t\ta: 0,20,40\n\t\t}\n'
+                    '\t\tKeyAttrFlags: *1 {\n\t\t\ta: 260\n\t\t}\n'
+                    '\t\tKeyAttrDataFloat: *4 {\n\t\t\ta: 0,0,218434821,0\n\t\t}\n'
+                    '\t\tKeyAttrRefCount: *1 {\n\t\t\ta: 3\n\t\t}\n\t}']
+        conns += [f'\tC: "OO",{node},901', f'\tC: "OP",{node},{100 + k}, "Lcl Rotation"',
+                  f'\tC: "OP",{curve},{node}, "d|X"']
+    head, sep, tail = text.partition("\n}\nConnections:  {\n")
+    return head + "\n" + "\n".join(objects) + sep + tail.rstrip()[:-1] + "\n".join(conns) + "\n}\n"

@@ -20,6 +20,11 @@ from ..errors import ModelError
 MAX_NODES = 1 << 17  # every node is evaluated every frame
 MAX_DEPTH = 4096  # local-to-world takes one batched step per depth level
 MAX_EXTENT = 1e10  # model units: any pose, vertex or matrix entry beyond this cannot be drawn in float32
+# Where the worst-case bound below is looser than MAX_EXTENT but within this, float32 (3.4e38) cannot
+# overflow in any pose, and the model's actual extents at its keys decide (``_sampled_reach``).
+MAX_PROVEN = 1e30
+SAMPLED_JOINT_POSES = 1 << 22  # what the sampled extents may evaluate in all (a second or so)
+CUBIC_TERM = 4 / 27  # the largest weight of a tangent in the cubic Hermite basis on [0, 1]
 MAX_TIME = 1e7  # seconds (115 days): key times beyond this are garbage, not animation
 # Each mesh a node draws is uploaded and skinned on its own, even when nodes share its data.
 MAX_DRAWN_VERTICES = 1 << 23
@@ -30,9 +35,7 @@ def check_model(model) -> None:
     fail = _failer(model)
     _check_skeleton(model.skeleton, fail)
     _check_clips(model, fail)
-    vertex_bound = _check_meshes(model, fail)
-    scale_bound, translation_bound = _world_bounds(model)
-    reach = translation_bound + scale_bound * max(vertex_bound, 1.0)
+    reach = _reach(model, max(_check_meshes(model, fail), 1.0))
     if not np.all(reach <= MAX_EXTENT):  # also catches NaN and inf
         worst = int(np.argmax(np.nan_to_num(reach, nan=np.inf)))
         fail(f"node {model.skeleton.names[worst]!r}: its transforms (rest pose or animation keys) can place "
@@ -218,30 +221,95 @@ def _check_primitive(prim, what: str, skin_joints: int, material_count: int, ski
     return float(np.abs(prim.positions).max(initial=0.0))
 
 
+def _reach(model, vertex_bound: float) -> np.ndarray:
+    """Per joint, how far from the origin a pose can place it or a vertex of ``vertex_bound`` it
+    carries: the worst-case bound where that is within MAX_EXTENT; else, where the bound still
+    proves float32 safe, the actual extents at the clips' keys (a deep chain multiplies every
+    level's worst case into a bound far beyond where its poses really go)."""
+    scale, translation = _world_bounds(model)
+    with np.errstate(all="ignore"):
+        bound = translation + scale * vertex_bound
+    if np.all(bound <= MAX_EXTENT) or not np.all(bound <= MAX_PROVEN):
+        return bound
+    return _sampled_reach(model, vertex_bound)
+
+
 def _world_bounds(model) -> tuple[np.ndarray, np.ndarray]:
     """Per joint, bounds on the world scale and the world translation's size over the rest pose and
-    every key of every clip: ``|t_world(j)| <= T(parent) + S(parent) |t(j)|``, ``S(j) = S(parent) s(j)``
-    (rotations keep lengths; a cubic key may overshoot, hence the factor 2)."""
+    every clip in any interpolation mode: ``|t_world(j)| <= T(parent) + S(parent) |t(j)|``,
+    ``S(j) = S(parent) s(j)`` (rotations keep lengths; a fixed matrix scales by its largest
+    singular value; ``_channel_bound`` for what a cubic adds between keys)."""
     skel = model.skeleton
     t = np.linalg.norm(skel.rest_translation, axis=1)
     s = np.abs(skel.rest_scale).max(axis=1)
     if len(skel.fixed_local_index):
         fm = skel.fixed_local_matrix
         t[skel.fixed_local_index] = np.linalg.norm(fm[:, :3, 3], axis=1)
-        s[skel.fixed_local_index] = np.linalg.norm(fm[:, :3, :3], axis=(1, 2))
+        s[skel.fixed_local_index] = np.linalg.norm(fm[:, :3, :3], ord=2, axis=(1, 2))
     for clip in model.clips:
         for track in clip.tracks:
-            if track.path == "rotation" or not len(track.values):
+            if track.path == "rotation" or not len(track.values) or not len(track.targets):
                 continue
-            vals = track.values.reshape(len(track.values), -1, 3)
-            mags = np.linalg.norm(vals, axis=2).max(axis=1) if track.path == "translation" \
-                else np.abs(vals).max(axis=(1, 2))
-            per_channel = np.maximum.reduceat(mags, track.offsets[:-1]) if len(track.targets) else mags[:0]
             target = t if track.path == "translation" else s
-            np.maximum.at(target, track.targets, 2.0 * per_channel)
+            np.maximum.at(target, track.targets, _channel_bound(track))
     with np.errstate(all="ignore"):
         world_t, world_s = t.copy(), s.copy()
         for idx, par in skel.levels:
             world_t[idx] = world_t[par] + world_s[par] * t[idx]
             world_s[idx] = world_s[par] * s[idx]
     return world_s, world_t
+
+
+def _channel_bound(track) -> np.ndarray:
+    """(C,) per channel of a translation or scale track, a bound on its value's size at any time:
+    its largest key (linear and step stay between keys) plus what a cubic adds, each tangent term
+    weighing at most 4/27: Catmull-Rom's tangents (forced cubic) are within the keys' spread,
+    CUBICSPLINE's are the file's tangents times the key interval. Constant keys bound themselves,
+    so a deep chain of animated unit scales stays at 1 instead of doubling per level."""
+    starts = track.offsets[:-1]
+    cubic = track.interpolation == "CUBICSPLINE"
+    keys = track.values[:, 1] if cubic else track.values
+
+    def size(v):  # a translation's length; a scale's largest factor
+        return np.linalg.norm(v, axis=-1) if track.path == "translation" else np.abs(v).max(axis=-1)
+
+    largest = np.maximum.reduceat(size(keys), starts)
+    if cubic:
+        gaps = np.append(np.diff(track.times), 0.0)
+        gaps[track.offsets[1:] - 1] = 0.0  # no interval from a channel's last key to the next channel
+        tangents = np.maximum.reduceat(size(track.values[:, [0, 2]]).max(axis=1), starts)
+        extra = tangents * np.maximum.reduceat(gaps, starts)
+    else:
+        extra = size(np.maximum.reduceat(keys, starts) - np.minimum.reduceat(keys, starts))
+    return largest + 2 * CUBIC_TERM * extra
+
+
+def _sampled_reach(model, vertex_bound: float) -> np.ndarray:
+    """Per joint, the farthest the rest pose and each clip at its keys and halfway between them
+    place the joint and a vertex of ``vertex_bound`` it carries: the world matrices themselves
+    (evenly thinned keys where a clip has more than its share of SAMPLED_JOINT_POSES)."""
+    from ..anim.pose import evaluate
+
+    skel = model.skeleton
+    joints = max(skel.joint_count, 1)
+    share = max(4, SAMPLED_JOINT_POSES // joints // max(len(model.clips), 1))
+    reach = _pose_reach(evaluate(skel, [], None, [0.0]).world, vertex_bound)
+    for clip in model.clips:
+        keys = np.unique(np.concatenate([clip.start + np.zeros(1)] + [tr.times for tr in clip.tracks]))
+        if len(keys) > share // 2:
+            keys = keys[np.linspace(0, len(keys) - 1, share // 2).round().astype(np.int64)]
+        times = np.concatenate([keys, (keys[:-1] + keys[1:]) / 2])
+        step = max(1, (1 << 16) // joints)  # poses per batch: world matrices of ~2^16 joints at once
+        for k in range(0, len(times), step):
+            world = evaluate(skel, [], clip, times[k:k + step]).world
+            reach = np.maximum(reach, _pose_reach(world, vertex_bound))
+    return reach
+
+
+def _pose_reach(world: np.ndarray, vertex_bound: float) -> np.ndarray:
+    """(J,) over the batch of (N, J, 4, 4) world matrices: |translation| + |linear part| x vertex_bound
+    (the Frobenius norm, at least the largest singular value)."""
+    with np.errstate(all="ignore"):
+        t = np.linalg.norm(world[..., :3, 3], axis=-1)
+        s = np.linalg.norm(world[..., :3, :3], axis=(-2, -1))
+        return np.nan_to_num(t + s * vertex_bound, nan=np.inf).max(axis=0)
