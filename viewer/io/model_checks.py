@@ -23,7 +23,7 @@ MAX_EXTENT = 1e10  # model units: any pose, vertex or matrix entry beyond this c
 # Where the worst-case bound below is looser than MAX_EXTENT but within this, float32 (3.4e38) cannot
 # overflow in any pose, and the model's actual extents at its keys decide (``_sampled_reach``).
 MAX_PROVEN = 1e30
-SAMPLED_JOINT_POSES = 1 << 22  # what the sampled extents may evaluate in all (a second or so)
+SAMPLED_JOINT_POSES = 1 << 21  # what the sampled extents may evaluate in all (about a second)
 CUBIC_TERM = 4 / 27  # the largest weight of a tangent in the cubic Hermite basis on [0, 1]
 MAX_TIME = 1e7  # seconds (115 days): key times beyond this are garbage, not animation
 # Each mesh a node draws is uploaded and skinned on its own, even when nodes share its data.
