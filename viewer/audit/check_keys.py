@@ -48,8 +48,9 @@ def _flips(clip, track, values, names) -> list[Finding]:
             if np.any(dots < -0.5):  # near -q of its neighbour: a lerp without a sign fix spins the long way
                 flips.append(names[int(track.targets[c])])
     if flips:
-        out.append(Finding.of("clip.quat-flip", f"{len(flips)} joints have consecutive keys in opposite "
-                              f"hemispheres: " + ", ".join(map(repr, flips[:5])), clip=clip.name, joint=flips[0]))
+        joints = f"{len(flips)} joints have" if len(flips) > 1 else "1 joint has"
+        out.append(Finding.of("clip.quat-flip", f"{joints} consecutive keys in opposite hemispheres: "
+                              + ", ".join(map(repr, flips[:5])), clip=clip.name, joint=flips[0]))
     return out
 
 
@@ -60,5 +61,6 @@ def _scales(clip, track, values, rest_scale, names) -> list[Finding]:
         return []  # constant scale tracks at the rest value: exporters write them, nothing moves
     joints = sorted({names[int(track.targets[c])] for c in np.searchsorted(track.offsets, np.flatnonzero(moved),
                                                                             side="right") - 1})
-    return [Finding.of("clip.scale-keys", f"scales {len(joints)} joints: " + ", ".join(map(repr, joints[:5])),
+    return [Finding.of("clip.scale-keys", f"scales {len(joints)} joint{'s' * (len(joints) > 1)}: "
+                       + ", ".join(map(repr, joints[:5])),
                        clip=clip.name, joint=joints[0])]

@@ -92,9 +92,9 @@ def _skate(clip, world, times, facts, stats) -> list[Finding]:
 
 def _blowup(model, clip, times, facts, stats) -> list[Finding]:
     keys = clip.key_times  # a single wild key shows only at its own time
-    keys = keys[np.linspace(0, len(keys) - 1, min(len(keys), 64)).astype(int)] if len(keys) else keys
-    sample = np.union1d(times[np.linspace(0, len(times) - 1, min(len(times), 24)).astype(int)], keys)
-    lo, hi = posed_extents(model, clip, sample, points=500)
+    keys = keys[np.linspace(0, len(keys) - 1, min(len(keys), 48)).astype(int)] if len(keys) else keys
+    sample = np.union1d(times[np.linspace(0, len(times) - 1, min(len(times), 16)).astype(int)], keys)
+    lo, hi = posed_extents(model, clip, sample, points=200)  # a tear moves a limb's many vertices: 200 see it
     ratio = float(np.linalg.norm(hi - lo, axis=-1).max() / max(facts.size, 1e-12))
     stats["bounds_ratio"] = ratio
     if ratio > BLOWUP:
