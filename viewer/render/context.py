@@ -4,7 +4,8 @@ A process has one headless context (``shared_context``), made once and kept: eve
 crowd and test draws on it and releases its own objects, so a thousand models rendered cost no
 more GL memory than one. Separate contexts would also fight over which one is current: moderngl
 never makes a standalone context current again after creating it, so objects of the older one
-would be read and written through the newest one's names.
+would be read and written through the newest one's names. EGL makes it current on the thread that
+created it: headless rendering belongs to that thread.
 """
 
 from __future__ import annotations
