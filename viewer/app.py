@@ -23,6 +23,7 @@ from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
 from .playback.motion_layers import follow_camera
 from .playback.schedule import play
+from .playback.state import bind_preset_bone
 from .ui.notify import dismiss_errors, model_warnings, notify
 from .view_state import ViewState
 
@@ -132,6 +133,7 @@ class App:
         self.stats = Stats()
         self.shake_history: deque = deque(maxlen=600)
         self.camera = OrbitCamera()
+        state.shake = bind_preset_bone(state.shake, model.skeleton)  # --shake PRESET: the rig's bone
         self.engine = Engine(model, state)
         self.clock = Clock(self.engine)
         self.compare_engines: list[Engine] = []
@@ -182,7 +184,9 @@ class App:
         if not full:
             return
         try:
-            engine = Engine(self.model, session.state_from_dict(data.get("state", {})))
+            state = session.state_from_dict(data.get("state", {}))
+            state.shake = bind_preset_bone(state.shake, self.model.skeleton)  # a session saved before binding
+            engine = Engine(self.model, state)
             engine.validate()
         except (EngineError, ValueError, TypeError, KeyError) as e:
             print(f"warning: the saved session's animation does not fit {self.model.path.name} ({e})", flush=True)
@@ -255,7 +259,7 @@ class App:
         state = dataclasses.replace(self.engine.state, actions=play(None), time=0.0)
         state.spring = dataclasses.replace(state.spring, chain=None, enabled=False)
         state.shake = dataclasses.replace(state.shake, bone=None) if state.shake.type == "custom" \
-            else state.shake
+            else bind_preset_bone(state.shake, model.skeleton)
         self.model = model
         self.engine = Engine(model, state)
         try:

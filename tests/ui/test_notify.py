@@ -47,22 +47,11 @@ def test_a_models_warnings_name_its_file_and_go_with_it():
 def test_opening_a_model_replaces_the_last_ones_warnings(monkeypatch, tmp_path):
     """App.open in process (no window: the renderer and the camera stubbed): a BVH's warning names the
     file, and opening the bundled character clears it."""
-    from types import SimpleNamespace
-
     from tests.conftest import shared_model
-    from viewer.app import App
+    from tests.ui.inprocess_app import windowless_app
     from viewer.io import load
-    from viewer.playback.engine import Engine
-    from viewer.ui.undo import History
-    from viewer.view_state import ViewState
 
-    monkeypatch.setattr("viewer.ui.files.recent_path", lambda: tmp_path / "recent.json")
-    app = App.__new__(App)
-    app.args, app.view, app.history = SimpleNamespace(up="auto", units="auto"), ViewState(), History()
-    app.model = load(BUNDLED)
-    app.engine, app.renderer = Engine(app.model), SimpleNamespace(release=lambda: None)
-    monkeypatch.setattr(App, "_setup_model", lambda self, model: None)
-    monkeypatch.setattr(App, "save_session", lambda self: None)
+    app = windowless_app(monkeypatch, tmp_path, load(BUNDLED))
     bvh = shared_model("bvh/01_01.bvh")
     app.open(str(bvh))
     assert app.model.path.name == "01_01.bvh" and app.model.warnings

@@ -131,3 +131,34 @@ def test_after_play_after_clip_the_panel_shows_each_clip_in_turn(gui, monkeypatc
     monkeypatch.setattr(panel, "_button", lambda label: False)
     frames(app, 90)  # 1.5 s: walk, the fade, then ride
     assert shown[1] == "walk" and shown[-1] == "ride"
+
+
+def test_a_shake_preset_picked_in_the_panel_binds_the_rigs_bone(gui, monkeypatch, tmp_path):
+    """head-bob on Xbot: the panel shows (and the state, so the session, holds) mixamorig:Neck, the
+    bone the engine shakes, not "(whole skeleton)" over a stored "neck"; opening another rig binds
+    that rig's neck."""
+    import numpy as np
+
+    from tests.ui.inprocess_app import windowless_app
+
+    xbot = load(shared_model("gltf/threejs/Xbot.glb"))
+    app = fake_app(xbot, AnimState(actions=play(xbot.clips[0].name)))
+    shown, combo = [], panel._combo
+
+    def pick_head_bob(label, current, items):
+        if label == "type" and not shown:
+            return True, items.index("head-bob")
+        if label == "bone":
+            shown.append(items[current])
+        return combo(label, current, items)
+
+    monkeypatch.setattr(panel, "_combo", pick_head_bob)
+    frames(app, 2)
+    neck = xbot.skeleton.index("mixamorig:Neck")
+    assert app.state.shake.type == "head-bob" and app.state.shake.bone == "mixamorig:Neck"
+    assert shown[-1] == "mixamorig:Neck"
+    mods = app.engine.shake_modifiers(app.state.shake)
+    assert mods[neck] > 0 and np.count_nonzero(mods) < xbot.skeleton.joint_count
+    window = windowless_app(monkeypatch, tmp_path, xbot, app.state)
+    window.open(str(resources.bundled_character()))
+    assert window.engine.state.shake.type == "head-bob" and window.engine.state.shake.bone == "neck"

@@ -10,8 +10,10 @@ from __future__ import annotations
 import json
 import os
 import tempfile
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
+
+from ..anim.masks import resolve_joint
 
 
 class EngineError(ValueError):
@@ -147,14 +149,40 @@ def preset_names() -> list[str]:
     return sorted(PRESETS)
 
 
-def shake_from_preset(name: str) -> ShakeParams:
+def shake_from_preset(name: str, skeleton=None) -> ShakeParams:
+    """The preset's parameters; its bone the first candidate name, or with ``skeleton`` the joint
+    that candidate names there (``bind_preset_bone``)."""
     if name not in PRESETS:
         raise KeyError(f"unknown shake preset {name!r} (presets: {', '.join(preset_names())})")
     p = dict(PRESETS[name])
     bone = p.pop("bone")
     params = ShakeParams(**p, type=name)
     params.bone = bone[0] if isinstance(bone, list) else bone
-    return params
+    return params if skeleton is None else bind_preset_bone(params, skeleton)
+
+
+def bind_preset_bone(params: ShakeParams, skeleton) -> ShakeParams:
+    """A preset's bone as ``skeleton`` names it: the first of the preset's candidates it has, as the
+    engine resolves them, so the panel shows and the session keeps the joint that shakes (it showed
+    "(whole skeleton)" over a stored "neck" on mixamorig:Neck). Only the unbound first candidate or
+    a bone this skeleton lacks (the last model's) is replaced: a bone the user picked stays."""
+    candidates = preset_bone_candidates(params.type) if params.type in PRESETS else None
+    if not candidates or (params.bone != candidates[0] and _joint(skeleton, params.bone) is not None):
+        return params
+    for name in candidates:
+        j = _joint(skeleton, name)
+        if j is not None:
+            return replace(params, bone=skeleton.names[j])
+    return replace(params, bone=candidates[0])  # none here: the engine warns, shakes the whole skeleton
+
+
+def _joint(skeleton, name: str | None) -> int | None:
+    if name is None:
+        return -1  # the whole skeleton, chosen
+    try:
+        return resolve_joint(skeleton, name)
+    except KeyError:
+        return None
 
 
 def preset_bone_candidates(name: str) -> list[str] | None:

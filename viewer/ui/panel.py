@@ -441,7 +441,7 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
     changed, idx = _combo("type", idx, items)
     if changed and idx > 0:
         fade = sh.fade
-        st.shake = sh = shake_from_preset(items[idx])
+        st.shake = sh = shake_from_preset(items[idx], host.model.skeleton)  # the rig's own bone
         sh.fade = fade
         st.shake_enabled = True
     _, sh.speed = _slider("shake speed", sh.speed, 0.0, 120.0, "%.1f rad/s")
