@@ -90,3 +90,24 @@ def test_a_grown_process_is_recycled(files, monkeypatch):
         assert worker.started == 2  # 1st sets the baseline, 2nd is "grown" and retires the process
     finally:
         worker.close()
+
+
+def test_a_reused_worker_does_not_grow_with_each_model(tmp_path, monkeypatch):
+    """Three passes over a dozen different models, thumbnails drawn: the worker's resident memory
+    after the third pass stays within 1.25x of its size after the first (each model's GL objects
+    are released with it)."""
+    from tests.audit.defects import write_defects
+
+    monkeypatch.setattr(runner, "GROWTH_FLOOR_MB", 1e9)  # no recycling: measure the process itself
+    paths = sorted(write_defects(tmp_path))
+    worker = GuardedWorker(timeout=60)
+    try:
+        sizes = []
+        for _ in range(3):
+            for p in paths:
+                worker.run(p, "still")
+            sizes.append(runner.resident_mb(worker.proc.pid))
+        assert worker.started == 1
+        assert sizes[2] <= 1.25 * sizes[0], sizes
+    finally:
+        worker.close()
