@@ -60,3 +60,11 @@ def test_thumbnail_is_a_png_of_the_character(tmp_path):
     assert len(np.unique(still.reshape(-1, 3), axis=0)) > 20  # shaded geometry, not a flat fill
     gif = Image.open(io.BytesIO(images["clips"]["bend"]))
     assert gif.n_frames == 12 and gif.size == (128, 128)
+
+
+def test_a_valid_document_with_no_nodes_is_described_not_failed(tmp_path):
+    path = tmp_path / "empty.gltf"
+    path.write_text('{"asset": {"version": "2.0"}}')
+    record = audit_asset(str(path), "still")["record"]
+    assert record["status"] == "ok" and record["figures"]["nodes"] == 0
+    assert [f["code"] for f in record["findings"]] == ["load.nothing"]

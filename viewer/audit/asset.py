@@ -58,6 +58,11 @@ def audit_asset(path: str, thumbnails: str = "still") -> dict:
     refs = {str(p): file_hash(p) for p in dict.fromkeys(seen) if Path(p).resolve() != Path(path).resolve()}
     record.format = model.format
     images = {}
+    if model.skeleton.joint_count == 0:  # a valid document without nodes: described, nothing to check
+        record.figures = figures(model)
+        record.findings = warning_findings(model.warnings) + [
+            Finding.of("load.nothing", f"{Path(path).name}: the document has no nodes: nothing to draw or play")]
+        return _result(record, refs, images, t0)
     _check(model, record)
     if thumbnails != "none":
         from .thumbnails import render_thumbnails
