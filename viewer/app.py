@@ -65,7 +65,7 @@ def ui_scale(window) -> float:
 SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "software")
 
 
-STILL_FRAMES = 2  # frames the same as the one before them, then still_msaa draws the next
+STILL_FRAMES = 2  # frames the same as the one before them, then still_msaa draws the next, shown from then on
 
 
 def scene_key(poses, viewports, camera, options, size, background) -> bytes:
@@ -137,6 +137,7 @@ class App:
         self.engine = Engine(model, state)
         self.clock = Clock(self.engine)
         self.compare_engines: list[Engine] = []
+        self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self._setup_model(model)
         if getattr(args, "select", None):
             from .anim.masks import resolve_joint
@@ -151,7 +152,6 @@ class App:
         self.browser = FileBrowser()
         self.timeline = TimelineView()
         self.history = History()
-        self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self._scene_key, self._still = None, 0  # what the last frame drew, and for how many frames
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
@@ -237,6 +237,8 @@ class App:
         from .render.renderer import ModelRenderer
 
         self.renderer = ModelRenderer(self.ctx, model)
+        if self.scene_target is not None:  # its image is of the old model
+            self.scene_target.forget()
         self.bounds = animated_bounds(model, self.engine.current_clip())
         self.frame_camera()
         self.view.selected_joint = None
@@ -560,24 +562,28 @@ class App:
             self.scene_target = SceneTarget(self.ctx)
         size = self.window.framebuffer_size()
         options = self._options()
-        samples = self._scene_samples(poses, viewports, camera, options, size)
-        draw_views(self.ctx, self.renderer, size, poses, viewports, camera, options, self.bounds,
-                   self.view.background, self.scene_target.get(size, samples))
         self._view_proj = [(camera.view_projection(vp[2] / max(vp[3], 1)), vp, pose)
                            for pose, vp in zip(poses, viewports, strict=True)]
-
-    def _scene_samples(self, poses, viewports, camera, options, size) -> int:
-        """MSAA samples for this frame: the View setting, or, where it is off (the default on a
-        software rasteriser, where 4x costs a moving frame 10-20 ms), still_msaa once the scene
-        has stayed the same for STILL_FRAMES frames: a paused pose is smooth, playback stays fast."""
-        v = self.view
-        if v.msaa > 1 or v.still_msaa <= 1:
-            self._still = 0
-            return v.msaa
-        key = scene_key(poses, viewports, camera, options, size, v.background)
+        key = scene_key(poses, viewports, camera, options, size, self.view.background)
         self._still = self._still + 1 if key == self._scene_key else 0
         self._scene_key = key
-        return v.still_msaa if self._still >= STILL_FRAMES else 0
+        if self.scene_target.present(key):  # nothing changed: the last (anti-aliased) image again
+            return
+        samples = self._scene_samples()
+        target = self.scene_target.get(size, samples) if samples is not None else None
+        draw_views(self.ctx, self.renderer, size, poses, viewports, camera, options, self.bounds,
+                   self.view.background, target, self.scene_target.screen)
+        self.scene_target.shown = key if target is not None else None
+
+    def _scene_samples(self) -> int | None:
+        """MSAA samples for this frame, None to draw straight onto the window: the View setting, or,
+        where it is off (the default on a software rasteriser, where 4x costs a moving frame 10-20
+        ms), still_msaa once the scene has stayed the same for STILL_FRAMES frames. Frames drawn
+        through the target are kept and shown again while the scene stays as it is."""
+        v = self.view
+        if v.msaa > 1:
+            return v.msaa
+        return max(v.still_msaa, 0) if self._still >= STILL_FRAMES else None
 
     def _camera_for(self, aspect: float):
         """The user's camera, backed off so the model still fits a narrower (compare) viewport."""
