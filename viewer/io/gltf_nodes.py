@@ -7,6 +7,7 @@ import numpy as np
 from ..anim import quat
 from ..anim.skeleton import Skeleton
 from ..anim.transform import compose, decompose
+from .reader_common import first_far_matrix
 
 
 def _matrix_from_list(values) -> np.ndarray:
@@ -52,6 +53,8 @@ def read_skeleton(ctx, order: np.ndarray, parent_doc: np.ndarray) -> Skeleton:
         if node.matrix is not None:
             m = ctx.vector(node.matrix, 16, f"node {i} matrix")
             mat = _matrix_from_list(m)
+            if first_far_matrix(mat[None]) is not None:
+                ctx.fail(f"node {i} matrix holds a value beyond 1e10")
             t[j], r[j], s[j] = decompose(mat)
             if not np.allclose(compose(t[j], r[j], s[j]), mat, atol=1e-6):
                 fixed_idx.append(j)  # shear: keep the exact matrix

@@ -19,6 +19,17 @@ def f32(a) -> np.ndarray:
     return read_only(np.asarray(a, np.float32))
 
 
+def first_far_matrix(mats) -> int | None:
+    """Which of the matrices (N, 4, 4) first holds an entry that is NaN, infinite or beyond
+    MAX_EXTENT, or None. Readers check before they decompose: its norms overflow (a numpy
+    RuntimeWarning) from 1e154 up, and the runtime's contract would refuse such a model anyway."""
+    from .model_checks import MAX_EXTENT
+
+    far = ~np.all(np.abs(np.asarray(mats, np.float64)) <= MAX_EXTENT, axis=(-2, -1))
+    hits = np.flatnonzero(far)
+    return int(hits[0]) if len(hits) else None
+
+
 def unique_names(names: Iterable[str]) -> list[str]:
     """Names made unique by suffixing ``.2``, ``.3``...; linear however many repeat.
 

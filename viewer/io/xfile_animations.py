@@ -12,6 +12,7 @@ import numpy as np
 from ..anim import quat
 from ..anim.clip import Channel, build_clip
 from ..anim.transform import compose, decompose
+from .reader_common import first_far_matrix
 from .xfile_frames import to_viewer_matrix
 from .xfile_objects import XObject, XRef
 
@@ -69,6 +70,8 @@ def _keys(ctx, key: XObject, joint: int, what: str) -> list[Channel]:
     if ktype == 2:
         return [Channel(joint, "translation", "LINEAR", times, values * np.array([1.0, 1.0, -1.0]))]
     mats = to_viewer_matrix(values)
+    if (far := first_far_matrix(mats)) is not None:
+        ctx.fail(f"{what}: matrix key {far} holds a value beyond 1e10 or not finite")
     t, r, s = decompose(mats)
     err = np.abs(compose(t, r, s) - mats).max()
     if err > 1e-4 * max(1.0, float(np.abs(mats).max())):

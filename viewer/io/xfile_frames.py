@@ -7,7 +7,7 @@ import numpy as np
 
 from ..anim.skeleton import Skeleton
 from ..anim.transform import compose, decompose
-from .reader_common import unique_names
+from .reader_common import first_far_matrix, unique_names
 from .xfile_objects import XObject, XRef
 
 MIRROR = np.diag([1.0, 1.0, -1.0, 1.0])
@@ -60,6 +60,8 @@ def build_skeleton(ctx) -> Skeleton:
     mats = np.array(ctx.locals).reshape(-1, 4, 4)
     if not len(mats):
         ctx.fail("no frames and no meshes in the file")
+    if (far := first_far_matrix(mats)) is not None:
+        ctx.fail(f"FrameTransformMatrix of frame {ctx.names[far]!r} holds a value beyond 1e10 or not finite")
     t, r, s = decompose(mats)
     exact = np.abs(compose(t, r, s) - mats).max(axis=(1, 2)) <= 1e-6 * np.maximum(1, np.abs(mats).max(axis=(1, 2)))
     fixed = np.flatnonzero(~exact)

@@ -19,11 +19,13 @@ def material_list(ctx, mesh: XObject, nf: int, what: str):
         return np.zeros(nf, np.int64), [_default_material(ctx)]
     ml = lists[0]
     n = ml.nums
+    if len(n) < 2:
+        ctx.fail(f"{what}: MeshMaterialList holds {len(n)} numbers, not its two counts")
     nmat = ctx.count(n[0], f"{what} material count", 1 << 16)
     nidx = ctx.count(n[1], f"{what} material face count", len(n) - 2)
     slots = n[2:2 + nidx]
     if nidx == 1 or nidx < nf:  # one index for every face, or too few: repeat the last
-        slots = np.concatenate([slots, np.full(nf - nidx, slots[-1] if nidx else 0)])[:nf]
+        slots = np.concatenate([slots, np.full(max(nf - nidx, 0), slots[-1] if nidx else 0)])[:nf]
     slots = slots[:nf]
     mats = []
     for child in ml.children:

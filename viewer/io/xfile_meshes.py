@@ -22,7 +22,7 @@ def read_mesh(ctx, node: int, mesh: XObject, skins: list) -> SkinnedMesh | None:
     what = f"Mesh {mesh.name!r}" if mesh.name else f"the mesh on frame {ctx.names[node]!r}"
     if len(nums) < 2:
         ctx.fail(f"{what} has no vertex data")
-    nv = ctx.count(nums[0], f"{what} vertex count", (len(nums) - 1) // 3)
+    nv = ctx.count(nums[0], f"{what} vertex count", (len(nums) - 2) // 3)  # the face count follows
     positions = nums[1:1 + 3 * nv].reshape(nv, 3)
     nf = ctx.count(nums[1 + 3 * nv], f"{what} face count", len(nums))
     ctx.budget.charge(nv * 200 + nf * 64, what)  # its share of the decoded arrays
@@ -77,6 +77,8 @@ def _faces(ctx, nums: np.ndarray, start: int, count: int, what: str):
 
 def _fan_corners(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Fan triangulation: each triangle's face (T,) and its corners as positions in the flat face list (T, 3)."""
+    if not len(counts):  # no faces: concatenating [0] below would give one start too many
+        return np.zeros(0, np.int64), np.zeros((0, 3), np.int64)
     face_start = np.concatenate([[0], np.cumsum(counts)[:-1]])
     tri_face = np.repeat(np.arange(len(counts)), counts - 2)
     within = np.arange(len(tri_face)) - np.repeat(np.concatenate([[0], np.cumsum(counts - 2)[:-1]]), counts - 2)
@@ -88,7 +90,9 @@ def _mesh_normals(ctx, mesh: XObject, what: str, counts: np.ndarray, corners: np
     """(normals (N, 3), per-corner normal index (T, 3)) from MeshNormals, or (None, None)."""
     for mn in mesh.objects("MeshNormals")[:1]:
         n = mn.nums
-        nn = ctx.count(n[0], f"{what} normal count", (len(n) - 1) // 3)
+        if len(n) < 2:
+            ctx.fail(f"{what}: MeshNormals holds {len(n)} numbers")
+        nn = ctx.count(n[0], f"{what} normal count", (len(n) - 2) // 3)  # the face count follows
         normals = n[1:1 + 3 * nn].reshape(nn, 3)
         nfn = ctx.count(n[1 + 3 * nn], f"{what} normal face count", len(n))
         ncounts, nflat, _ = _faces(ctx, n, 2 + 3 * nn, nfn, f"{what} MeshNormals")

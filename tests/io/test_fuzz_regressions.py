@@ -1,0 +1,64 @@
+"""Every finding of the atheris fuzzers (tools/fuzz/) as a regression: the input, cut down by hand
+to what triggers it, and the answer the reader now gives. The check is the fuzzers' own
+(tools.fuzz.harness.check_input): a ModelError, or a model that poses finite; any other
+exception or a Python warning fails. Inputs too awkward to write inline (binary) lie in
+tests/io/fuzz_regressions/, each named for the finding, made here from the fuzzers' crash files.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tools.fuzz.harness import check_input, load_strict
+from viewer.errors import ModelError
+
+HERE = Path(__file__).resolve().parent / "fuzz_regressions"
+XHEAD = "xof 0303txt 0032\n"
+TRIANGLE = "3; 0;0;0;, 1;0;0;, 0;1;0;;"
+HUGE = "1e308,0,0,0, 0,1e308,0,0, 0,0,1e308,0, 0,0,0,1"
+
+# (name, suffix, content, what the refusal says, or None where the file loads)
+CASES = [
+    # np.linalg.norm overflowed (RuntimeWarning) decomposing a frame matrix
+    ("x_frame_matrix_1e308", ".x", XHEAD + f"Frame A {{ FrameTransformMatrix {{ {HUGE};; }} }}", "beyond 1e10"),
+    ("x_anim_matrix_key_1e308", ".x", XHEAD + "Frame A { }\nAnimationSet { Animation { { A }\n"
+     f"AnimationKey {{ 4; 1; 0;16;{HUGE};;; }} }} }}", "beyond 1e10"),
+    ("gltf_node_matrix_1e308", ".gltf", '{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": '
+     f'[{{"matrix": [{HUGE}]}}]}}', "beyond 1e10"),
+    # IndexError: the vertex count used every number, leaving none for the face count
+    ("x_mesh_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} }}", "vertex count is 3"),
+    ("x_normals_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 1; 3;0,1,2;;\n"
+     "MeshNormals { 1; 0;0;1;; } }", "normal count is 1"),
+    ("x_normals_empty", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 1; 3;0,1,2;;\nMeshNormals {{ }} }}", "MeshNormals"),
+    # ValueError: a mesh with no faces broke the fan triangulation's broadcast
+    ("x_mesh_no_faces", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 0; }}", None),
+    # ValueError (np.full of -1): one material index for no faces
+    ("x_material_index_for_no_faces", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 0;\n"
+     "MeshMaterialList { 1; 1; 0;; Material { 1;1;1;1;; 1; 0;0;0;; 0;0;0;; } } }", None),
+    ("x_material_list_empty", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 1; 3;0,1,2;;\nMeshMaterialList {{ }} }}",
+     "MeshMaterialList"),
+]
+
+
+def _files() -> list[tuple[str, str, bytes, str | None]]:
+    """The stored inputs: NAME.SUFFIX, with NAME.expect holding the refusal's words (absent: loads)."""
+    out = []
+    for p in sorted(HERE.glob("*")) if HERE.exists() else []:
+        if p.suffix != ".expect":
+            expect = p.with_suffix(".expect")
+            out.append((p.stem, p.suffix, p.read_bytes(), expect.read_text().strip() if expect.exists() else None))
+    return out
+
+
+@pytest.mark.parametrize(("suffix", "content", "refusal"), [pytest.param(*c[1:], id=c[0]) for c in CASES + _files()])
+def test_a_fuzz_finding_keeps_the_promise(tmp_path, suffix, content, refusal):
+    data = content.encode() if isinstance(content, str) else content
+    path = tmp_path / f"model{suffix}"
+    check_input(data, path)  # raises on anything but the promise
+    if refusal is None:
+        load_strict(path)
+    else:
+        with pytest.raises(ModelError, match=refusal):
+            load_strict(path)
