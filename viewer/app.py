@@ -23,8 +23,8 @@ from .playback.controller import Clock
 from .playback.engine import Engine, EngineError
 from .playback.motion_layers import follow_camera
 from .playback.schedule import play
-from .playback.state import bind_preset_bone
-from .ui.notify import dismiss_errors, model_warnings, notify
+from .playback.state import MotionSettings, bind_preset_bone
+from .ui.notify import dismiss_errors, engine_warnings, model_warnings, notify
 from .view_state import ViewState
 
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
@@ -153,6 +153,7 @@ class App:
         self.timeline = TimelineView()
         self.history = History()
         self._scene_key, self._still = None, 0  # what the last frame drew, and for how many frames
+        self._warned: set[str] = set()  # the engine's warnings already shown as notices
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
         self._view_from_args(args)
@@ -260,6 +261,8 @@ class App:
         # the settings carry over; what names the old model's clips and joints does not
         state = dataclasses.replace(self.engine.state, actions=play(None), time=0.0)
         state.spring = dataclasses.replace(state.spring, chain=None, enabled=False)
+        # root motion, foot lock and look-at were set for the last rig's motion: a fresh start here
+        state.motion = dataclasses.replace(MotionSettings(), follow=state.motion.follow)
         state.shake = dataclasses.replace(state.shake, bone=None) if state.shake.type == "custom" \
             else bind_preset_bone(state.shake, model.skeleton)
         self.model = model
@@ -275,6 +278,10 @@ class App:
         old.release()
         dismiss_errors(self.view)
         model_warnings(self.view, model.path.name, model.warnings)
+        self._warned = set()
+        from .ui.motion_panel import forget_motion_path
+
+        forget_motion_path()  # "load motion..." named a file for the last model
         from .ui.files import remember
 
         self.view.recent_files = remember(self.view.recent_files, path)
@@ -403,6 +410,7 @@ class App:
             st.shake.bone = None
             poses = self._advance(0)
         t1 = time.perf_counter()
+        self._warned = engine_warnings(self.view, self.model.path.name, self.engine.warnings, self._warned)
         self._record_shake()
         self._followed = follow_camera(self.camera, self.engine, poses[0], getattr(self, "_followed", None))
         self._draw_scene(poses)

@@ -14,6 +14,11 @@ from ..playback.state import ROOT_MOTIONS
 _MEMORY = {"path": "", "look": [0.0, 1.6, 2.0]}
 
 
+def forget_motion_path() -> None:
+    """Another model opened: the field's path was retargeted onto the last one."""
+    _MEMORY["path"] = ""
+
+
 def draw_motion(host, actions) -> None:
     st, model = host.state, host.model
     if not imgui.collapsing_header("Motion (retarget, root motion, IK)"):

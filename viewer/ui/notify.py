@@ -2,7 +2,8 @@
 
 They never move the panel. Errors and warnings stay until dismissed (x) or until
 the same message is replaced; confirmations ("saved ...") fade after a few seconds.
-A model's warnings (level "file") name their file and go when another model opens.
+A model's warnings (level "file"), its reader's and what the engine finds playing it, name
+their file and go when another model opens.
 The list lives in ViewState.notices as plain (level, text, time) entries.
 """
 
@@ -35,6 +36,16 @@ def model_warnings(view, name: str, warnings, limit: int = 5) -> None:
     for w in list(warnings)[:limit]:
         w = w.removeprefix("warning:").strip()
         notify(view, "file", f"warning: {name}: {w}")
+
+
+def engine_warnings(view, name: str, warnings, seen: set) -> set:
+    """What the engine found while playing (foot lock without legs, a shake bone not in the rig) as
+    the open model's notices, each once: a dismissed one stays dismissed. Returns ``seen`` with them."""
+    for w in warnings:
+        if w not in seen:
+            seen.add(w)
+            notify(view, "file", f"warning: {name}: {w.removeprefix('warning:').strip()}")
+    return seen
 
 
 def draw_notices(view, right: float, top: float, scale: float = 1.0) -> None:
