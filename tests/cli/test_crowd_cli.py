@@ -32,6 +32,18 @@ def test_crowd_of_cesiumman_shot_and_frames(tmp_path):
     assert Image.open(tmp_path / "f.gif").n_frames == 3
 
 
+def test_crowd_frames_to_a_png_keep_only_the_last(tmp_path):
+    """--frames F --out X.png runs F frames and writes the last: a long run writes one file."""
+    common = ("--instances", "6", "--size", "96x54", "--msaa", "0", "--fps", "10")
+    r = run_cli("crowd", BUNDLED, *common, "--frames", "8", "--out", tmp_path / "last.png")
+    assert r.returncode == 0, r.stderr
+    assert "8 frames" in r.stdout and [p.name for p in tmp_path.iterdir()] == ["last.png"]
+    r = run_cli("crowd", BUNDLED, *common, "--time", "0.7", "--out", tmp_path / "one.png")
+    assert r.returncode == 0, r.stderr
+    np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "last.png")),
+                                  np.asarray(Image.open(tmp_path / "one.png")))  # frame 8 is t = 0.7 s
+
+
 def test_close_camera_culls(tmp_path):
     r = run_cli("crowd", BUNDLED, "--instances", "100", "--distance", "2", "--out", tmp_path / "c.png",
                 "--size", "160x90")

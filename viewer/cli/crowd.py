@@ -29,8 +29,8 @@ def add_arguments(p):
     p.add_argument("--background", default="0.15,0.16,0.19")
     p.add_argument("--no-grid", action="store_true")
     p.add_argument("--msaa", type=int, default=4)
-    p.add_argument("--out", default=None, help="a PNG (one frame), or with --frames a folder or a .gif; "
-                                               "none: open a window")
+    p.add_argument("--out", default=None, help="a PNG (one frame; with --frames the last), or with --frames "
+                                               "a folder or a .gif; none: open a window")
     p.add_argument("--frames", type=int, default=None,
                    help="frames to write with --out; in the window: run that many (1/60 s steps) and quit")
     p.add_argument("--snapshot", metavar="PNG", help="window: write its last frame (with --frames)")
@@ -108,15 +108,17 @@ def write_frames(args, crowd, size) -> int:
     out = Path(args.out)
     frames = args.frames or 1
     gif = out.suffix.lower() == ".gif"
-    if args.frames is not None and not gif:
+    last_only = out.suffix.lower() == ".png"  # --frames F --out X.png: run F frames, keep the last (soaks)
+    if args.frames is not None and not gif and not last_only:
         out.mkdir(parents=True, exist_ok=True)
     images = []
     for k in range(frames):
         visible, palettes, near, _ = pose_visible(crowd, camera, size, args.time + k / args.fps, args.lod_pixels)
         view.draw(palettes, camera, options, (crowd.lo, crowd.hi), near)
         image = Image.fromarray(np.ascontiguousarray(view.read_rgb()))
-        if args.frames is None:
-            _save(image, out)
+        if last_only:
+            if k == frames - 1:
+                _save(image, out)
         elif gif:
             images.append(image)
         else:
