@@ -91,6 +91,18 @@ def shortcuts_allowed() -> bool:
     return not imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
 
 
+_covered: dict[str, bool] = {}  # per owner of Esc: a dropdown or an edit was over it last frame
+
+
+def escape_for(owner: str) -> bool:
+    """Esc pressed and meant for ``owner`` (a dialog, the help): not while a dropdown is open over it
+    or a field is edited, nor on the frame after, since ImGui closes that dropdown (or ends that edit)
+    with the same press before the owner looks. Call it inside the owner's window, after its widgets."""
+    was = _covered.get(owner, False)
+    _covered[owner] = imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id) or imgui.is_any_item_active()
+    return imgui.is_key_pressed(imgui.Key.escape, False) and not was and not _covered[owner]
+
+
 def _pressed(k) -> bool:
     return imgui.is_key_pressed(k, False)
 

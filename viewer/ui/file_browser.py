@@ -16,6 +16,7 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 from . import layout
+from .controls import escape_for
 
 TITLE = "Open a model"
 # Every suffix viewer.io reads (ui may not import io: tests/ui/test_file_browser.py keeps them equal).
@@ -183,7 +184,7 @@ class FileBrowser:
         imgui.end_disabled()
         layout.mark("browser Open")
         imgui.same_line()
-        if imgui.button("Cancel") or imgui.is_key_pressed(imgui.Key.escape, False):
+        if imgui.button("Cancel") or escape_for("browser"):  # Esc in a dropdown is the dropdown's
             imgui.close_current_popup()
         layout.mark("browser Cancel")
         imgui.same_line()

@@ -7,7 +7,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from . import layout, timebase
-from .controls import SHORTCUTS
+from .controls import SHORTCUTS, escape_for
 
 AXES = (("x", (1, 0, 0), (0.95, 0.35, 0.35, 1.0), "right", "left"),
         ("y", (0, 1, 0), (0.45, 0.9, 0.4, 1.0), "top", "bottom"),
@@ -79,6 +79,7 @@ def draw_help(open_: bool) -> bool:
         imgui.end_table()
     layout.put("help", imgui.get_window_pos(), (imgui.get_window_pos().x + imgui.get_window_width(),
                                                 imgui.get_window_pos().y + imgui.get_window_height()))
+    escape = escape_for("help")
     imgui.end()
     layout.show("help", bool(keep))
-    return bool(keep) and not imgui.is_key_pressed(imgui.Key.escape, False)
+    return bool(keep) and not escape
