@@ -1,7 +1,14 @@
-"""A memory soak of the Python API: load, pose and render a rotation of models in one process.
+"""Memory soaks in one process: the Python API, the window's open path, a crowd's frames.
 
-    python tools/soak.py --cycles 1000            # the six shared models, 160x120
+    python tools/soak.py --cycles 1000            # the API: the six shared models, 160x120
     python tools/soak.py --cycles 200 assets/skater.glb some.fbx
+    python tools/soak.py --window 200             # the window opens every shared model in turn, 200 opens
+    python tools/soak.py --crowd-frames 10000     # `viewer crowd` (its window) runs 10,000 frames
+    python tools/soak.py --crowd-frames 10000 --headless   # the same loop headless, nothing written
+
+--window drops each file on the real App (tools/soak_window.py; a private Xvfb where $DISPLAY is
+unset), warm-up: one round of the files. --crowd-frames runs 100 instances of CesiumMan (or the
+first model named) at 320x180 (tools/soak_crowd.py), warm-up: 600 frames.
 
 Each cycle loads the next model, poses it at a time that moves with the cycle, renders one frame
 and closes the character (``Character.close``, where the API has it; else it is just dropped).
@@ -65,32 +72,76 @@ def soak(paths: list[Path], cycles: int, warmup: int, size: tuple[int, int], eve
     return after_warmup, rss_mb()
 
 
-def main(argv=None) -> int:
+def parse(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("models", nargs="*", help=f"default: the six shared models under {SHARED}")
     p.add_argument("--cycles", type=int, default=1000)
-    p.add_argument("--warmup", type=int, default=None, help="default: two rounds of the models")
-    p.add_argument("--size", default="160x120")
+    p.add_argument("--window", type=int, default=0, metavar="OPENS",
+                   help="soak the window's open path instead: OPENS files opened in turn (default models: "
+                        "every model file under ../shared/models)")
+    p.add_argument("--crowd-frames", type=int, default=0, metavar="FRAMES",
+                   help="soak `viewer crowd` instead: FRAMES frames of one crowd")
+    p.add_argument("--headless", action="store_true", help="--crowd-frames: headless, not in the window")
+    p.add_argument("--instances", type=int, default=100, help="--crowd-frames: the crowd's size")
+    p.add_argument("--warmup", type=int, default=None,
+                   help="default: two rounds of the models; --window one round; --crowd-frames 600")
+    p.add_argument("--size", default=None, help="default 160x120 (the API), 640x360 (window), 320x180 (crowd)")
     p.add_argument("--every", type=int, default=100, help="print the level every N cycles (0: never)")
     p.add_argument("--limit", type=float, default=1.25, help="fail above this ratio of end to warm-up")
-    args = p.parse_args(argv)
-    paths = [Path(m) for m in args.models] or [SHARED / m for m in MODELS]
-    missing = [str(m) for m in paths if not m.exists()]
-    if missing:
-        print(f"error: missing {', '.join(missing)}", file=sys.stderr)
-        return 2
-    warmup = args.warmup if args.warmup is not None else 2 * len(paths)
-    if not 0 < warmup < args.cycles:
-        print("error: --warmup must be between 1 and --cycles - 1", file=sys.stderr)
-        return 2
-    w, h = (int(v) for v in args.size.lower().split("x"))
-    start = time.perf_counter()
-    base, end = soak(paths, args.cycles, warmup, (w, h), args.every)
-    ratio = end / base
-    print(f"end ({args.cycles} cycles of {len(paths)} models, {time.perf_counter() - start:.0f} s): "
-          f"{end:.0f} MB, {ratio:.2f}x the warm-up level")
-    return 0 if ratio <= args.limit else 1
+    return p.parse_args(argv)
 
+
+def model_paths(args) -> list[Path]:
+    if args.models:
+        return [Path(m) for m in args.models]
+    if args.crowd_frames:
+        return [SHARED / "gltf/khronos/CesiumMan.glb"]
+    if args.window:  # every model file in the shared folder, bad ones included (they leave the last one up)
+        return sorted(p for p in SHARED.rglob("*") if p.suffix.lower() in (".gltf", ".glb", ".x", ".fbx", ".bvh"))
+    return [SHARED / m for m in MODELS]
+
+
+def run_soak(args, paths: list[Path]) -> tuple[float, float, str]:
+    """(warm-up level, end level, what ran) of the soak the arguments ask for."""
+    if args.window:
+        from tools.soak_window import display, window_soak
+
+        warmup = args.warmup or len(paths)
+        with display():
+            base, end, failed = window_soak(paths, args.window, warmup, rss_mb, size=args.size or "640x360",
+                                            every=args.every)
+        return base, end, f"{args.window} opens of {len(paths)} files ({failed} refused)"
+    if args.crowd_frames:
+        from tools.soak_crowd import crowd_soak
+        from tools.soak_window import display
+
+        w, h = (int(v) for v in (args.size or "320x180").lower().split("x"))
+        with display():
+            base, end = crowd_soak(paths[0], args.crowd_frames, args.warmup or 600, rss_mb, not args.headless,
+                                   args.instances, (w, h), every=args.every * 10)
+        return base, end, f"{args.crowd_frames} frames of {args.instances} x {paths[0].name}" + \
+            (" headless" if args.headless else " in the window")
+    w, h = (int(v) for v in (args.size or "160x120").lower().split("x"))
+    base, end = soak(paths, args.cycles, args.warmup or 2 * len(paths), (w, h), args.every)
+    return base, end, f"{args.cycles} cycles of {len(paths)} models"
+
+
+def main(argv=None) -> int:
+    args = parse(argv)
+    paths = model_paths(args)
+    missing = [str(m) for m in paths if not m.exists()]
+    if missing or not paths:
+        print(f"error: missing {', '.join(missing) or 'models'}", file=sys.stderr)
+        return 2
+    total = args.window or args.crowd_frames or args.cycles
+    if args.warmup is not None and not 0 < args.warmup < total:
+        print("error: --warmup must be between 1 and the run's length - 1", file=sys.stderr)
+        return 2
+    start = time.perf_counter()
+    base, end, what = run_soak(args, paths)
+    ratio = end / base
+    print(f"end ({what}, {time.perf_counter() - start:.0f} s): {end:.0f} MB, {ratio:.2f}x the warm-up level")
+    return 0 if ratio <= args.limit else 1
 
 if __name__ == "__main__":
     sys.exit(main())
