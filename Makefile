@@ -12,7 +12,7 @@ STAMP  := $(VENV)/.installed
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm chromium chromium-driver
 THREE_DIR := $(VENV)/node_three
 
-.PHONY: venv run test system-deps node-deps lint goldens character demos clean
+.PHONY: venv run test system-deps node-deps lint goldens character demos clean fuzz
 
 venv: $(STAMP)
 
@@ -54,6 +54,13 @@ test: venv system-deps node-deps
 
 lint: venv
 	$(VENV)/bin/ruff check viewer tests tools
+
+# Coverage-guided fuzzing of every reader with atheris (not in CI, not in `make test`): the
+# targets in turn under nice, FUZZ_MINUTES in all; see README, "Bad and hostile files".
+FUZZ_MINUTES ?= 60
+fuzz: venv
+	$(PY) -m pip install --quiet -e '.[fuzz]'
+	$(PY) tools/fuzz/run.py --minutes $(FUZZ_MINUTES)
 
 # Regenerate the golden screenshots after an intended change of the renderer.
 goldens: venv
