@@ -12,7 +12,7 @@ STAMP  := $(VENV)/.installed
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm chromium chromium-driver
 THREE_DIR := $(VENV)/node_three
 
-.PHONY: venv run test system-deps node-deps lint goldens character demos clean fuzz
+.PHONY: venv run test system-deps node-deps notebook-js lint goldens character demos clean fuzz
 
 venv: $(STAMP)
 
@@ -43,13 +43,21 @@ system-deps:
 run: venv
 	$(VENV)/bin/viewer
 
-# three.js for the three.js reference tests, outside the sources; they skip with the reason without it.
+# three.js for the three.js reference tests, outside the sources, and esbuild, which bundles it into the
+# notebook widget; the tests skip with the reason without them.
 node-deps: venv
-	@test -f $(THREE_DIR)/node_modules/three/package.json || { command -v npm >/dev/null \
-	  && npm install --silent --no-audit --no-fund --prefix $(THREE_DIR) three@0.170 >/dev/null \
-	  || echo "warning: npm could not install three.js; the three.js reference tests will skip"; }
+	@{ test -f $(THREE_DIR)/node_modules/three/package.json && test -e $(THREE_DIR)/node_modules/.bin/esbuild; } \
+	  || { command -v npm >/dev/null \
+	  && npm install --silent --no-audit --no-fund --prefix $(THREE_DIR) three@0.170 esbuild@0.24 >/dev/null \
+	  || echo "warning: npm could not install three.js and esbuild; the three.js and notebook tests will skip"; }
 
-test: venv system-deps node-deps
+# The notebook widget's front end (viewer/notebook/static/, git-ignored, shipped as package data):
+# js/widget.js and three.js bundled by esbuild, three's LICENSE beside it. Nothing comes from a CDN.
+notebook-js: node-deps
+	@$(PY) tools/build_notebook_js.py --node-dir $(THREE_DIR) >/dev/null \
+	  || echo "warning: the notebook front end could not be built; the notebook tests will skip"
+
+test: venv system-deps node-deps notebook-js
 	$(PY) -m pytest -q
 
 lint: venv

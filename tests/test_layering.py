@@ -37,7 +37,8 @@ ALLOWED = {
     "audit": {"anim", "api", "errors", "io", "model", "options", "playback", "render", "resources"},
     "cli": {"anim", "api", "app", "audit", "crowd_app", "errors", "io", "model", "options", "playback", "render",
             "resources"},
-    "__init__": {"api", "audit", "errors", "model"},
+    "notebook": {"api", "cli", "errors"},
+    "__init__": {"api", "audit", "errors", "model", "notebook"},
     "__main__": {"cli"},
 }
 

@@ -15,7 +15,7 @@ import importlib
 import sys
 import types
 
-__all__ = ["audit", "load", "render"]
+__all__ = ["audit", "load", "render", "show"]
 
 
 def load(path, up: str = "auto", units="auto"):
@@ -23,6 +23,15 @@ def load(path, up: str = "auto", units="auto"):
     from .api import load as _load
 
     return _load(path, up=up, units=units)
+
+
+def show(model_or_path, clip=None, **options):
+    """A notebook widget playing the model (path or Character): orbit, play / pause, scrubber, clip,
+    speed, skeleton; the browser plays the baked clips, or ``driver="python"`` streams the engine's
+    palettes (see viewer.notebook.show for every option). Needs the ``notebook`` extra (anywidget)."""
+    from .notebook import show as _show
+
+    return _show(model_or_path, clip, **options)
 
 
 class _FunctionAndPackage:

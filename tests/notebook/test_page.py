@@ -1,0 +1,123 @@
+"""The saved page of a widget in a real browser (headless Chromium, WebGL2 on SwiftShader): it draws the
+character, and at three times its silhouette matches ``viewer.render`` of the same pose from the same
+camera (the widget's first camera is api.camera_for's: yaw 25, pitch 12, framing the clip's animated
+bounds, at 480 x 360) with an intersection over union of at least 0.95; so does a palette streamed by
+the Python-driven mode; the console stays clean. The page is opened from disk (file://): offline."""
+
+from __future__ import annotations
+
+import base64
+import io
+import time
+
+import numpy as np
+import pytest
+
+import viewer
+from tests.browser import console_errors
+from tests.conftest import ROOT, shared_model
+
+SIZE = (480, 360)
+BACKGROUND = (1.0, 0.0, 1.0)  # magenta: no character here wears it, the same bytes in both renderers
+FRACTIONS = (0.15, 0.5, 0.85)  # of the first clip's span: the three times
+CASES = {
+    "skater": (lambda: ROOT / "assets" / "skater.glb", {}),
+    "CesiumMan": (lambda: shared_model("gltf/khronos/CesiumMan.glb"), {}),
+    "Xbot": (lambda: shared_model("gltf/threejs/Xbot.glb"), {}),
+    "Xbot+01_01.bvh": (lambda: shared_model("gltf/threejs/Xbot.glb"),
+                       {"motion": lambda: str(shared_model("bvh/01_01.bvh"))}),
+}
+IOU = {}  # (case, time) -> IoU, printed at the end of the module (pytest -s shows them)
+
+
+def silhouette(image: np.ndarray) -> np.ndarray:
+    """Pixels that are not the background."""
+    bg = np.array(BACKGROUND) * 255
+    return np.abs(image[..., :3].astype(float) - bg).sum(axis=-1) > 60
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / max((a | b).sum(), 1))
+
+
+def wait_ready(browser, timeout=60.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        state = browser.execute_script("return [document.body.dataset.ready, document.body.dataset.error]")
+        if state[0] or state[1]:
+            assert not state[1], state[1]
+            return
+        time.sleep(0.2)
+    raise AssertionError("the page did not finish loading")
+
+
+def page_image(browser) -> np.ndarray:
+    from PIL import Image
+
+    browser.execute_async_script("const done = arguments[0];"
+                                 "requestAnimationFrame(() => requestAnimationFrame(() => done()));")
+    png = browser.find_element("css selector", ".viewer-canvas").screenshot_as_png
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def set_trait(browser, name, value):
+    browser.execute_script("window.viewerModel.set(arguments[0], arguments[1])", name, value)
+
+
+@pytest.fixture(scope="module", params=list(CASES))
+def case(request, tmp_path_factory):
+    path, options = CASES[request.param]
+    options = {k: v() for k, v in options.items()}
+    character = viewer.load(path())
+    widget = viewer.show(character, size=SIZE, playing=False, ground=False, background="#ff00ff", **options)
+    page = tmp_path_factory.mktemp("page") / "widget.html"
+    widget.save_html(page)
+    yield request.param, character, widget, options, page
+    widget.close()
+    character.close()
+
+
+def reference(character, widget, options, t) -> np.ndarray:
+    pose = character.pose(widget.clip, time=t, loop=widget.loop, **options)
+    return viewer.render(character, pose, size=SIZE, background=BACKGROUND, grid=False, shadow=False)
+
+
+def times(widget) -> list[float]:
+    info = widget.clip_info()
+    return [info["start"] + f * info["duration"] for f in FRACTIONS]
+
+
+def test_the_saved_page_matches_viewer_render(browser, case):
+    name, character, widget, options, page = case
+    browser.get(page.as_uri())
+    wait_ready(browser)
+    for t in times(widget):
+        set_trait(browser, "time", t)
+        got, want = silhouette(page_image(browser)), silhouette(reference(character, widget, options, t))
+        assert want.sum() > 1000, "the reference shows no character"
+        IOU[(name, "browser", round(t, 3))] = score = iou(got, want)
+        assert score >= 0.95, f"{name} at t={t:.3f}: IoU {score:.3f}"
+    assert console_errors(browser) == []
+
+
+def test_streamed_palettes_match_viewer_render(browser, case):
+    # the Python-driven mode's bytes, handed to the page as the kernel would send them
+    name, character, widget, options, page = case
+    browser.get(page.as_uri())
+    wait_ready(browser)
+    set_trait(browser, "driver", "python")
+    for t in times(widget)[1:2]:
+        palette, _morph = widget.stream.frame(widget.clip, t)
+        browser.execute_script("const raw = atob(arguments[0]); const b = new Uint8Array(raw.length);"
+                               "for (let i = 0; i < raw.length; i++) b[i] = raw.charCodeAt(i);"
+                               "window.viewerModel.set('palette', new DataView(b.buffer));",
+                               base64.b64encode(palette).decode())
+        got, want = silhouette(page_image(browser)), silhouette(reference(character, widget, options, t))
+        IOU[(name, "python", round(t, 3))] = score = iou(got, want)
+        assert score >= 0.95, f"{name} streamed at t={t:.3f}: IoU {score:.3f}"
+    assert console_errors(browser) == []
+
+
+def teardown_module():
+    for key, value in sorted(IOU.items()):
+        print("IoU", *key, f"{value:.4f}")

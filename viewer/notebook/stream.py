@@ -1,0 +1,93 @@
+"""The Python-driven mode: the engine stays authoritative and each time becomes bytes for the front end
+(bone palettes, morph weights); ``Player`` steps the time on a thread at a fixed rate."""
+
+from __future__ import annotations
+
+import threading
+import time as clock
+
+import numpy as np
+
+
+class PaletteStream:
+    """Palettes and morph weights of the character at a playback time, as the widget sends them.
+
+    ``palette``: float32, one column-major 4x4 (three.js's Matrix4 order) per skin joint, skin after
+    skin in each skin's joint order; ``morph``: the flat morph weights (float32). One Engine per clip,
+    built on first use with the widget's options (so a slider that changes an option rebuilds them).
+    """
+
+    def __init__(self, character, options: dict):
+        self.character = character
+        self.options = dict(options)
+        self._engines: dict = {}
+        self._lock = threading.Lock()
+
+    def skins(self) -> list[list[int]]:
+        """Each skin's joints (node indices of the baked glTF: node i is joint i)."""
+        return [[int(j) for j in skin.joints] for skin in self.character.model.skins]
+
+    def engine(self, clip: str | None):
+        with self._lock:
+            if clip not in self._engines:
+                self._engines[clip] = self.character.engine(clip, 0.0, **self.options)
+            return self._engines[clip]
+
+    def frame(self, clip: str | None, t: float) -> tuple[bytes, bytes]:
+        """(palette, morph) bytes of the pose at playback time ``t``."""
+        pose = self.engine(clip).pose_at(float(t))
+        parts = [p[0] for p in pose.palettes]
+        palette = np.concatenate(parts) if parts else np.zeros((0, 4, 4))
+        palette = np.ascontiguousarray(palette.transpose(0, 2, 1), np.float32)
+        morph = b"" if pose.morph_weights is None else np.asarray(pose.morph_weights[0], np.float32).tobytes()
+        return palette.tobytes(), morph
+
+
+def wrapped(t: float, start: float, duration: float, loop: str) -> float:
+    """The playback time as the scrubber shows it: within the clip's span (loop, pingpong) or held."""
+    if duration <= 0:
+        return start
+    if loop == "loop":
+        return start + (t - start) % duration
+    if loop == "pingpong":
+        return t  # the engine folds it; the scrubber clamps
+    return min(max(t, start), start + duration)
+
+
+class Player:
+    """Steps ``widget.time`` by ``speed / rate`` every 1 / ``rate`` s on a daemon thread while the widget
+    plays in the Python-driven mode; each step makes the widget send one frame."""
+
+    def __init__(self, widget, rate: float = 30.0):
+        self.widget = widget
+        self.rate = float(rate)
+        self._thread: threading.Thread | None = None
+        self._stop = threading.Event()
+
+    @property
+    def running(self) -> bool:
+        return self._thread is not None and self._thread.is_alive()
+
+    def start(self) -> None:
+        if self.running:
+            return
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, name="viewer-notebook-player", daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout=2)
+        self._thread = None
+
+    def _run(self) -> None:
+        period = 1.0 / self.rate
+        due = clock.perf_counter()
+        while not self._stop.is_set():
+            self.widget.step(period * self.widget.speed)
+            due += period
+            wait = due - clock.perf_counter()
+            if wait < -period:  # fell behind (a busy kernel): drop the backlog, keep the rate from now
+                due, wait = clock.perf_counter(), 0.0
+            self._stop.wait(max(wait, 0.0))
