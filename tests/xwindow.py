@@ -51,10 +51,12 @@ def display():
 
 
 class Viewer:
-    def __init__(self, display: str, tmp: Path, *args: str, session: bool = False, still_msaa: bool = False):
+    def __init__(self, display: str, tmp: Path, *args: str, session: bool = False, still_msaa: bool = False,
+                 size: str | None = "1280x720"):
         """``session``: let the app read and write its session (under tmp/config); off, --no-session.
         ``still_msaa``: keep the app's anti-aliasing of still frames, which otherwise is off so that
-        a screenshot's pixels do not depend on how many frames it came after a change."""
+        a screenshot's pixels do not depend on how many frames it came after a change.
+        ``size``: the --size given; None gives none (the session's, or the default)."""
         self.display, self.tmp = display, tmp
         self.layout_path = tmp / "layout.json"
         self.shots = tmp / "shots"
@@ -66,7 +68,7 @@ class Viewer:
         flags = ([] if session else ["--no-session"]) + ([] if still_msaa else ["--still-msaa", "0"])
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "viewer", *args, *flags, "--layout-dump", str(self.layout_path),
-             "--screenshot-dir", str(self.shots), "--size", "1280x720"],
+             "--screenshot-dir", str(self.shots), *(["--size", size] if size else [])],
             env=self.env, stdout=self.log, stderr=subprocess.STDOUT, cwd=tmp)
         self.wait(lambda: self.layout_path.exists() and "amplitude" in self.layout(), 60, "the panel")
         self.wait(lambda: self.layout()["__shown__"].get("frames drawn", 0) >= 5, 30, "the layout to settle")

@@ -119,6 +119,7 @@ class App:
         self.up_axis = getattr(args, "up", "auto")
         self.model = model
         self.view = ViewState(recent_files=load_recent())
+        self._remember(model.path)  # the model the command line named
         self.window = Window(f"viewer - {model.path.name}", args.window_size)
         self.ctx = self.window.ctx  # handed to the renderer; the app itself makes no GL calls
         self.ui_scale = ui_scale(self.window)
@@ -177,11 +178,13 @@ class App:
         """Window preferences always; the model's playback, camera and selection when the
         session's model is the one open (`viewer` with no model named)."""
         from .ui import session
+        from .ui.sections import restore as restore_sections
 
         if not data:
             return
         session.apply_view(self.view, data.get("view", {}))
         session.apply_memory(self.mem, data.get("panel", {}))
+        restore_sections(data.get("sections"))
         if not full:
             return
         try:
@@ -211,7 +214,7 @@ class App:
         camera = {"yaw": float(c.yaw), "pitch": float(c.pitch), "distance": float(c.distance),
                   "target": [float(x) for x in c.target]}
         return session.snapshot(str(self.model.path), self.engine.state, self.view, camera, self.mem,
-                                self.model.skeleton.names)
+                                self.model.skeleton.names, self.window.size())
 
     def save_session(self):
         if getattr(self.args, "no_session", False):
@@ -282,11 +285,15 @@ class App:
         from .ui.motion_panel import forget_motion_path
 
         forget_motion_path()  # "load motion..." named a file for the last model
-        from .ui.files import remember
-
-        self.view.recent_files = remember(self.view.recent_files, path)
+        self._remember(path)
         self.save_session()
         print(f"opened {path}", flush=True)
+
+    def _remember(self, path) -> None:
+        """File > Recent lists it, whether it came from the command line, the session or a dialog."""
+        from .ui.files import remember
+
+        self.view.recent_files = remember(self.view.recent_files, str(path))
 
     def load_motion(self, spec: str | None) -> None:
         """Retarget a clip of another file onto the open model and play it; a bad file keeps the model."""

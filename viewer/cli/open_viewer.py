@@ -24,7 +24,7 @@ def add_arguments(p):
     p.add_argument("--paused", action="store_true", help="start paused")
     p.add_argument("--interp", default="auto", choices=["auto", "nearest", "linear", "cubic"])
     p.add_argument("--skinning", default=None, choices=["lbs", "dqs"])
-    p.add_argument("--size", default="1280x720", help="window size")
+    p.add_argument("--size", default=None, help="window size (default: the last session's, else 1280x720)")
     p.add_argument("--skeleton", action="store_true", help="start with the skeleton overlay")
     p.add_argument("--compare", action="store_true", help="start in the baked | shake | both layout")
     p.add_argument("--select", metavar="JOINT", help="select a bone (plots, heat map, layers)")
@@ -69,7 +69,7 @@ def run(args) -> int:
         args.model = str(resources.bundled_character())
     if not has_display():
         return _headless(args)
-    args.window_size = parse_size(args.size)
+    args.window_size = parse_size(window_size(args))
     model = load_model(args.model, args)
     engine = engine_for(model, args, default_mode="loop")
     engine.state.playing = not args.paused
@@ -82,6 +82,13 @@ def run(args) -> int:
     except WindowError as e:
         raise UsageError(str(e)) from None
     return app.run()
+
+
+def window_size(args) -> str:
+    """--size, else the size the last session's window had, else 1280x720."""
+    from ..ui.session import window_size as session_size
+
+    return args.size or session_size(getattr(args, "session", None)) or "1280x720"
 
 
 def _headless(args) -> int:

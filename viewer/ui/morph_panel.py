@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from imgui_bundle import imgui, implot
 
-from . import layout
+from . import layout, sections
 
 SAMPLES = 240
 
@@ -44,7 +44,7 @@ def draw_morphs(host) -> None:
     meshes = morphed_meshes(host.model)
     if not meshes:
         return
-    opened = imgui.collapsing_header("Morph targets")
+    opened = sections.header("Morph targets")
     layout.mark("morph targets")
     if not opened:
         return

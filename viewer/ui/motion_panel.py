@@ -10,6 +10,7 @@ from imgui_bundle import imgui
 
 from ..playback import schedule
 from ..playback.state import ROOT_MOTIONS
+from . import sections
 
 _MEMORY = {"path": "", "look": [0.0, 1.6, 2.0]}
 
@@ -21,7 +22,7 @@ def forget_motion_path() -> None:
 
 def draw_motion(host, actions) -> None:
     st, model = host.state, host.model
-    if not imgui.collapsing_header("Motion (retarget, root motion, IK)"):
+    if not sections.header("Motion (retarget, root motion, IK)"):
         return
     changed, _MEMORY["path"] = imgui.input_text("load motion...", _MEMORY["path"],
                                                 imgui.InputTextFlags_.enter_returns_true)

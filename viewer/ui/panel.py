@@ -16,7 +16,7 @@ from imgui_bundle import imgui
 
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
-from . import layout, timebase
+from . import layout, sections, timebase
 from .controls import NO_NAV
 from .host import Host
 from .look_controls import look_controls
@@ -106,7 +106,7 @@ def _check(label: str, value: bool) -> tuple[bool, bool]:
 
 
 def _header(label: str, default_open: bool = False) -> bool:
-    opened = imgui.collapsing_header(label, imgui.TreeNodeFlags_.default_open if default_open else 0)
+    opened = sections.header(label, default_open)  # open or not as the last session left it
     layout.mark(f"header {label}")
     return opened
 

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 from imgui_bundle import imgui, implot
 
+from . import sections
+
 HISTORY_SECONDS = 4.0
 
 
@@ -43,7 +45,7 @@ def fit_range(values: np.ndarray, floor: float = 0.05) -> tuple[float, float]:
 
 
 def draw_plots(host):
-    if not imgui.collapsing_header("Plots"):
+    if not sections.header("Plots"):
         return
     hist = host.shake_history
     if len(hist):

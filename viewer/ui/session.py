@@ -2,7 +2,7 @@
 
 Written when the window closes (and when a model opens), read at the next start:
 the model, its playback state (clips, mixer, shake, noise, springs), the camera,
-the view settings and the panel's own values. Plain JSON, versioned; a file that
+the view settings, the panel's own values and open sections, and the window's size. Plain JSON, versioned; a file that
 does not parse or no longer fits is ignored with a warning, never an error.
 `viewer --no-session` neither reads nor writes it.
 """
@@ -29,9 +29,14 @@ def session_path() -> Path:
     return config_dir() / "session.json"
 
 
-def snapshot(model_path: str, state: AnimState, view: ViewState, camera: dict, memory, joint_names) -> dict:
+def snapshot(model_path: str, state: AnimState, view: ViewState, camera: dict, memory, joint_names,
+             window_size: tuple[int, int] | None = None) -> dict:
+    from .sections import open_sections
+
     selected = view.selected_joint
     return {
+        "window": None if window_size is None else [int(window_size[0]), int(window_size[1])],
+        "sections": open_sections(),
         "version": VERSION,
         "model": str(Path(model_path).resolve()),
         "state": dataclasses.asdict(state),
@@ -72,6 +77,16 @@ def last_model(data: dict | None) -> str | None:
     """The session's model, if it still exists."""
     model = data.get("model") if data else None
     return model if isinstance(model, str) and Path(model).is_file() else None
+
+
+def window_size(data: dict | None) -> str | None:
+    """The session's window size as `--size` writes it ("1280x720"), None when it has none that fits."""
+    size = data.get("window") if data else None
+    try:
+        w, h = (int(v) for v in size)
+    except (TypeError, ValueError):
+        return None
+    return f"{w}x{h}" if 64 <= w <= 16384 and 64 <= h <= 16384 else None
 
 
 def _known(cls, d: dict) -> dict:
