@@ -66,7 +66,7 @@ def run(client, code: str, timeout: float = 120.0) -> tuple[str, list[float]]:
 def rate_of(stamps: list[float]) -> dict:
     if len(stamps) < 2:
         return {"frames": len(stamps), "hz": 0.0, "max_gap_ms": None}
-    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+    gaps = [b - a for a, b in zip(stamps, stamps[1:], strict=False)]
     return {"frames": len(stamps), "hz": (len(stamps) - 1) / (stamps[-1] - stamps[0]),
             "max_gap_ms": max(gaps) * 1000}
 
