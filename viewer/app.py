@@ -125,6 +125,8 @@ class App:
         self.ui_scale = ui_scale(self.window)
         self._drops: list[str] = []
         self.window.on_drop(self._drops.extend)
+        self._chords: list[tuple[str, bool, bool, bool]] = []  # this frame's key presses (ui.host.Host.chords)
+        self.window.on_key(lambda *press: self._chords.append(press))  # before ImGui's backend: it chains
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
         self.view.menu_height = 19.0 * self.ui_scale  # measured from the first frame on
         self.view.msaa = default_msaa(self.ctx.info.get("GL_RENDERER", ""))
@@ -368,7 +370,7 @@ class App:
                     current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
                     step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
                     stats=self.stats, shake_history=self.shake_history, curves=self.curves, ui_scale=self.ui_scale,
-                    up_axis=self.up_axis, inspect=lambda joint: inspect(engine, joint))
+                    up_axis=self.up_axis, inspect=lambda joint: inspect(engine, joint), chords=list(self._chords))
 
     # -- the loop ------------------------------------------------------------------
 
@@ -426,6 +428,7 @@ class App:
         actions = Actions()
         host = self.host()
         handle_input(host, actions)
+        self._chords.clear()
         draw_menu(host, actions)
         self._timeline(host)
         draw_panel(host, actions, self.mem)

@@ -43,6 +43,20 @@ class Window:
         """callback(list of paths) when files are dropped on the window."""
         glfw.set_drop_callback(self.handle, lambda _window, paths: callback(list(paths)))
 
+    def on_key(self, callback):
+        """callback(key, ctrl, shift, alt) at every key press, with the modifiers held at that press
+        (key: the layout's name, "q", "7"; "" for keys without one). ImGui's input queue may apply
+        a quick tap's Ctrl release in the frame that sees its Q press, losing the chord; this does
+        not. Install it before ImGui's glfw backend, which then chains to it."""
+        def press(_window, key, scancode, action, mods):
+            if action == glfw.PRESS:
+                name = glfw.get_key_name(key, scancode) or (chr(key) if 32 < key < 127 else "")
+                callback(name.lower(), bool(mods & glfw.MOD_CONTROL), bool(mods & glfw.MOD_SHIFT),
+                         bool(mods & glfw.MOD_ALT))
+
+        self._key_callback = press  # glfw holds only the C pointer
+        glfw.set_key_callback(self.handle, press)
+
     def framebuffer_size(self) -> tuple[int, int]:
         return glfw.get_framebuffer_size(self.handle)
 

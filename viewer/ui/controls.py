@@ -107,15 +107,25 @@ def _pressed(k) -> bool:
     return imgui.is_key_pressed(k, False)
 
 
+def _ctrl_key(host, name: str, k, shift: bool | None = None) -> bool:
+    """Ctrl+``name`` (with Shift or not, or either) pressed this frame: from the window's presses where
+    the host has them (a 12 ms tap's Ctrl is gone from ImGui's state by the frame its key arrives),
+    else from ImGui's."""
+    if host.chords is not None:
+        return any(c[0] == name and c[1] and (shift is None or c[2] == shift) for c in host.chords)
+    io = imgui.get_io()
+    return io.key_ctrl and _pressed(k) and (shift is None or io.key_shift == shift)
+
+
 def handle_shortcuts(host, actions):
     io, key = imgui.get_io(), imgui.Key
     view, st = host.view, host.state
-    ctrl, shift = io.key_ctrl, io.key_shift
-    if ctrl:
-        actions.quit |= _pressed(key.q)
-        actions.open_dialog |= _pressed(key.o)
-        actions.undo |= _pressed(key.z) and not shift
-        actions.redo |= (_pressed(key.z) and shift) or _pressed(key.y)
+    chorded = [c for c in host.chords or () if c[1]]  # presses made with Ctrl held
+    ctrl, shift = io.key_ctrl or bool(chorded), io.key_shift or any(c[2] for c in chorded)
+    actions.quit |= _ctrl_key(host, "q", key.q)
+    actions.open_dialog |= _ctrl_key(host, "o", key.o)
+    actions.undo |= _ctrl_key(host, "z", key.z, shift=False)
+    actions.redo |= _ctrl_key(host, "z", key.z, shift=True) or _ctrl_key(host, "y", key.y)
     actions.help |= _pressed(key.f1) or (shift and _pressed(key.slash))
     if ctrl or io.key_alt:
         _views(actions, ctrl)

@@ -37,6 +37,9 @@ class Host:
     up_axis: str = "auto"  # the --up the open model was loaded with
     # joint -> (local 4x4, world 4x4, a note) of the pose now, for the bone inspector; None: no inspector
     inspect: Callable[[int], tuple[Any, Any, str]] | None = None
+    # this frame's key presses as the window saw them, (key, ctrl, shift, alt) with the modifiers held at
+    # each press; None (no window): ImGui's key state decides the Ctrl shortcuts
+    chords: list[tuple[str, bool, bool, bool]] | None = None
 
     @classmethod
     def around(cls, engine, view: ViewState, **kw) -> Host:
