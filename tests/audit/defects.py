@@ -90,7 +90,8 @@ DEFECTS = {
     "influences12.glb": ({"influences": 12}, {"skin.influences-8"}),
     "palette300.glb": ({"joints": 300}, {"skin.palette"}),
     "singular_bind.glb": ({"singular_ibm": True}, {"skin.inverse-bind"}),
-    "mirrored_root.glb": ({"scale0": [-1.0, 1.0, 1.0]}, {"skin.joint-scale"}),
+    "mirrored_root.glb": ({"scale0": [-1.0, 1.0, 1.0]}, {"skin.joint-mirror"}),
+    "collapsed_root.glb": ({"scale0": [1.0, 1.0, 0.0]}, {"skin.joint-scale"}),  # flat in z: the strip is too
     "same_names.glb": ({"names": ["hip", "spine", "spine", "head"]}, {"skeleton.duplicate-names"}),
     "two_roots.glb": ({"second_root": True}, {"skeleton.roots"}),
     "zero_bone.glb": ({"zero_bone": True}, {"skeleton.zero-bone"}),

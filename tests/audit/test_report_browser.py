@@ -11,7 +11,10 @@ from pathlib import Path
 import pytest
 
 import viewer
-from tests.audit.defects import DEFECTS, write_defects
+from tests.audit.defects import DEFECTS, chain, write_defects
+
+ODD = "<!--<script>odd & 'name'.glb"
+ASSETS = len(DEFECTS) + 2  # the defects, broken.glb and ODD
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 DRIVER = shutil.which("chromedriver")
@@ -42,6 +45,7 @@ def page(tmp_path_factory):
     folder = tmp_path_factory.mktemp("lib")
     write_defects(folder)
     (folder / "broken.glb").write_bytes(b"not a model")
+    chain(names=["a", "b", "c", "d"]).save_glb(folder / ODD)  # a name that could end the page's script
     out = tmp_path_factory.mktemp("report")
     report = viewer.audit([str(folder)], out=out, jobs=2, thumbnails="clips")
     return out / "report.html", report
@@ -56,12 +60,13 @@ def test_the_page_shows_every_asset_and_filters(browser, page):
 
     html, report = page
     browser.get(html.as_uri())
-    assert len(_rows(browser)) == len(report.assets) == len(DEFECTS) + 1
+    assert len(_rows(browser)) == len(report.assets) == ASSETS
+    assert any(ODD in r.text for r in _rows(browser))
     severity = Select(browser.find_element("id", "severity"))
     severity.select_by_value("error")
     shown = {r.get_attribute("data-worst") for r in _rows(browser)}
     errors = [a for a in report.assets if a.worst == "error"]
-    assert shown == {"error"} and len(_rows(browser)) == len(errors) == 2  # broken.glb and mirrored_root.glb
+    assert shown == {"error"} and len(_rows(browser)) == len(errors) == 2  # broken.glb and collapsed_root.glb
     severity.select_by_value("clean")
     assert len(_rows(browser)) == sum(a.worst is None for a in report.assets)
     severity.select_by_value("all")
@@ -69,14 +74,14 @@ def test_the_page_shows_every_asset_and_filters(browser, page):
     (row,) = _rows(browser)
     assert "palette300.glb" in row.text
     Select(browser.find_element("id", "code")).select_by_value("")
-    assert len(_rows(browser)) == len(DEFECTS) + 1
+    assert len(_rows(browser)) == ASSETS
 
 
 def test_every_thumbnail_loads_and_a_row_opens_its_findings(browser, page):
     html, report = page
     browser.get(html.as_uri())
     images = browser.find_elements("css selector", "#rows img")
-    assert len(images) == sum(1 for a in report.assets if a.thumbnails.get("still")) == len(DEFECTS)
+    assert len(images) == sum(1 for a in report.assets if a.thumbnails.get("still")) == ASSETS - 1
     loaded = browser.execute_script(
         "return [...document.images].every(i => i.complete && i.naturalWidth === 192)")
     assert loaded

@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -16,6 +17,7 @@ import viewer
 from tests.audit.defects import chain, write_defects
 from tests.conftest import ROOT, run_cli
 from viewer.audit.records import SCHEMA, Report
+from viewer.errors import UsageError
 
 
 @pytest.fixture(scope="module")
@@ -80,7 +82,7 @@ def test_a_second_run_takes_unchanged_files_from_the_cache(library, first_run, t
 
 def test_fail_on_levels(first_run):
     _, report = first_run
-    assert report.fails("error")  # mirrored_root.glb's skin.joint-scale is an error
+    assert report.fails("error")  # collapsed_root.glb's skin.joint-scale is an error
     assert report.fails("warning") and not report.fails("never")
     clean = Report(assets=[a for a in report.assets if a.worst is None])
     assert clean.assets and not clean.fails("warning")
@@ -93,7 +95,7 @@ def test_cli_exit_codes_and_json(library, tmp_path):
     assert done.returncode == 0, done.stderr
     data = json.loads(done.stdout)
     assert data["summary"]["assets"] == 1 and data["assets"][0]["findings"] == []
-    broken = folder / "defects" / "mirrored_root.glb"
+    broken = folder / "defects" / "collapsed_root.glb"  # skin.joint-scale: an error
     assert run_cli("audit", broken, "--out", tmp_path / "b", "--thumbnails", "none").returncode == 1
     assert run_cli("audit", broken, "--out", tmp_path / "b", "--fail-on", "never").returncode == 0
     missing = run_cli("audit", tmp_path / "nowhere", "--out", tmp_path / "c")
@@ -101,6 +103,18 @@ def test_cli_exit_codes_and_json(library, tmp_path):
     assert missing.stderr.strip() == f"error: {tmp_path / 'nowhere'}: no such file or folder"
     glob = run_cli("audit", f"{folder}/**/*.gltf", "--out", tmp_path / "d", "--thumbnails", "none", "--json")
     assert [a["path"] for a in json.loads(glob.stdout)["assets"]] == [str(folder / "split" / "chain.gltf")]
+
+
+def _audit_children() -> set[int]:
+    """Live audit worker processes (``python -m viewer.audit.child``) on this machine."""
+    out = set()
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if b"viewer.audit.child" in cmdline.read_bytes():
+                out.add(int(cmdline.parent.name))
+        except OSError:
+            continue
+    return out
 
 
 def test_ctrl_c_keeps_what_finished(tmp_path):
@@ -111,6 +125,7 @@ def test_ctrl_c_keeps_what_finished(tmp_path):
     out = tmp_path / "out"
     env = dict(os.environ)
     env.pop("DISPLAY", None)
+    before = _audit_children()
     proc = subprocess.Popen([sys.executable, "-m", "viewer", "audit", str(folder), "--out", str(out), "--jobs", "1"],
                             stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=ROOT, env=env)
     lines = []
@@ -119,8 +134,11 @@ def test_ctrl_c_keeps_what_finished(tmp_path):
         if len(lines) == 3:
             proc.send_signal(signal.SIGINT)
             break
-    proc.stderr.close()
+    rest = proc.stderr.read()
     assert proc.wait(timeout=30) == 130
+    assert "Traceback" not in rest and "interrupted:" in rest, rest
+    time.sleep(0.5)
+    assert not _audit_children() - before  # no worker left behind
     kept = json.loads((out / "report.json").read_text())
     assert kept["interrupted"] and 3 <= len(kept["assets"]) < 40
     assert len(list((out / "cache").glob("*.json"))) == len(kept["assets"])
@@ -128,3 +146,53 @@ def test_ctrl_c_keeps_what_finished(tmp_path):
     rest = viewer.audit([str(folder)], out=out, jobs=2, thumbnails="still")
     assert sum(a.cached for a in rest.assets) == len(kept["assets"]) and len(rest.assets) == 40
     assert time.perf_counter() - t0 < 120
+
+
+def _gltf_pair(folder, with_bin: bool):
+    folder.mkdir(parents=True)
+    chain().save_gltf(folder / "scene.gltf", embed=False, bin_name="scene.bin")
+    if not with_bin:
+        (folder / "scene.bin").unlink()
+    return str(folder / "scene.gltf")
+
+
+def test_identical_files_in_two_folders_are_audited_each_where_it_is(tmp_path):
+    good = _gltf_pair(tmp_path / "lib" / "a", with_bin=True)
+    bad = _gltf_pair(tmp_path / "lib" / "b", with_bin=False)  # the same .gltf bytes, its buffer missing
+    for _ in range(2):  # the second run from the cache must keep them apart too
+        report = viewer.audit([str(tmp_path / "lib")], out=tmp_path / "out", jobs=1, thumbnails="still")
+        by_path = {a.path: a for a in report.assets}
+        assert by_path[good].status == "ok" and by_path[bad].status == "failed"
+        assert by_path[good].hash == by_path[bad].hash
+    assert all(a.cached for a in report.assets)
+
+
+def test_a_missing_file_that_appears_is_audited_again(tmp_path):
+    path = _gltf_pair(tmp_path / "lib", with_bin=True)
+    buffer = (tmp_path / "lib" / "scene.bin").read_bytes()
+    (tmp_path / "lib" / "scene.bin").unlink()
+    first = viewer.audit([path], out=tmp_path / "out", jobs=1, thumbnails="none")
+    assert first.assets[0].status == "failed"
+    (tmp_path / "lib" / "scene.bin").write_bytes(buffer)  # the user fixes it
+    second = viewer.audit([path], out=tmp_path / "out", jobs=1, thumbnails="none")
+    assert not second.assets[0].cached and second.assets[0].status == "ok"
+
+
+def test_a_scheduler_that_cannot_be_reached_keeps_the_last_report(library, tmp_path):
+    folder, _ = library
+    out = tmp_path / "out"
+    viewer.audit([str(folder / "defects" / "clean.glb")], out=out, jobs=1, thumbnails="none")
+    before = (out / "report.json").read_text()
+    done = run_cli("audit", folder, "--out", out, "--scheduler", "tcp://127.0.0.1:1", timeout=120)
+    assert done.returncode == 2 and "cannot connect" in done.stderr and "Traceback" not in done.stderr
+    assert (out / "report.json").read_text() == before
+
+
+def test_bad_jobs_and_a_folder_named_like_a_glob(tmp_path):
+    odd = tmp_path / "lib[v2]"
+    odd.mkdir()
+    chain().save_glb(odd / "a.glb")
+    report = viewer.audit([str(odd)], out=tmp_path / "out", jobs=1, thumbnails="none")
+    assert [a.path for a in report.assets] == [str(odd / "a.glb")]
+    with pytest.raises(UsageError, match="jobs 0: must be at least 1"):
+        viewer.audit([str(odd)], out=tmp_path / "out", jobs=0)

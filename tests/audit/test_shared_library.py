@@ -17,14 +17,15 @@ EXPLAINED = {
     "bvh/01_01.bvh": {"warn.units", "clip.root-motion"},
     "fbx/mixamo.fbx": {"warn.empty-clip"},
     "fbx/animation_with_skeleton.fbx": {"skin.weight-sum", "skin.influences-4", "skeleton.roots"},
+    "fbx/morph_test.fbx": set(),
     "fbx/spider.fbx": {"warn.texture", "skeleton.units"},
     "gltf/threejs/Horse.glb": {"skeleton.units"},
-    "gltf/threejs/RobotExpressive.glb": {"skin.weight-sum", "skeleton.duplicate-names", "clip.quat-flip",
-                                         "clip.root-motion"},
+    "gltf/threejs/RobotExpressive.glb": {"skin.weight-sum", "clip.quat-flip", "clip.root-motion"},
     "gltf/khronos/AnimatedTriangle.gltf": {"clip.quat-flip"},
+    "gltf/khronos/BoxAnimated.glb": {"clip.quat-flip"},
     "gltf/asset-generator/Animation_Node/Animation_Node_02.gltf": {"clip.scale-keys"},
     "gltf/asset-generator/Animation_NodeMisc/Animation_NodeMisc_03.gltf": {"warn.texture", "clip.duration"},
-    "x/anim_test.x": {"warn.unsupported", "skin.unweighted", "skin.weight-sum", "skeleton.roots"},
+    "x/anim_test.x": {"warn.reference", "skin.unweighted", "skin.weight-sum", "skeleton.roots"},
     "x/malformed_skinweights_oob.x": {"load.error"},
     "x/tiny.x": {"skeleton.units"},
 }
@@ -66,7 +67,7 @@ def test_clean_originals_have_only_what_the_readme_explains(audited):
         rel = path[len(str(SHARED_MODELS)) + 1:]
         allowed = EXPLAINED.get(rel, set()) | (MISSING_TEXTURE if "Animation_NodeMisc" in rel else set())
         got = {f.code for f in record.findings}
-        assert got <= allowed, (rel, [f.message for f in record.findings if f.code not in allowed])
+        assert got == allowed, (rel, [f.message for f in record.findings])
         assert record.status == ("failed" if "malformed" in rel else "ok"), rel
 
 
@@ -96,3 +97,12 @@ def test_foot_skate_equals_retarget_reports_measure():
     for side in ("left", "right"):
         assert stats["foot_skate_cm_s"][side] == pytest.approx(report["foot_skate"][side]["raw_cm_s"], rel=1e-9)
     assert np.isfinite(stats["seam_cm"])
+
+
+def test_joints_shared_by_two_skins_count_once(audited):
+    _, _, records = audited
+    robot = records[str(SHARED_MODELS / "gltf/threejs/RobotExpressive.glb")]
+    model = viewer.load(SHARED_MODELS / "gltf/threejs/RobotExpressive.glb").model
+    assert len(model.skins) == 2
+    assert robot.figures["joints"] == len({int(j) for s in model.skins for j in s.joints})
+    assert robot.figures["joints"] < sum(len(s.joints) for s in model.skins)

@@ -24,6 +24,17 @@ def content_hash(data: bytes) -> str:
     return hashlib.blake2b(data, digest_size=16).hexdigest()
 
 
+ABSENT = "absent"  # the hash of a referenced file that is not there
+
+
+def ref_hash(path: str | Path) -> str:
+    """A referenced file's content hash, or ABSENT (adding the missing file is how users fix it)."""
+    try:
+        return file_hash(path)
+    except OSError:
+        return ABSENT
+
+
 def file_hash(path: str | Path) -> str:
     """The content hash of a file, streamed (a library's files may be large)."""
     h = hashlib.blake2b(digest_size=16)
@@ -54,8 +65,8 @@ def audit_asset(path: str, thumbnails: str = "still") -> dict:
     except ModelError as e:
         record.status = "failed"
         record.findings.append(Finding.of(error_code(str(e), path), str(e)))
-        return _result(record, refs, {}, t0)
-    refs = {str(p): file_hash(p) for p in dict.fromkeys(seen) if Path(p).resolve() != Path(path).resolve()}
+        return _result(record, _refs(seen, path), {}, t0)
+    refs = _refs(seen, path)
     record.format = model.format
     images = {}
     if model.skeleton.joint_count == 0:  # a valid document without nodes: described, nothing to check
@@ -65,13 +76,26 @@ def audit_asset(path: str, thumbnails: str = "still") -> dict:
         return _result(record, refs, images, t0)
     _check(model, record)
     if thumbnails != "none":
-        from .thumbnails import render_thumbnails
-
-        try:
-            images = render_thumbnails(Character(model), thumbnails)
-        except ModelError as e:
-            record.findings.append(Finding.of("load.error", f"cannot be drawn: {e}"))
+        images = _thumbnails(Character(model), thumbnails, record)
     return _result(record, refs, images, t0)
+
+
+def _refs(seen, path: str) -> dict[str, str]:
+    """{file the load asked for: its hash or ABSENT}, the model's own file left out."""
+    own = Path(path).resolve()
+    return {str(p): ref_hash(p) for p in dict.fromkeys(seen) if Path(p).resolve() != own}
+
+
+def _thumbnails(character, mode: str, record: AssetRecord) -> dict:
+    """The drawings, or none and a load.thumbnail finding: the checks stand without them (no GL on
+    a cluster node, a model the renderer refuses)."""
+    from .thumbnails import render_thumbnails
+
+    try:
+        return render_thumbnails(character, mode)
+    except Exception as e:  # a missing EGL is a RuntimeError from the context, not a model's fault
+        record.findings.append(Finding.of("load.thumbnail", f"{Path(record.path).name}: not drawn ({e})"))
+        return {}
 
 
 def _check(model, record: AssetRecord) -> None:

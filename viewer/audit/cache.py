@@ -1,23 +1,25 @@
-"""Results kept between runs, keyed by what decides them: the file's content hash, the hashes of the
-files it references (buffers, textures), the viewer's and the checks' version, and the options.
+"""Results kept between runs, keyed by what decides them: the file (its resolved path and content
+hash), the files it asked for (buffers, textures: their hashes, or "absent"), the code that reads
+and checks it (a hash of the viewer's sources) and the options.
 
 One JSON file per asset in ``DIR/cache/``, written as soon as the asset is done, so a run stopped
 with Ctrl+C keeps everything that finished. Thumbnails live beside the report in ``DIR/thumbs/``,
-named by content hash, so they are shared by identical files.
+named by the same key.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
 from pathlib import Path
 
-from .asset import file_hash
+from .asset import file_hash, ref_hash
 from .records import AssetRecord
 
-CHECKS_VERSION = 1  # bump when a check's rule or threshold changes: old results are then stale
-TRANSIENT = {"load.timeout", "load.memory", "load.crash"}  # a busy machine's answer, not the file's
+TRANSIENT = {"load.timeout", "load.memory", "load.crash", "load.thumbnail"}  # the machine's answer, not the file's
+SOURCES = ("anim", "audit", "io", "playback", "render")  # what a result depends on
 
 
 def viewer_version() -> str:
@@ -29,29 +31,42 @@ def viewer_version() -> str:
         return "0"
 
 
+@functools.cache
+def code_hash() -> str:
+    """A hash of the sources that read, check and draw a model: a changed reader or check makes old
+    results stale without anyone remembering to bump a version."""
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.blake2b(digest_size=8)
+    for folder in SOURCES:
+        for path in sorted((root / folder).rglob("*.py")):
+            h.update(path.relative_to(root).as_posix().encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()
+
+
 class ResultCache:
     def __init__(self, out: Path, options: dict):
         self.folder = Path(out) / "cache"
         self.thumbs = Path(out) / "thumbs"
-        self.options_key = json.dumps({"options": options, "viewer": viewer_version(), "checks": CHECKS_VERSION},
+        self.options_key = json.dumps({"options": options, "viewer": viewer_version(), "code": code_hash()},
                                       sort_keys=True)
 
-    def _entry(self, content: str) -> Path:
-        key = hashlib.blake2b(f"{content}\n{self.options_key}".encode(), digest_size=16).hexdigest()
-        return self.folder / f"{key}.json"
+    def key(self, path: str, content: str) -> str:
+        """The entry's name: content, where it is (its references resolve from there), the code and options."""
+        where = str(Path(path).resolve())
+        return hashlib.blake2b(f"{where}\n{content}\n{self.options_key}".encode(), digest_size=16).hexdigest()
+
+    def empty(self) -> bool:
+        return not self.folder.is_dir() or not any(self.folder.iterdir())
 
     def lookup(self, path: str) -> AssetRecord | None:
-        """The cached record for ``path`` if its content and every file it references are unchanged."""
+        """The cached record for ``path`` if it and every file it asked for are as they were."""
         try:
-            entry = json.loads(self._entry(file_hash(path)).read_text())
+            entry = json.loads((self.folder / f"{self.key(path, file_hash(path))}.json").read_text())
         except (OSError, ValueError):
             return None
-        for ref, digest in entry["refs"].items():
-            try:
-                if file_hash(ref) != digest:
-                    return None
-            except OSError:
-                return None
+        if any(ref_hash(ref) != digest for ref, digest in entry["refs"].items()):
+            return None
         record = AssetRecord.from_dict(entry["record"])
         shown = [record.thumbnails.get("still"), *record.thumbnails.get("clips", {}).values()]
         if not all((self.thumbs.parent / p).is_file() for p in shown if p):
@@ -62,23 +77,24 @@ class ResultCache:
     def store(self, result: dict) -> AssetRecord:
         """Write the worker's result (thumbnails to thumbs/, the record to cache/); the record."""
         record = AssetRecord.from_dict(result["record"])
-        record.thumbnails = self._write_images(record.hash, result.get("images") or {})
-        if record.hash and not TRANSIENT & {f.code for f in record.findings}:
+        key = self.key(record.path, record.hash) if record.hash else None
+        record.thumbnails = self._write_images(key, result.get("images") or {})
+        if key and not TRANSIENT & {f.code for f in record.findings}:
             self.folder.mkdir(parents=True, exist_ok=True)
-            _atomic_write(self._entry(record.hash), json.dumps({"refs": result.get("refs", {}),
-                                                                "record": record.to_dict()}))
+            _atomic_write(self.folder / f"{key}.json", json.dumps({"refs": result.get("refs", {}),
+                                                                   "record": record.to_dict()}))
         return record
 
-    def _write_images(self, digest: str, images: dict) -> dict:
+    def _write_images(self, key: str | None, images: dict) -> dict:
         out = {}
-        if not images:
+        if not images or key is None:
             return out
         self.thumbs.mkdir(parents=True, exist_ok=True)
         if images.get("still"):
-            out["still"] = self._put(f"{digest}-still.png", images["still"])
+            out["still"] = self._put(f"{key}-still.png", images["still"])
         clips = images.get("clips") or {}
         if clips:
-            out["clips"] = {name: self._put(f"{digest}-clip{k}.gif", data)
+            out["clips"] = {name: self._put(f"{key}-clip{k}.gif", data)
                             for k, (name, data) in enumerate(clips.items())}
         return out
 

@@ -17,15 +17,10 @@ def check_keys(model, clip) -> list[Finding]:
         out.append(Finding.of("clip.quat-norm", f"{clip.off_unit_rotations} rotation keys were not unit "
                               "quaternions (renormalised on load)", clip=clip.name))
     names = model.skeleton.names
+    # NaN keys and keys out of order never get this far: the readers refuse them (io.model_checks,
+    # the glTF reader), and classify turns those refusals into clip.nan / clip.keys-order.
     for track in clip.tracks:
         values = track.values[:, 1] if track.values.ndim == 3 else track.values  # cubic: the key values
-        if not np.all(np.isfinite(values)):
-            out.append(Finding.of("clip.nan", f"{track.path} keys hold NaN or infinite values", clip=clip.name))
-            continue
-        order = _out_of_order(track)
-        if order is not None:
-            out.append(Finding.of("clip.keys-order", f"{track.path} keys of {names[order]!r} are not in time order",
-                                  clip=clip.name, joint=names[order]))
         if track.path == "rotation":
             out += _flips(clip, track, values, names)
         elif track.path == "scale":
@@ -33,19 +28,12 @@ def check_keys(model, clip) -> list[Finding]:
     return out
 
 
-def _out_of_order(track) -> int | None:
-    for c, (a, b) in enumerate(zip(track.offsets[:-1], track.offsets[1:], strict=True)):
-        if b - a > 1 and np.any(np.diff(track.times[a:b]) <= 0):
-            return int(track.targets[c])
-    return None
-
-
 def _flips(clip, track, values, names) -> list[Finding]:
     out, flips = [], []
     for c, (a, b) in enumerate(zip(track.offsets[:-1], track.offsets[1:], strict=True)):
         if b - a > 1 and track.interpolation != "STEP":
             dots = np.sum(values[a:b - 1] * values[a + 1:b], axis=-1)
-            if np.any(dots < -0.5):  # near -q of its neighbour: a lerp without a sign fix spins the long way
+            if np.any(dots < 0.0):  # the far hemisphere: a lerp without a sign fix spins the long way
                 flips.append(names[int(track.targets[c])])
     if flips:
         joints = f"{len(flips)} joints have" if len(flips) > 1 else "1 joint has"

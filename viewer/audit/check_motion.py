@@ -47,7 +47,8 @@ def _seam_and_root(clip, world, joints, root, times, height, stats) -> list[Find
     rel = pos.copy()
     rel[..., [0, 2]] -= world[:, root, [0, 2], 3][:, None]  # the pose, not where the root walked to
     step = np.linalg.norm(np.diff(rel, axis=0), axis=-1).max(-1)  # per frame, the largest joint move
-    typical = float(np.median(step))
+    # a typical frame's motion: a held pose moves almost nothing, so a floor keeps the ratio meaningful
+    typical = max(float(np.percentile(step, 75)), 0.001 * height)
     seam = float(np.linalg.norm(rel[-1] - rel[0], axis=-1).max())
     reach = float(np.linalg.norm(rel - rel[0], axis=-1).max())
     loops = reach > 0 and seam < SEAM_NEAR * reach

@@ -19,11 +19,17 @@ MIN_HEIGHT, MAX_HEIGHT = 0.05, 50.0  # metres: outside this a character is almos
 
 def check_skeleton(model, facts) -> list[Finding]:
     """``facts``: the asset's shared measures (audit.facts.Facts)."""
-    out = _duplicates(model.skeleton.names) + _roots(model) + _zero_bones(model, facts)
+    names = model.skeleton.names
+    if model.skins:  # a mesh node named like its bone (Blender's habit) is harmless: only joints count
+        joints = np.unique(np.concatenate([s.joints for s in model.skins]))
+        names = [names[j] for j in joints]
+    out = _duplicates(names) + _roots(model) + _zero_bones(model, facts)
     height = facts.height
     if height > 0 and not (MIN_HEIGHT <= height <= MAX_HEIGHT):
-        out.append(Finding.of("skeleton.units", f"the figure is {height:.4g} units tall: {height * 100:.3g} cm "
-                              "if the unit is a metre"))
+        guess = "centimetres" if height > MAX_HEIGHT else "kilometres or a scale of 0.01"
+        meant = height / 100 if height > MAX_HEIGHT else height * 100
+        out.append(Finding.of("skeleton.units", f"the figure is {height:,.4g} m tall as read; authored in {guess} "
+                              f"it would be {meant:.3g} m (re-export in metres, or scale it)"))
     lying = _lying_axis(model, facts)
     if lying:
         out.append(Finding.of("skeleton.lying-down", f"the figure stands along {lying}, not Y (up: "

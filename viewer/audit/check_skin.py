@@ -40,14 +40,19 @@ def check_skin(model) -> list[Finding]:
 
 
 def _joint_scale(model) -> list[Finding]:
-    """Skin joints whose rest scale has a zero or negative component (mirrored or collapsed)."""
+    """Skin joints whose rest scale has a zero component (collapsed: an error) or a negative one
+    (mirrored: legal in glTF, a warning, since engines handle it differently)."""
     skel = model.skeleton
     used = np.unique(np.concatenate([s.joints for s in model.skins])) if model.skins else np.zeros(0, int)
-    bad = [int(j) for j in used if np.any(skel.rest_scale[j] <= 0)]
+    scale = skel.rest_scale[used]
     out = []
-    for j in bad[:20]:
-        s = ", ".join(f"{v:g}" for v in skel.rest_scale[j])
-        out.append(Finding.of("skin.joint-scale", f"joint {skel.names[j]!r} has rest scale ({s})", joint=skel.names[j]))
-    if len(bad) > 20:
-        out.append(Finding.of("skin.joint-scale", f"{len(bad) - 20} more joints with zero or negative scale"))
+    for code, bad in (("skin.joint-scale", np.any(np.abs(scale) < 1e-12, axis=1)),
+                      ("skin.joint-mirror", np.any(scale < 0, axis=1) & ~np.any(np.abs(scale) < 1e-12, axis=1))):
+        joints = [int(j) for j in used[bad]]
+        if joints:
+            names = [skel.names[j] for j in joints]
+            shown = ", ".join(f"{n!r} ({', '.join(f'{v:g}' for v in skel.rest_scale[j])})"
+                              for n, j in zip(names[:5], joints, strict=False))
+            out.append(Finding.of(code, f"{len(joints)} joint{'s' * (len(joints) > 1)} with rest scale {shown}"
+                                  + (" ..." if len(joints) > 5 else ""), joint=names[0]))
     return out

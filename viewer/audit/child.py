@@ -14,6 +14,7 @@ import struct
 import sys
 
 HEADER = struct.Struct("<Q")
+READY = "ready"  # the first message: imports done, an asset's time starts now
 
 
 def read_message(stream):
@@ -49,6 +50,7 @@ def main() -> int:
     requests = os.fdopen(0, "rb")
     from .asset import audit_asset
 
+    write_message(out, READY)
     while (request := read_message(requests)) is not None:
         path, thumbnails = request
         try:

@@ -20,14 +20,15 @@ WARNING_RULES = [
     ("warn.units", r"^BVH units:"),
     ("warn.truncated", r"MOTION (has more values|declares)"),
     ("warn.inherit", r"inherit their parent's scale"),
-    ("warn.empty-clip", r"animates nothing|names no frame|no such frame"),
+    ("warn.reference", r"which does not exist|names no frame|no such frame|is not defined"),
+    ("warn.empty-clip", r"animates nothing"),
     ("warn.names", r"targetNames|morph weights for \d+ targets"),
     ("warn.unsupported", r"uses mode|unknown path|point or line faces|skipped unknown|not OPAQUE|"
                          r"TEXCOORD_|TANGENT has shape|without a skin|has a skin but|recomputed|ignored"),
 ]
 
 ERROR_RULES = [
-    ("clip.keys-order", r"not strictly increasing|out of order"),
+    ("clip.keys-order", r"times are not strictly increasing|key times? .*out of order"),
     ("clip.nan", r"(clip|animation).*(NaN|not finite)|keys contains NaN"),
     ("material.extension", r"requires glTF extension"),
     ("load.nothing", r"nothing to show"),

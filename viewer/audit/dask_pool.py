@@ -10,6 +10,7 @@ paths on every worker (a shared folder), as with any Dask job over files.
 from __future__ import annotations
 
 import threading
+import uuid
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -31,17 +32,26 @@ def audit_on_worker(path: str, thumbnails: str, timeout: float, memory_mb: float
     return worker.run(path, thumbnails)
 
 
-def run_dask(paths: list[str], thumbnails: str, scheduler: str, timeout: float, memory_mb: float,
-             connect_timeout: float = 30.0) -> Iterator[dict]:
-    """Yield each asset's result in completion order; every path exactly once."""
-    from distributed import Client, as_completed
+def connect(scheduler: str, timeout: float = 30.0):
+    """A distributed.Client on the scheduler; UsageError, one line, when there is none."""
+    from distributed import Client
 
     try:
-        client = Client(scheduler, timeout=connect_timeout)
-    except (OSError, TimeoutError) as e:
+        return Client(scheduler, timeout=timeout)
+    except (OSError, TimeoutError, ValueError) as e:
         raise UsageError(f"--scheduler {scheduler}: cannot connect ({e})") from None
+
+
+def run_dask(paths: list[str], thumbnails: str, client, timeout: float, memory_mb: float) -> Iterator[dict]:
+    """Yield each asset's result in completion order; every path exactly once. Closes ``client``
+    (a Client, or a scheduler address to connect to) at the end."""
+    from distributed import as_completed
+
+    if isinstance(client, str):
+        client = connect(client)
+    run = uuid.uuid4().hex[:12]  # keys unique per run: two audits on one cluster must not share results
     try:
-        keys = [f"viewer-audit-{k}-{Path(p).name}" for k, p in enumerate(paths)]
+        keys = [f"viewer-audit-{run}-{k}-{Path(p).name}" for k, p in enumerate(paths)]
         futures = client.map(audit_on_worker, [str(Path(p).resolve()) for p in paths], key=keys, pure=False,
                              thumbnails=thumbnails, timeout=timeout, memory_mb=memory_mb)
         path_of = {f.key: p for f, p in zip(futures, paths, strict=True)}
@@ -50,10 +60,10 @@ def run_dask(paths: list[str], thumbnails: str, scheduler: str, timeout: float, 
                 result = future.result()
                 result["record"]["path"] = path_of[future.key]
             else:  # lost with more workers than allowed-failures, or cancelled
+                why = "cancelled" if future.status == "cancelled" else type(future.exception()).__name__
                 result = {"record": failed(path_of[future.key], "load.crash",
                                            f"{Path(path_of[future.key]).name}: the cluster lost this task "
-                                           f"({type(future.exception()).__name__})").to_dict(), "refs": {},
-                          "images": {}}
+                                           f"({why})").to_dict(), "refs": {}, "images": {}}
             future.release()
             yield result
     finally:

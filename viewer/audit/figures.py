@@ -3,6 +3,8 @@ material checks (texture sizes, required extensions)."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from .records import Finding
 
 MAX_TEXTURE = 4096
@@ -20,7 +22,9 @@ def figures(model) -> dict:
         "triangles": int(sum(len(p.indices) // 3 for p in prims)),
         "draw_calls": len(prims),
         "meshes": len(drawn),
-        "joints": int(sum(len(s.joints) for s in model.skins)),
+        # joints a skin binds (shared between skins counted once); a bare skeleton's nodes (BVH)
+        "joints": int(len(np.unique(np.concatenate([s.joints for s in model.skins]))) if model.skins
+                      else (model.skeleton.joint_count if not drawn else 0)),
         "nodes": int(model.skeleton.joint_count),
         "skins": len(model.skins),
         "morph_targets": int(sum(m.target_count for m in drawn)),

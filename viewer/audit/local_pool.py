@@ -5,8 +5,9 @@ from __future__ import annotations
 import queue
 import threading
 from collections.abc import Iterator
+from pathlib import Path
 
-from .runner import GuardedWorker
+from .runner import GuardedWorker, failure_result
 
 
 def run_local(paths: list[str], thumbnails: str, jobs: int, timeout: float, memory_mb: float) -> Iterator[dict]:
@@ -28,7 +29,11 @@ def run_local(paths: list[str], thumbnails: str, jobs: int, timeout: float, memo
                 path = todo.get_nowait()
             except queue.Empty:
                 break
-            done.put(worker.run(path, thumbnails))
+            try:
+                done.put(worker.run(path, thumbnails))
+            except Exception as e:  # the parent's own failure (no process, no memory): the asset's finding
+                done.put(failure_result(path, "load.internal", f"{Path(path).name}: the worker could not run it "
+                                  f"({type(e).__name__}: {e})", 0.0))
         worker.close()
 
     threads = [threading.Thread(target=serve, args=(w,), daemon=True) for w in workers]

@@ -7,6 +7,7 @@ Python API returns the same objects the report file holds.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 from .codes import CODES, SEVERITIES
 
@@ -62,7 +63,8 @@ class AssetRecord:
 
 def failed(path: str, code: str, message: str, seconds: float = 0.0) -> AssetRecord:
     """The record of an asset that could not be audited (load.error, load.timeout, ...)."""
-    return AssetRecord(path=path, status="failed", findings=[Finding.of(code, message)], seconds=seconds)
+    return AssetRecord(path=path, format=Path(path).suffix.lower().lstrip("."), status="failed",
+                       findings=[Finding.of(code, message)], seconds=seconds)
 
 
 @dataclass

@@ -11,6 +11,8 @@ PLACEHOLDER = "__REPORT_DATA__"
 
 def html_page(data: dict) -> str:
     template = files("viewer.audit").joinpath("report_template.html").read_text(encoding="utf-8")
-    # inside <script> only "</" can end the element early; JSON allows "<\/" for it
-    payload = json.dumps(data, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
+    # no "<", ">" or "&" inside the <script>: "</script" would end it and "<!--<script" would put the
+    # parser in a state where nothing ends it (names from third-party files reach the messages)
+    payload = json.dumps(data, separators=(",", ":"), allow_nan=False)
+    payload = payload.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     return template.replace(PLACEHOLDER, payload)

@@ -35,9 +35,9 @@ def audit(paths, out: str | Path = "out/audit", jobs: int | None = None, schedul
         raise UsageError(f"thumbnails {thumbnails!r}: expected one of {', '.join(THUMBNAILS)}")
     if timeout <= 0 or memory <= 0:
         raise UsageError("timeout and memory must be positive")
-    jobs = int(jobs or os.cpu_count() or 1)
+    jobs = usable_cores() if jobs is None else int(jobs)
     if jobs < 1:
-        raise UsageError("jobs must be at least 1")
+        raise UsageError(f"jobs {jobs}: must be at least 1")
     files = model_files([str(p) for p in paths])
     out = Path(out)
     cache = ResultCache(out, {"thumbnails": thumbnails})
@@ -46,10 +46,11 @@ def audit(paths, out: str | Path = "out/audit", jobs: int | None = None, schedul
     report = Report(assets=[], options=options, viewer_version=viewer_version(),
                     created=datetime.now(timezone.utc).isoformat(timespec="seconds"))
     t0 = time.perf_counter()
+    connected = _connect(scheduler)  # before anything is written: a bad address keeps the last report
     bar = Progress(len(files), enabled=progress)
     try:
-        todo = _from_cache(files, cache, report, bar) if resume else list(files)
-        results = _pool(todo, thumbnails, jobs, scheduler, timeout, memory)
+        todo = _from_cache(files, cache, report, bar) if resume and not cache.empty() else list(files)
+        results = _pool(todo, thumbnails, jobs, connected, timeout, memory)
         try:
             for result in results:
                 record = cache.store(result)
@@ -81,13 +82,31 @@ def _from_cache(files, cache, report, bar) -> list[str]:
     return todo
 
 
-def _pool(todo, thumbnails, jobs, scheduler, timeout, memory):
+def usable_cores() -> int:
+    """The cores this process may run on (its affinity, a container's limit), not the machine's."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def _connect(scheduler):
+    if not scheduler:
+        return None
+    from .dask_pool import connect
+
+    return connect(scheduler)
+
+
+def _pool(todo, thumbnails, jobs, client, timeout, memory):
     if not todo:
+        if client is not None:
+            client.close()
         return _empty()
-    if scheduler:
+    if client is not None:
         from .dask_pool import run_dask
 
-        return run_dask(todo, thumbnails, scheduler, timeout, memory)
+        return run_dask(todo, thumbnails, client, timeout, memory)
     from .local_pool import run_local
 
     return run_local(todo, thumbnails, jobs, timeout, memory)

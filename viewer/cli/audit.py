@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import sys
+from pathlib import Path
 
 
 def add_arguments(p):
@@ -33,14 +34,27 @@ def run(args) -> int:
     from ..audit import audit
     from ..audit.run import _finite
 
-    report = audit(args.paths, out=args.out, jobs=args.jobs, scheduler=args.scheduler, resume=args.resume,
-                   thumbnails=args.thumbnails, timeout=args.timeout, memory=args.memory,
-                   progress=not (args.quiet or args.json))
+    try:
+        report = audit(args.paths, out=args.out, jobs=args.jobs, scheduler=args.scheduler, resume=args.resume,
+                       thumbnails=args.thumbnails, timeout=args.timeout, memory=args.memory,
+                       progress=not (args.quiet or args.json))
+    except KeyboardInterrupt:
+        kept = _kept(args.out)
+        print(f"interrupted: {kept} assets finished; they are in {args.out}/report.html (marked partial) and "
+              f"in the cache, so the next run starts from there", file=sys.stderr)
+        return 130
     if args.json:
         print(json.dumps(_finite(report.to_dict()), indent=1))
     else:
         _print_summary(report, args.out)
     return 1 if report.fails(args.fail_on) else 0
+
+
+def _kept(out: str) -> int:
+    try:
+        return len(json.loads((Path(out) / "report.json").read_text())["assets"])
+    except (OSError, ValueError, KeyError):
+        return 0
 
 
 def _print_summary(report, out: str) -> None:
@@ -50,6 +64,10 @@ def _print_summary(report, out: str) -> None:
     print(f"{s['assets']} assets in {report.seconds:.1f} s ({s['cached']} from the cache): {worst['error']} with "
           f"errors, {worst['warning']} with warnings, {worst['info']} with notes, {clean} clean; "
           f"{s['failed']} did not open")
+    assets_with = {}
+    for a in report.assets:
+        for code in {f.code for f in a.findings}:
+            assets_with[code] = assets_with.get(code, 0) + 1
     for code, n in s["codes"].items():
-        print(f"  {code}: {n}")
+        print(f"  {code}: {n} finding{'s' * (n > 1)} in {assets_with[code]} asset{'s' * (assets_with[code] > 1)}")
     print(f"wrote {out}/report.json and {out}/report.html", file=sys.stderr)

@@ -22,7 +22,8 @@ _recorders: list[list[Path]] = []  # open recording_reads() lists
 
 @contextmanager
 def recording_reads():
-    """Every file read_file reads inside the block, in order (the audit hashes what a model references)."""
+    """Every file read_file is asked for inside the block, in order, found or not (the audit hashes
+    what a model references, and a file that was missing counts when it appears)."""
     seen: list[Path] = []
     _recorders.append(seen)
     try:
@@ -34,6 +35,8 @@ def recording_reads():
 def read_file(path: Path, model: Path) -> bytes:
     """The bytes of ``path`` (the model itself or a file it names); ModelError names ``model``."""
     shown = _shown(path)
+    for seen in _recorders:
+        seen.append(Path(path))
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
@@ -56,8 +59,6 @@ def read_file(path: Path, model: Path) -> bytes:
                 break
             chunks.append(chunk)
             left -= len(chunk)
-        for seen in _recorders:
-            seen.append(Path(path))
         return b"".join(chunks)
     except OSError as e:
         raise ModelError(model, f"cannot read {shown}: {e.strerror or e}") from None
