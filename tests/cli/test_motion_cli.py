@@ -60,7 +60,7 @@ def test_motion_on_pose_moves_the_character_like_the_source(tmp_path):
     r = run_cli("pose", SKATER, "--motion", f"{bvh}:01_01", "--time", "6", "--foot-lock", "--out", out1)
     assert r.returncode == 0, r.stderr
     a, b = np.load(out0), np.load(out1)
-    assert str(a["clip"]) == "01_01/01_01"
+    assert str(a["clip"]) == "01_01"  # the BVH's take is named as its file: once
     hips = list(a["joint_names"]).index("pelvis")
     assert np.linalg.norm(b["world"][hips, [0, 2], 3] - a["world"][hips, [0, 2], 3]) > 0.5  # it walked
 

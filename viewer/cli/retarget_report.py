@@ -29,10 +29,11 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     from ..anim.retarget import _yaw
     from ..anim.retarget_measures import floor_offset, foot_skate, limb_angles, lowest_and_height
     from ..options import defaults, engine_for
+    from ..playback.motion import motion_name
 
     _, bm = target.source["bone_maps"][clip_name]
     clip = target.clip(clip_name)
-    src_clip = source.clips[[f"{source.path.stem}/{c.name}" for c in source.clips].index(clip_name)]
+    src_clip = next(c for c in source.clips if clip_name in (f"{source.path.stem}/{c.name}", motion_name(source, c)))
     times = np.linspace(0.0, clip.duration, max(frames, 2))
     src = evaluate(source.skeleton, [], src_clip, times + src_clip.start).world
     worlds, frame_ms = {}, {}

@@ -65,8 +65,11 @@ def bone_map_for(source: Model, target: Model, overrides: dict | None = None) ->
     return bm
 
 
-def motion_name(source: Model, clip: Clip) -> str:
-    return f"{Path(source.path).stem}/{clip.name}"
+def motion_name(source: Model, clip: Clip, taken=()) -> str:
+    """The retargeted clip's name: the source's file stem / its clip, or the clip's name alone where
+    that is the stem (a BVH's one take: "01_01", not "01_01/01_01") and no name in ``taken``."""
+    stem = Path(source.path).stem
+    return stem if clip.name == stem and stem not in taken else f"{stem}/{clip.name}"
 
 
 def add_motion(target: Model, source: Model, clip_key: str | None = None,
@@ -80,6 +83,9 @@ def add_motion(target: Model, source: Model, clip_key: str | None = None,
     if clip is None:
         raise EngineError(f"{Path(source.path).name} has no clip to play")
     bm = bone_map_for(source, target, overrides)
-    baked = retarget(source.skeleton, clip, target.skeleton, bm, name=motion_name(source, clip))
+    retargeted = target.source.setdefault("retargeted", set())  # names add_motion gave: replaced, not clashes
+    own = {c.name for c in target.clips} - retargeted
+    baked = retarget(source.skeleton, clip, target.skeleton, bm, name=motion_name(source, clip, own))
     target.clips[:] = [c for c in target.clips if c.name != baked.name] + [baked]
+    retargeted.add(baked.name)
     return baked, bm
