@@ -121,3 +121,31 @@ def test_streamed_palettes_match_viewer_render(browser, case):
 def teardown_module():
     for key, value in sorted(IOU.items()):
         print("IoU", *key, f"{value:.4f}")
+
+
+def test_the_controls_drive_the_traits(browser, tmp_path):
+    # the page's model stands in for the kernel's: what a click or a drag sets is what Python reads back
+    widget = viewer.show(ROOT / "assets" / "skater.glb", "walk", size=(320, 240), playing=True)
+    page = tmp_path / "controls.html"
+    widget.save_html(page)
+    browser.get(page.as_uri())
+    wait_ready(browser)
+    get = "return window.viewerModel.get(arguments[0])"
+    view_time = "return window.__viewerViews[0].time"
+    t0 = browser.execute_script(view_time)
+    time.sleep(0.5)
+    assert browser.execute_script(view_time) != t0  # the mixer plays in the browser
+    browser.find_element("css selector", ".viewer-play").click()
+    assert browser.execute_script(get, "playing") is False
+    paused = browser.execute_script(get, "time")
+    assert abs(paused - browser.execute_script(view_time)) < 1e-9  # pausing sends the time back
+    browser.execute_script("const s = document.querySelector('.viewer-scrub'); s.value = 0.75;"
+                           "s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change'));")
+    assert browser.execute_script(get, "time") == 0.75
+    from selenium.webdriver.support.ui import Select
+
+    Select(browser.find_element("css selector", ".viewer-clip")).select_by_value("idle")
+    Select(browser.find_element("css selector", ".viewer-speed")).select_by_value("2")
+    browser.find_element("css selector", ".viewer-skeleton").click()
+    assert [browser.execute_script(get, k) for k in ("clip", "speed", "skeleton")] == ["idle", 2, True]
+    assert console_errors(browser) == []

@@ -296,7 +296,11 @@ async function render({ model, el }) {
   }
   requestAnimationFrame(loop);
   (globalThis.__viewerViews ||= []).push(view);
-  return () => { running = false; view.dispose(); };
+  return () => {
+    running = false;
+    view.dispose();
+    globalThis.__viewerViews = globalThis.__viewerViews.filter((v) => v !== view);
+  };
 }
 
 export default { render };
