@@ -196,3 +196,28 @@ def test_bad_jobs_and_a_folder_named_like_a_glob(tmp_path):
     assert [a.path for a in report.assets] == [str(odd / "a.glb")]
     with pytest.raises(UsageError, match="jobs 0: must be at least 1"):
         viewer.audit([str(odd)], out=tmp_path / "out", jobs=0)
+
+
+def test_a_terminal_gets_a_progress_bar(library, tmp_path):
+    """On a terminal (a pty here, which reports no size): tqdm's bar with the count and the rate."""
+    import pty
+
+    folder, expected = library
+    pid, fd = pty.fork()
+    if pid == 0:  # the child: the CLI on the pty's side
+        os.chdir(ROOT)
+        os.execv(sys.executable, [sys.executable, "-m", "viewer", "audit", str(folder / "defects"), "--out",
+                                  str(tmp_path / "out"), "--thumbnails", "none", "--fail-on", "never"])
+    out = b""
+    while True:
+        try:
+            chunk = os.read(fd, 4096)
+        except OSError:  # the child closed its side
+            break
+        if not chunk:
+            break
+        out += chunk
+    os.waitpid(pid, 0)
+    n = len([p for p in expected if "/defects/" in p])
+    text = out.decode(errors="replace")
+    assert f"{n}/{n}" in text and "asset/s" in text, text[:800]

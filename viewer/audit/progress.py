@@ -13,9 +13,17 @@ class Progress:
         self.enabled = enabled
         self.bar = None
         if enabled and self.stream.isatty():
+            import os
+
             from tqdm import tqdm
 
-            self.bar = tqdm(total=total, unit="asset", file=self.stream, dynamic_ncols=True)
+            # a terminal that reports no size (a fresh pty: 0 x 0) would make tqdm draw nothing
+            try:
+                cols, rows = os.get_terminal_size(self.stream.fileno())
+            except (OSError, ValueError, AttributeError):
+                cols, rows = 0, 0
+            self.bar = tqdm(total=total, unit="asset", file=self.stream, dynamic_ncols=cols > 0,
+                            ncols=cols if cols > 0 else 100, nrows=rows if rows > 0 else 24)
 
     def update(self, record) -> None:
         self.count += 1
