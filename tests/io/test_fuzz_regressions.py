@@ -27,6 +27,12 @@ CASES = [
      f"AnimationKey {{ 4; 1; 0;16;{HUGE};;; }} }} }}", "beyond 1e10"),
     ("gltf_node_matrix_1e308", ".gltf", '{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": '
      f'[{{"matrix": [{HUGE}]}}]}}', "beyond 1e10"),
+    # ValueError from base64.b64decode: a str payload with a non-ASCII character
+    ("gltf_data_uri_not_ascii", ".gltf", '{"asset": {"version": "2.0"}, "buffers": [{"byteLength": 4, '
+     '"uri": "data:application/octet-stream;base64,AA\u00e9A"}], "nodes": [{}]}', "not valid base64"),
+    # (found with it: a document with no nodes posed to an empty bounds reduction; every command but
+    # `info` refuses it first, api.check_showable, as the harness now does too)
+    ("gltf_no_nodes", ".gltf", '{"asset": {"version": "2.0"}}', None),
     # IndexError: the vertex count used every number, leaving none for the face count
     ("x_mesh_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} }}", "vertex count is 3"),
     ("x_normals_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 1; 3;0,1,2;;\n"

@@ -35,6 +35,7 @@ def load_strict(path: Path):
 
 def check_input(data: bytes, path: Path) -> None:
     """The promise on ``data`` as the file ``path``: a model that poses finite, or a ModelError."""
+    from viewer.api import check_showable
     from viewer.errors import ModelError
 
     path.write_bytes(data)
@@ -42,6 +43,7 @@ def check_input(data: bytes, path: Path) -> None:
         warnings.simplefilter("error")  # the CLI would print it: a broken promise too
         try:
             model = load_strict(path)
+            check_showable(model)  # what every command but `info` refuses (a document with no nodes)
         except ModelError as e:
             if "\n" in str(e):
                 raise Finding(f"a refusal of more than one line: {e!r}") from None

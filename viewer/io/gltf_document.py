@@ -13,7 +13,6 @@ through dataclasses_json costs 0.2 s on CesiumMan, a third of a whole
 from __future__ import annotations
 
 import base64
-import binascii
 import json
 import struct
 import urllib.parse
@@ -211,7 +210,7 @@ def _data_uri(model: Path, uri: str, what: str) -> bytes:
         return urllib.parse.unquote_to_bytes(payload)
     try:
         return base64.b64decode(payload, validate=False)
-    except binascii.Error as e:
+    except ValueError as e:  # binascii.Error, and the ValueError of a str with non-ASCII characters
         raise ModelError(model, f"{what} data URI is not valid base64 ({e})") from None
 
 
