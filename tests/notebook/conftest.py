@@ -1,5 +1,6 @@
 """The notebook tests: the front end built once per run (tools/build_notebook_js.py: three.js and
-esbuild from npm), skipped with the reason when it cannot be built; a software-WebGL Chromium."""
+esbuild from npm; the modules that need it ask for ``bundle``), skipped with the reason when it cannot
+be built; a software-WebGL Chromium. Modules that make widgets skip without anywidget."""
 
 from __future__ import annotations
 
@@ -7,12 +8,10 @@ import subprocess
 
 import pytest
 
-pytest.importorskip("anywidget", reason="the notebook extra is not installed (pip install -e '.[test]')")
-
-from tests.conftest import ROOT  # noqa: E402
+from tests.conftest import ROOT
 
 
-@pytest.fixture(scope="session", autouse=True)
+@pytest.fixture(scope="session")
 def bundle():
     """static/widget.js, built from js/widget.js and three.js when missing or stale."""
     import sys

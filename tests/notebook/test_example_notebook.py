@@ -9,6 +9,9 @@ import pytest
 
 from tests.conftest import ROOT
 
+pytestmark = pytest.mark.usefixtures("bundle")
+pytest.importorskip("anywidget", reason="the notebook extra is not installed (pip install -e '.[notebook]')")
+
 NOTEBOOK = ROOT / "docs" / "notebook_example.ipynb"
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 

@@ -12,6 +12,8 @@ from tests.conftest import ROOT
 from viewer.errors import UsageError
 from viewer.notebook import frontend
 
+pytestmark = pytest.mark.usefixtures("bundle")
+
 
 def test_the_bundle_is_self_contained():
     text = frontend.bundle_text()

@@ -17,6 +17,9 @@ import viewer
 from tests.browser import console_errors
 from tests.conftest import ROOT, shared_model
 
+pytestmark = pytest.mark.usefixtures("bundle")
+pytest.importorskip("anywidget", reason="the notebook extra is not installed (pip install -e '.[notebook]')")
+
 SIZE = (480, 360)
 BACKGROUND = (1.0, 0.0, 1.0)  # magenta: no character here wears it, the same bytes in both renderers
 FRACTIONS = (0.15, 0.5, 0.85)  # of the first clip's span: the three times

@@ -7,7 +7,12 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from tests.conftest import ROOT
+
+pytestmark = pytest.mark.usefixtures("bundle")
+pytest.importorskip("anywidget", reason="the notebook extra is not installed (pip install -e '.[notebook]')")
 
 
 def test_show_is_lazy_and_documented():

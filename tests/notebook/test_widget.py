@@ -10,6 +10,9 @@ import viewer
 from tests.conftest import ROOT
 from viewer.errors import UsageError
 
+pytestmark = pytest.mark.usefixtures("bundle")
+pytest.importorskip("anywidget", reason="the notebook extra is not installed (pip install -e '.[notebook]')")
+
 SKATER = ROOT / "assets" / "skater.glb"
 
 
