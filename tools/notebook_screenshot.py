@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT))
 PORT = 8899
 # no file browser, no news toast; the first code cell (and its widget) at the top of the view
 TIDY = """
-window.jupyterapp.commands.execute('application:toggle-left-area');
+window.jupyterapp.shell.collapseLeft();
 for (const b of document.querySelectorAll('.jp-toast-button')) if (b.textContent.trim() === 'No') b.click();
 document.querySelectorAll('.jp-CodeCell')[0].scrollIntoView();
 """
