@@ -37,7 +37,7 @@ ALLOWED = {
     "audit": {"anim", "api", "errors", "io", "model", "options", "playback", "render", "resources"},
     "cli": {"anim", "api", "app", "audit", "crowd_app", "errors", "io", "model", "options", "playback", "render",
             "resources"},
-    "notebook": {"api", "cli", "errors"},  # above cli: it bakes with the exporter (cli/export*.py)
+    "notebook": {"api", "errors", "io", "playback"},
     "__init__": {"api", "audit", "errors", "model", "notebook"},
     "__main__": {"cli"},
 }

@@ -1,5 +1,5 @@
 """What plays, baked to one glTF for the browser: every clip with the widget's options (blends, layers,
-the shake, retargeted motion), through the project's exporter (cli/export.py, cli/export_gltf.py)."""
+the shake, retargeted motion), through the project's exporter (playback/bake.py, io/gltf_export.py)."""
 
 from __future__ import annotations
 
@@ -49,8 +49,8 @@ def bake(character, clip: str | None, options: dict, fps: float = 30.0, names: l
 
 def _bake_one(character, name: str, options: dict, fps: float, model_too: bool) -> tuple[bytes, dict]:
     """One clip through the exporter: the whole model (the first) or its animation alone."""
-    from ..cli.export import bake as bake_trs
-    from ..cli.export import export_times
+    from ..playback.bake import bake as bake_trs
+    from ..playback.bake import export_times
 
     engine = character.engine(name, 0.0, **options)
     times = export_times(engine, fps, None)
@@ -63,7 +63,7 @@ def _bake_one(character, name: str, options: dict, fps: float, model_too: bool) 
 
 
 def _write(model, target, name: str, times, trs) -> bytes:
-    from ..cli.export_gltf import write_model
+    from ..io.gltf_export import write_model
 
     if trs is None:  # the rest pose: one key, so no animation is written
         skel = model.skeleton
