@@ -319,8 +319,10 @@ class App:
         notify(self.view, "info", f"playing {baked.name} on {self.model.path.name}")
 
     def frame_camera(self, bounds=None):
-        """Aim at ``bounds`` (default: the whole clip's, as at load time) so that they fit."""
-        w, h = self.window.framebuffer_size()
+        """Aim at ``bounds`` (default: the whole clip's, as at load time) so that they fit the 3D view:
+        the viewport between the panel, the menu bar and the timeline, not the whole window (a view
+        narrower than the window's shape cut the figure off)."""
+        _, _, w, h = self.viewports(1)[0]
         self.camera.frame(*(self.bounds if bounds is None else bounds), aspect=max(w, 1) / max(h, 1))
 
     def pose_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -607,7 +609,7 @@ class App:
         """The user's camera, backed off so the model still fits a narrower (compare) viewport."""
         from .render.camera import OrbitCamera
 
-        w, h = self.window.framebuffer_size()
+        _, _, w, h = self.viewports(1)[0]  # the one view frame_camera fits
         wide = OrbitCamera(fov_y=self.camera.fov_y).frame(*self.bounds, aspect=max(w, 1) / max(h, 1)).distance
         narrow = OrbitCamera(fov_y=self.camera.fov_y).frame(*self.bounds, aspect=aspect).distance
         cam = dataclasses.replace(self.camera, target=self.camera.target.copy())
