@@ -3,7 +3,8 @@
 A ruler with frame numbers at the clip's rate, the playhead (click or drag to
 scrub), the loop in / out range (shaded; I / O set it at the playhead, Home / End
 jump to it), the clip's keys and, on their own row, the selected bone's keys. The
-mouse wheel zooms about the pointer; keys closer than 3 px are thinned to every
+mouse wheel zooms about the pointer, and a zoomed span turns a page when the playhead leaves
+it; keys closer than 3 px are thinned to every
 n-th one with a note, so they never merge into a bar.
 """
 
@@ -40,6 +41,17 @@ class TimelineView:
         width = float(np.clip((hi - lo) * factor, 2.0 / timebase.clip_rate(clip), full))
         lo = float(np.clip(about - (about - lo) * width / (hi - lo), clip.start, clip.duration - width))
         self.clip_id, self.lo, self.hi = id(clip), lo, lo + width
+
+
+    def follow(self, clip, now: float) -> tuple[float, float]:
+        """The span, zoomed in, turned a page when the playhead has left it (playing on, stepping,
+        looping round): it enters again a tenth of the span from the left edge."""
+        lo, hi = self.span(clip)
+        if self.clip_id == id(clip) and self.lo is not None and not lo <= now <= hi:
+            width = hi - lo
+            lo = float(np.clip(now - 0.1 * width, clip.start, max(clip.duration - width, clip.start)))
+            self.lo, self.hi = lo, lo + width
+        return self.span(clip)
 
 
 def nice_frame_step(frames_visible: float, width_px: float, min_px: float = 60.0) -> int:
@@ -112,7 +124,7 @@ def _controls(host, current):
 
 def _track(host, current, tl: TimelineView, scale: float):
     clip, st = current.clip, host.state
-    lo, hi = tl.span(clip)
+    lo, hi = tl.follow(clip, current.time_at(st.time))  # zoomed in: the playhead stays in view
     p0 = imgui.get_cursor_screen_pos()
     width = max(imgui.get_content_region_avail().x, 10.0)
     height = max(imgui.get_content_region_avail().y, 40 * scale)
