@@ -31,11 +31,11 @@ def run(args) -> int:
     model = load_model(args.model, args)
     engine = engine_for(model, args, default_mode="once")
     times = export_times(engine, args.fps, args.export_duration)
-    t, r, s = bake(engine, times)
+    t, r, s, weights = bake(engine, times)
     clip = engine.current_clip(float(times[0]))
     name = args.name or (clip.name if clip is not None else "rest")
     try:
-        write_model(model, args.out, name, times - times[0], t, r, s)
+        write_model(model, args.out, name, times - times[0], t, r, s, weights)
     except OSError as e:
         raise UsageError(f"cannot write {args.out}: {e.strerror or e}") from None
     print(f"wrote {args.out}: clip {name!r}, {len(times)} frames at {args.fps:g} fps, "

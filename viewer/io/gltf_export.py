@@ -12,7 +12,8 @@ import io
 import numpy as np
 
 
-def write_model(model, path, clip_name: str, times, translation, rotation, scale) -> None:
+def write_model(model, path, clip_name: str, times, translation, rotation, scale, weights=None) -> None:
+    """``weights``: (F, S) baked morph weights in the skeleton's morph slots (None: no weights channels)."""
     from ..io.gltf_writer import GltfWriter
 
     w = GltfWriter()
@@ -31,7 +32,9 @@ def write_model(model, path, clip_name: str, times, translation, rotation, scale
         if not mesh.in_scene:
             continue
         prims = [_primitive(w, p, materials) for p in mesh.primitives]
-        w.doc.nodes[mesh.node].mesh = w.mesh(prims, name=mesh.name or None)
+        rest = [float(v) for v in skel.morph.rest[skel.morph.slots(mesh.node)]] if mesh.target_count else None
+        w.doc.nodes[mesh.node].mesh = w.mesh(prims, name=mesh.name or None, weights=rest,
+                                             target_names=list(mesh.target_names) or None)
         if mesh.skin is not None:
             w.doc.nodes[mesh.node].skin = mesh.skin
     roots = [int(j) for j in np.flatnonzero(skel.parents < 0)]
@@ -39,7 +42,8 @@ def write_model(model, path, clip_name: str, times, translation, rotation, scale
         roots = [w.node("export_root", children=roots)]
     w.scene(roots)
     if len(times) > 1:
-        w.animation(clip_name, _channels(model, times, translation, rotation, scale))
+        channels = _channels(model, times, translation, rotation, scale) + _weight_channels(model, times, weights)
+        w.animation(clip_name, channels)
     w.save_glb(path)
 
 
@@ -75,6 +79,22 @@ def _channels(model, times, translation, rotation, scale) -> list:
     return out
 
 
+def _weight_channels(model, times, weights) -> list:
+    """A "weights" channel per morphed node whose weights move (glTF: K x W scalars, key-major). The
+    nodes come from the skeleton's morph slots, so an animation-only file (meshes left out, merged
+    later onto the model's) keeps them too."""
+    if weights is None:
+        return []
+    morph = model.skeleton.morph
+    out = []
+    for node in np.unique(morph.slot_joint):
+        slots = morph.slots(int(node))
+        keys = np.asarray(weights[:, slots], np.float32)
+        if np.abs(keys - morph.rest[slots]).max() > 1e-7:
+            out.append((int(node), "weights", times, keys.reshape(-1, 1), "LINEAR"))
+    return out
+
+
 def _material(w, m) -> int:
     png = None
     if m.base_color_texture is not None:
@@ -93,10 +113,16 @@ def _primitive(w, p, materials) -> dict:
         attrs["TEXCOORD_0"] = w.accessor(np.asarray(p.texcoords, np.float32))
     if p.colors is not None:
         attrs["COLOR_0"] = w.accessor(np.asarray(p.colors, np.float32))
-    if p.joints is not None:
-        attrs["JOINTS_0"] = w.accessor(np.asarray(p.joints, np.uint16))
-        attrs["WEIGHTS_0"] = w.accessor(np.asarray(p.weights, np.float32))
+    if p.joints is not None:  # four influences a set: eight go as JOINTS_0 / JOINTS_1
+        for k in range(0, p.joints.shape[1], 4):
+            attrs[f"JOINTS_{k // 4}"] = w.accessor(np.ascontiguousarray(p.joints[:, k:k + 4], np.uint16))
+            attrs[f"WEIGHTS_{k // 4}"] = w.accessor(np.ascontiguousarray(p.weights[:, k:k + 4], np.float32))
     out = {"attributes": attrs, "indices": w.accessor(np.asarray(p.indices, np.uint32))}
+    if p.targets is not None:
+        t = p.targets
+        out["targets"] = [{"POSITION": w.accessor(np.asarray(t.positions[i], np.float32), min_max=True),
+                           **({"NORMAL": w.accessor(np.asarray(t.normals[i], np.float32))}
+                              if t.normals is not None else {})} for i in range(t.count)]
     if p.material is not None and p.material < len(materials):
         out["material"] = materials[p.material]
     return out

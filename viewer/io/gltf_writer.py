@@ -63,13 +63,18 @@ class GltfWriter:
         self.doc.scenes.append(g.Scene(nodes=roots))
         self.doc.scene = 0
 
-    def mesh(self, primitives: list[dict], name: str | None = None) -> int:
+    def mesh(self, primitives: list[dict], name: str | None = None, weights: list[float] | None = None,
+             target_names: list[str] | None = None) -> int:
+        """A mesh of primitives ({"attributes", "indices", "material", "mode", "targets": [{"POSITION": ...}]}),
+        with default morph ``weights`` and ``target_names`` (extras.targetNames, as three.js reads them)."""
         prims = []
         for p in primitives:
             attrs = g.Attributes(**p["attributes"])
-            prims.append(g.Primitive(attributes=attrs, indices=p.get("indices"),
-                                     material=p.get("material"), mode=p.get("mode", 4)))
-        self.doc.meshes.append(g.Mesh(primitives=prims, name=name))
+            targets = [g.Attributes(**t) for t in p["targets"]] if p.get("targets") else None
+            prims.append(g.Primitive(attributes=attrs, indices=p.get("indices"), material=p.get("material"),
+                                     mode=p.get("mode", 4), targets=targets))
+        extras = {"targetNames": list(target_names)} if target_names else {}
+        self.doc.meshes.append(g.Mesh(primitives=prims, name=name, weights=weights, extras=extras))
         return len(self.doc.meshes) - 1
 
     def skin(self, joints: list[int], inverse_bind: np.ndarray | None, name: str | None = None) -> int:

@@ -9,21 +9,26 @@ import numpy as np
 from ..errors import UsageError
 
 
-def bake(engine, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Local T (F,J,3), R (F,J,4), S (F,J,3) of the engine's final world matrices at ``times``:
-    everything the engine adds on top of the clips (IK, the shake, springs) is in them."""
+def bake(engine, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """Local T (F,J,3), R (F,J,4), S (F,J,3) of the engine's final world matrices at ``times`` and the
+    morph weights (F, S) in the skeleton's slots (None without morph targets): everything the engine
+    adds on top of the clips (IK, the shake, springs, hand-set weights) is in them."""
     from ..anim import quat
     from ..anim.transform import decompose
 
     skel = engine.model.skeleton
-    world = np.concatenate([engine.pose_at(float(t)).world for t in times])  # (F, J, 4, 4)
+    poses = [engine.pose_at(float(t)) for t in times]
+    world = np.concatenate([p.world for p in poses])  # (F, J, 4, 4)
     parent_world = np.where((skel.parents >= 0)[None, :, None, None], world[:, np.maximum(skel.parents, 0)],
                             np.eye(4))
     local = np.linalg.inv(parent_world) @ world
     t, r, s = decompose(local)
     flips = np.sum(r[1:] * r[:-1], axis=-1) < 0  # keys on one hemisphere: LINEAR slerps the short way
     sign = np.concatenate([np.ones((1, r.shape[1])), np.where(np.cumsum(flips, axis=0) % 2, -1.0, 1.0)])
-    return t, quat.normalize(r * sign[..., None]), s
+    rest = skel.morph.rest
+    weights = np.asarray([rest if p.morph_weights is None else p.morph_weights[0] for p in poses]) \
+        if len(rest) else None
+    return t, quat.normalize(r * sign[..., None]), s, weights
 
 
 def export_times(engine, fps: float, duration: float | None) -> np.ndarray:
