@@ -648,6 +648,10 @@ class App:
         notify_draw(self.view, sx1, sy0, self.ui_scale)
         if self.view.heat_map and self.view.selected_joint is None:
             overlay.label("heat map: select a bone (click a joint, or under Bones)", sx0 + 10, sy0 + 8)
+        elif self.view.heat_map:
+            from .ui.heat_legend import draw_heat_legend
+
+            draw_heat_legend(self.model.skeleton.names[self.view.selected_joint], sx0 + 10, sy0 + 8, self.ui_scale)
         for k, (view_proj, vp, pose) in enumerate(self._view_proj):
             x, y, w, h = vp
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
