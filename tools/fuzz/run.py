@@ -4,7 +4,8 @@
     python tools/fuzz/run.py gltf x --minutes 20 --rss-limit-mb 2048
 
 Each target runs under `nice -n 19`, one process at a time, with libFuzzer's per-input time
-limit (-timeout) and memory limit (-rss_limit_mb). A finding (an exception that is not
+limit (-timeout) and memory limit (-rss_limit_mb; target.py caps the address space 1 GB above
+it, so one huge allocation is a MemoryError where it happens). A finding (an exception that is not
 ModelError, a hang, a memory blow-up) stops libFuzzer with the input saved under
 SCRATCH/findings/<target>/; the target is then restarted on its grown corpus for the rest of
 its share. The end: per target the executions, libFuzzer's last cov: / ft: figures and the

@@ -10,6 +10,7 @@ instead of stopping at the first again; run.py restarts after each new one.
 from __future__ import annotations
 
 import os
+import resource
 import sys
 import traceback
 from pathlib import Path
@@ -45,6 +46,16 @@ def signature(exc: BaseException) -> str:
     return f"{type(exc).__name__} at {where}"
 
 
+def limit_address_space(argv: list[str]) -> None:
+    """An allocation limit to go with libFuzzer's -rss_limit_mb (which samples the RSS once a second
+    and misses an allocation freed in between): the address space capped 1 GB above it, so that
+    one huge allocation is a MemoryError, a finding, where it happens."""
+    rss = [int(a.split("=", 1)[1]) for a in argv if a.startswith("-rss_limit_mb=")]
+    if rss and rss[-1] > 0:
+        cap = (rss[-1] + 1024) << 20
+        resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+
+
 def main(name: str) -> None:
     target = TARGETS[name]
     home = SCRATCH / name
@@ -71,6 +82,7 @@ def main(name: str) -> None:
 
     os.chdir(work)
     argv = [sys.argv[0], *sys.argv[1:]]
+    limit_address_space(argv)
     if not any(not a.startswith("-") for a in argv[1:]):
         argv += [str(corpus), str(seeds)]  # new inputs go to the first folder
     atheris.Setup(argv, one_input)
