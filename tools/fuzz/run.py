@@ -55,9 +55,10 @@ def run_target(name: str, seconds: float, rss_mb: int) -> dict:
             cov, ft = max(cov, int(statuses[-1][1])), max(ft, int(statuses[-1][2]))
         if code == 0:
             break
-    found = sorted(p.name for p in findings_dir.iterdir())
+    files = sorted(p.name for p in findings_dir.iterdir())
+    slow = [f for f in files if f.startswith("slow-unit-")]  # over 10 s yet within -timeout: a report only
     return {"target": name, "seconds": round(time.monotonic() - start), "runs": runs, "executions": executions,
-            "cov": cov, "ft": ft, "findings": found}
+            "cov": cov, "ft": ft, "findings": [f for f in files if f not in slow], "slow": slow}
 
 
 def main(argv=None) -> int:
