@@ -17,6 +17,7 @@ from imgui_bundle import imgui
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout, sections, timebase
+from .bones import bone_mask
 from .controls import NO_NAV
 from .host import Host
 from .look_controls import look_controls
@@ -420,7 +421,8 @@ def _layers(host: Host, mem: PanelMemory):
 
 
 def _joint_combo(host: Host, label: str, current: str | None, allow_none: str | None = None) -> tuple[bool, str | None]:
-    names = list(host.model.skeleton.names)
+    mask = bone_mask(host.model)
+    names = [n for n, bone in zip(host.model.skeleton.names, mask, strict=True) if bone or n == current]
     items = ([allow_none] if allow_none else []) + names
     idx = 0 if current is None and allow_none else (items.index(current) if current in items else 0)
     changed, idx = _combo(label, idx, items)
@@ -586,9 +588,10 @@ def _bones(host: Host):
     view, skel = host.view, host.model.skeleton
     if not _header("Bones", True):
         return
+    bones = bone_mask(host.model)  # not the nodes that only carry a mesh
     children = [[] for _ in range(skel.joint_count)]
     for j, p in enumerate(skel.parents):
-        if p >= 0:
+        if p >= 0 and bones[j]:
             children[p].append(j)
     imgui.begin_child("bone tree", (0, 220 * host.ui_scale), imgui.ChildFlags_.borders)
 
@@ -606,7 +609,7 @@ def _bones(host: Host):
                 node(c)
             imgui.tree_pop()
 
-    for root in np.flatnonzero(skel.parents < 0):
+    for root in np.flatnonzero((skel.parents < 0) & bones):
         node(int(root))
     imgui.end_child()
     if view.selected_joint is None:
