@@ -47,6 +47,13 @@ def read_session(args) -> None:
         args.model, args.restore_session = last_model(args.session), True
 
 
+def window_size(args) -> str:
+    """The window's --size, else the size the last session's window had, else 1280x720."""
+    from .ui.session import window_size as session_size
+
+    return args.size or session_size(getattr(args, "session", None)) or "1280x720"
+
+
 def ui_scale(window) -> float:
     """How much bigger the panel draws: $VIEWER_UI_SCALE if set, else the monitor's content scale
     where window and framebuffer pixels are the same (X11, Windows); on macOS the backend scales."""

@@ -45,7 +45,7 @@ def test_sections_open_as_the_session_left_them(gui):
 
 
 def test_the_window_size_comes_from_size_else_the_session():
-    from viewer.cli.open_viewer import window_size
+    from viewer.app import window_size
 
     data = session.snapshot(str(BUNDLED), AnimState(),
                             session.ViewState(), {}, session.ViewState(), [], (1000, 640))

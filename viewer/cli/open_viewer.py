@@ -69,6 +69,8 @@ def run(args) -> int:
         args.model = str(resources.bundled_character())
     if not has_display():
         return _headless(args)
+    from ..app import window_size
+
     args.window_size = parse_size(window_size(args))
     model = load_model(args.model, args)
     engine = engine_for(model, args, default_mode="loop")
@@ -82,13 +84,6 @@ def run(args) -> int:
     except WindowError as e:
         raise UsageError(str(e)) from None
     return app.run()
-
-
-def window_size(args) -> str:
-    """--size, else the size the last session's window had, else 1280x720."""
-    from ..ui.session import window_size as session_size
-
-    return args.size or session_size(getattr(args, "session", None)) or "1280x720"
 
 
 def _headless(args) -> int:
