@@ -164,6 +164,7 @@ class App:
         self.history = History()
         self._scene_key, self._still = None, 0  # what the last frame drew, and for how many frames
         self._warned: set[str] = set()  # the engine's warnings already shown as notices
+        self.playblast = None  # render.playblast.Playblast while one records
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
         self._view_from_args(args)
@@ -428,9 +429,7 @@ class App:
             st.shake.bone = None
             poses = self._advance(0)
         t1 = time.perf_counter()
-        self._warned = engine_warnings(self.view, self.model.path.name, self.engine.warnings, self._warned)
-        self._record_shake()
-        self._followed = follow_camera(self.camera, self.engine, poses[0], getattr(self, "_followed", None))
+        self._after_advance(poses)
         self._draw_scene(poses)
         t2 = time.perf_counter()
         self.ui.new_frame()
@@ -465,6 +464,14 @@ class App:
         s.smooth("frame_ms", (time.perf_counter() - start) * 1e3)
         if frame_dt > 0:
             s.smooth("fps", 1.0 / frame_dt)
+
+    def _after_advance(self, poses):
+        """What follows the pose: the engine's warnings as notices, the shake plot, the camera
+        following the hips, a playblast's frame (before the scene: it draws into its own target)."""
+        self._warned = engine_warnings(self.view, self.model.path.name, self.engine.warnings, self._warned)
+        self._record_shake()
+        self._followed = follow_camera(self.camera, self.engine, poses[0], getattr(self, "_followed", None))
+        self._step_playblast()
 
     def _editing(self) -> bool:
         from .ui.controls import editing
@@ -714,9 +721,61 @@ class App:
                 if path:
                     self.open(path)
         self._presets(actions)
+        if actions.playblast:
+            self._start_playblast(actions.playblast)
+        if actions.stop_playblast:
+            self._step_playblast(cancel=True)
         # forget triggers long finished
         t = self.engine.state.time
         self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
+
+    def _start_playblast(self, path: str):
+        """Record the view over the playing clip (its loop range, if set) at the clip's rate."""
+        from .render.playblast import FrameWriter, Playblast
+        from .ui.playblast import kind_of
+        from .ui.timebase import clip_rate
+
+        st = self.engine.state
+        current = self.engine.mixer().current(st.time)
+        if current is None or self.playblast is not None:
+            return
+        clip, rate, now = current.clip, clip_rate(current.clip), current.time_at(st.time)
+        lo, hi = self.view.loop_range if self.view.loop_range and self.view.loop_clip == clip.name \
+            else (clip.start, clip.duration)
+        frames = range(int(round((hi - lo) * rate)) + 1)
+        times = [st.time + (lo + k / rate - now) / (current.speed or 1.0) for k in frames]  # playback times
+        _, _, w, h = self.viewports(1)[0]
+        scene = (self.renderer, self.camera, self._options(), self.bounds, self.view.background)
+        try:
+            writer = FrameWriter(Path(path), kind_of(path), rate, (w, h))
+        except OSError as e:
+            notify(self.view, "error", f"error: playblast: {e}")
+            return
+        self.playblast = Playblast(self.ctx, (w, h), times, lambda t: [self.engine.evaluate(t)], scene, writer)
+        self._playblast_resume = (st.playing, st.time)
+        st.playing = False
+
+    def _step_playblast(self, cancel: bool = False):
+        """One frame of the playblast (or its end: cancelled, failed or written), then the clock as it was."""
+        pb = self.playblast
+        if pb is None:
+            return
+        message = "playblast cancelled" if cancel else None
+        try:
+            done = cancel or pb.step()
+        except OSError as e:
+            done, message = True, f"error: playblast: {e}"
+        self.view.playblast_progress = None if done else pb.progress
+        if not done:
+            return
+        if message:
+            pb.cancel()
+        self.playblast = None
+        self.engine.state.playing, self.engine.state.time = self._playblast_resume
+        w = pb.writer
+        message = message or f"playblast: {w.count} frames at {w.fps:g} fps to {w.out}"
+        notify(self.view, "error" if message.startswith("error") else "info", message)
+        print(message, flush=True)
 
     def _presets(self, actions):
         """Save / load the shake as JSON, rounded to 6 significant digits (0.3, not 0.30000001192092896)."""

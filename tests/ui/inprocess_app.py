@@ -19,4 +19,5 @@ def windowless_app(monkeypatch, tmp_path, model, state=None):
     app.args, app.view, app.history = SimpleNamespace(up="auto", units="auto"), ViewState(), History()
     app.model, app.engine = model, Engine(model, state)
     app.renderer = SimpleNamespace(release=lambda: None)
+    app.playblast, app._warned = None, set()  # as App.__init__ leaves them
     return app

@@ -22,6 +22,7 @@ from .controls import NO_NAV
 from .host import Host
 from .look_controls import look_controls
 from .morph_panel import draw_morphs
+from .playblast import draw_playblast
 from .tips import TIPS
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
@@ -48,6 +49,8 @@ class Actions:
     help: bool = False
     view_axis: str | None = None  # front | back | right | left | top | bottom
     range_edge: int = 0  # -1: jump to the loop range's start, +1: its end
+    playblast: str | None = None  # record the view over the clip into this path (ui.playblast)
+    stop_playblast: bool = False
 
 
 @dataclass
@@ -192,6 +195,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     _secondary(host)
     __import__("viewer.ui.motion_panel", fromlist=["draw_motion"]).draw_motion(host, actions)
     _view_options(host)
+    draw_playblast(host, actions)
     _bones(host)
     from .plots import draw_plots
 

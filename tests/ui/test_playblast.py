@@ -1,0 +1,116 @@
+"""Playblast from the window (issue 25's feature): the Record button hands the path to the app, which
+records the 3D view over the playing clip at its rate, one frame per window frame, into a GIF, a
+folder of PNGs or (through ffmpeg) an MP4, then puts the clock back. App on the headless context."""
+
+from __future__ import annotations
+
+import os
+import stat
+
+import numpy as np
+from PIL import Image
+
+from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the fixture)
+from tests.ui.test_still_frame import SIZE, scene_app
+from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.playback.schedule import play
+from viewer.ui.timebase import clip_rate, frame_count
+
+
+def _record(app, path) -> int:
+    app._start_playblast(str(path))
+    steps = 0
+    while app.playblast is not None:
+        app._step_playblast()
+        steps += 1
+        assert steps < 10000
+    return steps
+
+
+def test_a_gif_and_a_png_folder_of_the_clip_at_its_rate(monkeypatch, tmp_path):
+    app, screen, _ = scene_app(monkeypatch, tmp_path)
+    try:
+        st = app.engine.state
+        st.actions, st.time, st.playing = play("walk"), 0.4, True
+        clip = app.engine.current_clip()
+        n = frame_count(clip)
+        assert _record(app, tmp_path / "walk.gif") == n
+        gif = Image.open(tmp_path / "walk.gif")
+        assert gif.n_frames == n and gif.size == SIZE  # the whole view: no panel here
+        assert abs(gif.info["duration"] - 1000 / clip_rate(clip)) <= 10  # GIF keeps hundredths of a second
+        assert st.time == 0.4 and st.playing and app.view.playblast_progress is None  # the clock as it was
+        assert any("playblast: " in text and "walk.gif" in text for _, text, _ in app.view.notices)
+        gif.seek(0)
+        assert np.asarray(gif.convert("RGB")).std() > 5  # a picture, not a blank
+        app.view.loop_range, app.view.loop_clip = (clip.start, clip.start + 0.5), "walk"  # just the loop range
+        assert _record(app, tmp_path / "frames") == int(round(0.5 * clip_rate(clip))) + 1
+        pngs = sorted((tmp_path / "frames").glob("frame_*.png"))
+        assert len(pngs) == int(round(0.5 * clip_rate(clip))) + 1
+        a, b = (np.asarray(Image.open(p)).astype(int) for p in (pngs[0], pngs[-1]))
+        assert np.abs(a - b).max() > 16  # it walked
+    finally:
+        app.scene_target and app.scene_target.release()
+        app.renderer.release()
+        screen.release()
+
+
+def test_an_mp4_goes_through_ffmpeg_and_cancel_stops(monkeypatch, tmp_path):
+    fake = tmp_path / "bin" / "ffmpeg"  # stands in for ffmpeg: what it reads, and the file it names
+    fake.parent.mkdir()
+    fake.write_text('#!/bin/sh\nfor a; do out="$a"; done\ncat > "$out.raw"\necho "$@" > "$out.args"\n: > "$out"\n')
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("PATH", f"{fake.parent}{os.pathsep}{os.environ['PATH']}")
+    app, screen, _ = scene_app(monkeypatch, tmp_path)
+    try:
+        app.engine.state.actions = play("walk")
+        n = frame_count(app.engine.current_clip())
+        assert _record(app, tmp_path / "walk.mp4") == n
+        raw = (tmp_path / "walk.mp4.raw").read_bytes()
+        assert len(raw) == n * SIZE[0] * SIZE[1] * 3
+        assert f"-s {SIZE[0]}x{SIZE[1]} -r {clip_rate(app.engine.current_clip()):g}" in \
+            (tmp_path / "walk.mp4.args").read_text()
+        app._start_playblast(str(tmp_path / "cut.gif"))
+        app._step_playblast()
+        assert 0 < app.view.playblast_progress < 1
+        app._step_playblast(cancel=True)
+        assert app.playblast is None and not (tmp_path / "cut.gif").exists()
+        assert any(text == "playblast cancelled" for _, text, _ in app.view.notices)
+    finally:
+        app.scene_target and app.scene_target.release()
+        app.renderer.release()
+        screen.release()
+
+
+def test_the_record_button_hands_the_path_to_the_app(gui, monkeypatch):  # noqa: F811
+    from imgui_bundle import imgui
+
+    from tests.conftest import ROOT
+    from viewer.io import load
+    from viewer.playback.state import AnimState
+    from viewer.ui import playblast
+
+    app = fake_app(load(ROOT / "assets" / "skater.glb"), AnimState(actions=play("walk")))
+    real = imgui.button
+    monkeypatch.setattr(imgui, "button", lambda label, *a: label == "Record playblast" or real(label, *a))
+    playblast._MEMORY["path"] = "out/walk.gif"
+    assert frames(app, 1).playblast == "out/walk.gif"
+    app.view.playblast_progress = 0.5
+    assert frames(app, 1).playblast is None  # recording: a progress bar and Cancel instead
+
+
+@needs_x
+def test_a_playblast_from_the_window_writes_the_gif_and_the_window_draws_on(display, tmp_path):
+    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused")
+    try:
+        v.click("header Playblast")
+        v.click("playblast record")
+        v.wait(lambda: "playblast: " in v.output(), 60, "the playblast")
+        gif = Image.open(tmp_path / "out" / "playblast.gif")
+        x0, y0, x1, y1 = v.scene_rect()
+        assert gif.n_frames == 34 and abs(gif.size[0] - (x1 - x0)) <= 1 and abs(gif.size[1] - (y1 - y0)) <= 1
+        img = v.screenshot()
+        px0, py0, px1, py1 = (int(c) for c in v.layout()["panel"])
+        assert img[py0:py1, px0:px1].std() > 10 and v.scene(img).std() > 10  # the panel and the scene drawn
+        assert v.quit() == 0
+    finally:
+        v.kill()

@@ -1,0 +1,103 @@
+"""A playblast: the 3D view recorded frame by frame at the clip's rate into a PNG sequence, a GIF
+or (where ffmpeg is on PATH) an MP4, what `viewer render-anim` writes from the command line.
+
+One frame per window frame (``step``), so the window stays live and shows the progress; each is
+drawn like the window's scene (4x, the view's camera and look) into an offscreen the size of the
+3D view, without the panel.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from .offscreen import Offscreen
+from .screen import draw_views
+
+KINDS = ("png", "gif", "mp4")  # a folder of frame_0000.png ..., one .gif, one .mp4 (ui.playblast picks)
+
+
+class FrameWriter:
+    """Frames in, the files out: PNGs as they come, a GIF or a video (ffmpeg reads raw RGB) at the end."""
+
+    def __init__(self, out: Path, kind: str, fps: float, size: tuple[int, int]):
+        self.out, self.kind, self.fps, self.count = Path(out), kind, fps, 0
+        self.images: list = []
+        self.proc = None
+        (self.out if kind == "png" else self.out.parent).mkdir(parents=True, exist_ok=True)
+        if kind == "mp4":
+            if shutil.which("ffmpeg") is None:
+                raise OSError("an MP4 needs ffmpeg on PATH (a .gif or a folder of PNGs does not)")
+            w, h = size
+            self.proc = subprocess.Popen(
+                ["ffmpeg", "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
+                 "-r", f"{fps:g}", "-i", "-", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                 str(self.out)], stdin=subprocess.PIPE)
+
+    def add(self, rgb: np.ndarray) -> None:
+        from PIL import Image
+
+        if self.kind == "png":
+            Image.fromarray(rgb).save(self.out / f"frame_{self.count:04d}.png", compress_level=1)
+        elif self.kind == "gif":
+            self.images.append(Image.fromarray(rgb))
+        else:
+            self.proc.stdin.write(np.ascontiguousarray(rgb).tobytes())
+        self.count += 1
+
+    def finish(self) -> None:
+        if self.kind == "gif" and self.images:
+            self.images[0].save(self.out, save_all=True, append_images=self.images[1:], loop=0, optimize=False,
+                                duration=int(round(1000.0 / self.fps)))
+        if self.proc is not None:
+            self.proc.stdin.close()
+            if self.proc.wait() != 0:
+                raise OSError(f"ffmpeg could not write {self.out}")
+
+    def cancel(self) -> None:
+        if self.proc is not None:
+            self.proc.kill()
+            self.proc.wait()
+
+
+class Playblast:
+    """Records ``times`` (clip frames) of the view: ``pose_at(t)`` gives the poses to draw at t;
+    ``scene`` is (renderer, camera, options, ground, background) as the window draws them."""
+
+    def __init__(self, ctx, size: tuple[int, int], times, pose_at, scene, writer: FrameWriter, samples: int = 4):
+        self.ctx, self.size, self.times, self.pose_at, self.scene = ctx, size, list(times), pose_at, scene
+        self.writer, self.index = writer, 0
+        self.target = Offscreen(ctx, size, samples)
+
+    @property
+    def progress(self) -> float:
+        return self.index / max(len(self.times), 1)
+
+    def step(self) -> bool:
+        """Draw and write the next frame; True once every frame is written (the files finished)."""
+        renderer, camera, options, ground, background = self.scene
+        poses = self.pose_at(self.times[self.index])
+        w, h = self.size
+        draw_views(self.ctx, renderer, self.size, poses, [(0, 0, w, h)], camera, options, ground, background,
+                   screen=self.target.fbo)
+        self.writer.add(self.target.read_rgb())
+        if self.ctx.screen is not None:  # the window's scene and panel draw next
+            self.ctx.screen.use()
+        self.index += 1
+        if self.index < len(self.times):
+            return False
+        self.release()
+        self.writer.finish()
+        return True
+
+    def cancel(self) -> None:
+        self.release()
+        self.writer.cancel()
+
+    def release(self) -> None:
+        if self.target is not None:
+            self.target.release()
+            self.target = None

@@ -1,0 +1,51 @@
+"""The panel's Playblast section: one button records the 3D view over the playing clip (its loop
+range where one is set) at the clip's rate into a PNG folder, a GIF or an MP4, as `viewer
+render-anim` does; the app runs it (render.playblast), a frame per window frame, and the section
+shows its progress with a Cancel."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from imgui_bundle import imgui
+
+from . import layout, sections, timebase
+
+_MEMORY = {"path": "out/playblast.gif"}
+LABELS = {"png": "PNG frames (a folder)", "gif": "GIF", "mp4": "MP4 video (ffmpeg)"}
+
+
+def kind_of(path: str) -> str:
+    """What the path names: .gif, .mp4 (.mov, .mkv) or else a folder of PNGs."""
+    suffix = Path(path).suffix.lower()
+    return "gif" if suffix == ".gif" else "mp4" if suffix in (".mp4", ".mov", ".mkv") else "png"
+
+
+def draw_playblast(host, actions) -> None:
+    opened = sections.header("Playblast")
+    layout.mark("header Playblast")
+    if not opened:
+        return
+    view, current = host.view, host.current()
+    if view.playblast_progress is not None:
+        imgui.progress_bar(view.playblast_progress, (-1, 0), f"recording {view.playblast_progress:.0%}")
+        if imgui.button("Cancel"):
+            actions.stop_playblast = True
+        layout.mark("playblast cancel")
+        return
+    _, _MEMORY["path"] = imgui.input_text("playblast to", _MEMORY["path"])
+    layout.mark("playblast path")
+    kind = kind_of(_MEMORY["path"])
+    no_video = kind == "mp4" and shutil.which("ffmpeg") is None
+    if current is None:
+        imgui.text_disabled("no clip plays: nothing to record")
+        return
+    clip = current.clip
+    imgui.text_disabled(f"{LABELS[kind]}, {timebase.frame_count(clip)} frames at {timebase.clip_rate(clip):g} fps"
+                        + ("  (needs ffmpeg on PATH)" if no_video else ""))
+    imgui.begin_disabled(no_video or not _MEMORY["path"].strip())
+    if imgui.button("Record playblast"):
+        actions.playblast = _MEMORY["path"].strip()
+    imgui.end_disabled()
+    layout.mark("playblast record")
