@@ -42,6 +42,8 @@ def run_target(name: str, seconds: float, rss_mb: int) -> dict:
         cmd = ["nice", "-n", "19", sys.executable, str(HERE / f"fuzz_{name}.py"), f"-max_total_time={int(left)}",
                f"-timeout={TARGETS[name].timeout_s}", f"-rss_limit_mb={rss_mb}", "-print_final_stats=1",
                f"-artifact_prefix={findings_dir}/"]
+        if (HERE / f"{name}.dict").exists():  # the format's keywords: mutations that stay parseable
+            cmd.append(f"-dict={HERE / f'{name}.dict'}")
         with log.open("a") as out:
             out.write(f"\n=== {' '.join(cmd)}\n")
             out.flush()
