@@ -730,21 +730,15 @@ class App:
         self.engine.state.triggers = [x for x in self.engine.state.triggers if x.start + x.duration > t - 1.0]
 
     def _start_playblast(self, path: str):
-        """Record the view over the playing clip (its loop range, if set) at the clip's rate."""
+        """Record the view over the playing clip at its rate (ui.playblast, render.playblast)."""
         from .render.playblast import FrameWriter, Playblast
-        from .ui.playblast import kind_of
-        from .ui.timebase import clip_rate
+        from .ui.playblast import frame_times, kind_of
 
         st = self.engine.state
-        current = self.engine.mixer().current(st.time)
-        if current is None or self.playblast is not None:
+        timed = frame_times(st, self.view, self.engine.mixer().current(st.time))
+        if timed is None or self.playblast is not None:
             return
-        clip, rate, now = current.clip, clip_rate(current.clip), current.time_at(st.time)
-        lo, hi = self.view.loop_range if self.view.loop_range and self.view.loop_clip == clip.name \
-            else (clip.start, clip.duration)
-        frames = range(int(round((hi - lo) * rate)) + 1)
-        times = [st.time + (lo + k / rate - now) / (current.speed or 1.0) for k in frames]  # playback times
-        _, _, w, h = self.viewports(1)[0]
+        (times, rate), (_, _, w, h) = timed, self.viewports(1)[0]
         scene = (self.renderer, self.camera, self._options(), self.bounds, self.view.background)
         try:
             writer = FrameWriter(Path(path), kind_of(path), rate, (w, h))
@@ -752,30 +746,19 @@ class App:
             notify(self.view, "error", f"error: playblast: {e}")
             return
         self.playblast = Playblast(self.ctx, (w, h), times, lambda t: [self.engine.evaluate(t)], scene, writer)
-        self._playblast_resume = (st.playing, st.time)
-        st.playing = False
+        self._playblast_resume, st.playing = (st.playing, st.time), False
 
     def _step_playblast(self, cancel: bool = False):
-        """One frame of the playblast (or its end: cancelled, failed or written), then the clock as it was."""
-        pb = self.playblast
-        if pb is None:
+        """One frame of the playblast; when it ends (written, cancelled, failed) its notice and the clock back."""
+        if self.playblast is None:
             return
-        message = "playblast cancelled" if cancel else None
-        try:
-            done = cancel or pb.step()
-        except OSError as e:
-            done, message = True, f"error: playblast: {e}"
-        self.view.playblast_progress = None if done else pb.progress
-        if not done:
-            return
+        message = self.playblast.advance(cancel)
+        self.view.playblast_progress = None if message else self.playblast.progress
         if message:
-            pb.cancel()
-        self.playblast = None
-        self.engine.state.playing, self.engine.state.time = self._playblast_resume
-        w = pb.writer
-        message = message or f"playblast: {w.count} frames at {w.fps:g} fps to {w.out}"
-        notify(self.view, "error" if message.startswith("error") else "info", message)
-        print(message, flush=True)
+            self.playblast = None
+            self.engine.state.playing, self.engine.state.time = self._playblast_resume
+            notify(self.view, "error" if message.startswith("error") else "info", message)
+            print(message, flush=True)
 
     def _presets(self, actions):
         """Save / load the shake as JSON, rounded to 6 significant digits (0.3, not 0.30000001192092896)."""

@@ -22,6 +22,7 @@ def gui():
     io.display_size = (800, 600)
     io.delta_time = 1 / 60
     io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
+    sections._open.clear()  # what other tests' panels drew
     yield
     imgui.destroy_context()
     sections.restore(None)

@@ -93,6 +93,20 @@ class Playblast:
         self.writer.finish()
         return True
 
+    def advance(self, cancel: bool = False) -> str | None:
+        """A frame (or the end, when ``cancel``); None while recording, then what became of it."""
+        try:
+            if cancel:
+                self.cancel()
+                return "playblast cancelled"
+            if not self.step():
+                return None
+        except OSError as e:
+            self.cancel()
+            return f"error: playblast: {e}"
+        w = self.writer
+        return f"playblast: {w.count} frames at {w.fps:g} fps to {w.out}"
+
     def cancel(self) -> None:
         self.release()
         self.writer.cancel()

@@ -49,3 +49,14 @@ def draw_playblast(host, actions) -> None:
         actions.playblast = _MEMORY["path"].strip()
     imgui.end_disabled()
     layout.mark("playblast record")
+
+
+def frame_times(st, view, current) -> tuple[list[float], float] | None:
+    """The playback times of the frames of ``current``'s clip (the action playing, mixer.Action; its
+    loop range where one is set) and its rate; None when no clip plays."""
+    if current is None:
+        return None
+    clip, rate, now = current.clip, timebase.clip_rate(current.clip), current.time_at(st.time)
+    lo, hi = view.loop_range if view.loop_range and view.loop_clip == clip.name else (clip.start, clip.duration)
+    frames = range(int(round((hi - lo) * rate)) + 1)
+    return [st.time + (lo + k / rate - now) / (current.speed or 1.0) for k in frames], rate
