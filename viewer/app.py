@@ -671,8 +671,9 @@ class App:
             window_vp = (x * scale, (fh - y - h) * scale, w * scale, h * scale)
             if labels:
                 overlay.label(labels[k], window_vp[0] + 10, window_vp[1] + 28)
-            if k == 0:  # the look-at target, dragged in the first view
+            if k == 0:  # the look-at target, dragged in the first view; the motion path and ghosts
                 look_target_handle(self.engine.state, view_proj, window_vp)
+                self._motion_path(view_proj, window_vp)
             if self.view.skeleton and self.view.joint_names:
                 joints = self.renderer.bone_pairs.reshape(-1) if len(self.renderer.bone_pairs) \
                     else np.arange(self.model.skeleton.joint_count)
@@ -685,6 +686,14 @@ class App:
                 shown = overlay.highlight_joint(self.model.skeleton, pose.world[0], self.view.selected_joint,
                                                 view_proj, window_vp)
                 layout.show("highlight", shown)
+
+    def _motion_path(self, view_proj, window_vp):
+        from .ui.motion_paths import draw_in_view
+
+        current = self.engine.mixer().current(self.engine.state.time)
+        if current is not None:
+            draw_in_view(self.model, current.clip, current.time_at(self.engine.state.time), self.view, view_proj,
+                         window_vp)
 
     # -- input and actions ---------------------------------------------------------------
 

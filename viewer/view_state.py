@@ -34,5 +34,8 @@ class ViewState:
     still_msaa: int = 4  # samples for a frame the same as the last one, where msaa is off (0: never)
     fixed_dt: float = 1.0 / 60.0  # the animation clock's step, whatever the frame rate
     recent_files: list[str] = field(default_factory=list)
+    motion_path: bool = False  # the selected bone's path over the clip (ui.motion_paths)
+    ghost_step: int = 0  # onion skin: the skeleton every N clip frames (0: none)
+    contacts: bool = True  # each foot's contacts as bars on the timeline
     playblast_progress: float | None = None  # 0..1 while a playblast records (ui.playblast), else None
     notices: list = field(default_factory=list)  # (level, text, time): ui.notify shows them over the scene

@@ -16,7 +16,7 @@ from imgui_bundle import imgui
 
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
-from . import layout, sections, timebase
+from . import layout, motion_paths, sections, timebase
 from .bones import bone_mask
 from .controls import NO_NAV
 from .host import Host
@@ -576,6 +576,7 @@ def _view_options(host: Host):
         imgui.pop_style_color()
         layout.show("heat map hint", HEAT_MAP_HINT)
     _, view.compare = _check("compare: baked | shake only | both", view.compare)
+    motion_paths.controls(view)
     samples = [0, 2, 4, 8]
     idx = samples.index(view.msaa) if view.msaa in samples else 2
     changed, idx = _combo("anti-aliasing", idx, ["off", "2x MSAA", "4x MSAA", "8x MSAA"])

@@ -22,7 +22,7 @@ VERSION = 1
 # the view settings a session keeps (not the error, the recent files or the selection by index)
 VIEW_KEYS = ("skinning", "max_influences", "cpu_skinning", "skeleton", "joint_names", "grid", "wireframe",
              "bind_pose", "heat_map", "compare", "show_panel", "background", "msaa", "still_msaa", "panel_width",
-             "show_timeline", "loop_range", "loop_clip")
+             "show_timeline", "loop_range", "loop_clip", "motion_path", "ghost_step", "contacts")
 
 
 def session_path() -> Path:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from imgui_bundle import imgui
 
-from . import layout, timebase
+from . import layout, motion_paths, timebase
 from .controls import NO_NAV
 
 MIN_TICK_PX = 3.0
@@ -139,10 +139,15 @@ def _track(host, current, tl: TimelineView, scale: float):
     joint = host.view.selected_joint
     if joint is not None:
         rows.append((host.model.skeleton.names[joint], timebase.joint_key_times(clip, joint), (0.4, 0.85, 1.0, 1.0)))
-    row_h = (height - 22 * scale) / max(len(rows), 1)
+    feet = len(motion_paths.contacts(host.model, clip)) if host.view.contacts else 0
+    bar = imgui.get_text_line_height()  # a contact row's height: its label fits
+    row_h = (height - 22 * scale - feet * (bar + 2)) / max(len(rows), 1)
     for k, (label, keys, colour) in enumerate(rows):
         top = p0.y + 20 * scale + k * row_h
         _key_row(draw, keys, lo, hi, p0.x, width, top, min(row_h - 4 * scale, 16 * scale), colour, label)
+    if feet:  # under the keys: when each foot is planted
+        motion_paths.draw_contact_rows(draw, host.model, clip, lo, hi, p0.x, width,
+                                       p0.y + height - feet * (bar + 2), bar)
     now = current.time_at(st.time)
     if lo <= now <= hi:
         xp = x_of(now)

@@ -1,0 +1,123 @@
+"""Motion paths and contact bars: the selected bone's trajectory over the playing clip drawn in the
+view, with onion-skin ghosts of the skeleton every few frames, and each foot's detected contacts
+(anim.ik.foot_contacts, what foot locking pins) as bars on the timeline.
+
+The clip's poses are sampled once per (model, clip) at its own rate (anim.retarget.bake_times, at
+most MAX_SAMPLES) on the keyed clip alone: the layers after the mixer (root motion, IK) and the
+procedural ones are not in them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from imgui_bundle import imgui
+
+from ..anim.ik import foot_contacts
+from ..anim.pose import evaluate
+from ..anim.retarget import bake_times
+from ..playback.bone_map import analyse
+from ..playback.motion import skin_keep
+from . import layout
+from .bones import bone_mask
+from .overlay import project
+
+MAX_SAMPLES = 600
+SIDES = ("left", "right")
+_cache: dict = {}  # (id(model), id(clip), what) -> (model, clip, value): the objects keep the ids theirs
+
+
+def _cached(model, clip, what: str, make):
+    key = (id(model), id(clip), what)
+    hit = _cache.get(key)
+    if hit is None or hit[0] is not model or hit[1] is not clip:
+        if len(_cache) > 32:
+            _cache.clear()
+        hit = _cache[key] = (model, clip, make())
+    return hit[2]
+
+
+def clip_worlds(model, clip) -> tuple[np.ndarray, np.ndarray]:
+    """(times (F,) in clip seconds, every joint's world matrix (F, J, 4, 4)) over the clip."""
+    def make():
+        times = bake_times(clip)
+        if len(times) > MAX_SAMPLES:
+            times = np.linspace(clip.start, clip.duration, MAX_SAMPLES)
+        return times, evaluate(model.skeleton, [], clip, times).world
+    return _cached(model, clip, "worlds", make)
+
+
+def contacts(model, clip) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """(side, times, in contact (F,) bool) for each foot the humanoid map finds; [] for other rigs."""
+    def make():
+        human = analyse(model.skeleton, skin_keep(model))
+        times, world = clip_worlds(model, clip)
+        return [(side, times, foot_contacts(world[:, human.joints[f"{side}_foot"], :3, 3], times, human.leg_length))
+                for side in SIDES if f"{side}_foot" in human.joints]
+    return _cached(model, clip, "contacts", make)
+
+
+def controls(view) -> None:
+    """The View section's switches."""
+    _, view.motion_path = imgui.checkbox("motion path (selected bone)", view.motion_path)
+    imgui.set_item_tooltip("the selected bone's path over the playing clip, drawn in the view")
+    layout.mark("motion path")
+    imgui.set_next_item_width(120)
+    _, view.ghost_step = imgui.slider_int("ghosts every", view.ghost_step, 0, 30, "%d frames")
+    imgui.set_item_tooltip("onion skin: the skeleton every N frames of the clip (0: none)")
+    _, view.contacts = imgui.checkbox("foot contacts on the timeline", view.contacts)
+    imgui.set_item_tooltip("the frames each foot is planted (low and slow): what foot locking pins")
+
+
+def draw_in_view(model, clip, now: float, view, view_proj, viewport) -> None:
+    """The path of view.selected_joint over ``clip`` with a dot where it is at clip time ``now``, and
+    the ghosts, as the View section asks."""
+    if clip is None or not (view.ghost_step > 0 or (view.motion_path and view.selected_joint is not None)):
+        return
+    times, world = clip_worlds(model, clip)
+    draw = imgui.get_background_draw_list()
+    if view.ghost_step > 0:
+        _ghosts(draw, model, world, view.ghost_step, view_proj, viewport)
+    if not (view.motion_path and view.selected_joint is not None):
+        return
+    path = world[:, view.selected_joint, :3, 3]
+    pts = project(view_proj, path, viewport)
+    col = imgui.get_color_u32((1.0, 0.85, 0.3, 0.9))
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        if np.isfinite(a).all() and np.isfinite(b).all():
+            draw.add_line((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), col, 2.0)
+    here = project(view_proj, np.array([[np.interp(now, times, path[:, k]) for k in range(3)]]), viewport)[0]
+    if np.isfinite(here).all():
+        draw.add_circle_filled((float(here[0]), float(here[1])), 4.0, col)
+    layout.show("motion path", int(len(pts)))
+
+
+def _ghosts(draw, model, world, step: int, view_proj, viewport) -> None:
+    bones = np.flatnonzero(bone_mask(model) & (model.skeleton.parents >= 0))
+    parents = model.skeleton.parents[bones]
+    col = imgui.get_color_u32((0.6, 0.8, 1.0, 0.35))
+    frames = range(0, len(world), step)
+    for f in frames:
+        a = project(view_proj, world[f, bones, :3, 3], viewport)
+        b = project(view_proj, world[f, parents, :3, 3], viewport)
+        for p, q in zip(a, b, strict=True):
+            if np.isfinite(p).all() and np.isfinite(q).all():
+                draw.add_line((float(p[0]), float(p[1])), (float(q[0]), float(q[1])), col, 1.0)
+    layout.show("ghosts", len(frames))
+
+
+def draw_contact_rows(draw, model, clip, lo: float, hi: float, x0: float, width: float, top: float,
+                      h: float) -> None:
+    """Each foot's contacts as bars over the timeline's [lo, hi], one row per foot from ``top``."""
+    rows = contacts(model, clip)
+    cols = {"left": (0.45, 0.9, 0.5, 0.85), "right": (0.95, 0.55, 0.85, 0.85)}
+    for k, (side, times, mask) in enumerate(rows):
+        y = top + k * (h + 2)
+        starts = np.flatnonzero(mask & ~np.r_[False, mask[:-1]])
+        ends = np.flatnonzero(mask & ~np.r_[mask[1:], False])
+        for s, e in zip(starts, ends, strict=True):
+            a, b = max(times[s], lo), min(times[e], hi)
+            if b >= a:
+                xa, xb = x0 + (a - lo) / (hi - lo) * width, x0 + (b - lo) / (hi - lo) * width
+                draw.add_rect_filled((xa, y), (max(xb, xa + 2), y + h), imgui.get_color_u32(cols[side]))
+        draw.add_text((x0 + 4, y), imgui.get_color_u32((0.95, 0.95, 0.95, 0.95)), f"{side} foot")
+        layout.show(f"timeline contacts {side}", int(len(starts)))
