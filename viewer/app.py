@@ -673,7 +673,7 @@ class App:
                 overlay.label(labels[k], window_vp[0] + 10, window_vp[1] + 28)
             if k == 0:  # the look-at target, dragged in the first view; the motion path and ghosts
                 look_target_handle(self.engine.state, view_proj, window_vp)
-                self._motion_path(view_proj, window_vp)
+                self._motion_path(view_proj, window_vp, pose.world[0])
             if self.view.skeleton and self.view.joint_names:
                 joints = self.renderer.bone_pairs.reshape(-1) if len(self.renderer.bone_pairs) \
                     else np.arange(self.model.skeleton.joint_count)
@@ -687,13 +687,38 @@ class App:
                                                 view_proj, window_vp)
                 layout.show("highlight", shown)
 
-    def _motion_path(self, view_proj, window_vp):
+    def _motion_path(self, view_proj, window_vp, world):
+        """The motion path and ghosts; the retarget workspace's source beside the character."""
         from .ui.motion_paths import draw_in_view
+        from .ui.retarget_workspace import draw_source, showing
 
         current = self.engine.mixer().current(self.engine.state.time)
-        if current is not None:
-            draw_in_view(self.model, current.clip, current.time_at(self.engine.state.time), self.view, view_proj,
-                         window_vp)
+        if current is None:
+            return
+        now = current.time_at(self.engine.state.time)
+        draw_in_view(self.model, current.clip, now, self.view, view_proj, window_vp)
+        shown = showing(self.model)
+        if shown is not None and shown[0] == current.clip.name:
+            draw_source(self.model, now, world, view_proj, window_vp)
+
+    def _retarget_edits(self, actions):
+        """The retarget workspace's Apply and Save map."""
+        from .playback.retarget_edit import retarget_again, save_map
+
+        if actions.retarget:
+            name, overrides, offset, snap = actions.retarget
+            try:
+                retarget_again(self.model, name, overrides, offset, snap)
+                self.engine.state.actions = play(name)
+                notify(self.view, "info", f"retargeted {name} again")
+            except (EngineError, KeyError, StopIteration) as e:
+                notify(self.view, "error", f"error: retarget: {e}")
+        if actions.save_bone_map:
+            try:
+                path = save_map(*actions.save_bone_map)
+                notify(self.view, "info", f"saved the bone map to {path}")
+            except OSError as e:
+                notify(self.view, "error", f"error: cannot save the bone map: {e}")
 
     # -- input and actions ---------------------------------------------------------------
 
@@ -730,6 +755,7 @@ class App:
                 if path:
                     self.open(path)
         self._presets(actions)
+        self._retarget_edits(actions)
         if actions.playblast:
             self._start_playblast(actions.playblast)
         if actions.stop_playblast:

@@ -10,7 +10,8 @@ from imgui_bundle import imgui
 
 from ..playback import schedule
 from ..playback.state import ROOT_MOTIONS
-from . import sections
+from . import layout, sections
+from .retarget_workspace import open_for
 
 _MEMORY = {"path": "", "look": [0.0, 1.6, 2.0]}
 
@@ -22,7 +23,9 @@ def forget_motion_path() -> None:
 
 def draw_motion(host, actions) -> None:
     st, model = host.state, host.model
-    if not sections.header("Motion (retarget, root motion, IK)"):
+    opened = sections.header("Motion (retarget, root motion, IK)")
+    layout.mark("header Motion (retarget, root motion, IK)")
+    if not opened:
         return
     changed, _MEMORY["path"] = imgui.input_text("load motion...", _MEMORY["path"],
                                                 imgui.InputTextFlags_.enter_returns_true)
@@ -41,9 +44,16 @@ def draw_motion(host, actions) -> None:
         _, m.look_weight = imgui.slider_float("look weight", m.look_weight, 0.0, 1.0)
     m.look_at = tuple(_MEMORY["look"]) if look else None
     for name, (source, bm) in model.source.get("bone_maps", {}).items():
-        if imgui.tree_node(f"{name}: {len(bm.pairs)} joints mapped"):
+        node_open = imgui.tree_node(f"{name}: {len(bm.pairs)} joints mapped")
+        layout.mark(f"motion {name}")
+        if node_open:
             if imgui.button(f"play {name}"):
                 st.actions = schedule.play(name)
+            imgui.same_line()
+            if imgui.button("retarget workspace..."):
+                open_for(name)
+                st.actions = schedule.play(name)
+            layout.mark(f"workspace {name}")
             sn, tn = source.skeleton.names, model.skeleton.names
             for t, s in sorted(bm.pairs.items()):
                 imgui.text(f"{tn[t]} <- {sn[s]}  {bm.slot[t]} {bm.confidence[t]:.2f}")

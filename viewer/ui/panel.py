@@ -23,6 +23,7 @@ from .host import Host
 from .look_controls import look_controls
 from .morph_panel import draw_morphs
 from .playblast import draw_playblast
+from .retarget_workspace import draw_workspace
 from .tips import TIPS
 
 INTERPS = ["auto", "nearest", "linear", "cubic"]
@@ -50,6 +51,8 @@ class Actions:
     view_axis: str | None = None  # front | back | right | left | top | bottom
     range_edge: int = 0  # -1: jump to the loop range's start, +1: its end
     playblast: str | None = None  # record the view over the clip into this path (ui.playblast)
+    retarget: tuple | None = None  # (clip, bone map overrides, hip offset, snap): retarget again
+    save_bone_map: tuple | None = None  # (path, bone map overrides)
     stop_playblast: bool = False
 
 
@@ -203,6 +206,7 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     _stats(host)
     imgui.pop_item_width()
     imgui.end()
+    draw_workspace(host, actions)  # its own window, when a motion's workspace is open
 
 
 UP_AXES = ["auto", "y", "z", "x"]

@@ -1,0 +1,93 @@
+"""The retarget workspace (issue 25's feature): the bone map edited in the window, a hip height offset
+and snap-to-floor applied by retargeting again, the map saved as the JSON --bone-map reads, and the
+source's skeleton drawn beside the character."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+from imgui_bundle import imgui
+
+from tests.conftest import shared_model
+from tests.ui.inprocess_app import windowless_app
+from tests.ui.test_panel import gui  # noqa: F401  (the fixture)
+from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.io import load
+from viewer.playback.motion import bone_map_for, read_overrides
+from viewer.playback.retarget_edit import lowest
+from viewer.render.camera import OrbitCamera
+from viewer.ui import layout, retarget_workspace
+from viewer.ui.host import Host
+from viewer.ui.panel import Actions
+
+
+def _app(monkeypatch, tmp_path):
+    app = windowless_app(monkeypatch, tmp_path, load(BUNDLED))
+    app.load_motion(str(shared_model("bvh/01_01.bvh")))
+    return app, "01_01"
+
+
+def test_apply_retargets_with_the_edits_the_offset_and_the_floor(monkeypatch, tmp_path):
+    app, name = _app(monkeypatch, tmp_path)
+    source, bm = app.model.source["bone_maps"][name]
+    elbow = app.model.skeleton.index("lowerarm_l")
+    assert elbow in bm.pairs
+    retarget_workspace.open_for(name)
+    retarget_workspace._WS["edits"]["lowerarm_l"] = None  # left at rest, as the table's dropdown sets it
+    overrides = retarget_workspace.edited_map(app.model, source, bm)
+    app._retarget_edits(Actions(retarget=(name, overrides, 0.05, True)))
+    _, bm2 = app.model.source["bone_maps"][name]
+    assert elbow not in bm2.pairs and len(bm2.pairs) == len(bm.pairs) - 1
+    assert abs(lowest(app.model, app.model.clip(name), bm2) - 0.05) < 1e-6  # on the floor, then 5 cm up
+    assert [c.name for c in app.model.clips].count(name) == 1 and app.engine.state.actions[0].clip == name
+    path = tmp_path / "maps" / "skater_01_01.json"
+    app._retarget_edits(Actions(save_bone_map=(str(path), overrides)))
+    saved = read_overrides(path)  # what --bone-map reads
+    assert saved == overrides and saved["lowerarm_l"] is None
+    assert bone_map_for(source, app.model, saved).pairs == bm2.pairs
+    assert any("saved the bone map" in text for _, text, _ in app.view.notices)
+
+
+def test_the_workspace_lists_the_map_and_draws_the_source(gui, monkeypatch, tmp_path):  # noqa: F811
+    app, name = _app(monkeypatch, tmp_path)
+    source, bm = app.model.source["bone_maps"][name]
+    retarget_workspace.open_for(name)
+    host = Host.around(app.engine, app.view)
+    cam = OrbitCamera().frame(np.array([-1.0, 0, -1]), np.array([3.0, 2, 1]), aspect=1.5)
+    world = app.engine.evaluate(0.5).world[0]
+    real = imgui.button
+    monkeypatch.setattr(imgui, "button", lambda label, *a: label == "Apply" or real(label, *a))
+    layout.enable(True)
+    try:
+        imgui.new_frame()
+        actions = Actions()
+        retarget_workspace.draw_workspace(host, actions)
+        retarget_workspace.draw_source(app.model, 0.5, world, cam.view_projection(1.5), (0, 0, 900, 600))
+        imgui.render()
+    finally:
+        layout.enable(False)
+    assert layout._shown["retarget workspace"] == name
+    assert layout._shown["workspace rows"] == len(retarget_workspace.edited_map(app.model, source, bm)) >= 15
+    assert layout._shown["workspace source"] == int((source.skeleton.parents >= 0).sum())
+    assert actions.retarget[0] == name and actions.retarget[2:] == (0.0, False)
+    retarget_workspace._WS["clip"] = None
+
+
+@needs_x
+def test_the_workspace_opens_from_the_motion_section(display, tmp_path):
+    v = Viewer(display, tmp_path, str(BUNDLED), "--motion", str(shared_model("bvh/01_01.bvh")), "--paused")
+    try:
+        v.click("header Motion (retarget, root motion, IK)")
+        v.wait(lambda: "motion 01_01" in v.layout(), 10, "the motion's entry")
+        v.click("motion 01_01")
+        v.wait(lambda: "workspace 01_01" in v.layout(), 10, "its workspace button")
+        v.click("workspace 01_01")
+        v.wait(lambda: v.layout()["__shown__"].get("retarget workspace") == "01_01", 10, "the workspace")
+        assert v.layout()["__shown__"]["workspace source"] > 10  # the source drawn beside
+        v.click("workspace save")
+        v.wait(lambda: (tmp_path / "bone_map.json").exists(), 10, "the saved map")
+        assert json.loads((tmp_path / "bone_map.json").read_text())["pelvis"] == "Hips"
+        assert v.quit() == 0
+    finally:
+        v.kill()

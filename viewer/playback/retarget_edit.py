@@ -1,0 +1,92 @@
+"""The retarget workspace's edits (ui.retarget_workspace): a motion retargeted again with the bone map
+as the user edited it, its hips raised or lowered (a height offset, or snapped so that the lowest
+joint over the clip touches the floor), and the map written back as the JSON `--bone-map` reads."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..anim.clip import Track
+from ..anim.pose import evaluate
+from ..anim.retarget import rest_world
+from .motion import add_motion, motion_name
+
+
+def map_as_overrides(bm, source, target) -> dict[str, str | None]:
+    """The whole map as `--bone-map` overrides: every mapped target joint -> its source joint, and
+    null for the target's humanoid joints left at rest."""
+    sn, tn = source.skeleton.names, target.skeleton.names
+    out: dict[str, str | None] = {tn[t]: None for t in bm.target.joints.values()}
+    out.update({tn[t]: sn[s] for t, s in bm.pairs.items()})
+    return dict(sorted(out.items()))
+
+
+def save_map(path: str | Path, overrides: dict[str, str | None]) -> Path:
+    """Write the map (OSError where it cannot); read back by playback.motion.read_overrides."""
+    path = Path(path).expanduser().resolve()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(overrides, indent=1, sort_keys=True) + "\n")
+    return path
+
+
+def source_clip(source, name: str):
+    """The clip of ``source`` a retargeted clip called ``name`` came from."""
+    stem = Path(source.path).stem
+    return next(c for c in source.clips if name in (f"{stem}/{c.name}", motion_name(source, c)))
+
+
+def retarget_again(target, name: str, overrides: dict, offset: float = 0.0, snap: bool = False):
+    """Retarget the motion ``name`` (on ``target``) again with ``overrides``, then move its hips up by
+    ``offset`` metres (after snapping the clip's lowest joint to the floor, with ``snap``). Replaces
+    the clip in target.clips and the map in target.source["bone_maps"]; returns (clip, map)."""
+    source, _ = target.source["bone_maps"][name]
+    baked, bm = add_motion(target, source, source_clip(source, name).name, overrides)
+    lift = offset - (lowest(target, baked, bm) if snap else 0.0)
+    if lift:
+        baked = raise_hips(target, baked, bm, lift)
+        target.clips[:] = [c for c in target.clips if c.name != baked.name] + [baked]
+    target.source["bone_maps"][baked.name] = (source, bm)
+    return baked, bm
+
+
+def lowest(model, clip, bm) -> float:
+    """The lowest the figure's soles (the leg chains' ends; else every joint below the hips) come over
+    the clip (world Y)."""
+    skel = model.skeleton
+    joints = list(bm.target.soles)
+    hips = bm.target.joints.get("hips")
+    if not joints and hips is not None:
+        joints = [j for j in range(skel.joint_count) if _below(skel.parents, j, hips)]
+    times = np.linspace(clip.start, clip.duration, 60)
+    world = evaluate(skel, [], clip, times).world
+    return float(world[:, joints or slice(None), 1, 3].min())
+
+
+def _below(parents, j: int, top: int) -> bool:
+    while j >= 0:
+        if j == top:
+            return True
+        j = int(parents[j])
+    return False
+
+
+def raise_hips(model, clip, bm, dy: float):
+    """``clip`` with the hips' translation keys moved ``dy`` up in the world (in the hips' parent's
+    frame at rest, which the retargeted clip does not animate)."""
+    hips = bm.target.joints.get("hips")
+    parent = int(model.skeleton.parents[hips]) if hips is not None else -1
+    linear = rest_world(model.skeleton)[parent, :3, :3] if parent >= 0 else np.eye(3)
+    delta = np.linalg.solve(linear, np.array([0.0, dy, 0.0]))
+    tracks = []
+    for tr in clip.tracks:
+        k = np.flatnonzero(tr.targets == hips) if tr.path == "translation" else []
+        if len(k):
+            values = np.array(tr.values)
+            values[tr.offsets[k[0]]:tr.offsets[k[0] + 1]] += delta
+            tr = Track(tr.path, tr.interpolation, tr.targets, tr.offsets, tr.times, values)
+        tracks.append(tr)
+    return dataclasses.replace(clip, tracks=tuple(tracks))

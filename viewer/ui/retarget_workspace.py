@@ -1,0 +1,109 @@
+"""The retarget workspace: a window over a motion retargeted onto the model (--motion, "load
+motion..."), with the source's skeleton drawn beside the character in the view, the bone map as a
+table whose every target joint takes a source joint from a dropdown (or stays at rest), a hip
+height offset and snap-to-floor; Apply retargets again (playback.retarget_edit) and Save map
+writes the JSON `--bone-map` reads."""
+
+from __future__ import annotations
+
+import numpy as np
+from imgui_bundle import imgui
+
+from ..anim.pose import evaluate
+from ..playback.retarget_edit import map_as_overrides, source_clip
+from . import layout
+from .overlay import project
+
+REST = "(at rest)"
+_WS: dict = {"clip": None, "edits": {}, "offset": 0.0, "snap": False, "path": "bone_map.json"}
+
+
+def open_for(name: str) -> None:
+    _WS.update(clip=name, edits={}, offset=0.0, snap=False)
+
+
+def showing(model):
+    """(clip name, source model, bone map) of the motion the workspace is open on, or None."""
+    entry = model.source.get("bone_maps", {}).get(_WS["clip"])
+    return None if entry is None else (_WS["clip"], *entry)
+
+
+def edited_map(model, source, bm) -> dict:
+    """The map as the table shows it: the current one with the user's edits over it."""
+    return {**map_as_overrides(bm, source, model), **_WS["edits"]}
+
+
+def draw_workspace(host, actions) -> None:
+    shown = showing(host.model)
+    if shown is None:
+        return
+    name, source, bm = shown
+    scale = host.ui_scale
+    imgui.set_next_window_size((560 * scale, 600 * scale), imgui.Cond_.first_use_ever)
+    opened, keep = imgui.begin(f"Retarget workspace: {name}", True)
+    layout.show("retarget workspace", name)
+    if opened:
+        imgui.text_wrapped(f"{source.path.name} -> {host.model.path.name}: {len(bm.pairs)} joints mapped; the "
+                           "source stands beside the character in the view")
+        overrides = edited_map(host.model, source, bm)
+        _table(host.model, source, bm, overrides, scale)
+        _, _WS["offset"] = imgui.slider_float("hip height offset", _WS["offset"], -0.5, 0.5, "%.3f m")
+        imgui.set_item_tooltip("moves the retargeted hips up (or down) by this much, in metres")
+        _, _WS["snap"] = imgui.checkbox("snap to floor", _WS["snap"])
+        imgui.set_item_tooltip("first puts the soles' lowest point over the clip on the floor")
+        if imgui.button("Apply"):
+            actions.retarget = (name, overrides, float(_WS["offset"]), bool(_WS["snap"]))
+        layout.mark("workspace apply")
+        imgui.same_line()
+        _, _WS["path"] = imgui.input_text("##map path", _WS["path"])
+        imgui.same_line()
+        if imgui.button("Save map"):
+            actions.save_bone_map = (_WS["path"], overrides)
+        layout.mark("workspace save")
+    imgui.end()
+    if not keep:
+        _WS["clip"] = None
+
+
+def _table(model, source, bm, overrides: dict, scale: float) -> None:
+    """One row per target joint of the map: its humanoid slot and a dropdown of the source's joints."""
+    items = [REST] + list(source.skeleton.names)
+    slot_of = {j: s for s, j in bm.target.joints.items()}
+    imgui.begin_child("bone map", (0, -3.2 * imgui.get_frame_height_with_spacing()), imgui.ChildFlags_.borders)
+    for tname, sname in overrides.items():
+        t = model.skeleton.index(tname)
+        imgui.push_id(tname)
+        imgui.set_next_item_width(220 * scale)
+        changed, k = imgui.combo(f"{tname}  ({slot_of.get(t, bm.slot.get(t, 'name'))})",
+                                 items.index(sname) if sname in items else 0, items)
+        if changed:
+            _WS["edits"][tname] = None if k == 0 else items[k]
+        imgui.pop_id()
+    imgui.end_child()
+    layout.show("workspace rows", len(overrides))
+
+
+def draw_source(model, now: float, target_world: np.ndarray, view_proj, viewport) -> None:
+    """The source's skeleton at the motion's clip time ``now``, scaled to the character's legs and
+    standing beside it (a leg and a half to its right)."""
+    shown = showing(model)
+    if shown is None:
+        return
+    name, source, bm = shown
+    clip = source_clip(source, name)
+    world = evaluate(source.skeleton, [], clip, np.array([clip.start + now])).world[0, :, :3, 3]
+    s = bm.target.leg_length / max(bm.source.leg_length, 1e-9)
+    hs, ht = bm.source.joints.get("hips", 0), bm.target.joints.get("hips", 0)
+    beside = target_world[ht, :3, 3] + np.array([1.5 * bm.target.leg_length, 0.0, 0.0])
+    pts = (world - world[hs]) * s + np.array([beside[0], world[hs, 1] * s, beside[2]])
+    parents = source.skeleton.parents
+    kids = np.flatnonzero(parents >= 0)
+    a, b = project(view_proj, pts[kids], viewport), project(view_proj, pts[parents[kids]], viewport)
+    draw, col = imgui.get_background_draw_list(), imgui.get_color_u32((0.95, 0.6, 0.3, 0.95))
+    for p, q in zip(a, b, strict=True):
+        if np.isfinite(p).all() and np.isfinite(q).all():
+            draw.add_line((float(p[0]), float(p[1])), (float(q[0]), float(q[1])), col, 2.0)
+    top = project(view_proj, pts[np.argmax(pts[:, 1])][None], viewport)[0]
+    if np.isfinite(top).all():
+        draw.add_text((float(top[0]) - 20, float(top[1]) - 20), col, f"source: {source.path.name}")
+    layout.show("workspace source", int(len(kids)))
