@@ -270,6 +270,7 @@ class App:
             notify(self.view, "error", f"error: {e}")
             print(f"error: {e}", flush=True)
             return
+        self._step_playblast(cancel=True)  # it draws the old model with the renderer released below
         old = self.renderer
         # the settings carry over; what names the old model's clips and joints does not
         state = dataclasses.replace(self.engine.state, actions=play(None), time=0.0)

@@ -75,6 +75,10 @@ def test_an_mp4_goes_through_ffmpeg_and_cancel_stops(monkeypatch, tmp_path):
         app._step_playblast(cancel=True)
         assert app.playblast is None and not (tmp_path / "cut.gif").exists()
         assert any(text == "playblast cancelled" for _, text, _ in app.view.notices)
+        app._start_playblast(str(tmp_path / "cut2.gif"))
+        app._step_playblast()
+        app.open(str(BUNDLED))  # another model (here the same file again): the recording stops first
+        assert app.playblast is None and app.view.playblast_progress is None
     finally:
         app.scene_target and app.scene_target.release()
         app.renderer.release()
