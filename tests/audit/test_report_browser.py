@@ -119,3 +119,22 @@ def test_the_page_needs_no_network(page):
     html, _ = page
     text = Path(html).read_text()
     assert "http://" not in text.replace("http://www.w3.org", "") and "https://" not in text
+
+
+def test_a_large_library_is_shown_in_pages(browser, tmp_path):
+    """450 assets (records made here, no audit run): 200 rows a page, the pages reach them all."""
+    from viewer.audit.records import AssetRecord, Report
+    from viewer.audit.run import write_report
+
+    assets = [AssetRecord(path=f"lib/char{k:03d}.glb", format="glb", figures={"vertices": k}) for k in range(450)]
+    write_report(Report(assets=assets), tmp_path)
+    browser.get((tmp_path / "report.html").as_uri())
+    assert len(_rows(browser)) == 200
+    assert "450 of 450 shown (page 1 of 3)" in browser.find_element("id", "shown").text
+    buttons = browser.find_elements("css selector", "#pages button")
+    assert [b.text for b in buttons] == ["1-200", "201-400", "401-450"]
+    buttons[2].click()
+    rows = _rows(browser)
+    assert len(rows) == 50 and "char449.glb" in rows[-1].text
+    browser.find_element("id", "search").send_keys("char44")
+    assert len(_rows(browser)) == 10 and not browser.find_elements("css selector", "#pages button")

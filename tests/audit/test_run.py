@@ -221,3 +221,22 @@ def test_a_terminal_gets_a_progress_bar(library, tmp_path):
     n = len([p for p in expected if "/defects/" in p])
     text = out.decode(errors="replace")
     assert f"{n}/{n}" in text and "asset/s" in text, text[:800]
+
+
+def test_a_second_run_stats_unchanged_files_instead_of_reading_them(tmp_path, monkeypatch):
+    from viewer.audit import asset, cache
+
+    folder = tmp_path / "lib"
+    folder.mkdir()
+    for k in range(3):
+        chain(names=[f"h{k}_{i}" for i in range(4)]).save_glb(folder / f"c{k}.glb")
+    viewer.audit([str(folder)], out=tmp_path / "out", jobs=1, thumbnails="none")
+    viewer.audit([str(folder)], out=tmp_path / "out", jobs=1, thumbnails="none")  # hashes what it looks up
+    read = []
+    real = asset.file_hash
+    monkeypatch.setattr(cache, "file_hash", lambda p: read.append(p) or real(p))
+    third = viewer.audit([str(folder)], out=tmp_path / "out", jobs=1, thumbnails="none")
+    assert all(a.cached for a in third.assets) and read == []
+    (folder / "c1.glb").write_bytes((folder / "c1.glb").read_bytes() + b" " * 4)  # a changed size: read again
+    fourth = viewer.audit([str(folder)], out=tmp_path / "out", jobs=1, thumbnails="none")
+    assert [a.cached for a in fourth.assets] == [True, False, True] and len(read) == 1

@@ -15,7 +15,7 @@ import json
 import os
 from pathlib import Path
 
-from .asset import file_hash, ref_hash
+from .asset import ABSENT, file_hash
 from .records import AssetRecord
 
 TRANSIENT = {"load.timeout", "load.memory", "load.crash", "load.thumbnail"}  # the machine's answer, not the file's
@@ -44,10 +44,48 @@ def code_hash() -> str:
     return h.hexdigest()
 
 
+class HashIndex:
+    """Content hashes remembered by (size, modification time), as make and rsync judge a file: a
+    second run over a large library stats its files instead of reading them all again."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        try:
+            self.known = json.loads(path.read_text())
+        except (OSError, ValueError):
+            self.known = {}
+        self.changed = False
+
+    def hash(self, path: str | Path) -> str:
+        """The file's content hash (OSError when it cannot be read)."""
+        where = str(Path(path).resolve())
+        st = os.stat(where)
+        seen = self.known.get(where)
+        if seen and seen[:2] == [st.st_size, st.st_mtime_ns]:
+            return seen[2]
+        digest = file_hash(where)
+        self.known[where] = [st.st_size, st.st_mtime_ns, digest]
+        self.changed = True
+        return digest
+
+    def ref(self, path: str | Path) -> str:
+        try:
+            return self.hash(path)
+        except OSError:
+            return ABSENT
+
+    def save(self) -> None:
+        if self.changed:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            _atomic_write(self.path, json.dumps(self.known))
+            self.changed = False
+
+
 class ResultCache:
     def __init__(self, out: Path, options: dict):
         self.folder = Path(out) / "cache"
         self.thumbs = Path(out) / "thumbs"
+        self.hashes = HashIndex(self.folder / "hashes" / "index.json")  # beside, not among, the entries
         self.options_key = json.dumps({"options": options, "viewer": viewer_version(), "code": code_hash()},
                                       sort_keys=True)
 
@@ -57,15 +95,15 @@ class ResultCache:
         return hashlib.blake2b(f"{where}\n{content}\n{self.options_key}".encode(), digest_size=16).hexdigest()
 
     def empty(self) -> bool:
-        return not self.folder.is_dir() or not any(self.folder.iterdir())
+        return not self.folder.is_dir() or not any(self.folder.glob("*.json"))
 
     def lookup(self, path: str) -> AssetRecord | None:
         """The cached record for ``path`` if it and every file it asked for are as they were."""
         try:
-            entry = json.loads((self.folder / f"{self.key(path, file_hash(path))}.json").read_text())
+            entry = json.loads((self.folder / f"{self.key(path, self.hashes.hash(path))}.json").read_text())
         except (OSError, ValueError):
             return None
-        if any(ref_hash(ref) != digest for ref, digest in entry["refs"].items()):
+        if any(self.hashes.ref(ref) != digest for ref, digest in entry["refs"].items()):
             return None
         record = AssetRecord.from_dict(entry["record"])
         shown = [record.thumbnails.get("still"), *record.thumbnails.get("clips", {}).values()]

@@ -63,6 +63,7 @@ def audit(paths, out: str | Path = "out/audit", jobs: int | None = None, schedul
         raise
     finally:
         bar.close()
+        cache.hashes.save()
         report.assets.sort(key=lambda a: a.path)
         report.seconds = time.perf_counter() - t0
         if write:
