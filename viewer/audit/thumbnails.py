@@ -26,7 +26,7 @@ def render_thumbnails(character, mode: str) -> dict:
     options = RenderOptions(look="fast", shadow=False)
     with HeadlessView(model, STILL, samples=4, max_texture_size=256) as view:
         pose = character.pose(0 if first else "none", _middle(first))
-        camera, ground = camera_for(model, first, STILL)
+        camera, ground = _framed(pose)  # the pose itself, not the ground a walk covers (a BVH take: 3 m)
         out["still"] = _png(view.render(pose.raw, camera, options, ground=ground))
     if mode != "clips" or not clips:
         return out
@@ -38,6 +38,15 @@ def render_thumbnails(character, mode: str) -> dict:
                                   ground=ground) for k in range(STRIP_FRAMES if span > 0 else 1)]
             out["clips"][clip.name] = _gif(frames, span / max(len(frames), 1))
     return out
+
+
+def _framed(pose):
+    """An orbit camera on this pose's drawn points (its joints when nothing is drawn), and its bounds."""
+    from ..render.camera import OrbitCamera
+
+    points = pose.positions if len(pose.positions) else pose.world[:, :3, 3]
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    return OrbitCamera(yaw=25.0, pitch=12.0).frame(lo, hi, STILL[0] / STILL[1]), (lo, hi)
 
 
 def _middle(clip) -> float:
