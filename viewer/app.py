@@ -110,6 +110,9 @@ class Stats:
 
 
 class App:
+    scene_target = None  # render.screen.SceneTarget, made on the first frame
+    playblast = None  # render.playblast.Playblast while one records
+
     def __init__(self, model, state, args):
         from .render.camera import OrbitCamera
         from .render.window import Window
@@ -147,7 +150,6 @@ class App:
         self.engine = Engine(model, state)
         self.clock = Clock(self.engine)
         self.compare_engines: list[Engine] = []
-        self.scene_target = None  # render.screen.SceneTarget, made on the first frame
         self._setup_model(model)
         if getattr(args, "select", None):
             from .anim.masks import resolve_joint
@@ -164,7 +166,6 @@ class App:
         self.history = History()
         self._scene_key, self._still = None, 0  # what the last frame drew, and for how many frames
         self._warned: set[str] = set()  # the engine's warnings already shown as notices
-        self.playblast = None  # render.playblast.Playblast while one records
         self.accumulator = 0.0
         self._restore_session(getattr(args, "session", None), getattr(args, "restore_session", False))
         self._view_from_args(args)

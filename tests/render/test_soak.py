@@ -201,6 +201,9 @@ class _Window:
     def framebuffer_size(self) -> tuple[int, int]:
         return (320, 240)
 
+    def size(self) -> tuple[int, int]:  # window pixels, the framebuffer's here (F frames the 3D view)
+        return (320, 240)
+
     def set_title(self, title: str) -> None:
         self.title = title
 
