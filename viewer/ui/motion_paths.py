@@ -22,6 +22,7 @@ from .bones import bone_mask
 from .overlay import project
 
 MAX_SAMPLES = 600
+MAX_JOINT_POSES = 200_000  # samples x joints: 25 MB of world matrices at most, whatever the rig
 SIDES = ("left", "right")
 _cache: dict = {}  # (id(model), id(clip), what) -> (model, clip, value): the objects keep the ids theirs
 
@@ -40,8 +41,9 @@ def clip_worlds(model, clip) -> tuple[np.ndarray, np.ndarray]:
     """(times (F,) in clip seconds, every joint's world matrix (F, J, 4, 4)) over the clip."""
     def make():
         times = bake_times(clip)
-        if len(times) > MAX_SAMPLES:
-            times = np.linspace(clip.start, clip.duration, MAX_SAMPLES)
+        most = max(2, min(MAX_SAMPLES, MAX_JOINT_POSES // max(model.skeleton.joint_count, 1)))
+        if len(times) > most:
+            times = np.linspace(clip.start, clip.duration, most)
         return times, evaluate(model.skeleton, [], clip, times).world
     return _cached(model, clip, "worlds", make)
 
