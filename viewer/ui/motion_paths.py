@@ -24,15 +24,18 @@ from .overlay import project
 MAX_SAMPLES = 600
 MAX_JOINT_POSES = 200_000  # samples x joints: 25 MB of world matrices at most, whatever the rig
 SIDES = ("left", "right")
-_cache: dict = {}  # (id(model), id(clip), what) -> (model, clip, value): the objects keep the ids theirs
+# (id(model), id(clip), what) -> (model, clip, value): the objects keep the ids theirs. Two models at
+# most: the window opening file after file kept up to 32 old models alive (1000 opens: 1.33x RSS).
+_cache: dict = {}
 
 
 def _cached(model, clip, what: str, make):
     key = (id(model), id(clip), what)
     hit = _cache.get(key)
     if hit is None or hit[0] is not model or hit[1] is not clip:
-        if len(_cache) > 32:
-            _cache.clear()
+        models = {id(m) for m, _, _ in _cache.values()}
+        if len(_cache) > 32 or (id(model) not in models and len(models) >= 2):
+            _cache.clear()  # a third model: the poses of those no longer shown, and the models, go
         hit = _cache[key] = (model, clip, make())
     return hit[2]
 

@@ -7,6 +7,8 @@ clip: they are read every frame and the clips never change.
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 
 from ..anim.clip import distinct_times
@@ -16,16 +18,16 @@ DEFAULT_RATE = 30.0  # a clip with a single key, or keys at no regular spacing
 
 
 def per_clip(fn):
-    """Memoise fn(clip, *args) by the clip's identity (clips are frozen, hold arrays, hash by value)."""
+    """Memoise fn(clip, *args) by the clip's identity (clips are frozen, hold arrays, hash by value).
+    An entry holds its clip weakly and goes with it: holding the clips, 512 entries kept the clips
+    of dozens of closed models alive (tools/soak.py --window: +90 MB over 500 opens)."""
     memo: dict = {}
 
     def wrapper(clip, *args):
         key = (id(clip), *args)
         hit = memo.get(key)
-        if hit is None or hit[0] is not clip:
-            if len(memo) > 512:
-                memo.clear()
-            hit = memo[key] = (clip, fn(clip, *args))
+        if hit is None or hit[0]() is not clip:
+            hit = memo[key] = (weakref.ref(clip, lambda _, k=key: memo.pop(k, None)), fn(clip, *args))
         return hit[1]
 
     wrapper.__doc__ = fn.__doc__
