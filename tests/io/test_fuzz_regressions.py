@@ -48,6 +48,27 @@ CASES = [
 ]
 
 
+def _glb_morph_deltas_near_float32_max() -> bytes:
+    """Two morph targets moving a triangle by 3e38 each: their sum overflowed float32 (a RuntimeWarning
+    from model_checks._check_targets) before the reach check refused it."""
+    import numpy as np
+
+    from viewer.io.gltf_writer import GltfWriter
+
+    w = GltfWriter()
+    pos = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
+    big = np.full((3, 3), 3e38, np.float32)
+    prim = {"attributes": {"POSITION": w.accessor(pos, min_max=True)},
+            "targets": [{"POSITION": w.accessor(big)}, {"POSITION": w.accessor(big)}]}
+    w.node("m", mesh=w.mesh([prim], weights=[1.0, 1.0]))
+    w.scene([0])
+    return w.glb_bytes()
+
+
+def _generated() -> list:
+    return [("glb_morph_deltas_near_float32_max", ".glb", _glb_morph_deltas_near_float32_max(), "cannot be drawn")]
+
+
 def _files() -> list[tuple[str, str, bytes, str | None]]:
     """The stored inputs: NAME.SUFFIX, with NAME.expect holding the refusal's words (absent: loads)."""
     out = []
@@ -58,7 +79,8 @@ def _files() -> list[tuple[str, str, bytes, str | None]]:
     return out
 
 
-@pytest.mark.parametrize(("suffix", "content", "refusal"), [pytest.param(*c[1:], id=c[0]) for c in CASES + _files()])
+@pytest.mark.parametrize(("suffix", "content", "refusal"),
+                         [pytest.param(*c[1:], id=c[0]) for c in CASES + _generated() + _files()])
 def test_a_fuzz_finding_keeps_the_promise(tmp_path, suffix, content, refusal):
     data = content.encode() if isinstance(content, str) else content
     path = tmp_path / f"model{suffix}"

@@ -198,7 +198,8 @@ def _check_targets(prim, what: str, count: int, weight_bound: float, fail) -> fl
             fail(f"{what}: morph {name} have shape {d.shape}, expected ({count}, {prim.vertex_count}, 3)")
         _finite(d, f"{what} morph {name}", fail)
         if name == "positions":
-            reach = weight_bound * float(np.abs(d).max(axis=(1, 2), initial=0.0).sum())
+            # summed in float64: the float32 deltas' largest values would overflow (a RuntimeWarning)
+            reach = weight_bound * float(np.abs(d).max(axis=(1, 2), initial=0.0).sum(dtype=np.float64))
     return reach
 
 
