@@ -16,6 +16,7 @@ from viewer.playback.schedule import play
 from viewer.playback.state import AnimState
 from viewer.render.camera import OrbitCamera
 from viewer.ui import layout, motion_paths
+from viewer.ui.timebase import clip_rate, frame_count
 from viewer.ui.timeline import TimelineView, draw_timeline
 
 
@@ -65,7 +66,38 @@ def test_the_path_and_the_ghosts_draw_in_the_view(gui):  # noqa: F811
     view.motion_path, view.selected_joint, view.ghost_step = True, model.skeleton.index("foot_l"), 5
     _frame(lambda: motion_paths.draw_in_view(model, clip, 0.3, view, cam.view_projection(1.5), (0, 0, 900, 600)))
     times, _ = motion_paths.clip_worlds(model, clip)
-    assert layout._shown["motion path"] == len(times) and layout._shown["ghosts"] == len(range(0, len(times), 5))
+    frames = len(range(0, frame_count(clip), 5))  # every 5 real frames of the clip, not 5 samples
+    assert layout._shown["motion path"] == len(times) and layout._shown["ghosts"] == min(frames, 30)
+
+
+def test_ghosts_step_in_real_frames_and_are_capped(gui):  # noqa: F811
+    model = load(shared_model("bvh/01_01.bvh"))  # 2752 frames at 120 fps
+    clip = model.clips[0]
+    times = motion_paths.ghost_times(clip, 5)
+    frames = (times - clip.start) * clip_rate(clip)
+    assert len(times) == 30 and np.allclose(frames, np.round(frames)) and (np.round(frames) % 5 == 0).all()
+    assert frames[0] == 0
+    assert frames[-1] >= frame_count(clip) - 6  # spread over the whole clip
+    assert len(motion_paths.ghost_times(clip, 1)) == 30
+    short = motion_paths.ghost_times(clip, 1000)
+    np.testing.assert_allclose(short, clip.start + np.array([0, 1000, 2000]) / 120.0)
+
+
+def test_ghosts_skip_links_to_non_skin_nodes_and_draw_chains(gui):  # noqa: F811
+    model = load(shared_model("gltf/threejs/Xbot.glb"))
+    chains = motion_paths.ghost_chains(model)
+    joints = set(np.concatenate(chains).tolist())
+    assert model.skeleton.index("Armature") not in joints  # no fan of lines to the origin
+    assert model.skeleton.index("mixamorig:Hips") in joints
+    assert len(chains) < 30  # polylines, not one line per bone
+    view = fake_app(model, AnimState()).view
+    view.ghost_step = 1
+    cam = OrbitCamera().frame(np.array([-1.0, 0, -1]), np.array([1.0, 2, 1]), aspect=1.5)
+    layout._shown.clear()
+    _frame(lambda: motion_paths.draw_in_view(model, model.clips[0], 0.0, view, cam.view_projection(1.5),
+                                             (0, 0, 900, 600)))
+    assert layout._shown["ghosts"] <= 30
+    assert layout._shown["ghost draw calls"] <= 30 * len(chains)
 
 
 @needs_x

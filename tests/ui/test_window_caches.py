@@ -15,6 +15,7 @@ from viewer.ui import motion_paths, timebase
 def test_old_models_leave_the_cache(tmp_path):
     chain_model(4, twist=1.0, path=tmp_path / "chain.glb")
     models = [load(tmp_path / "chain.glb") for _ in range(4)]
+    motion_paths._cache.clear()  # what the tests before left in it (one model) would shift the count
     first = weakref.ref(models[0])
     for m in models:
         motion_paths.clip_worlds(m, m.clips[0])

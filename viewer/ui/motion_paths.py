@@ -20,8 +20,10 @@ from ..playback.motion import skin_keep
 from . import layout
 from .bones import bone_mask
 from .overlay import project
+from .timebase import clip_rate, frame_count
 
 MAX_SAMPLES = 600
+MAX_GHOSTS = 30  # onion-skin ghosts drawn at most, chosen evenly over the clip
 MAX_JOINT_POSES = 200_000  # samples x joints: 25 MB of world matrices at most, whatever the rig
 SIDES = ("left", "right")
 # (id(model), id(clip), what) -> (model, clip, value): the objects keep the ids theirs. Two models at
@@ -68,7 +70,7 @@ def controls(view) -> None:
     layout.mark("motion path")
     imgui.set_next_item_width(120)
     _, view.ghost_step = imgui.slider_int("ghosts every", view.ghost_step, 0, 30, "%d frames")
-    imgui.set_item_tooltip("onion skin: the skeleton every N frames of the clip (0: none)")
+    imgui.set_item_tooltip(f"onion skin: the skeleton every N frames (0: none), {MAX_GHOSTS} ghosts at most")
     _, view.contacts = imgui.checkbox("foot contacts on the timeline", view.contacts)
     imgui.set_item_tooltip("the frames each foot is planted (low and slow): what foot locking pins")
 
@@ -81,7 +83,7 @@ def draw_in_view(model, clip, now: float, view, view_proj, viewport) -> None:
     times, world = clip_worlds(model, clip)
     draw = imgui.get_background_draw_list()
     if view.ghost_step > 0:
-        _ghosts(draw, model, world, view.ghost_step, view_proj, viewport)
+        _ghosts(draw, model, clip, view.ghost_step, view_proj, viewport)
     if not (view.motion_path and view.selected_joint is not None):
         return
     path = world[:, view.selected_joint, :3, 3]
@@ -96,18 +98,63 @@ def draw_in_view(model, clip, now: float, view, view_proj, viewport) -> None:
     layout.show("motion path", int(len(pts)))
 
 
-def _ghosts(draw, model, world, step: int, view_proj, viewport) -> None:
-    bones = np.flatnonzero(bone_mask(model) & (model.skeleton.parents >= 0))
-    parents = model.skeleton.parents[bones]
+def ghost_times(clip, step: int) -> np.ndarray:
+    """Clip times of the ghosts: every ``step`` real frames at the clip's rate, at most MAX_GHOSTS of
+    them chosen evenly over the clip (a 2752-frame clip at step 1 draws 30, not 2752)."""
+    frames = np.arange(0, frame_count(clip), max(int(step), 1))
+    if len(frames) > MAX_GHOSTS:
+        frames = frames[np.unique(np.round(np.linspace(0, len(frames) - 1, MAX_GHOSTS)).astype(int))]
+    return clip.start + frames / clip_rate(clip)
+
+
+def ghost_chains(model) -> list[np.ndarray]:
+    """The ghost's bones as joint chains (each a polyline, parent first). A bone is drawn only when
+    it and its parent are skin joints (or bones of a skin-less rig): Xbot's Armature node at the
+    origin drew a line from every ghost's hips to it."""
+    skel = model.skeleton
+    ok = bone_mask(model).copy()
+    if model.skins:
+        skin = np.zeros(skel.joint_count, bool)
+        for s in model.skins:
+            skin[np.asarray(s.joints, int)] = True
+        ok &= skin
+    chains: list[list[int]] = []
+    open_end: dict[int, int] = {}  # a chain's last joint -> the chain, while no child continued it
+    for j in range(skel.joint_count):
+        p = int(skel.parents[j])
+        if not ok[j] or p < 0 or not ok[p]:
+            continue
+        k = open_end.pop(p, None)
+        if k is None:
+            k = len(chains)
+            chains.append([p])
+        chains[k].append(j)
+        open_end[j] = k
+    return [np.asarray(c, int) for c in chains]
+
+
+def _ghosts(draw, model, clip, step: int, view_proj, viewport) -> None:
+    def make():
+        times = ghost_times(clip, step)
+        return times, evaluate(model.skeleton, [], clip, times).world[:, :, :3, 3]
+    times, points = _cached(model, clip, f"ghosts {step}", make)
+    chains = _cached(model, None, "ghost chains", lambda: ghost_chains(model))
+    if not chains:
+        return
+    joints = np.concatenate(chains)
+    pts = project(view_proj, points[:, joints].reshape(-1, 3), viewport).reshape(len(times), len(joints), 2)
+    ok = np.isfinite(pts).all(axis=2)
+    bounds = np.cumsum([0] + [len(c) for c in chains])
     col = imgui.get_color_u32((0.6, 0.8, 1.0, 0.35))
-    frames = range(0, len(world), step)
-    for f in frames:
-        a = project(view_proj, world[f, bones, :3, 3], viewport)
-        b = project(view_proj, world[f, parents, :3, 3], viewport)
-        for p, q in zip(a, b, strict=True):
-            if np.isfinite(p).all() and np.isfinite(q).all():
-                draw.add_line((float(p[0]), float(p[1])), (float(q[0]), float(q[1])), col, 1.0)
-    layout.show("ghosts", len(frames))
+    calls = 0
+    for g in range(len(times)):
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+            if ok[g, a:b].all():
+                line = [tuple(p) for p in pts[g, a:b].tolist()]
+                draw.add_polyline(line, col, thickness=1.0, flags=0)
+                calls += 1
+    layout.show("ghosts", len(times))
+    layout.show("ghost draw calls", calls)
 
 
 def draw_contact_rows(draw, model, clip, lo: float, hi: float, x0: float, width: float, top: float,
