@@ -772,7 +772,7 @@ class App:
         from .ui.playblast import frame_times, kind_of
 
         st = self.engine.state
-        timed = frame_times(st, self.view, self.engine.mixer().current(st.time))
+        timed = frame_times(st, self.view, self.engine.mixer().current(st.time), kind_of(path))
         if timed is None or self.playblast is not None:
             return
         (times, rate), (_, _, w, h) = timed, self.viewports(1)[0]

@@ -23,8 +23,78 @@ def _record(app, path) -> int:
     while app.playblast is not None:
         app._step_playblast()
         steps += 1
+        if app.playblast is not None and app.playblast.finishing is not None:
+            app.playblast.finishing.join(60)  # the file is written on a thread: the window would draw on
         assert steps < 10000
     return steps
+
+
+def _delays(gif) -> list[int]:
+    out = []
+    for k in range(gif.n_frames):
+        gif.seek(k)
+        out.append(gif.info["duration"])
+    return out
+
+
+def test_a_60_fps_gif_records_every_second_frame_at_3_hundredths(monkeypatch, tmp_path):
+    from viewer.ui import timebase
+
+    monkeypatch.setattr(timebase, "clip_rate", lambda clip: 60.0)  # the walk as a 60 fps clip
+    app, screen, _ = scene_app(monkeypatch, tmp_path)
+    try:
+        app.engine.state.actions = play("walk")
+        n = len(range(0, frame_count(app.engine.current_clip()), 2))
+        _record(app, tmp_path / "walk60.gif")
+        gif = Image.open(tmp_path / "walk60.gif")
+        assert gif.n_frames == n and _delays(gif) == [30] * n  # not 17 ms, stored as 1/100 s (plays 6x slow)
+        assert any("frames at 30 fps" in text for _, text, _ in app.view.notices)
+    finally:
+        app.scene_target and app.scene_target.release()
+        app.renderer.release()
+        screen.release()
+
+
+def test_gif_delays_are_whole_hundredths_and_at_least_two():
+    from viewer.render.playblast import FrameWriter
+    from viewer.ui.playblast import gif_every
+
+    assert [gif_every(r) for r in (24, 30, 50, 60, 120)] == [1, 1, 1, 2, 3]
+    delays = {fps: FrameWriter.__new__(FrameWriter) for fps in (24, 30, 40, 100)}
+    for fps, w in delays.items():
+        w.fps = fps
+    assert {fps: w.delay_ms for fps, w in delays.items()} == {24: 40, 30: 30, 40: 20, 100: 20}
+
+
+def test_a_gif_spools_its_frames_to_disk_not_memory(tmp_path):
+    from viewer.render.playblast import FrameWriter
+
+    w = FrameWriter(tmp_path / "a.gif", "gif", 30, (64, 48))
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        w.add(rng.integers(0, 255, (48, 64, 3), dtype=np.uint8))
+    assert not getattr(w, "images", None)  # no RGB frames held
+    spool = w.spool
+    assert len(list(spool.glob("*.png"))) == 3
+    w.finish()
+    assert not spool.exists() and Image.open(tmp_path / "a.gif").n_frames == 3
+
+
+def test_an_error_mid_recording_ends_it_with_a_notice(monkeypatch, tmp_path):
+    app, screen, _ = scene_app(monkeypatch, tmp_path)
+    try:
+        app.engine.state.actions = play("walk")
+        app._start_playblast(str(tmp_path / "bad.gif"))
+        app._step_playblast()
+        blast = app.playblast
+        blast.pose_at = lambda t: (_ for _ in ()).throw(ValueError("a pose went wrong"))
+        app._step_playblast()
+        assert app.playblast is None and blast.target is None and app.view.playblast_progress is None
+        assert any("error: playblast: a pose went wrong" in text for _, text, _ in app.view.notices)
+    finally:
+        app.scene_target and app.scene_target.release()
+        app.renderer.release()
+        screen.release()
 
 
 def test_a_gif_and_a_png_folder_of_the_clip_at_its_rate(monkeypatch, tmp_path):
@@ -34,16 +104,16 @@ def test_a_gif_and_a_png_folder_of_the_clip_at_its_rate(monkeypatch, tmp_path):
         st.actions, st.time, st.playing = play("walk"), 0.4, True
         clip = app.engine.current_clip()
         n = frame_count(clip)
-        assert _record(app, tmp_path / "walk.gif") == n
+        assert _record(app, tmp_path / "walk.gif") >= n  # then a few while the file is written
         gif = Image.open(tmp_path / "walk.gif")
         assert gif.n_frames == n and gif.size == SIZE  # the whole view: no panel here
-        assert abs(gif.info["duration"] - 1000 / clip_rate(clip)) <= 10  # GIF keeps hundredths of a second
+        assert _delays(gif) == [30] * n  # 30 fps: 3/100 s a frame, read back from the file
         assert st.time == 0.4 and st.playing and app.view.playblast_progress is None  # the clock as it was
         assert any("playblast: " in text and "walk.gif" in text for _, text, _ in app.view.notices)
         gif.seek(0)
         assert np.asarray(gif.convert("RGB")).std() > 5  # a picture, not a blank
         app.view.loop_range, app.view.loop_clip = (clip.start, clip.start + 0.5), "walk"  # just the loop range
-        assert _record(app, tmp_path / "frames") == int(round(0.5 * clip_rate(clip))) + 1
+        _record(app, tmp_path / "frames")
         pngs = sorted((tmp_path / "frames").glob("frame_*.png"))
         assert len(pngs) == int(round(0.5 * clip_rate(clip))) + 1
         a, b = (np.asarray(Image.open(p)).astype(int) for p in (pngs[0], pngs[-1]))
@@ -64,7 +134,7 @@ def test_an_mp4_goes_through_ffmpeg_and_cancel_stops(monkeypatch, tmp_path):
     try:
         app.engine.state.actions = play("walk")
         n = frame_count(app.engine.current_clip())
-        assert _record(app, tmp_path / "walk.mp4") == n
+        _record(app, tmp_path / "walk.mp4")
         raw = (tmp_path / "walk.mp4.raw").read_bytes()
         assert len(raw) == n * SIZE[0] * SIZE[1] * 3
         assert f"-s {SIZE[0]}x{SIZE[1]} -r {clip_rate(app.engine.current_clip()):g}" in \
@@ -91,13 +161,20 @@ def test_the_record_button_hands_the_path_to_the_app(gui, monkeypatch):  # noqa:
     from tests.conftest import ROOT
     from viewer.io import load
     from viewer.playback.state import AnimState
-    from viewer.ui import playblast
+    from viewer.ui import layout, playblast
 
     app = fake_app(load(ROOT / "assets" / "skater.glb"), AnimState(actions=play("walk")))
     real = imgui.button
     monkeypatch.setattr(imgui, "button", lambda label, *a: label == "Record playblast" or real(label, *a))
     playblast._MEMORY["path"] = "out/walk.gif"
     assert frames(app, 1).playblast == "out/walk.gif"
+    app.view.loop_range, app.view.loop_clip = (0.0, 0.5), "walk"
+    layout.enable(True)
+    try:
+        frames(app, 1)
+    finally:
+        layout.enable(False)
+    assert layout._shown["playblast frames"] == 16  # the loop range's frames, not the clip's 34
     app.view.playblast_progress = 0.5
     assert frames(app, 1).playblast is None  # recording: a progress bar and Cancel instead
 

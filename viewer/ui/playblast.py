@@ -5,6 +5,7 @@ shows its progress with a Cancel."""
 
 from __future__ import annotations
 
+import math
 import shutil
 from pathlib import Path
 
@@ -13,6 +14,7 @@ from imgui_bundle import imgui
 from . import layout, sections, timebase
 
 _MEMORY = {"path": "out/playblast.gif"}
+GIF_MAX_FPS = 50  # a GIF's delays are whole 1/100 s, and browsers play 1/100 s or less as 1/10 s
 LABELS = {"png": "PNG frames (a folder)", "gif": "GIF", "mp4": "MP4 video (ffmpeg)"}
 
 
@@ -29,7 +31,9 @@ def draw_playblast(host, actions) -> None:
         return
     view, current = host.view, host.current()
     if view.playblast_progress is not None:
-        imgui.progress_bar(view.playblast_progress, (-1, 0), f"recording {view.playblast_progress:.0%}")
+        done = view.playblast_progress >= 1.0
+        imgui.progress_bar(view.playblast_progress, (-1, 0),
+                           "writing the file" if done else f"recording {view.playblast_progress:.0%}")
         if imgui.button("Cancel"):
             actions.stop_playblast = True
         layout.mark("playblast cancel")
@@ -41,9 +45,10 @@ def draw_playblast(host, actions) -> None:
     if current is None:
         imgui.text_disabled("no clip plays: nothing to record")
         return
-    clip = current.clip
-    imgui.text_disabled(f"{LABELS[kind]}, {timebase.frame_count(clip)} frames at {timebase.clip_rate(clip):g} fps"
+    times, rate = frame_times(host.state, view, current, kind)
+    imgui.text_disabled(f"{LABELS[kind]}, {len(times)} frames at {rate:g} fps"
                         + ("  (needs ffmpeg on PATH)" if no_video else ""))
+    layout.show("playblast frames", len(times))
     imgui.begin_disabled(no_video or not _MEMORY["path"].strip())
     if imgui.button("Record playblast"):
         actions.playblast = _MEMORY["path"].strip()
@@ -51,12 +56,19 @@ def draw_playblast(host, actions) -> None:
     layout.mark("playblast record")
 
 
-def frame_times(st, view, current) -> tuple[list[float], float] | None:
+def gif_every(rate: float) -> int:
+    """A GIF records every k-th frame, so that it plays at most GIF_MAX_FPS (60 fps: every 2nd, 30 fps)."""
+    return max(1, math.ceil(rate / GIF_MAX_FPS - 1e-6))
+
+
+def frame_times(st, view, current, kind: str = "png") -> tuple[list[float], float] | None:
     """The playback times of the frames of ``current``'s clip (the action playing, mixer.Action; its
-    loop range where one is set) and its rate; None when no clip plays."""
+    loop range where one is set) and their rate (a GIF's every k-th frame, gif_every); None when no
+    clip plays."""
     if current is None:
         return None
     clip, rate, now = current.clip, timebase.clip_rate(current.clip), current.time_at(st.time)
     lo, hi = view.loop_range if view.loop_range and view.loop_clip == clip.name else (clip.start, clip.duration)
-    frames = range(int(round((hi - lo) * rate)) + 1)
-    return [st.time + (lo + k / rate - now) / (current.speed or 1.0) for k in frames], rate
+    every = gif_every(rate) if kind == "gif" else 1
+    frames = range(0, int(round((hi - lo) * rate)) + 1, every)
+    return [st.time + (lo + k / rate - now) / (current.speed or 1.0) for k in frames], rate / every
