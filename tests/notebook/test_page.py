@@ -152,3 +152,24 @@ def test_the_controls_drive_the_traits(browser, tmp_path):
     browser.find_element("css selector", ".viewer-skeleton").click()
     assert [browser.execute_script(get, k) for k in ("clip", "speed", "skeleton")] == ["idle", 2, True]
     assert console_errors(browser) == []
+
+
+@pytest.fixture(scope="module")
+def skater_page(tmp_path_factory):
+    widget = viewer.show(ROOT / "assets" / "skater.glb", "walk", size=(160, 120), playing=True)
+    page = tmp_path_factory.mktemp("skater") / "skater.html"
+    widget.save_html(page)
+    widget.close()
+    return page
+
+
+def test_a_view_tells_the_kernel_it_opened_and_closed(browser, skater_page):
+    # the kernel's player streams only while a view shows the widget (ViewerWidget.streaming)
+    browser.get(skater_page.as_uri())
+    wait_ready(browser)
+    opened = browser.execute_script("return window.viewerSent")
+    assert [m["event"] for m in opened] == ["view"] and opened[0]["open"] is True
+    browser.execute_script("window.viewerCleanup()")
+    closed = browser.execute_script("return window.viewerSent")[-1]
+    assert closed == {"event": "view", "id": opened[0]["id"], "open": False}
+    assert console_errors(browser) == []

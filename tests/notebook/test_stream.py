@@ -51,3 +51,26 @@ def test_the_player_steps_at_its_rate_until_stopped():
     assert all(abs(dt - 0.02) < 1e-12 for dt in widget.steps)
     time.sleep(0.05)
     assert len(widget.steps) == n
+
+
+def test_the_player_holds_its_widget_weakly_and_ends_with_it():
+    import gc
+
+    widget = _Counting()
+    player = Player(widget, rate=100)
+    player.start()
+    thread = player._thread
+    time.sleep(0.05)
+    del widget
+    gc.collect()
+    thread.join(timeout=1.0)
+    assert not thread.is_alive() and not player.running
+
+
+def test_the_player_ends_when_its_widget_stops_streaming():
+    widget = _Counting()
+    widget.streaming = lambda: len(widget.steps) < 3
+    player = Player(widget, rate=100)
+    player.start()
+    player._thread.join(timeout=1.0)
+    assert not player.running and len(widget.steps) == 3

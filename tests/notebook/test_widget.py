@@ -1,5 +1,6 @@
 """ViewerWidget and viewer.show, without a front end: the traits, the two-way time, the Python-driven
-mode sending a palette per time, options changed live, the option names checked."""
+mode sending a palette per time, options changed live, the option names checked; the player's thread
+ending with its widget (dropped, closed, its comm closed, no view left) and serialised with the time."""
 
 from __future__ import annotations
 
@@ -69,3 +70,96 @@ def test_set_options_in_the_browser_driver_bakes_again(character):
     before = w.glb
     w.set_options(shake={"amplitude": 0.5})
     assert w.glb != before and w.clips[0]["name"] == "idle"
+
+
+def _python_widget(character, **kw):
+    return viewer.show(character, "walk", driver="python", playing=True, rate=100, **kw)
+
+
+def test_a_dropped_widget_stops_playing(character, monkeypatch):
+    # the player's thread holds the widget weakly: once nothing else does, the thread ends (ipywidgets
+    # keeps every widget in its registry, and the comm manager its comm, until close(): dropped from
+    # both here, as weak registries would)
+    import gc
+    import weakref
+
+    import comm
+    from ipywidgets.widgets import widget as registry
+
+    w = _python_widget(character)
+    ref, thread = weakref.ref(w), w.player._thread
+    assert thread.is_alive()
+    registry._instances.pop(w.model_id, None)
+    manager = comm.get_comm_manager()
+    manager.comms.pop(w.comm.comm_id)
+    monkeypatch.setattr(manager, "unregister_comm", lambda c: manager.comms.pop(c.comm_id, None))  # __del__
+    del w
+    for _ in range(20):  # a step in flight holds it for that step: collect again once it is done
+        gc.collect()
+        thread.join(timeout=0.05)
+        if ref() is None and not thread.is_alive():
+            break
+    assert ref() is None and not thread.is_alive()
+
+
+def test_the_player_follows_the_front_ends_views_and_comm(character):
+    import time
+
+    w = _python_widget(character)
+    w._handle_custom_msg({"event": "view", "id": "a", "open": True}, [])
+    w._handle_custom_msg({"event": "view", "id": "b", "open": True}, [])
+    w._handle_custom_msg({"event": "view", "id": "a", "open": False}, [])
+    assert w.player.running  # one view still shows it
+    w._handle_custom_msg({"event": "view", "id": "b", "open": False}, [])  # the cell re-run: no view
+    assert not w.player.running and w.playing
+    t = w.time
+    time.sleep(0.05)
+    assert w.time == t
+    w._handle_custom_msg({"event": "view", "id": "c", "open": True}, [])
+    assert w.player.running
+    w.comm._closed = True  # the front end closed the comm
+    w.player._thread.join(timeout=1.0)
+    assert not w.player.running
+    w.comm._closed = False
+    w.close()
+
+
+def test_a_time_set_while_playing_is_not_lost(character, monkeypatch):
+    # speed 0: each step writes back the time it read; a slow step (the wrap) widens the window in which
+    # an unserialised step would overwrite the time a cell just set
+    import time
+
+    from viewer.notebook import widget as module
+
+    wrapped = module.wrapped
+
+    def slow(*args):
+        time.sleep(0.003)
+        return wrapped(*args)
+
+    monkeypatch.setattr(module, "wrapped", slow)
+    w = _python_widget(character, speed=0.0)
+    lost = []
+    for i in range(20):
+        target = 0.01 + 0.03 * i
+        w.time = target
+        time.sleep(0.005)
+        if abs(w.time - target) > 1e-9:
+            lost.append((target, w.time))
+    w.close()
+    assert lost == []
+
+
+def test_set_options_while_playing_sends_the_new_options(character):
+    import time
+
+    w = _python_widget(character)
+    for amplitude in (0.1, 0.3, 0.5):
+        w.set_options(shake={"amplitude": amplitude})
+        time.sleep(0.02)
+    w.pause()
+    t = w.time
+    w.close()
+    want = character.pose("walk", time=t, loop="loop", shake={"amplitude": 0.5}).palette
+    got = np.frombuffer(w.palette, np.float32).reshape(-1, 4, 4).transpose(0, 2, 1)
+    np.testing.assert_allclose(got, want, atol=1e-5)

@@ -29,13 +29,15 @@ const model = {
   set(k, v) { state[k] = v; for (const f of listeners.get("change:" + k) || []) f(); },
   on(e, f) { if (!listeners.has(e)) listeners.set(e, []); listeners.get(e).push(f); },
   off(e, f) { listeners.set(e, (listeners.get(e) || []).filter((g) => g !== f)); },
-  save_changes() {}, send() {},
+  save_changes() {},
+  send(content) { (window.viewerSent ||= []).push(content); },
 };
 window.viewerModel = model;
+window.viewerListeners = listeners;
 try {
   const url = URL.createObjectURL(new Blob([read("viewer-esm")], { type: "text/javascript" }));
   const widget = (await import(url)).default;
-  await widget.render({ model, el: document.getElementById("viewer") });
+  window.viewerCleanup = await widget.render({ model, el: document.getElementById("viewer") });
   document.body.dataset.ready = "1";
 } catch (e) {
   document.body.dataset.error = String(e);

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import threading
 import time as clock
+import weakref
 
 import numpy as np
 
@@ -55,11 +56,15 @@ def wrapped(t: float, start: float, duration: float, loop: str) -> float:
 
 
 class Player:
-    """Steps ``widget.time`` by ``speed / rate`` every 1 / ``rate`` s on a daemon thread while the widget
-    plays in the Python-driven mode; each step makes the widget send one frame."""
+    """Steps the widget's time by ``speed / rate`` every 1 / ``rate`` s on a daemon thread while the widget
+    plays in the Python-driven mode; each step makes the widget send one frame.
+
+    The thread holds the widget weakly and ends by itself once the widget is collected or its
+    ``streaming()`` says no (closed, its comm closed, its last view gone), so a widget dropped without
+    ``close()`` does not go on streaming."""
 
     def __init__(self, widget, rate: float = 30.0):
-        self.widget = widget
+        self._widget = weakref.ref(widget)
         self.rate = float(rate)
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
@@ -71,8 +76,9 @@ class Player:
     def start(self) -> None:
         if self.running:
             return
-        self._stop.clear()
-        self._thread = threading.Thread(target=self._run, name="viewer-notebook-player", daemon=True)
+        self._stop = threading.Event()  # a thread still winding down keeps its own (set) event
+        self._thread = threading.Thread(target=self._run, args=(self._stop,), name="viewer-notebook-player",
+                                        daemon=True)
         self._thread.start()
 
     def stop(self) -> None:
@@ -81,13 +87,20 @@ class Player:
             self._thread.join(timeout=2)
         self._thread = None
 
-    def _run(self) -> None:
+    def _tick(self, period: float) -> bool:
+        """One step of the widget, if it is still there and streaming; the strong reference ends here."""
+        widget = self._widget()
+        if widget is None or not getattr(widget, "streaming", lambda: True)():
+            return False
+        widget.step(period * widget.speed)
+        return True
+
+    def _run(self, stop: threading.Event) -> None:
         period = 1.0 / self.rate
         due = clock.perf_counter()
-        while not self._stop.is_set():
-            self.widget.step(period * self.widget.speed)
+        while not stop.is_set() and self._tick(period):
             due += period
             wait = due - clock.perf_counter()
             if wait < -period:  # fell behind (a busy kernel): drop the backlog, keep the rate from now
                 due, wait = clock.perf_counter(), 0.0
-            self._stop.wait(max(wait, 0.0))
+            stop.wait(max(wait, 0.0))

@@ -3,6 +3,8 @@ marimo). The front end is js/widget.js, bundled with three.js into static/widget
 
 from __future__ import annotations
 
+import threading
+
 import anywidget
 import traitlets as t
 
@@ -14,6 +16,15 @@ from .stream import PaletteStream, Player, wrapped
 DRIVERS = ("browser", "python")
 
 
+class _LockedFloat(t.Float):
+    """A float trait set under its widget's lock: the player's read-step-write of the time and a time set
+    from a cell or the front end never interleave (a user's ``w.time = t`` is not lost)."""
+
+    def set(self, obj, value):
+        with obj._lock:
+            super().set(obj, value)
+
+
 class ViewerWidget(anywidget.AnyWidget):
     """The widget ``viewer.show`` returns. Orbit / zoom with the mouse; play / pause, a scrubber, clip,
     speed and the skeleton overlay under the picture.
@@ -23,6 +34,8 @@ class ViewerWidget(anywidget.AnyWidget):
     plays. ``driver="python"``: the engine evaluates each time in the kernel and the widget streams the
     bone palettes (``palette``) and morph weights (``morph``); ``play()`` steps the time at ``rate`` Hz,
     and setting ``time`` or an option (``set_options``) from a cell or a slider changes the motion live.
+    The player's thread holds the widget weakly and stops when the widget is closed or collected, its
+    comm closes, or the front end's last view of it goes (a re-run cell); it comes back with a view.
 
     ``time`` is two-way: set it from Python, read it back as the user scrubs (sent on scrub and pause).
     ``save_html(path)`` writes a standalone page that works offline (the browser driver).
@@ -31,7 +44,7 @@ class ViewerWidget(anywidget.AnyWidget):
     glb = t.Bytes(b"").tag(sync=True)
     clips = t.List(t.Dict()).tag(sync=True)
     clip = t.Unicode("").tag(sync=True)
-    time = t.Float(0.0).tag(sync=True)
+    time = _LockedFloat(0.0).tag(sync=True)
     playing = t.Bool(True).tag(sync=True)
     speed = t.Float(1.0).tag(sync=True)
     loop = t.Unicode("loop").tag(sync=True)
@@ -48,6 +61,8 @@ class ViewerWidget(anywidget.AnyWidget):
 
     def __init__(self, character, clip: str | None = None, options: dict | None = None, fps: float = 30.0,
                  rate: float = 30.0, view: dict | None = None, **traits):
+        self._lock = threading.RLock()  # the player's step, _push and set_options, one at a time
+        self._views: set[str] | None = None  # the front end's open views; None until one reports
         self._esm = frontend.bundle_text()
         self.character = character
         self.fps = float(fps)
@@ -62,6 +77,7 @@ class ViewerWidget(anywidget.AnyWidget):
         super().__init__(glb=baked.glb, clips=baked.clips, clip=first, loop=options["loop"],
                          camera=camera_state(character, first or None, size, **view),
                          skins=self.stream.skins(), **traits)
+        self.on_msg(self._on_front_end)
         if self.driver == "python":
             self._push()
             self._follow_playing()
@@ -73,13 +89,32 @@ class ViewerWidget(anywidget.AnyWidget):
 
     def step(self, dt: float) -> None:
         """Advance the time by ``dt`` seconds (wrapped as the loop mode says) and send that frame."""
-        info = self.clip_info()
-        self.time = wrapped(self.time + dt, info["start"], info["duration"], self.loop)
+        with self._lock:
+            info = self.clip_info()
+            self.time = wrapped(self.time + dt, info["start"], info["duration"], self.loop)
 
     def _push(self) -> None:
-        palette, morph = self.stream.frame(self.clip or None, self.time)
-        with self.hold_sync():
-            self.palette, self.morph = palette, morph
+        with self._lock:
+            palette, morph = self.stream.frame(self.clip or None, self.time)
+            with self.hold_sync():
+                self.palette, self.morph = palette, morph
+
+    def streaming(self) -> bool:
+        """Whether playing sends frames: the comm open and, once the front end has reported its views,
+        at least one view showing the widget (a re-run cell's old output is gone: nothing to stream to)."""
+        comm = self.comm
+        if comm is None or getattr(comm, "_closed", False):
+            return False
+        return self._views is None or bool(self._views)
+
+    def _on_front_end(self, _widget, content, _buffers) -> None:
+        """A view of the front end opened or closed ({"event": "view", "id", "open"})."""
+        if not isinstance(content, dict) or content.get("event") != "view":
+            return
+        views = set() if self._views is None else self._views
+        (views.add if content.get("open") else views.discard)(str(content.get("id")))
+        self._views = views
+        self._follow_playing()
 
     @t.observe("time", "clip")
     def _on_time(self, _change) -> None:
@@ -93,7 +128,7 @@ class ViewerWidget(anywidget.AnyWidget):
         self._follow_playing()
 
     def _follow_playing(self) -> None:
-        if self.driver == "python" and self.playing:
+        if self.driver == "python" and self.playing and self.streaming():
             self.player.start()
         else:
             self.player.stop()
@@ -107,14 +142,15 @@ class ViewerWidget(anywidget.AnyWidget):
     def set_options(self, **options) -> None:
         """Change the animation options (``shake={"amplitude": 0.3}``, ``speed=``, ...) live: the engines
         are rebuilt; in the browser driver the clips are baked again and re-sent."""
-        merged = {**self.stream.options, **options}
-        self.stream = PaletteStream(self.character, merged)
-        if self.driver == "browser":
-            baked = bake(self.character, self.clip or None, merged, self.fps)
-            with self.hold_sync():
-                self.glb, self.clips = baked.glb, baked.clips
-        else:
-            self._push()
+        with self._lock:
+            merged = {**self.stream.options, **options}
+            self.stream = PaletteStream(self.character, merged)
+            if self.driver == "browser":
+                baked = bake(self.character, self.clip or None, merged, self.fps)
+                with self.hold_sync():
+                    self.glb, self.clips = baked.glb, baked.clips
+            else:
+                self._push()
 
     def close(self) -> None:
         player = getattr(self, "player", None)  # None: __init__ failed (a bad option) before it was made

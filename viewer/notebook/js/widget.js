@@ -296,8 +296,13 @@ async function render({ model, el }) {
   }
   requestAnimationFrame(loop);
   (globalThis.__viewerViews ||= []).push(view);
+  // the kernel's player streams only while some view shows the widget (a re-run cell removes this one)
+  const id = Math.random().toString(36).slice(2);
+  const tell = (open) => { try { model.send({ event: "view", id, open }); } catch (e) { /* comm gone */ } };
+  tell(true);
   return () => {
     running = false;
+    tell(false);
     view.dispose();
     globalThis.__viewerViews = globalThis.__viewerViews.filter((v) => v !== view);
   };
