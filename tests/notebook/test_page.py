@@ -173,3 +173,36 @@ def test_a_view_tells_the_kernel_it_opened_and_closed(browser, skater_page):
     closed = browser.execute_script("return window.viewerSent")[-1]
     assert closed == {"event": "view", "id": opened[0]["id"], "open": False}
     assert console_errors(browser) == []
+
+
+MEMORY = "const v = window.__viewerViews[0]; return v ? {...v.renderer.info.memory} : null"
+
+
+def test_a_new_glb_frees_the_old_one(browser, skater_page):
+    # set_options in the browser driver re-sends the glb: the page loads it and frees the previous model
+    browser.get(skater_page.as_uri())
+    wait_ready(browser)
+    page_image(browser)
+    first = browser.execute_script(MEMORY)
+    assert first["geometries"] > 0
+    for _ in range(3):
+        browser.execute_async_script("const done = arguments[0]; window.__viewerViews[0].load().then(done);")
+        page_image(browser)
+    assert browser.execute_script(MEMORY) == first
+    assert console_errors(browser) == []
+
+
+def test_a_closed_view_lets_go_of_the_model_and_its_context(browser, skater_page):
+    browser.get(skater_page.as_uri())
+    wait_ready(browser)
+    page_image(browser)
+    view = "window.__closedView = window.__viewerViews[0];"
+    browser.execute_script(view + "window.viewerCleanup();")
+    hooked = browser.execute_script("return [...window.viewerListeners.values()].reduce((n, l) => n + l.length, 0)")
+    assert hooked == 0  # the model's change handlers are gone with the view
+    memory, lost = browser.execute_script("const r = window.__closedView.renderer;"
+                                          "return [{...r.info.memory}, r.getContext().isContextLost()]")
+    assert memory == {"geometries": 0, "textures": 0} and lost  # freed, and the WebGL context given back
+    set_trait(browser, "camera", browser.execute_script("return window.viewerModel.get('camera')"))
+    set_trait(browser, "time", 0.5)
+    assert console_errors(browser) == []

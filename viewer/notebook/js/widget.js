@@ -25,6 +25,24 @@ function floatsOf(value) {
   return new Float32Array(bytes.slice().buffer, 0, bytes.byteLength >> 2);
 }
 
+/** Free what an object tree holds on the GPU: geometries, materials, their textures, bone textures. */
+function disposeTree(root) {
+  if (!root) return;
+  root.traverse((o) => {
+    if (o.geometry) o.geometry.dispose();
+    const materials = Array.isArray(o.material) ? o.material : o.material ? [o.material] : [];
+    for (const material of materials) {
+      for (const value of Object.values(material)) {
+        if (!value || !value.isTexture) continue;
+        value.dispose();
+        if (value.image && typeof value.image.close === "function") value.image.close(); // an ImageBitmap
+      }
+      material.dispose();
+    }
+    if (o.isSkinnedMesh && o.skeleton) o.skeleton.dispose();
+  });
+}
+
 function element(tag, attrs = {}, parent = null) {
   const el = document.createElement(tag);
   Object.assign(el, attrs);
@@ -117,7 +135,7 @@ class View {
     this.camera.lookAt(this.orbit.target);
     this.camera.updateProjectionMatrix();
     this.orbit.update();
-    if (this.grid) this.scene.remove(this.grid);
+    if (this.grid) { this.scene.remove(this.grid); disposeTree(this.grid); }
     const size = Math.max(c.extent || 1, 1e-3) * 3;
     this.grid = new THREE.GridHelper(size, 20, 0x888888, 0x555555);
     this.grid.position.y = c.floor || 0;
@@ -128,9 +146,10 @@ class View {
 
   async load() {
     const bytes = bytesOf(this.model.get("glb"));
+    const n = (this.loads = (this.loads || 0) + 1);
     const gltf = await new GLTFLoader().parseAsync(bytes.slice().buffer, "");
-    if (this.gltf) this.scene.remove(this.gltf.scene);
-    if (this.helper) this.scene.remove(this.helper);
+    if (this.disposed || n !== this.loads) { disposeTree(gltf.scene); return; } // gone, or a newer glb
+    this.dropModel();
     this.gltf = gltf;
     this.scene.add(gltf.scene);
     this.indexNodes(gltf);
@@ -143,6 +162,15 @@ class View {
     this.selectClip();
     this.applyDriver();
     this.ready = true;
+  }
+
+  /** Take the loaded glTF and its skeleton overlay out of the scene and free them. */
+  dropModel() {
+    if (this.mixer) { this.mixer.stopAllAction(); this.mixer.uncacheRoot(this.gltf.scene); }
+    this.action = null;
+    if (this.gltf) { this.scene.remove(this.gltf.scene); disposeTree(this.gltf.scene); }
+    if (this.helper) { this.scene.remove(this.helper); disposeTree(this.helper); }
+    this.gltf = this.helper = this.mixer = null;
   }
 
   clipInfo() {
@@ -246,13 +274,19 @@ class View {
     }
   }
 
+  /** Free the GPU side: the model, the grid, the renderer, and the WebGL context itself (a page has
+   * only so many; each re-rendered cell would use one up). */
   dispose() {
-    this.renderer.dispose();
+    this.disposed = true;
+    this.dropModel();
+    if (this.grid) { this.scene.remove(this.grid); disposeTree(this.grid); this.grid = null; }
     this.orbit.dispose();
+    this.renderer.dispose();
+    this.renderer.forceContextLoss();
   }
 }
 
-/** Keep the kernel's traits and the view in step, both ways. */
+/** Keep the kernel's traits and the view in step, both ways; returns what unhooks the model's side. */
 function connect(view) {
   const m = view.model;
   const send = (key, value) => { m.set(key, value); m.save_changes(); };
@@ -268,7 +302,8 @@ function connect(view) {
   c.clip.onchange = () => send("clip", c.clip.value);
   c.speed.onchange = () => send("speed", Number(c.speed.value));
   c.skeleton.onchange = () => send("skeleton", c.skeleton.checked);
-  const on = (key, fn) => m.on(`change:${key}`, fn);
+  const handlers = [];
+  const on = (key, fn) => { handlers.push([`change:${key}`, fn]); m.on(`change:${key}`, fn); };
   on("time", () => { if (Math.abs(m.get("time") - view.time) > 1e-9) view.seek(m.get("time")); });
   on("clip", () => view.selectClip());
   on("loop", () => view.selectClip());
@@ -280,17 +315,20 @@ function connect(view) {
   on("glb", () => view.load());
   on("playing", () => { view.dirty = true; });
   for (const k of ["width", "height"]) on(k, () => view.resize());
+  return () => { for (const [event, fn] of handlers) m.off(event, fn); };
 }
 
 async function render({ model, el }) {
   const view = new View(model, el);
-  connect(view);
+  const unhook = connect(view);
   let running = true;
   const loop = () => { if (!running) return; view.frame(); requestAnimationFrame(loop); };
   try {
     await view.load();
   } catch (e) {
     view.error = String(e);
+    unhook();
+    view.dispose();
     element("pre", { textContent: `viewer: ${e}` }, view.root);
     throw e;
   }
@@ -303,6 +341,7 @@ async function render({ model, el }) {
   return () => {
     running = false;
     tell(false);
+    unhook();
     view.dispose();
     globalThis.__viewerViews = globalThis.__viewerViews.filter((v) => v !== view);
   };
