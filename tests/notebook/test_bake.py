@@ -17,7 +17,8 @@ def test_the_chosen_clip_comes_first_and_spans_its_schedule():
     baked = bake(character, "walk", {"loop": "loop"})
     assert baked.clips[0]["name"] == "walk" and len(baked.clips) == len(character.clips)
     walk = character.model.clip("walk")
-    assert abs(baked.clips[0]["duration"] - walk.duration) < 1e-6
+    info = baked.clips[0]
+    assert abs(info["end"] - walk.duration) < 1e-6 and abs(info["length"] - (info["end"] - info["start"])) < 1e-12
 
 
 def test_the_baked_clip_carries_the_options(tmp_path):
@@ -39,3 +40,16 @@ def test_a_model_without_clips_is_the_model_alone(tmp_path):
     character.model.clips = []
     baked = bake(character, None, {})
     assert baked.clips == [] and baked.glb[:4] == b"glTF"
+
+
+def test_a_clip_that_starts_late_says_its_start_end_and_length():
+    # Xbot's sad_pose keys 0.033 to 0.067: Clip.duration (the last key) is its end, not its length
+    from tests.conftest import shared_model
+
+    character = viewer.load(shared_model("gltf/threejs/Xbot.glb"))
+    clip = character.model.clip("sad_pose")
+    info = bake(character, "sad_pose", {"loop": "loop"}, names=["sad_pose"]).clips[0]
+    assert abs(info["start"] - clip.start) < 1e-6 and clip.start > 0.03
+    assert abs(info["end"] - clip.duration) < 1e-6
+    assert abs(info["length"] - (clip.duration - clip.start)) < 1e-6
+    assert "duration" not in info  # one word, one meaning: Clip.duration is a time, not a span

@@ -35,7 +35,7 @@ def test_merged_clips_read_back_as_they_were_baked(tmp_path):
         alone = bake(character, info["name"], {"loop": "loop"}, names=[info["name"]])
         (tmp_path / "one.glb").write_bytes(alone.glb)
         one = viewer.load(tmp_path / "one.glb")
-        t = info["start"] + 0.4 * info["duration"]
+        t = info["start"] + 0.4 * info["length"]
         a = again.pose(info["name"], time=t).world
         b = one.pose(info["name"], time=t).world
         np.testing.assert_allclose(a, b, atol=1e-6)

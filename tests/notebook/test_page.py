@@ -87,7 +87,7 @@ def reference(character, widget, options, t) -> np.ndarray:
 
 def times(widget) -> list[float]:
     info = widget.clip_info()
-    return [info["start"] + f * info["duration"] for f in FRACTIONS]
+    return [info["start"] + f * info["length"] for f in FRACTIONS]
 
 
 def test_the_saved_page_matches_viewer_render(browser, case):
@@ -205,4 +205,23 @@ def test_a_closed_view_lets_go_of_the_model_and_its_context(browser, skater_page
     assert memory == {"geometries": 0, "textures": 0} and lost  # freed, and the WebGL context given back
     set_trait(browser, "camera", browser.execute_script("return window.viewerModel.get('camera')"))
     set_trait(browser, "time", 0.5)
+    assert console_errors(browser) == []
+
+
+def test_the_scrubber_spans_a_late_clip_from_its_start_to_its_end(browser, tmp_path):
+    character = viewer.load(shared_model("gltf/threejs/Xbot.glb"))
+    widget = viewer.show(character, "sad_pose", size=(160, 120), playing=True)
+    info = widget.clip_info()
+    page = tmp_path / "sad.html"
+    widget.save_html(page)
+    widget.close()
+    browser.get(page.as_uri())
+    wait_ready(browser)
+    span = browser.execute_script("const s = document.querySelector('.viewer-scrub'); return [s.min, s.max]")
+    assert [float(x) for x in span] == pytest.approx([info["start"], info["end"]], abs=1e-9)
+    seen = []
+    for _ in range(10):
+        seen.append(browser.execute_script("return window.__viewerViews[0].time"))
+        time.sleep(0.02)
+    assert info["start"] - 1e-6 <= min(seen) and max(seen) <= info["end"] + 1e-6
     assert console_errors(browser) == []

@@ -163,3 +163,17 @@ def test_set_options_while_playing_sends_the_new_options(character):
     want = character.pose("walk", time=t, loop="loop", shake={"amplitude": 0.5}).palette
     got = np.frombuffer(w.palette, np.float32).reshape(-1, 4, 4).transpose(0, 2, 1)
     np.testing.assert_allclose(got, want, atol=1e-5)
+
+
+def test_the_python_player_keeps_a_late_clip_within_its_start_and_end():
+    from tests.conftest import shared_model
+
+    w = viewer.show(shared_model("gltf/threejs/Xbot.glb"), "sad_pose", driver="python", playing=False)
+    info = w.clip_info()
+    seen = []
+    for _ in range(10):
+        w.step(0.01)
+        seen.append(w.time)
+    w.close()
+    assert info["start"] <= min(seen) and max(seen) <= info["end"] + 1e-9
+    assert max(seen) - min(seen) > 0.02  # it went round the span (0.033 s), not past it

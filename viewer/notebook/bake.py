@@ -15,7 +15,9 @@ from . import glb
 @dataclass
 class Baked:
     """A GLB holding the model and one animation per clip, and each clip's place on the engine's
-    timeline: ``clips`` = [{"name", "start", "duration"}] (widget time = start + the animation's)."""
+    timeline: ``clips`` = [{"name", "start", "end", "length"}]: the clip plays from ``start`` to ``end``
+    (its last key: ``Clip.duration``), ``length = end - start`` seconds; widget time = start + the
+    animation's (the baked animation starts at 0)."""
 
     glb: bytes
     clips: list
@@ -59,7 +61,8 @@ def _bake_one(character, name: str, options: dict, fps: float, model_too: bool) 
     # the animation alone: the skeleton without meshes, so only channels are written
     target = model if model_too else SimpleNamespace(skeleton=model.skeleton, materials=[], skins=[], meshes=[])
     data = _write(model, target, name, times - times[0], trs)
-    return data, {"name": name, "start": float(times[0]), "duration": float(times[-1] - times[0])}
+    start, end = float(times[0]), float(times[-1])
+    return data, {"name": name, "start": start, "end": end, "length": end - start}
 
 
 def _write(model, target, name: str, times, trs) -> bytes:

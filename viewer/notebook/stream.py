@@ -44,15 +44,17 @@ class PaletteStream:
         return palette.tobytes(), morph
 
 
-def wrapped(t: float, start: float, duration: float, loop: str) -> float:
-    """The playback time as the scrubber shows it: within the clip's span (loop, pingpong) or held."""
-    if duration <= 0:
+def wrapped(t: float, start: float, length: float, loop: str) -> float:
+    """The playback time as the scrubber shows it: within the clip's span [start, start + length] (loop),
+    or held at its ends (once); pingpong's time runs on (the engine folds it, the scrubber clamps).
+    ``length`` is the span's (a clip's ``end - start``), not ``Clip.duration`` (its last key's time)."""
+    if length <= 0:
         return start
     if loop == "loop":
-        return start + (t - start) % duration
+        return start + (t - start) % length
     if loop == "pingpong":
-        return t  # the engine folds it; the scrubber clamps
-    return min(max(t, start), start + duration)
+        return t
+    return min(max(t, start), start + length)
 
 
 class Player:

@@ -85,13 +85,13 @@ class ViewerWidget(anywidget.AnyWidget):
     # -- the Python-driven mode ------------------------------------------------------------------
 
     def clip_info(self) -> dict:
-        return next((c for c in self.clips if c["name"] == self.clip), {"start": 0.0, "duration": 0.0})
+        return next((c for c in self.clips if c["name"] == self.clip), {"start": 0.0, "end": 0.0, "length": 0.0})
 
     def step(self, dt: float) -> None:
         """Advance the time by ``dt`` seconds (wrapped as the loop mode says) and send that frame."""
         with self._lock:
             info = self.clip_info()
-            self.time = wrapped(self.time + dt, info["start"], info["duration"], self.loop)
+            self.time = wrapped(self.time + dt, info["start"], info["length"], self.loop)
 
     def _push(self) -> None:
         with self._lock:

@@ -72,7 +72,7 @@ class Controls {
     this.play.textContent = m.get("playing") ? "Pause" : "Play";
     const clip = view.clipInfo();
     this.scrub.min = clip.start;
-    this.scrub.max = clip.start + Math.max(clip.duration, 1e-6);
+    this.scrub.max = Math.max(clip.end, clip.start + 1e-6);
     this.scrub.value = view.time;
     this.label.textContent = `${view.time.toFixed(2)} s`;
     this.speed.value = String(m.get("speed"));
@@ -173,9 +173,10 @@ class View {
     this.gltf = this.helper = this.mixer = null;
   }
 
+  /** The clip's place on the engine's timeline: start, end (its last key) and length = end - start. */
   clipInfo() {
     const name = this.model.get("clip");
-    return this.model.get("clips").find((c) => c.name === name) || { name, start: 0, duration: 0 };
+    return this.model.get("clips").find((c) => c.name === name) || { name, start: 0, end: 0, length: 0 };
   }
 
   selectClip() {
@@ -197,7 +198,7 @@ class View {
     if (this.action && this.model.get("driver") === "browser") {
       const clip = this.clipInfo();
       let local = t - clip.start;
-      const d = this.action.getClip().duration;
+      const d = clip.length;
       const mode = this.model.get("loop");
       if (d > 0 && mode === "loop") local = ((local % d) + d) % d;
       else if (d > 0 && mode === "pingpong") { local = ((local % (2 * d)) + 2 * d) % (2 * d); if (local > d) local = 2 * d - local; }
