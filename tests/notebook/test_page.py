@@ -225,3 +225,37 @@ def test_the_scrubber_spans_a_late_clip_from_its_start_to_its_end(browser, tmp_p
         time.sleep(0.02)
     assert info["start"] - 1e-6 <= min(seen) and max(seen) <= info["end"] + 1e-6
     assert console_errors(browser) == []
+
+
+INFLUENCES = ("const out = []; window.__viewerViews[0].gltf.scene.traverse((o) => {"
+              "if (o.morphTargetInfluences) out.push(...o.morphTargetInfluences); }); return out")
+
+
+def set_bytes(browser, name, data: bytes):
+    browser.execute_script("const raw = atob(arguments[1]); const b = new Uint8Array(raw.length);"
+                           "for (let i = 0; i < raw.length; i++) b[i] = raw.charCodeAt(i);"
+                           "window.viewerModel.set(arguments[0], new DataView(b.buffer));",
+                           name, base64.b64encode(data).decode())
+
+
+def test_morph_weights_move_in_both_drivers(browser, tmp_path):
+    # AnimatedMorphCube: morph targets, no skin; the exporter bakes weights channels the mixer plays, and
+    # the Python driver's streamed weights move the targets though the (empty) palette never changes
+    path = next(shared_model("gltf/khronos/AnimatedMorphCube").glob("*.gltf"))
+    character = viewer.load(path)
+    widget = viewer.show(character, size=(160, 120), playing=False)
+    page = tmp_path / "morph.html"
+    widget.save_html(page)
+    browser.get(page.as_uri())
+    wait_ready(browser)
+    for t in times(widget)[:2]:
+        set_trait(browser, "time", t)
+        want = np.asarray(character.pose(widget.clip, time=t, loop="loop").morph_weights).ravel()
+        np.testing.assert_allclose(browser.execute_script(INFLUENCES), want, atol=1e-4)
+    set_trait(browser, "driver", "python")
+    for t in (0.3, 2.0):
+        _palette, morph = widget.stream.frame(widget.clip, t)
+        set_bytes(browser, "morph", morph)
+        np.testing.assert_allclose(browser.execute_script(INFLUENCES), np.frombuffer(morph, np.float32), atol=1e-6)
+    widget.close()
+    assert console_errors(browser) == []

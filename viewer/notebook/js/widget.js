@@ -228,7 +228,9 @@ class View {
   /** Python drives: each skin joint's world = its palette matrix x its bind world. */
   applyPalette() {
     const pal = floatsOf(this.model.get("palette"));
-    if (!this.nodes || pal.length === 0) return;
+    if (!this.nodes) return;
+    this.applyMorph(); // a mesh with morph targets and no skin has an empty palette: its weights still move
+    if (pal.length === 0) return;
     const m = new THREE.Matrix4();
     let k = 0;
     for (const joints of this.model.get("skins")) {
@@ -239,11 +241,13 @@ class View {
         k += 16;
       }
     }
-    this.applyMorph();
     this.dirty = true;
   }
 
+  /** Python drives: the streamed morph weights, mesh after mesh in the glTF's order. */
   applyMorph() {
+    if (!this.gltf) return;
+    this.dirty = true;
     const w = floatsOf(this.model.get("morph"));
     let k = 0;
     this.gltf.scene.traverse((o) => {
@@ -311,6 +315,7 @@ function connect(view) {
   on("skeleton", () => { view.helper.visible = m.get("skeleton"); view.dirty = true; });
   on("ground", () => { view.grid.visible = m.get("ground"); view.dirty = true; });
   on("palette", () => view.applyPalette());
+  on("morph", () => { if (m.get("driver") === "python") view.applyMorph(); }); // unchanged palettes send none
   on("driver", () => view.applyDriver());
   on("camera", () => view.placeCamera());
   on("glb", () => view.load());
