@@ -25,6 +25,7 @@ from .playback.motion_layers import follow_camera
 from .playback.schedule import play
 from .playback.state import MotionSettings, bind_preset_bone
 from .ui.notify import dismiss_errors, engine_warnings, model_warnings, notify
+from .ui.pacing import Pacing
 from .view_state import ViewState
 
 MAX_STEPS_PER_FRAME = 8  # after a stall, catch up at most this many animation steps
@@ -136,7 +137,9 @@ class App:
         self._drops: list[str] = []
         self.window.on_drop(self._drops.extend)
         self._chords: list[tuple[str, bool, bool, bool]] = []  # this frame's key presses (ui.host.Host.chords)
-        self.window.on_key(lambda *press: self._chords.append(press))  # before ImGui's backend: it chains
+        self.pacing = Pacing()  # paused and still: wait for events (ui.pacing)
+        self.window.on_key(lambda *press: (self._chords.append(press), self.pacing.input()))  # before ImGui's
+        self.window.on_input(self.pacing.input)  # backend: it chains to these
         self.ui = ImGuiLayer(self.window.address, self.ui_scale)
         self.view.menu_height = 19.0 * self.ui_scale  # measured from the first frame on
         self.view.msaa = default_msaa(self.ctx.info.get("GL_RENDERER", ""))
@@ -391,6 +394,7 @@ class App:
         times = []
         try:
             while not self.window.should_close():
+                last += self._pace()  # an idle wait is not animation time
                 now = time.perf_counter()
                 frame_dt, last = now - last, now
                 self.frame(frame_dt)
@@ -459,6 +463,7 @@ class App:
             layout.dump(self.args.layout_dump, self.session())
         self.window.swap()
         self.frame_index += 1
+        self.pacing.after_frame(self._is_still())
         s = self.stats
         s.smooth("pose_ms", (t1 - t0) * 1e3)
         s.smooth("draw_ms", (t2 - t1) * 1e3)
@@ -466,6 +471,21 @@ class App:
         s.smooth("frame_ms", (time.perf_counter() - start) * 1e3)
         if frame_dt > 0:
             s.smooth("fps", 1.0 / frame_dt)
+
+    def _is_still(self) -> bool:
+        """This frame changed nothing: paused, the scene shown again (its 4x image drawn), nothing recording."""
+        return not self.engine.state.playing and self.playblast is None and self._still > STILL_FRAMES
+
+    def _pace(self) -> float:
+        """Wait for an event while still (ui.pacing), not in scripted runs (--frames, --record); the seconds waited."""
+        args = self.args
+        wait = 0.0 if getattr(args, "frames", 0) or getattr(args, "fixed_frames", False) or \
+            getattr(args, "record", None) else self.pacing.wait_s()
+        if wait <= 0:
+            return 0.0
+        start = time.perf_counter()
+        self.window.wait(wait)
+        return time.perf_counter() - start
 
     def _after_advance(self, poses):
         """What follows the pose: the engine's warnings as notices, the shake plot, the camera

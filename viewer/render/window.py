@@ -57,6 +57,18 @@ class Window:
         self._key_callback = press  # glfw holds only the C pointer
         glfw.set_key_callback(self.handle, press)
 
+    def on_input(self, callback):
+        """callback() at every mouse move, button, scroll, typed character, resize, focus or expose
+        (keys: on_key). Install it before ImGui's glfw backend, which then chains to it."""
+        def any_event(*_args):
+            callback()
+
+        self._input_callback = any_event  # glfw holds only the C pointer
+        for setter in (glfw.set_cursor_pos_callback, glfw.set_mouse_button_callback, glfw.set_scroll_callback,
+                       glfw.set_char_callback, glfw.set_framebuffer_size_callback, glfw.set_window_focus_callback,
+                       glfw.set_cursor_enter_callback, glfw.set_window_refresh_callback):
+            setter(self.handle, any_event)
+
     def framebuffer_size(self) -> tuple[int, int]:
         return glfw.get_framebuffer_size(self.handle)
 
@@ -90,6 +102,11 @@ class Window:
     @staticmethod
     def poll():
         glfw.poll_events()
+
+    @staticmethod
+    def wait(timeout_s: float):
+        """Sleep until an event arrives or ``timeout_s`` passes (an idle window's frame)."""
+        glfw.wait_events_timeout(timeout_s)
 
     def destroy(self):
         self.ctx.release()
