@@ -2,7 +2,9 @@
 character, and at three times its silhouette matches ``viewer.render`` of the same pose from the same
 camera (the widget's first camera is api.camera_for's: yaw 25, pitch 12, framing the clip's animated
 bounds, at 480 x 360) with an intersection over union of at least 0.95; so does a palette streamed by
-the Python-driven mode; the console stays clean. The page is opened from disk (file://): offline."""
+the Python-driven mode; morph weights move in both drivers; a late clip's scrubber spans its start to its
+end; a new glb frees the old model and a closed view unhooks its handlers, frees the GPU side and its WebGL
+context, and tells the kernel; the console stays clean. The page is opened from disk (file://): offline."""
 
 from __future__ import annotations
 
