@@ -201,6 +201,7 @@ class App:
         restore_sections(data.get("sections"))
         if not full:
             return
+        self._restore_motions(data.get("motions") or [])
         try:
             state = session.state_from_dict(data.get("state", {}))
             state.shake = bind_preset_bone(state.shake, self.model.skeleton)  # a session saved before binding
@@ -221,14 +222,27 @@ class App:
         if data.get("selected") in names:
             self.view.selected_joint = names.index(data["selected"])
 
+    def _restore_motions(self, specs: list) -> None:
+        """The session's retargeted motions made again (playback.retarget_edit.replay) before its state plays them."""
+        from .io import load
+        from .playback.retarget_edit import replay
+
+        for spec in specs:
+            try:
+                replay(self.model, load(Path(spec["path"])), spec)
+            except (ModelError, EngineError, KeyError, TypeError, ValueError, StopIteration) as e:
+                print(f"warning: the saved session's motion {spec.get('path') if isinstance(spec, dict) else spec} "
+                      f"does not fit {self.model.path.name} ({e})", flush=True)
+
     def session(self) -> dict:
+        from .playback.retarget_edit import motion_specs
         from .ui import session
 
         c = self.camera
         camera = {"yaw": float(c.yaw), "pitch": float(c.pitch), "distance": float(c.distance),
                   "target": [float(x) for x in c.target]}
         return session.snapshot(str(self.model.path), self.engine.state, self.view, camera, self.mem,
-                                self.model.skeleton.names, self.window.size())
+                                self.model.skeleton.names, self.window.size(), motion_specs(self.model))
 
     def save_session(self):
         if getattr(self.args, "no_session", False):

@@ -88,4 +88,9 @@ def add_motion(target: Model, source: Model, clip_key: str | None = None,
     baked = retarget(source.skeleton, clip, target.skeleton, bm, name=motion_name(source, clip, own))
     target.clips[:] = [c for c in target.clips if c.name != baked.name] + [baked]
     retargeted.add(baked.name)
+    target.source.setdefault("bone_maps", {})[baked.name] = (source, bm)
+    # how to make it again (the window's session): the file, its clip, the overrides asked for
+    target.source.setdefault("motion_specs", {})[baked.name] = {
+        "name": baked.name, "path": str(Path(source.path).resolve()), "clip": clip.name,
+        "overrides": dict(overrides or {}), "offset": 0.0, "snap": False}
     return baked, bm

@@ -39,18 +39,40 @@ def source_clip(source, name: str):
     return next(c for c in source.clips if name in (f"{stem}/{c.name}", motion_name(source, c)))
 
 
-def retarget_again(target, name: str, overrides: dict, offset: float = 0.0, snap: bool = False):
-    """Retarget the motion ``name`` (on ``target``) again with ``overrides``, then move its hips up by
-    ``offset`` metres (after snapping the clip's lowest joint to the floor, with ``snap``). Replaces
-    the clip in target.clips and the map in target.source["bone_maps"]; returns (clip, map)."""
+def retarget_again(target, name: str, edits: dict, offset: float = 0.0, snap: bool = False):
+    """Retarget the motion ``name`` (on ``target``) again with the user's ``edits`` over the overrides
+    it was made with (a --bone-map file's, earlier edits), then move its hips up by ``offset`` metres
+    (after snapping the clip's lowest joint to the floor, with ``snap``). Replaces the clip in
+    target.clips, the map in target.source["bone_maps"] and the recipe in ["motion_specs"] (what the
+    window's session keeps); returns (clip, map)."""
     source, _ = target.source["bone_maps"][name]
+    spec = target.source.get("motion_specs", {}).get(name, {})
+    overrides = {**spec.get("overrides", {}), **edits}
     baked, bm = add_motion(target, source, source_clip(source, name).name, overrides)
     lift = offset - (lowest(target, baked, bm) if snap else 0.0)
     if lift:
         baked = raise_hips(target, baked, bm, lift)
         target.clips[:] = [c for c in target.clips if c.name != baked.name] + [baked]
     target.source["bone_maps"][baked.name] = (source, bm)
+    target.source["motion_specs"][baked.name].update(offset=float(offset), snap=bool(snap))
     return baked, bm
+
+
+def motion_specs(target) -> list[dict]:
+    """How to make each retargeted motion on ``target`` again (JSON): its file, clip, overrides, hip
+    offset and snap; the window's session keeps them and ``replay`` restores them."""
+    names = {c.name for c in target.clips}
+    return [dict(spec) for name, spec in target.source.get("motion_specs", {}).items() if name in names]
+
+
+def replay(target, source, spec: dict) -> str:
+    """Retarget ``source`` (the file spec["path"] names, loaded) onto ``target`` as ``spec`` says;
+    the clip's name. EngineError / KeyError / StopIteration where it no longer fits."""
+    baked, _ = add_motion(target, source, spec["clip"], dict(spec.get("overrides") or {}))
+    offset, snap = float(spec.get("offset", 0.0)), bool(spec.get("snap", False))
+    if offset or snap:
+        baked, _ = retarget_again(target, baked.name, {}, offset, snap)
+    return baked.name
 
 
 def lowest(model, clip, bm) -> float:

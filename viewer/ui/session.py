@@ -1,7 +1,8 @@
 """The window's session: what was open and how, kept in ~/.config/viewer/session.json.
 
 Written when the window closes (and when a model opens), read at the next start:
-the model, its playback state (clips, mixer, shake, noise, springs), the camera,
+the model, its playback state (clips, mixer, shake, noise, springs), the motions retargeted onto it
+(their files, bone-map edits, hip offset and snap: retargeted again on restore), the camera,
 the view settings, the panel's own values and open sections, and the window's size. Plain JSON, versioned; a file that
 does not parse or no longer fits is ignored with a warning, never an error.
 `viewer --no-session` neither reads nor writes it.
@@ -30,7 +31,9 @@ def session_path() -> Path:
 
 
 def snapshot(model_path: str, state: AnimState, view: ViewState, camera: dict, memory, joint_names,
-             window_size: tuple[int, int] | None = None) -> dict:
+             window_size: tuple[int, int] | None = None, motions: list[dict] | None = None) -> dict:
+    """``motions``: the retargeted motions' recipes (playback.retarget_edit.motion_specs), made again
+    on restore before the state that plays them."""
     from .sections import open_sections
 
     selected = view.selected_joint
@@ -44,6 +47,7 @@ def snapshot(model_path: str, state: AnimState, view: ViewState, camera: dict, m
         "view": {k: getattr(view, k) for k in VIEW_KEYS if hasattr(view, k)},
         "selected": None if selected is None else str(joint_names[selected]),
         "panel": dataclasses.asdict(memory),
+        "motions": list(motions or []),
     }
 
 
