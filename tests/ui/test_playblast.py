@@ -163,7 +163,15 @@ def test_the_record_button_hands_the_path_to_the_app(gui, monkeypatch):  # noqa:
     from viewer.playback.state import AnimState
     from viewer.ui import layout, playblast
 
+    monkeypatch.setenv("XDG_CONFIG_HOME", "/tmp/the-config")
     app = fake_app(load(ROOT / "assets" / "skater.glb"), AnimState(actions=play("walk")))
+    playblast._MEMORY.update(path=None, default=None)
+    layout.enable(True)
+    try:
+        frames(app, 1)
+    finally:
+        layout.enable(False)
+    assert layout._shown["playblast target"] == "/tmp/the-config/viewer/playblasts/skater.gif"  # not ./out
     real = imgui.button
     monkeypatch.setattr(imgui, "button", lambda label, *a: label == "Record playblast" or real(label, *a))
     playblast._MEMORY["path"] = "out/walk.gif"
@@ -186,7 +194,7 @@ def test_a_playblast_from_the_window_writes_the_gif_and_the_window_draws_on(disp
         v.click("header Playblast")
         v.click("playblast record")
         v.wait(lambda: "playblast: " in v.output(), 60, "the playblast")
-        gif = Image.open(tmp_path / "out" / "playblast.gif")
+        gif = Image.open(tmp_path / "config" / "viewer" / "playblasts" / "skater.gif")  # not the cwd's out/
         x0, y0, x1, y1 = v.scene_rect()
         assert gif.n_frames == 34 and abs(gif.size[0] - (x1 - x0)) <= 1 and abs(gif.size[1] - (y1 - y0)) <= 1
         img = v.screenshot()

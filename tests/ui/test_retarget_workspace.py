@@ -5,19 +5,24 @@ source's skeleton drawn beside the character."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
+import pytest
 from imgui_bundle import imgui
 
 from tests.conftest import shared_model
 from tests.ui.inprocess_app import windowless_app
 from tests.ui.test_panel import gui  # noqa: F401  (the fixture)
 from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.anim.pose import evaluate
+from viewer.anim.retarget import bake_times
 from viewer.io import load
 from viewer.playback.motion import bone_map_for, read_overrides
 from viewer.playback.retarget_edit import lowest
 from viewer.render.camera import OrbitCamera
 from viewer.ui import layout, retarget_workspace
+from viewer.ui.bones import bone_mask
 from viewer.ui.host import Host
 from viewer.ui.panel import Actions
 
@@ -36,9 +41,11 @@ def test_apply_retargets_with_the_edits_the_offset_and_the_floor(monkeypatch, tm
     retarget_workspace.open_for(name)
     retarget_workspace._WS["edits"]["lowerarm_l"] = None  # left at rest, as the table's dropdown sets it
     overrides = retarget_workspace.edited_map(app.model, source, bm)
-    app._retarget_edits(Actions(retarget=(name, overrides, 0.05, True)))
+    app._retarget_edits(Actions(retarget=(name, dict(retarget_workspace._WS["edits"]), 0.05, True)))
     _, bm2 = app.model.source["bone_maps"][name]
     assert elbow not in bm2.pairs and len(bm2.pairs) == len(bm.pairs) - 1
+    assert {t: bm2.slot[t] for t in bm2.pairs} == {t: bm.slot[t] for t in bm2.pairs}  # not all "file" 1.00
+    assert {t: bm2.confidence[t] for t in bm2.pairs} == {t: bm.confidence[t] for t in bm2.pairs}
     assert abs(lowest(app.model, app.model.clip(name), bm2) - 0.05) < 1e-6  # on the floor, then 5 cm up
     assert [c.name for c in app.model.clips].count(name) == 1 and app.engine.state.actions[0].clip == name
     path = tmp_path / "maps" / "skater_01_01.json"
@@ -49,7 +56,16 @@ def test_apply_retargets_with_the_edits_the_offset_and_the_floor(monkeypatch, tm
     assert any("saved the bone map" in text for _, text, _ in app.view.notices)
 
 
+def test_the_snap_finds_the_lowest_point_over_every_frame(monkeypatch, tmp_path):
+    app, name = _app(monkeypatch, tmp_path)
+    _, bm = app.model.source["bone_maps"][name]
+    clip = app.model.clip(name)
+    world = evaluate(app.model.skeleton, [], clip, bake_times(clip)).world  # every frame at its rate
+    assert lowest(app.model, clip, bm) == pytest.approx(float(world[:, list(bm.target.soles), 1, 3].min()))
+
+
 def test_the_workspace_lists_the_map_and_draws_the_source(gui, monkeypatch, tmp_path):  # noqa: F811
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
     app, name = _app(monkeypatch, tmp_path)
     source, bm = app.model.source["bone_maps"][name]
     retarget_workspace.open_for(name)
@@ -68,9 +84,12 @@ def test_the_workspace_lists_the_map_and_draws_the_source(gui, monkeypatch, tmp_
     finally:
         layout.enable(False)
     assert layout._shown["retarget workspace"] == name
-    assert layout._shown["workspace rows"] == len(retarget_workspace.edited_map(app.model, source, bm)) >= 15
+    assert layout._shown["workspace rows"] == int(bone_mask(app.model).sum()) > len(bm.pairs)  # every bone
+    assert layout._shown["workspace headers"] == "target (slot) | source"
     assert layout._shown["workspace source"] == int((source.skeleton.parents >= 0).sum())
-    assert actions.retarget[0] == name and actions.retarget[2:] == (0.0, False)
+    assert actions.retarget == (name, {}, 0.0, False)  # the user's edits only: none yet
+    saved_to = Path(layout._shown["workspace map path"])
+    assert saved_to == tmp_path / "config" / "viewer" / "bone_maps" / "skater.01_01.json"  # not the cwd
     retarget_workspace._WS["clip"] = None
 
 
@@ -86,8 +105,9 @@ def test_the_workspace_opens_from_the_motion_section(display, tmp_path):
         v.wait(lambda: v.layout()["__shown__"].get("retarget workspace") == "01_01", 10, "the workspace")
         assert v.layout()["__shown__"]["workspace source"] > 10  # the source drawn beside
         v.click("workspace save")
-        v.wait(lambda: (tmp_path / "bone_map.json").exists(), 10, "the saved map")
-        assert json.loads((tmp_path / "bone_map.json").read_text())["pelvis"] == "Hips"
+        saved = tmp_path / "config" / "viewer" / "bone_maps" / "skater.01_01.json"  # the default: not the cwd
+        v.wait(lambda: saved.exists(), 10, "the saved map")
+        assert json.loads(saved.read_text())["pelvis"] == "Hips" and not (tmp_path / "bone_map.json").exists()
         assert v.quit() == 0
     finally:
         v.kill()

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..anim.clip import Track
 from ..anim.pose import evaluate
-from ..anim.retarget import rest_world
+from ..anim.retarget import bake_times, rest_world
 from .motion import add_motion, motion_name
 
 
@@ -83,7 +83,7 @@ def lowest(model, clip, bm) -> float:
     hips = bm.target.joints.get("hips")
     if not joints and hips is not None:
         joints = [j for j in range(skel.joint_count) if _below(skel.parents, j, hips)]
-    times = np.linspace(clip.start, clip.duration, 60)
+    times = bake_times(clip)  # every frame at the clip's rate: 60 samples over 23 s missed the lowest steps
     world = evaluate(skel, [], clip, times).world
     return float(world[:, joints or slice(None), 1, 3].min())
 

@@ -12,10 +12,17 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 from . import layout, sections, timebase
+from .files import config_dir
 
-_MEMORY = {"path": "out/playblast.gif"}
+_MEMORY: dict = {"path": None, "default": None}  # None: default_path for the open model
 GIF_MAX_FPS = 50  # a GIF's delays are whole 1/100 s, and browsers play 1/100 s or less as 1/10 s
 LABELS = {"png": "PNG frames (a folder)", "gif": "GIF", "mp4": "MP4 video (ffmpeg)"}
+
+
+def default_path(model) -> Path:
+    """Where a playblast goes unless told: the config folder's playblasts/MODEL.gif (out/playblast.gif
+    relative to the working directory wrote into the repository)."""
+    return config_dir() / "playblasts" / f"{Path(model.path).stem}.gif"
 
 
 def kind_of(path: str) -> str:
@@ -38,8 +45,15 @@ def draw_playblast(host, actions) -> None:
             actions.stop_playblast = True
         layout.mark("playblast cancel")
         return
+    default = str(default_path(host.model))
+    if _MEMORY["path"] in (None, _MEMORY.get("default")):  # untouched: the open model's default
+        _MEMORY["path"] = _MEMORY["default"] = default
     _, _MEMORY["path"] = imgui.input_text("playblast to", _MEMORY["path"])
     layout.mark("playblast path")
+    if _MEMORY["path"].strip():
+        target = Path(_MEMORY["path"]).expanduser().resolve()
+        imgui.text_disabled(f"to {target}")
+        layout.show("playblast target", str(target))
     kind = kind_of(_MEMORY["path"])
     no_video = kind == "mp4" and shutil.which("ffmpeg") is None
     if current is None:
