@@ -158,8 +158,9 @@ def _ghosts(draw, model, clip, step: int, view_proj, viewport) -> None:
 
 
 def draw_contact_rows(draw, model, clip, lo: float, hi: float, x0: float, width: float, top: float,
-                      h: float) -> None:
-    """Each foot's contacts as bars over the timeline's [lo, hi], one row per foot from ``top``."""
+                      h: float, label_x: float) -> None:
+    """Each foot's contacts as bars over the timeline's [lo, hi] (x0 .. x0 + width), one row per foot
+    from ``top``, labelled at ``label_x`` (the timeline's column left of x0: not on the bars)."""
     rows = contacts(model, clip)
     cols = {"left": (0.45, 0.9, 0.5, 0.85), "right": (0.95, 0.55, 0.85, 0.85)}
     for k, (side, times, mask) in enumerate(rows):
@@ -171,5 +172,8 @@ def draw_contact_rows(draw, model, clip, lo: float, hi: float, x0: float, width:
             if b >= a:
                 xa, xb = x0 + (a - lo) / (hi - lo) * width, x0 + (b - lo) / (hi - lo) * width
                 draw.add_rect_filled((xa, y), (max(xb, xa + 2), y + h), imgui.get_color_u32(cols[side]))
-        draw.add_text((x0 + 4, y), imgui.get_color_u32((0.95, 0.95, 0.95, 0.95)), f"{side} foot")
+        draw.add_text((label_x, y), imgui.get_color_u32((0.95, 0.95, 0.95, 0.95)), f"{side} foot")
+        size = imgui.calc_text_size(f"{side} foot")
         layout.show(f"timeline contacts {side}", int(len(starts)))
+        layout.show(f"timeline contact label {side}", (float(label_x), float(y), float(label_x + size.x),
+                                                       float(y + size.y), float(x0)))

@@ -4,8 +4,9 @@ A ruler with frame numbers at the clip's rate, the playhead (click or drag to
 scrub), the loop in / out range (shaded; I / O set it at the playhead, Home / End
 jump to it), the clip's keys and, on their own row, the selected bone's keys. The
 mouse wheel zooms about the pointer, and a zoomed span turns a page when the playhead leaves
-it; keys closer than 3 px are thinned to every
-n-th one with a note, so they never merge into a bar.
+it; keys closer than 3 px are thinned to
+one key in n with a note ("1 key in 3 shown"), so they never merge into a bar; the feet's contact
+rows at the bottom, their labels in a column left of the time axis.
 """
 
 from __future__ import annotations
@@ -130,56 +131,73 @@ def _track(host, current, tl: TimelineView, scale: float):
     height = max(imgui.get_content_region_avail().y, 40 * scale)
     imgui.invisible_button("timeline track", (width, height))
     layout.mark("timeline track")
-    x_of = lambda t: p0.x + (t - lo) / (hi - lo) * width  # noqa: E731
     draw = imgui.get_window_draw_list()
     draw.add_rect_filled(p0, (p0.x + width, p0.y + height), imgui.get_color_u32((0.1, 0.11, 0.13, 1.0)))
+    feet = len(motion_paths.contacts(host.model, clip)) if host.view.contacts else 0
+    # the contact rows' labels get a column of their own, left of the time axis (they sat on the bars)
+    gutter = imgui.calc_text_size("right foot").x + 10 * scale if feet else 0.0
+    x0, span = p0.x + gutter, max(width - gutter, 10.0)
+    x_of = lambda t: x0 + (t - lo) / (hi - lo) * span  # noqa: E731
+    layout.show("timeline axis", (float(x0), float(x0 + span)))
     _loop_shade(host.view, clip, draw, x_of, p0.y, p0.y + height)
-    _ruler(clip, draw, lo, hi, p0, width, scale)
+    _ruler(clip, draw, lo, hi, (x0, p0.y), span, scale)
     rows = [("keys", timebase.key_times(clip), (0.85, 0.7, 0.3, 0.8))]
     joint = host.view.selected_joint
     if joint is not None:
         rows.append((host.model.skeleton.names[joint], timebase.joint_key_times(clip, joint), (0.4, 0.85, 1.0, 1.0)))
-    feet = len(motion_paths.contacts(host.model, clip)) if host.view.contacts else 0
     bar = imgui.get_text_line_height()  # a contact row's height: its label fits
-    row_h = (height - 22 * scale - feet * (bar + 2)) / max(len(rows), 1)
+    contacts_top = p0.y + height - feet * (bar + 2)  # the key rows and their notes stay above it
+    keys_top = p0.y + 20 * scale
+    row_h = (contacts_top - 2 - keys_top) / max(len(rows), 1)
     for k, (label, keys, colour) in enumerate(rows):
-        top = p0.y + 20 * scale + k * row_h
-        _key_row(draw, keys, lo, hi, p0.x, width, top, min(row_h - 4 * scale, 16 * scale), colour, label)
+        top = keys_top + k * row_h
+        _key_row(draw, keys, lo, hi, x0, span, top, max(min(row_h - 4 * scale, 16 * scale), 2.0), colour, label,
+                 contacts_top - 2)
     if feet:  # under the keys: when each foot is planted
-        motion_paths.draw_contact_rows(draw, host.model, clip, lo, hi, p0.x, width,
-                                       p0.y + height - feet * (bar + 2), bar)
+        motion_paths.draw_contact_rows(draw, host.model, clip, lo, hi, x0, span, contacts_top, bar, p0.x + 4)
     now = current.time_at(st.time)
     if lo <= now <= hi:
         xp = x_of(now)
         draw.add_line((xp, p0.y), (xp, p0.y + height), imgui.get_color_u32((1.0, 0.35, 0.3, 1.0)), 2.0)
-    _track_input(host, current, tl, lo, hi, p0.x, width)
+    _track_input(host, current, tl, lo, hi, x0, span)
 
 
 def _ruler(clip, draw, lo, hi, p0, width, scale):
+    """Frame numbers along the axis from p0 (x, y), ``width`` pixels long."""
     rate = timebase.clip_rate(clip)
     f_lo, f_hi = timebase.frame_at(clip, lo), timebase.frame_at(clip, hi)
     step = nice_frame_step(f_hi - f_lo, width)
     col, text_col = imgui.get_color_u32((0.5, 0.52, 0.58, 1.0)), imgui.get_color_u32((0.75, 0.77, 0.8, 1.0))
     for f in range(int(np.ceil(f_lo / step)) * step, int(f_hi) + 1, step):
-        x = p0.x + (clip.start + f / rate - lo) / (hi - lo) * width
-        draw.add_line((x, p0.y), (x, p0.y + 16 * scale), col)
-        draw.add_text((x + 3, p0.y + 1), text_col, str(f))
+        x = p0[0] + (clip.start + f / rate - lo) / (hi - lo) * width
+        draw.add_line((x, p0[1]), (x, p0[1] + 16 * scale), col)
+        draw.add_text((x + 3, p0[1] + 1), text_col, str(f))
 
 
-def _key_row(draw, keys, lo, hi, x0, width, top, h, colour, label):
+def key_note(label: str, count: int, every: int) -> str:
+    """A key row's note: how many keys, and how many of them a zoomed-out row shows."""
+    note = f"{label}: {count} keys" if count else f"{label}: no keys in this clip"
+    return note + (f" (1 key in {every} shown: zoom in with the wheel)" if every > 1 else "")
+
+
+def _key_row(draw, keys, lo, hi, x0, width, top, h, colour, label, bottom):
+    """The keys as ticks from ``top``, its note at the right; nothing below ``bottom`` (the contact rows)."""
     shown, every = thinned(keys, lo, hi, width)
     col = imgui.get_color_u32(colour)
     xs = x0 + (shown - lo) / (hi - lo) * width
+    y1 = min(top + h, bottom)
     for x in xs:
-        draw.add_line((float(x), top), (float(x), top + h), col)
-    note = f"{label}: {len(keys)} keys" if len(keys) else f"{label}: no keys in this clip"
-    if every > 1:
-        note += f" (every {every}th shown: zoom in with the wheel)"
+        draw.add_line((float(x), top), (float(x), y1), col)
+    note = key_note(label, len(keys), every)
     size = imgui.calc_text_size(note)
     x = x0 + width - size.x - 6
-    draw.add_rect_filled((x - 4, top), (x0 + width, top + size.y), imgui.get_color_u32((0.1, 0.11, 0.13, 0.85)))
-    draw.add_text((x, top), imgui.get_color_u32((0.8, 0.8, 0.8, 0.9)), note)
+    rect = None
+    if top + size.y <= bottom:  # else no room above the contact rows: the ticks alone
+        draw.add_rect_filled((x - 4, top), (x0 + width, top + size.y), imgui.get_color_u32((0.1, 0.11, 0.13, 0.85)))
+        draw.add_text((x, top), imgui.get_color_u32((0.8, 0.8, 0.8, 0.9)), note)
+        rect = (float(x), float(top), float(x + size.x), float(top + size.y))
     layout.show(f"timeline keys {label}", [len(keys), every])
+    layout.show(f"timeline note {label}", rect)
 
 
 def _loop_shade(view, clip, draw, x_of, y0, y1):
