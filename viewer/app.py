@@ -10,6 +10,7 @@ frames come, so what you see at a given time is what `viewer pose` computes.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import time
@@ -810,13 +811,16 @@ class App:
         if timed is None or self.playblast is not None:
             return
         (times, rate), (_, _, w, h) = timed, self.viewports(1)[0]
-        scene = (self.renderer, self.camera, self._options(), self.bounds, self.view.background)
+        # the camera and the state copied as they are now: orbiting, edits or camera follow mid-recording
+        # change the window, not the frames
+        scene = (self.renderer, copy.deepcopy(self.camera), self._options(), self.bounds, self.view.background)
+        frozen = Engine(self.model, copy.deepcopy(st))
         try:
             writer = FrameWriter(Path(path), kind_of(path), rate, (w, h))
         except OSError as e:
             notify(self.view, "error", f"error: playblast: {e}")
             return
-        self.playblast = Playblast(self.ctx, (w, h), times, lambda t: [self.engine.evaluate(t)], scene, writer)
+        self.playblast = Playblast(self.ctx, (w, h), times, lambda t: [frozen.evaluate(t)], scene, writer)
         self._playblast_resume, st.playing = (st.playing, st.time), False
 
     def _step_playblast(self, cancel: bool = False):

@@ -203,3 +203,28 @@ def test_a_playblast_from_the_window_writes_the_gif_and_the_window_draws_on(disp
         assert v.quit() == 0
     finally:
         v.kill()
+
+
+def test_the_recording_keeps_the_camera_and_pose_of_its_start(monkeypatch, tmp_path):
+    app, screen, _ = scene_app(monkeypatch, tmp_path)
+    try:
+        st = app.engine.state
+        st.actions, st.time = play("walk"), 0.0
+        _record(app, tmp_path / "plain")
+        app._start_playblast(str(tmp_path / "meddled"))
+        app._step_playblast()
+        app.camera.yaw += 90.0  # orbiting mid-recording
+        st.actions = play("wave")  # another clip picked mid-recording
+        while app.playblast is not None:
+            app._step_playblast()
+            if app.playblast is not None and app.playblast.finishing is not None:
+                app.playblast.finishing.join(60)
+        plain = sorted((tmp_path / "plain").glob("*.png"))
+        meddled = sorted((tmp_path / "meddled").glob("*.png"))
+        assert len(plain) == len(meddled) > 10
+        for a, b in zip(plain, meddled, strict=True):
+            np.testing.assert_array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
+    finally:
+        app.scene_target and app.scene_target.release()
+        app.renderer.release()
+        screen.release()

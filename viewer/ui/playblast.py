@@ -44,6 +44,8 @@ def draw_playblast(host, actions) -> None:
         if imgui.button("Cancel"):
             actions.stop_playblast = True
         layout.mark("playblast cancel")
+        imgui.text_wrapped("the camera and the pose are recorded as they were at Record: orbiting or edits "
+                           "change the window now and the recording not")
         return
     default = str(default_path(host.model))
     if _MEMORY["path"] in (None, _MEMORY.get("default")):  # untouched: the open model's default
