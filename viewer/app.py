@@ -887,6 +887,7 @@ class App:
             img.save(folder / f"frame_{self.frame_index:05d}.png", compress_level=1)
 
     def shutdown(self):
+        self._step_playblast(cancel=True)  # closed mid-recording: its temporary frames and ffmpeg go
         self.save_session()
         if self.scene_target is not None:
             self.scene_target.release()

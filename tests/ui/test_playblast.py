@@ -228,3 +228,25 @@ def test_the_recording_keeps_the_camera_and_pose_of_its_start(monkeypatch, tmp_p
         app.scene_target and app.scene_target.release()
         app.renderer.release()
         screen.release()
+
+
+def test_closing_the_window_mid_recording_drops_its_temporary_frames(monkeypatch, tmp_path):
+    from types import SimpleNamespace
+
+    app, screen, _ = scene_app(monkeypatch, tmp_path)
+    released = []
+    try:
+        app.engine.state.actions = play("walk")
+        app._start_playblast(str(tmp_path / "cut.gif"))
+        app._step_playblast()
+        spool = app.playblast.writer.spool
+        assert len(list(spool.glob("*.png"))) == 1
+        app.ui = SimpleNamespace(shutdown=lambda: None)
+        app.window.destroy = lambda: None
+        real = app.renderer.release
+        app.renderer.release = lambda: released.append(real())
+        app.shutdown()
+        assert app.playblast is None and not spool.exists() and not (tmp_path / "cut.gif").exists()
+    finally:
+        released or app.renderer.release()
+        screen.release()
