@@ -1,4 +1,6 @@
-"""Replay inputs through a target's check, uninstrumented, with the traceback of any finding.
+"""Replay inputs through a target's check, uninstrumented, with the traceback of any finding and
+the seconds each took (a timeout- or slow-unit- file is a finding only if it is slow here too:
+atheris's instrumentation makes Python about ten times slower, more under `nice` on a busy machine).
 
     python tools/fuzz/repro.py x /tmp/viewer-fuzz/findings/x/crash-*
 """
@@ -7,6 +9,7 @@ from __future__ import annotations
 
 import sys
 import tempfile
+import time
 import traceback
 from pathlib import Path
 
@@ -22,9 +25,10 @@ def main(argv: list[str]) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / f"model{TARGETS[name].suffix}"
         for f in files:
+            start = time.perf_counter()
             try:
                 check_input(Path(f).read_bytes(), path)
-                print(f"ok: {f}")
+                print(f"ok ({time.perf_counter() - start:.2f} s): {f}")
             except Exception:
                 bad += 1
                 print(f"FINDING: {f}\n{traceback.format_exc()}")
