@@ -90,3 +90,14 @@ def test_a_fuzz_finding_keeps_the_promise(tmp_path, suffix, content, refusal):
     else:
         with pytest.raises(ModelError, match=refusal):
             load_strict(path)
+
+
+def test_thirty_thousand_sibling_frames_load_in_seconds(tmp_path):
+    """The .x fuzzer's one timeout (28,681 frames 'A' under one root, past 10 s instrumented): 0.6 s
+    uninstrumented, linear in the frames; held here to a few seconds."""
+    import time
+
+    data = (XHEAD + "Frame R {\n" + "Frame A { }\n" * 30000 + "}\n").encode()
+    start = time.perf_counter()
+    check_input(data, tmp_path / "model.x")
+    assert time.perf_counter() - start < 5.0
