@@ -33,6 +33,11 @@ CASES = [
     # (found with it: a document with no nodes posed to an empty bounds reduction; every command but
     # `info` refuses it first, api.check_showable, as the harness now does too)
     ("gltf_no_nodes", ".gltf", '{"asset": {"version": "2.0"}}', None),
+    # np.linalg.norm overflowed (RuntimeWarning) on a node rotation of 1e306
+    ("gltf_node_rotation_1e306", ".gltf", '{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": '
+     '[{"rotation": [-0.13, 0.0, 0.01e308, 0.99]}]}', "rotation holds a value beyond 1e10"),
+    ("x_anim_quaternion_key_1e306", ".x", XHEAD + "Frame A { }\nAnimationSet { Animation { { A }\n"
+     "AnimationKey { 0; 1; 0;4;1e306,0,0,0;;; } } }", "quaternion holds a value beyond 1e10"),
     # IndexError: the vertex count used every number, leaving none for the face count
     ("x_mesh_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} }}", "vertex count is 3"),
     ("x_normals_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 1; 3;0,1,2;;\n"

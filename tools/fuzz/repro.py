@@ -16,13 +16,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from tools.fuzz.harness import check_input  # noqa: E402
-from tools.fuzz.seeds import TARGETS  # noqa: E402
+from tools.fuzz.seeds import TARGETS, copy_sidecars  # noqa: E402
 
 
 def main(argv: list[str]) -> int:
     name, files = argv[0], argv[1:]
     bad = 0
     with tempfile.TemporaryDirectory() as tmp:
+        copy_sidecars(TARGETS[name], Path(tmp))  # the buffers and textures the target's inputs see
         path = Path(tmp) / f"model{TARGETS[name].suffix}"
         for f in files:
             start = time.perf_counter()

@@ -64,6 +64,8 @@ def read_skeleton(ctx, order: np.ndarray, parent_doc: np.ndarray) -> Skeleton:
             t[j] = ctx.vector(node.translation, 3, f"node {i} translation")
         if node.rotation is not None:
             q = ctx.vector(node.rotation, 4, f"node {i} rotation")
+            if np.abs(q).max() > 1e10:  # its norm would overflow (a RuntimeWarning); a unit is expected
+                ctx.fail(f"node {i} rotation holds a value beyond 1e10")
             if np.linalg.norm(q) < 1e-8:
                 ctx.fail(f"node {i} rotation is a zero quaternion")
             r[j] = q / np.linalg.norm(q)

@@ -61,6 +61,8 @@ def _keys(ctx, key: XObject, joint: int, what: str) -> list[Channel]:
     if not len(times):
         return []
     if ktype == 0:
+        if not np.all(np.abs(values) <= 1e10):  # the norms would overflow (a RuntimeWarning)
+            ctx.fail(f"{what}: a quaternion holds a value beyond 1e10")
         if np.any(np.linalg.norm(values, axis=1) < 1e-8):
             ctx.fail(f"{what}: a zero quaternion")
         q = np.stack([values[:, 1], values[:, 2], -values[:, 3], values[:, 0]], axis=1)  # see module doc
