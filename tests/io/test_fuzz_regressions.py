@@ -19,6 +19,8 @@ XHEAD = "xof 0303txt 0032\n"
 TRIANGLE = "3; 0;0;0;, 1;0;0;, 0;1;0;;"
 HUGE = "1e308,0,0,0, 0,1e308,0,0, 0,0,1e308,0, 0,0,0,1"
 
+BVH = (Path(__file__).resolve().parents[2] / "tools" / "fuzz" / "three_joints.bvh").read_text()
+
 # (name, suffix, content, what the refusal says, or None where the file loads)
 CASES = [
     # np.linalg.norm overflowed (RuntimeWarning) decomposing a frame matrix
@@ -38,6 +40,9 @@ CASES = [
      '[{"rotation": [-0.13, 0.0, 0.01e308, 0.99]}]}', "rotation holds a value beyond 1e10"),
     ("x_anim_quaternion_key_1e306", ".x", XHEAD + "Frame A { }\nAnimationSet { Animation { { A }\n"
      "AnimationKey { 0; 1; 0;4;1e306,0,0,0;;; } } }", "quaternion holds a value beyond 1e10"),
+    # np.linalg.norm overflowed (RuntimeWarning) in model_checks on a BVH offset or key of 1e308
+    ("bvh_offset_1e308", ".bvh", BVH.replace("OFFSET 0 10 0", "OFFSET 0 10 -0.31e308"), "cannot be drawn"),
+    ("bvh_position_key_1e308", ".bvh", BVH.replace("0 90 0 0 0 0", "0 90 1e308 0 0 0"), "cannot be drawn"),
     # IndexError: the vertex count used every number, leaving none for the face count
     ("x_mesh_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} }}", "vertex count is 3"),
     ("x_normals_without_face_count", ".x", XHEAD + f"Mesh M {{ {TRIANGLE} 1; 3;0,1,2;;\n"

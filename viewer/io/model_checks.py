@@ -227,8 +227,8 @@ def _reach(model, vertex_bound: float) -> np.ndarray:
     carries: the worst-case bound where that is within MAX_EXTENT; else, where the bound still
     proves float32 safe, the actual extents at the clips' keys (a deep chain multiplies every
     level's worst case into a bound far beyond where its poses really go)."""
-    scale, translation = _world_bounds(model)
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # a length past float64 (offsets of 1e308) is inf, refused by the caller
+        scale, translation = _world_bounds(model)
         bound = translation + scale * vertex_bound
     if np.all(bound <= MAX_EXTENT) or not np.all(bound <= MAX_PROVEN):
         return bound
