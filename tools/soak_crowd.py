@@ -9,9 +9,9 @@ with ``window=False``. Nothing is written per frame.
 from __future__ import annotations
 
 import argparse
-import gc
-import time
 from pathlib import Path
+
+from tools.soak_milestones import Milestones
 
 
 def build(model: Path, options: list[str]):
@@ -63,17 +63,11 @@ def crowd_soak(model: Path, frames: int, warmup: int, rss_mb, window: bool, inst
                                 "--msaa", "0"])
     size = parse_size(args.size)
     frame, close = (_window_frames if window else _headless_frames)(args, crowd, size)
-    start, warm = time.perf_counter(), float("nan")
+    marks = Milestones(rss_mb, warmup, every, "frames")
     try:
         for k in range(frames):
             frame(k)
-            if k + 1 == warmup:
-                gc.collect()
-                warm = rss_mb()
-                print(f"after warm-up ({warmup} frames): {warm:.0f} MB", flush=True)
-            elif every and (k + 1) % every == 0:
-                print(f"{k + 1} frames: {rss_mb():.0f} MB ({time.perf_counter() - start:.0f} s)", flush=True)
+            marks.step(k)
     finally:
         close()
-    gc.collect()
-    return warm, rss_mb()
+    return marks.warm, marks.final()

@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import gc
 import io
 import os
 import shutil
 import subprocess
 import tempfile
-import time
 from pathlib import Path
+
+from tools.soak_milestones import Milestones
 
 
 @contextlib.contextmanager
@@ -68,7 +68,7 @@ def window_soak(paths: list[Path], opens: int, warmup: int, rss_mb, frames: int 
     """RSS (MB) after ``warmup`` opens and after all ``opens``, and how many opens failed."""
     os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="viewer-soak-")  # recent files, session
     app = make_app(paths[0], size)
-    start, failed, warm = time.perf_counter(), 0, float("nan")
+    marks, failed = Milestones(rss_mb, warmup, every, "opens"), 0
     try:
         for k in range(opens):
             path = paths[(k + 1) % len(paths)]
@@ -77,13 +77,7 @@ def window_soak(paths: list[Path], opens: int, warmup: int, rss_mb, frames: int 
                 for _ in range(frames):
                     app.frame(1 / 60)
             failed += app.model.path != path
-            if k + 1 == warmup:
-                gc.collect()
-                warm = rss_mb()
-                print(f"after warm-up ({warmup} opens): {warm:.0f} MB", flush=True)
-            elif every and (k + 1) % every == 0:
-                print(f"{k + 1} opens: {rss_mb():.0f} MB ({time.perf_counter() - start:.0f} s)", flush=True)
+            marks.step(k)
     finally:
         app.shutdown()
-    gc.collect()
-    return warm, rss_mb(), failed
+    return marks.warm, marks.final(), failed
