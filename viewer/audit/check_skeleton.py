@@ -21,8 +21,7 @@ def check_skeleton(model, facts) -> list[Finding]:
     """``facts``: the asset's shared measures (audit.facts.Facts)."""
     names = model.skeleton.names
     if model.skins:  # a mesh node named like its bone (Blender's habit) is harmless: only joints count
-        joints = np.unique(np.concatenate([s.joints for s in model.skins]))
-        names = [names[j] for j in joints]
+        names = [names[j] for j in facts.joints]
     out = _duplicates(names) + _roots(model) + _zero_bones(model, facts)
     height = facts.height
     if height > 0 and not (MIN_HEIGHT <= height <= MAX_HEIGHT):
@@ -101,7 +100,7 @@ def _zero_bones(model, facts) -> list[Finding]:
     """Skin joints at their (skin-joint) parent's position, within 1e-5 of the figure's height."""
     if not model.skins or facts.height <= 0:
         return []
-    joints = np.unique(np.concatenate([s.joints for s in model.skins]))
+    joints = facts.joints
     parents = model.skeleton.parents[joints]
     has = np.isin(parents, joints)
     pos = facts.rest[:, :3, 3]

@@ -6,6 +6,7 @@ import re
 
 import numpy as np
 
+from .facts import skin_joints
 from .records import Finding
 
 PALETTE_JOINTS = 256  # mat4s in 16 KiB: GL_MAX_UNIFORM_BLOCK_SIZE's minimum on WebGL2 / GLES 3.0
@@ -43,7 +44,7 @@ def _joint_scale(model) -> list[Finding]:
     """Skin joints whose rest scale has a zero component (collapsed: an error) or a negative one
     (mirrored: legal in glTF, a warning, since engines handle it differently)."""
     skel = model.skeleton
-    used = np.unique(np.concatenate([s.joints for s in model.skins])) if model.skins else np.zeros(0, int)
+    used = skin_joints(model)
     scale = skel.rest_scale[used]
     out = []
     for code, bad in (("skin.joint-scale", np.any(np.abs(scale) < 1e-12, axis=1)),

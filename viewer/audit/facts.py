@@ -18,6 +18,7 @@ class Facts:
     humanoid: object | None  # playback.bone_map.Humanoid when the skeleton maps as one
     keep: np.ndarray | None  # the skinned part of the skeleton (bone_map's skin_keep)
     names: tuple[str, ...]  # the skeleton's joint names
+    joints: np.ndarray  # skin_joints(model)
 
     @property
     def height(self) -> float:
@@ -27,6 +28,13 @@ class Facts:
     def size(self) -> float:
         """The rest bounds' diagonal: the scale every distance is judged against."""
         return float(np.linalg.norm(self.hi - self.lo))
+
+
+def skin_joints(model) -> np.ndarray:
+    """The joints any skin binds, each once (skins may share joints); empty without skins."""
+    if not model.skins:
+        return np.zeros(0, np.int64)
+    return np.unique(np.concatenate([s.joints for s in model.skins]))
 
 
 def gather(model) -> Facts:
@@ -40,4 +48,4 @@ def gather(model) -> Facts:
     if humanoid.problems or "hips" not in humanoid.joints:
         humanoid = None
     return Facts(rest=rest, lo=np.asarray(lo, float), hi=np.asarray(hi, float), humanoid=humanoid, keep=keep,
-                 names=model.skeleton.names)
+                 names=model.skeleton.names, joints=skin_joints(model))

@@ -3,8 +3,7 @@ material checks (texture sizes, required extensions)."""
 
 from __future__ import annotations
 
-import numpy as np
-
+from .facts import skin_joints
 from .records import Finding
 
 MAX_TEXTURE = 4096
@@ -23,8 +22,7 @@ def figures(model) -> dict:
         "draw_calls": len(prims),
         "meshes": len(drawn),
         # joints a skin binds (shared between skins counted once); a bare skeleton's nodes (BVH)
-        "joints": int(len(np.unique(np.concatenate([s.joints for s in model.skins]))) if model.skins
-                      else (model.skeleton.joint_count if not drawn else 0)),
+        "joints": len(skin_joints(model)) if model.skins else (model.skeleton.joint_count if not drawn else 0),
         "nodes": int(model.skeleton.joint_count),
         "skins": len(model.skins),
         "morph_targets": int(sum(m.target_count for m in drawn)),
