@@ -248,34 +248,19 @@ def pose_arrays(model, pose) -> dict:
 
 def _posed_vertices(model, pose):
     """World positions and normals of each primitive of the skinned or morphed meshes, morph then skin."""
-    from .anim.morph import morph_primitive
-    from .anim.skinning import cofactor3, cpu_skin
-    from .anim.transform import transform_points
+    from .anim.deform import Deformer
 
-    weights = _flat_weights(model, pose)
+    deformer = Deformer(model, pose)
     positions, normals, counts = [], [], []
     for mesh in sorted(model.meshes, key=lambda m: m.source_node):
         if mesh.skin is None and not mesh.target_count:
             continue
-        w = weights[model.skeleton.morph.slots(mesh.node)] if mesh.target_count else None
         for prim in mesh.primitives:
-            p, n = morph_primitive(prim, w)
-            if mesh.skin is not None:
-                p, n = cpu_skin(p, prim.joints, prim.weights, pose.palettes[mesh.skin][0], n)
-            else:
-                world = pose.world[0, mesh.node]
-                p = transform_points(world, p)
-                basis = world[:3, :3]  # normals by the cofactor (the inverse transpose without a divide)
-                n = _unit(n @ cofactor3(basis).T * np.sign(np.linalg.det(basis)))
-            positions.append(p)
-            normals.append(n)
-            counts.append(len(p))
+            posed = deformer.primitive(mesh, prim, normals=True)
+            positions.append(posed.positions[0])
+            normals.append(posed.normals[0])
+            counts.append(len(posed.positions[0]))
     return positions, normals, counts
-
-
-def _unit(n):
-    length = np.linalg.norm(n, axis=-1, keepdims=True)
-    return np.where(length > 1e-20, n / np.where(length > 1e-20, length, 1.0), 0.0)
 
 
 def _flat_weights(model, pose) -> np.ndarray:

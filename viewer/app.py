@@ -354,27 +354,13 @@ class App:
         self.camera.frame(*(self.bounds if bounds is None else bounds), aspect=max(w, 1) / max(h, 1))
 
     def pose_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """(min, max) of the drawn vertices in the pose now (F frames this: after a jump or root
-        motion the character is where it is, not where the first clip was)."""
-        from .anim.skinning import cpu_skin
-        from .anim.transform import transform_points
+        """(min, max) of the drawn vertices (morphed, then skinned) in the pose now (F frames this: after a
+        jump or root motion the character is where it is, not where the first clip was)."""
+        from .anim.deform import Deformer
 
         pose = self.engine.evaluate(self.engine.state.time)  # the reference path: every node's world
-        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
-        for mesh in (m for m in self.model.meshes if m.in_scene):
-            for prim in mesh.primitives:
-                step = max(1, prim.vertex_count // 4000)
-                pos = prim.positions[::step]
-                if mesh.skin is not None and prim.skinned:
-                    p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin])
-                else:
-                    p = transform_points(pose.world[:, mesh.node, None], pos[None])
-                p = p.reshape(-1, 3)
-                lo, hi = np.minimum(lo, p.min(0)), np.maximum(hi, p.max(0))
-        if not np.all(np.isfinite(lo)):
-            pts = pose.world[0, :, :3, 3]
-            lo, hi = pts.min(0), pts.max(0)
-        return lo, hi
+        lo, hi = Deformer(self.model, pose).extents(4000)
+        return lo[0], hi[0]
 
     def reset_camera(self):
         self.camera.yaw, self.camera.pitch = 25.0, 12.0

@@ -53,27 +53,15 @@ def guess_up(model) -> tuple[str, str]:
 
 
 def rest_points(model, limit: int = 4000) -> np.ndarray:
-    """Drawn vertices (subsampled), or the joints when there is no mesh, in the pose first shown:
+    """Drawn vertices (subsampled; morphed, then skinned), or the joints when there is no mesh, in the pose first shown:
     the first clip's first frame where there is one (animation keys often override the rest
     transforms of the roots, as in tiny.x), else the rest pose."""
+    from ..anim.deform import Deformer
     from ..anim.pose import evaluate
-    from ..anim.skinning import cpu_skin
-    from ..anim.transform import transform_points
 
     clip = model.clips[0] if model.clips else None
     pose = evaluate(model.skeleton, model.skins, clip, [clip.start if clip else 0.0])
-    parts = []
-    for mesh in model.meshes:
-        if not mesh.in_scene:
-            continue
-        for prim in mesh.primitives:
-            step = max(1, prim.vertex_count // limit)
-            pos = prim.positions[::step]
-            if mesh.skin is not None and prim.skinned:
-                p, _ = cpu_skin(pos, prim.joints[::step], prim.weights[::step], pose.palettes[mesh.skin][0])
-            else:
-                p = transform_points(pose.world[0, mesh.node], pos)
-            parts.append(np.asarray(p, np.float64).reshape(-1, 3))
+    parts = [np.asarray(p[0], np.float64) for _, _, p in Deformer(model, pose).drawn(limit)]
     if not parts:
         parts = [pose.world[0, :, :3, 3]]
     return np.concatenate(parts)

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from ..anim.deform import Deformer
 from ..anim.mesh import SkinnedMesh
-from ..anim.morph import morph_primitive, morph_tangents
 from ..anim.pose import Pose
-from ..anim.skinning import cpu_skin, cpu_skin_dqs, dual_quaternions, limit_influences, skin_tangents, skin_tangents_dqs
+from ..anim.skinning import dual_quaternions
 from . import pbr
 from .bone_figure import bone_figure
 from .camera import OrbitCamera
@@ -352,28 +352,20 @@ class ModelRenderer:
         vao.render(moderngl.TRIANGLES, vertices=gp.index_count)
 
     def _cpu_skin_into_buffers(self, pose: Pose, options: RenderOptions, index: int):
-        """The CPU reference path: morph and skin on the CPU and draw the result as static geometry."""
-        pals = self.skin_palettes(pose, index)  # the model's skins, then the bone figure's
-        dq = [dual_quaternions(p) for p in pals] if options.skinning == "dqs" else None
-        layout = self.model.skeleton.morph
-        flat = layout.rest if pose.morph_weights is None else pose.morph_weights[index]
+        """The CPU reference path: morph and skin on the CPU (anim.deform) and draw the result as static
+        geometry (a rigid mesh's morphed vertices stay in its node's space: the draw applies its matrix)."""
+        weights = None if pose.morph_weights is None else pose.morph_weights[index:index + 1]
+        one = Pose(local=None, world=pose.world[index:index + 1], morph_weights=weights,
+                   palettes=[p[None] for p in self.skin_palettes(pose, index)])  # the model's skins, the figure's
+        deformer = Deformer(self.model, one, skinning=options.skinning, max_influences=options.max_influences)
         for mesh, prims in self.meshes:
             if mesh.skin is None and not mesh.target_count:
                 continue
-            w = flat[layout.slots(mesh.node)] if mesh.target_count else None
             for gp in prims:
-                src = gp.source
-                p, n = morph_primitive(src, w)  # morph, then skin (static meshes: morph only)
-                t = morph_tangents(src, w)
-                if mesh.skin is not None:
-                    joints, weights = limit_influences(src.joints, src.weights, options.max_influences)
-                    if dq is not None:
-                        p, n = cpu_skin_dqs(p, joints, weights, dq[mesh.skin], n)
-                        t = None if t is None else skin_tangents_dqs(t, joints, weights, dq[mesh.skin])
-                    else:
-                        p, n = cpu_skin(p, joints, weights, pals[mesh.skin], n)
-                        t = None if t is None else skin_tangents(t, joints, weights, pals[mesh.skin])
-                gp.vbo.write(interleave(src, positions=p, normals=n, tangents=t).tobytes())
+                d = deformer.primitive(mesh, gp.source, normals=True, tangents=True, node_space=True)
+                t = None if d.tangents is None else d.tangents[0]
+                gp.vbo.write(interleave(gp.source, positions=d.positions[0], normals=d.normals[0],
+                                        tangents=t).tobytes())
         self._cpu_dirty = True
 
     def _cull(self, mat):
