@@ -4,6 +4,7 @@ the window) and the Python API (viewer.api), which both turn them into an AnimSt
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from .errors import UsageError
@@ -49,6 +50,24 @@ def add_animation_arguments(p):
     g.add_argument("--spring-damping", type=float, default=8.0)
     g.add_argument("--spring-gravity", type=float, default=0.0)
     add_motion_arguments(g)
+    add_graph_arguments(g)
+
+
+def add_graph_arguments(g):
+    """Blend spaces and state machines (playback/graph.py): one blend space from the command line, or a
+    graph file with its parameters set."""
+    g.add_argument("--blend-space", metavar="CLIP@X[,...] | CLIP@X:Y[,...]", default=None,
+                   help="blend clips placed at points of a 1-D (CLIP@X) or 2-D (CLIP@X:Y) space by the --param "
+                        "input (replaces --clip)")
+    g.add_argument("--param", metavar="X[:Y]", default=None,
+                   help="the blend space's input per axis: a number, or keys T0=V0,T1=V1,... over time")
+    g.add_argument("--sync", default="phase", choices=["none", "phase", "markers"],
+                   help="keep the blended clips in step: each on its own clock, by normalized time (default), "
+                        "or by the feet's contacts")
+    g.add_argument("--graph", metavar="FILE.json", default=None,
+                   help="an animation graph (blend spaces, state machines; README: Locomotion)")
+    g.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a graph parameter: a number, true / false, or keys T0=V0,T1=V1,... (repeatable)")
 
 
 def add_motion_arguments(g):
@@ -94,6 +113,7 @@ def state_from_args(args, model, default_mode: str = "once"):
 
     st = AnimState(time=args.time, interp=args.interp, speed=args.speed, mode=args.loop or default_mode)
     st.actions = _actions(args, model)
+    _graph_options(args, st)
     _shake_options(args, st)
     _trigger_options(args, st)
     st.morph_overrides = _morph_options(args.morph, model)
@@ -239,5 +259,104 @@ def engine_for(model, args, default_mode: str = "once"):
         engine = Engine(model, state_from_args(args, model, default_mode))
         engine.validate()
     except EngineError as e:
+        graph = getattr(args, "graph", None)
+        if isinstance(graph, (str, Path)) and str(e).startswith("graph: "):  # the graph file's problem
+            raise UsageError(f"{graph}: {str(e)[len('graph: '):]} in {Path(model.path).name}") from None
         raise ModelError(model.path, str(e)) from None
     return engine
+
+
+def _graph_options(args, st):
+    """--blend-space / --param / --sync or --graph / --set into AnimState.graph and .params."""
+    from .playback.graph import GraphError, load_graph, parse
+
+    space, graph = getattr(args, "blend_space", None), getattr(args, "graph", None)
+    param, sets = getattr(args, "param", None), getattr(args, "set", None) or []
+    if space is None and graph is None:
+        if param is not None or sets:
+            raise UsageError("--param needs --blend-space, --set needs --graph or --blend-space")
+        return
+    if space is not None and graph is not None:
+        raise UsageError("--blend-space and --graph: give one (a graph file holds its blend spaces)")
+    if args.then or args.crossfade or args.blend:
+        raise UsageError("--blend-space / --graph make the base pose: not with --then, --crossfade or --blend")
+    try:
+        if space is not None:
+            st.graph = blend_space_graph(space, getattr(args, "sync", "phase") or "phase")
+            st.params = _axis_params(param, len(st.graph["root"]["parameters"])
+                                     if "parameters" in st.graph["root"] else 1)
+        else:
+            st.graph = graph if isinstance(graph, dict) else load_graph(graph)
+            if isinstance(graph, dict):
+                parse(graph)
+        st.params.update(_set_params(sets))
+    except GraphError as e:
+        raise UsageError(str(e)) from None
+
+
+def blend_space_graph(spec: str, sync: str = "phase") -> dict:
+    """The graph document of --blend-space CLIP@X,... (1-D, parameter "x") or CLIP@X:Y,... (2-D, "x", "y")."""
+    samples = []
+    for part in spec.split(","):
+        clip, sep, at = part.strip().rpartition("@")
+        try:
+            coords = [float(v) for v in at.split(":")]
+        except ValueError:
+            coords = []
+        if not sep or not clip or len(coords) not in (1, 2):
+            raise UsageError(f"--blend-space {spec!r}: expected CLIP@X[,CLIP@X...] or CLIP@X:Y[,...]")
+        samples.append({"clip": clip, "at": coords[0] if len(coords) == 1 else coords})
+    dims = {1 if isinstance(s["at"], float) else 2 for s in samples}
+    if len(dims) != 1:
+        raise UsageError(f"--blend-space {spec!r}: every sample needs the same number of coordinates")
+    root = {"type": "blend1d", "parameter": "x"} if dims == {1} else {"type": "blend2d", "parameters": ["x", "y"]}
+    root.update(samples=samples, sync=sync)
+    return {"parameters": {name: 0.0 for name in root.get("parameters", [root.get("parameter")])}, "root": root}
+
+
+def _axis_params(text: str | None, dims: int) -> dict:
+    if text is None:
+        return {}
+    parts = str(text).split(":")
+    if len(parts) != dims:
+        raise UsageError(f"--param {text!r}: expected {'X' if dims == 1 else 'X:Y'} for this blend space")
+    return {name: _param_value(v, "--param") for name, v in zip(("x", "y"), parts, strict=False)}
+
+
+def _set_params(sets) -> dict:
+    items = sets.items() if isinstance(sets, dict) else [str(kv).partition("=")[::2] for kv in sets]
+    out = {}
+    for name, value in items:
+        if not name:
+            raise UsageError(f"--set {name}={value}: expected NAME=VALUE")
+        out[str(name).strip()] = _param_value(value, f"--set {name}")
+    return out
+
+
+def _param_value(value, where: str):
+    """A number, true / false, or keys T0=V0,T1=V1,... (a list [[t, v], ...] from the API)."""
+    if isinstance(value, (bool, int, float)) or isinstance(value, list):
+        from .playback.graph import GraphError, check_value
+
+        try:
+            check_value(value, where)
+        except GraphError as e:
+            raise UsageError(str(e)) from None
+        return value
+    text = str(value).strip()
+    if text.lower() in ("true", "false"):
+        return text.lower() == "true"
+    try:
+        if "=" not in text:
+            number = float(text)
+            if not math.isfinite(number):
+                raise ValueError
+            return number
+        keys = [[float(a), float(b)] for a, _, b in (k.partition("=") for k in text.split(","))]
+        if not all(math.isfinite(x) for k in keys for x in k):
+            raise ValueError
+    except ValueError:
+        raise UsageError(f"{where} {text!r}: expected a number, true / false, or T0=V0,T1=V1,...") from None
+    if any(b[0] < a[0] for a, b in zip(keys, keys[1:], strict=False)):
+        raise UsageError(f"{where} {text!r}: key times must not decrease")
+    return keys

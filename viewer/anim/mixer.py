@@ -181,3 +181,21 @@ class Mixer:
             else:
                 pose = override(pose, layer, weight, skeleton)
         return pose
+
+
+class SourcedMixer(Mixer):
+    """A mixer whose base pose comes from a source, t -> [(clip, clip time, weight)] (an animation
+    graph's blend spaces and states), with the override / add ``actions`` on top as usual."""
+
+    def __init__(self, actions: list[Action], source, span):
+        super().__init__([a for a in actions if a.blend != "mix"])
+        self.source = source
+        self._span = span  # () -> (start, end): asked only when the clock or an export needs it
+
+    def base(self, t: float) -> list[Weighted]:
+        # each clip as an action whose time at t is the source's (held, never wrapped again)
+        return [Weighted(Action(clip, weight=w, start=t - time, loop="once"), time, w)
+                for clip, time, w in self.source(t) if w > 0]
+
+    def span(self) -> tuple[float, float]:
+        return self._span()

@@ -7,8 +7,8 @@ gives each clip's time.
 - ``none``: each clip on its own clock (``s`` is seconds; clip i at s x rate_i).
 - ``phase``: normalized time, as ozz's blend sample and PlayCanvas do: every clip at the same
   fraction of its cycle, the cycle lasting the weight-averaged duration sum(w_i len_i / rate_i).
-- ``markers``: each clip's cycle cut into segments by its markers (foot contacts: ``foot_markers``,
-  or given), the same labels in the same cyclic order in every clip. ``s`` counts segments
+- ``markers``: each clip's cycle cut into segments by its markers (each foot's lowest point while
+  down: ``foot_markers``, or given), the same labels in the same cyclic order in every clip. ``s`` counts segments
   (segment k, fraction f). The leader (the highest weight, Unreal's rule) plays at its own pace
   scaled to the weight-averaged cycle; every follower sits at the same fraction f of the same
   segment k of its own. Because every clip reads the one shared ``s``, a change of leader changes
@@ -25,9 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .ik import CONTACT_HEIGHT, foot_contacts
-
 SYNCS = ("none", "phase", "markers")
+# A foot is down within 3% of the leg's length of its lowest: anim/ik.py's 6% (for locking) also
+# takes in the dip of a swinging foot on Xbot's walk (5.5%), which would be a second step.
+MARKER_HEIGHT = 0.03
+MARKER_BOTTOM = 0.01  # the bottom of a contact: within 1% of the leg's length of its lowest
 
 
 @dataclass(frozen=True)
@@ -178,28 +180,30 @@ class SyncGroup:
             self.s = self.s0 + phase * self.maps[0].count
 
 
-def foot_markers(ankle: np.ndarray, times: np.ndarray, leg_length: float, label: str) -> list[tuple[float, str]]:
-    """A marker at each contact of one foot over a looping clip: the time the ankle (F, 3), sampled
-    at ``times`` over one cycle (its end excluded), is lowest within each contact run. Contacts are
-    anim/ik.py's (low and slow); where the foot is never slow (a walk on the spot, the planted foot
-    sliding back), low alone. A foot that never lifts has no markers."""
-    contact = foot_contacts(ankle, times, leg_length)
-    if not contact.any():
-        contact = ankle[:, 1] <= ankle[:, 1].min() + CONTACT_HEIGHT * leg_length
-    if contact.all() or not contact.any():
+def foot_markers(ankle: np.ndarray, times: np.ndarray, leg_length: float, label: str,
+                 height: float = MARKER_HEIGHT, bottom: float = MARKER_BOTTOM) -> list[tuple[float, str]]:
+    """A marker at each contact of one foot over a looping clip, the ankle (F, 3) sampled evenly at
+    ``times`` over one cycle (its end excluded). A contact is a run of frames within ``height`` x leg
+    length of the ankle's lowest (height alone, not anim/ik.py's low-and-slow test: on a walk in place
+    the planted foot slides back at walking speed and is never slow); its marker is the middle of the
+    frames within ``bottom`` x leg length of the run's lowest: the lowest point, robustly (Xbot's walk
+    keeps a foot within 3 mm of its lowest over 15% of the cycle, where the bare minimum wanders).
+    A foot that never lifts (an idle) has no markers."""
+    y = ankle[:, 1]
+    contact = y <= y.min() + height * leg_length
+    if contact.all() or not contact.any() or len(times) < 2:
         return []
     f = len(times)
+    step = float(times[1] - times[0])
     first = int(np.flatnonzero(~contact)[0])  # walk the cycle from a lifted frame: runs never wrap
-    order = (np.arange(f) + first) % f
+    unwrapped = np.where(np.arange(f) >= first, times, times + f * step)
     out, run = [], []
-    for idx in list(order) + [order[0]]:
+    for idx in [*((np.arange(f) + first) % f), first]:
         if contact[idx]:
             run.append(idx)
         elif run:
-            out.append((float(times[_lowest(ankle[:, 1], run)]), label))
+            low = [k for k in run if y[k] <= y[run].min() + bottom * leg_length]
+            mid = float(np.mean(unwrapped[low]))
+            out.append((float(times[0] + (mid - times[0]) % (f * step)), label))
             run = []
     return sorted(out)
-
-
-def _lowest(height: np.ndarray, run: list[int]) -> int:
-    return run[int(np.argmin(height[run]))]

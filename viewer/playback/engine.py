@@ -15,13 +15,14 @@ evaluates it when the state uses nothing the kernel lacks (kernel_path.py decide
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 
 import numpy as np
 
 from ..anim.clip import Clip
 from ..anim.masks import joint_mask, resolve_joint
-from ..anim.mixer import Mixer, Weighted
+from ..anim.mixer import Mixer, SourcedMixer, Weighted
 from ..anim.pose import Pose, pose_from_local
 from ..anim.procedural import (
     NoiseShake,
@@ -34,6 +35,7 @@ from ..anim.procedural import (
 from ..anim.sampling import LocalPose
 from ..anim.springs import SpringChain, SpringParams, chain_from
 from ..model import Model
+from .graph import GraphError
 from .kernel_path import KernelPath
 from .schedule import clip_of, resolve
 from .state import PRESETS, AnimState, EngineError, ShakeParams, preset_bone_candidates
@@ -77,6 +79,7 @@ class Engine:
 
         self.motion = MotionLayers(self)  # root motion, foot locking, look-at (after the mixer)
         self.path = "numpy"  # which path the last evaluation took, and why (the panel shows it)
+        self._graph = None  # (document's JSON text, GraphPlayback) for AnimState.graph
 
     # -- lookups --------------------------------------------------------------------
 
@@ -133,9 +136,38 @@ class Engine:
     # -- the mixer ------------------------------------------------------------------
 
     def mixer(self) -> Mixer:
-        """The state's actions with their clips and masks resolved."""
+        """The state's actions with their clips and masks resolved; with a graph, its clips and weights
+        at each t make the base pose (the actions' layers on top)."""
         resolved = (resolve(self.model, a, self.state.mode, self.mask(a.mask)) for a in self.state.actions)
-        return Mixer([m for m in resolved if m is not None])
+        actions = [m for m in resolved if m is not None]
+        graph = self.graph()
+        if graph is not None:
+            return SourcedMixer(actions, graph.entries, lambda: graph.run().span())
+        return Mixer(actions)
+
+    def graph(self):
+        """The state's animation graph played (playback/graph_run.GraphPlayback), None without one;
+        rebuilt when the document changes. EngineError naming the problem when it cannot play."""
+        doc = self.state.graph
+        if doc is None:
+            self._graph = None
+            return None
+        key = json.dumps(doc, sort_keys=True)
+        if self._graph is None or self._graph[0] != key:
+            from .graph_run import GraphPlayback
+
+            try:
+                self._graph = (key, GraphPlayback(self, doc))
+            except GraphError as e:
+                raise EngineError(f"graph: {e}") from None
+        return self._graph[1]
+
+    def clip_required(self, key: str) -> Clip:
+        """A clip the graph names (EngineError when the model has none by that name)."""
+        clip = self.clip(key)
+        if clip is None:
+            raise EngineError(f"graph: clip {key!r}: the model has no clips")
+        return clip
 
     def base_layers(self, t: float) -> list[Weighted]:
         """The base clips with their own times and weights at playback time t."""
@@ -247,6 +279,9 @@ class Engine:
         skin joints; ``local`` may be None and other nodes' world NaN), so the compiled
         kernel may run; it does when the state uses nothing it lacks.
         """
+        graph = self.graph()
+        if graph is not None and spring_dt is not None:
+            graph.step_live(t)  # the window's clock: the graph stepped on, not replayed from 0
         if draw_only:
             reason = self.kernel.unsupported(self, t)
             if reason is None:

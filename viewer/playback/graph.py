@@ -212,6 +212,11 @@ def _blend(node, where: str, dims: int) -> BlendSpec:
             raise GraphError(f"{where}: \"axes\" must be two axes")
         axes = tuple(_axis(axes_node[d], f"{where}, axis {d}", [s.at[d] for s in specs]) for d in (0, 1))
         params = tuple(params)
+    seen = {}
+    for k, s in enumerate(specs):
+        if s.at in seen:
+            raise GraphError(f"{where}: samples {seen[s.at]} and {k} at the same point {list(s.at)}")
+        seen[s.at] = k
     sync = node.get("sync", "phase")
     if sync not in SYNCS:
         raise GraphError(f"{where}: sync {sync!r}: expected one of {', '.join(SYNCS)}")

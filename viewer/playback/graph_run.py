@@ -18,7 +18,7 @@ from ..anim.clip import Clip
 from ..anim.hierarchy import local_matrices, local_to_world
 from ..anim.sampling import sample
 from ..anim.sync import foot_markers
-from .graph import Graph, is_constant, parse, value_at
+from .graph import Graph, GraphError, is_constant, parse, value_at
 from .state_machine import Entry, builder
 
 STEP = 1.0 / 60.0  # the step the deterministic run takes (as springs do)
@@ -85,7 +85,10 @@ class GraphPlayback:
         self.graph = parse(document)
         self._markers: dict[int, tuple] = {}
         self.build = builder(engine.clip_required, self.markers_of)
-        self.build(self.graph.root)  # every clip resolved now: an unknown name fails here
+        try:
+            self.build(self.graph.root)  # every clip resolved now: an unknown name fails here
+        except ValueError as e:  # a blend space's own refusal (points too close to tell apart)
+            raise GraphError(str(e)) from None
         self._run: GraphRun | None = None
         self._run_key = None
         self.live = None  # (t, run at t) while the window's clock steps it

@@ -124,6 +124,11 @@ class AnimState:
     # replacing what the clips and the mesh's defaults give.
     morph_overrides: dict[int, float] = field(default_factory=dict)
     motion: MotionSettings = field(default_factory=MotionSettings)
+    # The animation graph (playback/graph.py's JSON document: blend spaces, state machines) and its
+    # parameters' values over the graph's defaults (a number, or keys [[t, v], ...]). With a graph,
+    # it makes the base pose; ``actions`` then adds only their override / add layers.
+    graph: dict | None = None
+    params: dict = field(default_factory=dict)
 
 
 # -- shake presets -------------------------------------------------------------------------

@@ -105,8 +105,10 @@ class BlendPlayer:
         return c
 
     def inputs(self, params: dict) -> tuple[float, ...]:
-        """The input as the space reads it: the smoothed value (the target itself before the first step)."""
-        return tuple(s.value if s.value is not None else s.axis.clamp(float(params.get(p, 0.0)))
+        """The input as the space reads it: the smoothed value on a smoothed axis (once stepped), else
+        the parameter itself."""
+        return tuple(s.value if s.value is not None and s.axis.smoothing > 0
+                     else s.axis.clamp(float(params.get(p, 0.0)))
                      for s, p in zip(self.smoothers, self.spec.parameters, strict=True))
 
     def weights(self, params: dict) -> np.ndarray:

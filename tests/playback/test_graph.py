@@ -1,0 +1,93 @@
+"""The graph file: parsed into specs, every problem one line naming the file and the place; the
+command line's --blend-space / --param / --set into the same documents."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tests.conftest import run_cli, shared_model
+from viewer.errors import UsageError
+from viewer.options import _param_value, blend_space_graph
+from viewer.playback.graph import BlendSpec, GraphError, MachineSpec, load_graph, parse, value_at
+
+LOCOMOTION = {
+    "parameters": {"speed": 0.0, "jump": False},
+    "root": {"type": "machine", "start": "move", "states": {
+        "move": {"type": "blend1d", "parameter": "speed", "axis": {"min": 0, "max": 3, "smoothing": 0.2},
+                 "sync": "markers", "samples": [{"clip": "idle", "at": 0}, {"clip": "walk", "at": 1},
+                                                {"clip": "run", "at": 3, "rate": 1.1}]},
+        "jump": {"type": "clip", "clip": "agree", "loop": False}},
+        "transitions": [{"from": "move", "to": "jump", "when": ["jump"], "duration": 0.2},
+                        {"from": "jump", "to": "move", "switch": "at_end", "duration": 0.3}]},
+}
+
+
+def test_a_graph_parses_into_specs():
+    g = parse(LOCOMOTION)
+    assert isinstance(g.root, MachineSpec) and g.root.start == "move"
+    move = g.root.states["move"]
+    assert isinstance(move, BlendSpec) and move.sync == "markers" and move.axes[0].smoothing == 0.2
+    assert [s.rate for s in move.samples] == [1.0, 1.0, 1.1]
+    assert [t.switch for t in g.root.transitions] == ["immediate", "at_end"]
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["root"].update(type="tree"), "root: unknown motion type 'tree'"),
+    (lambda d: d["root"].update(start="fly"), "start state 'fly' is not one of the states"),
+    (lambda d: d["root"]["transitions"][0].update(to="swim"), "transition 0: no state named 'swim'"),
+    (lambda d: d["root"]["transitions"][1].update(switch="later"), "transition 1: switch 'later'"),
+    (lambda d: d["root"]["transitions"][0].update(when=[["speed", "~", 1]]), "condition"),
+    (lambda d: d["root"]["states"]["move"].update(sync="feet"), "sync 'feet'"),
+    (lambda d: d["root"]["states"]["move"]["samples"][1].update(at=[1, 2]), "sample 1: \"at\" must be a number"),
+    (lambda d: d["root"]["states"]["move"]["samples"][1].update(at=0), "same point"),
+    (lambda d: d["root"]["states"]["move"]["axis"].update(min=5), "max must be above min"),
+    (lambda d: d["parameters"].update(speed=[[1, 0], [0, 1]]), "key times must not decrease"),
+])
+def test_each_problem_is_one_line_naming_the_place(tmp_path, edit, message):
+    doc = json.loads(json.dumps(LOCOMOTION))
+    edit(doc)
+    path = tmp_path / "loco.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(GraphError) as e:
+        load_graph(path)
+    assert str(e.value).startswith(f"{path}: ") and message in str(e.value) and "\n" not in str(e.value)
+
+
+def test_bad_json_names_the_file_and_line(tmp_path):
+    path = tmp_path / "broken.json"
+    path.write_text('{"root": {"type": "clip",\n "clip": }}')
+    with pytest.raises(GraphError, match=r"broken.json: invalid JSON at line 2"):
+        load_graph(path)
+
+
+def test_the_command_line_says_one_line_and_exits_2(tmp_path):
+    path = tmp_path / "loco.json"
+    doc = json.loads(json.dumps(LOCOMOTION))
+    doc["root"]["states"]["move"]["samples"][0]["clip"] = "crawl"
+    path.write_text(json.dumps(doc))
+    r = run_cli("pose", shared_model("gltf/threejs/Xbot.glb"), "--graph", path, "--out", tmp_path / "p.npz")
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and r.stderr.startswith(f"error: {path}: ") and "crawl" in r.stderr
+
+
+def test_blend_space_flags_make_a_graph():
+    g = blend_space_graph("idle@0,walk@1.5,run@4", "markers")
+    assert g["root"]["type"] == "blend1d" and g["root"]["sync"] == "markers"
+    assert [s["at"] for s in g["root"]["samples"]] == [0.0, 1.5, 4.0]
+    g = blend_space_graph("a@0:0,b@1:0,c@0:1")
+    assert g["root"]["type"] == "blend2d" and g["root"]["samples"][2]["at"] == [0.0, 1.0]
+    for bad in ("walk", "walk@x", "a@0,b@1:1"):
+        with pytest.raises(UsageError):
+            blend_space_graph(bad)
+
+
+def test_parameter_values_constant_or_keyed():
+    assert _param_value("1.5", "--param") == 1.5 and _param_value("true", "--set") is True
+    keys = _param_value("0=0,2=4", "--param")
+    assert keys == [[0.0, 0.0], [2.0, 4.0]]
+    assert [value_at(keys, t) for t in (-1, 0.5, 2, 9)] == [0.0, 1.0, 4.0, 4.0]
+    for bad in ("fast", "nan", "2=1,1=0"):
+        with pytest.raises(UsageError):
+            _param_value(bad, "--param")
