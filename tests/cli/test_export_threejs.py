@@ -44,3 +44,17 @@ def test_threejs_plays_an_exported_retarget_with_foot_lock(tmp_path):
 def test_threejs_plays_the_bundled_character_with_the_shake(tmp_path):
     _check(ROOT / "assets" / "skater.glb", tmp_path, extra=("--clip", "walk", "--shake", "arm-shake"),
            clip="walk", shake="arm-shake")
+
+
+def test_threejs_plays_an_exported_blend_space_and_state_switch(tmp_path):
+    import json
+
+    graph = tmp_path / "locomotion.json"
+    graph.write_text(json.dumps({
+        "parameters": {"speed": [[0.0, 0.0], [0.3, 1.5]]},
+        "root": {"type": "machine", "start": "idle", "states": {
+            "idle": {"type": "clip", "clip": "idle"},
+            "move": {"type": "blend1d", "parameter": "speed", "sync": "markers",
+                     "samples": [{"clip": "walk", "at": 1.0}, {"clip": "run", "at": 2.0}]}},
+            "transitions": [{"from": "idle", "to": "move", "when": [["speed", ">", 0.5]], "duration": 0.25}]}}))
+    _check(shared_model("gltf/threejs/Xbot.glb"), tmp_path, extra=("--graph", graph), graph=str(graph))
