@@ -91,3 +91,27 @@ def test_parameter_values_constant_or_keyed():
     for bad in ("fast", "nan", "2=1,1=0"):
         with pytest.raises(UsageError):
             _param_value(bad, "--param")
+
+
+def test_the_readme_example_plays_as_it_says(tmp_path):
+    import re
+
+    from tests.conftest import ROOT
+    from viewer.io import load
+    from viewer.options import defaults, engine_for
+
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("## Locomotion"):]
+    doc = json.loads(re.search(r"```json\n(.*?)```", section, re.S).group(1))
+    path = tmp_path / "locomotion.json"
+    path.write_text(json.dumps(doc))
+    args = defaults()
+    args.graph, args.set = str(path), ["speed=0=0,1=0,3=3,6=3,7=0"]
+    e = engine_for(load(shared_model("gltf/threejs/Xbot.glb")), args)
+    assert e.graph().player(0.5).current == "idle"
+    running = e.graph().player(5.0)
+    weights = {c.name: w for c, _, w in running.entries({"speed": 3.0})}
+    assert running.current == "move" and weights["run"] > 0.999  # eased towards 3 since t = 3
+    assert e.graph().player(8.5).current == "move"  # speed 0 from 7 s: the cycle in progress ends ~9 s
+    assert e.graph().player(10.0).current == "idle"
+    assert e.span() == (0.0, 7.0)

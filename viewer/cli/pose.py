@@ -42,6 +42,10 @@ def run(args) -> int:
     known = vars(animation_defaults())
     options = {k: v for k, v in vars(args).items() if k in known and k not in ("clip", "time")}
     arrays = dict(Character(model).pose(args.clip, args.time, **options).arrays)
+    if args.graph or args.blend_space:  # a graph's base: the clip weighing most at --time
+        from ..options import engine_for
+
+        clip = engine_for(model, args).current_clip(args.time)
     arrays["time"] = np.float64(args.time)
     arrays["clip"] = np.array(clip.name if clip is not None else "")
     try:
