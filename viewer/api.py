@@ -133,8 +133,9 @@ class Character:
         """The pose at ``time`` with the command line's animation options as keywords: interp, speed,
         loop, blend=("idle", 0.3), then / transition, crossfade / at / duration / warp, layer,
         additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
-        spring..., morph={"Head:Surprised": 1.0} (weights by hand). ``clip``: index, name or "none"
-        (default: the first clip)."""
+        spring..., morph={"Head:Surprised": 1.0} (weights by hand), blend_space="walk@0,run@1" /
+        param=0.5 / sync="markers" or graph="FILE.json" (or its dict) / set={"speed": 1.5} (README:
+        Locomotion). ``clip``: index, name or "none" (default: the first clip)."""
         check_showable(self.model)
         clip = self.with_motion(clip, options)
         try:
@@ -143,6 +144,8 @@ class Character:
             raise ModelError(self.model.path, e.args[0]) from None
         engine = self.engine(clip, time, **options)
         pose = engine.pose_at(float(time))
+        if engine.state.graph is not None:  # the graph's base: the clip weighing most at ``time``
+            base = engine.current_clip(float(time))
         return PoseResult(self, pose_arrays(self.model, pose), pose, float(time), base)
 
 

@@ -113,3 +113,18 @@ def test_layers_stay_on_top_of_the_graph(xbot):
     plain = engine(xbot, blend_space="walk@0,run@1", param="0.5")
     assert len(e.mixer().layers(0.5)) == 1 and len(plain.mixer().layers(0.5)) == 0
     assert np.abs(e.pose_at(0.5).world - plain.pose_at(0.5).world).max() > 1e-3
+
+
+def test_the_python_api_takes_the_same_options(xbot):
+    from viewer.api import Character
+    from viewer.errors import UsageError
+
+    ch = Character(xbot)
+    p = ch.pose(None, 1.1, blend_space="walk@0,run@1", param=0.8, sync="markers")
+    assert p.clip.name == "run"  # the clip weighing most
+    same = engine(xbot, blend_space="walk@0,run@1", param="0.8", sync="markers").pose_at(1.1)
+    assert np.abs(p.raw.world - same.world).max() == 0.0
+    q = ch.pose(None, 0.4, graph={"root": {"type": "clip", "clip": "walk"}})
+    assert np.abs(q.raw.world - engine(xbot, clip="walk").pose_at(0.4).world).max() <= 1e-6
+    with pytest.raises(UsageError, match="unknown motion"):
+        ch.pose(None, 0.0, graph={"root": {"type": "clap"}})
