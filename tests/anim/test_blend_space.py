@@ -7,7 +7,16 @@ import itertools
 import numpy as np
 import pytest
 
-from viewer.anim.blend_space import Axis, BlendSpace1D, BlendSpace2D, Sample, Smoother, delaunay, hull_edges
+from viewer.anim.blend_space import (
+    Axis,
+    BlendSpace1D,
+    BlendSpace2D,
+    DirectionalBlendSpace,
+    Sample,
+    Smoother,
+    delaunay,
+    hull_edges,
+)
 
 
 def space1d(xs, **axis):
@@ -133,3 +142,26 @@ def test_smoothing_on_a_wrapped_axis_goes_the_short_way():
     s = Smoother(Axis(-180, 180, wrap=True, smoothing=1.0), 170.0)
     s.step(-170.0, 1.0)
     assert s.value > 170.0 or s.value < -170.0
+
+
+def directional():
+    pts = [(0, 0), (1, 0), (0, 1), (-1, 0), (0, -1), (2, 0)]  # still, walk 4 ways, run forward
+    return DirectionalBlendSpace([Sample(k, p) for k, p in enumerate(pts)], (Axis(-3, 3), Axis(-3, 3)))
+
+
+def test_directional_splits_by_angle_at_one_speed_and_by_speed_on_one_line():
+    s = directional()
+    np.testing.assert_allclose(s.weights(np.cos(np.pi / 4), np.sin(np.pi / 4)), [0, 0.5, 0.5, 0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(s.weights(0.5, 0.0), [0.5, 0.5, 0, 0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(s.weights(1.5, 0.0), [0, 0.5, 0, 0, 0, 0.5], atol=1e-12)
+    for k, p in enumerate(s.points):
+        w = s.weights(*p)
+        assert w[k] == 1.0 and w.sum() == 1.0  # each sample exactly at its own point
+    np.testing.assert_array_equal(s.weights(3.0, 0.0), [0, 0, 0, 0, 0, 1.0])  # past the fastest: it alone
+
+
+def test_directional_weights_are_a_partition_everywhere():
+    s = directional()
+    for x, y in itertools.product(np.linspace(-2.5, 2.5, 11), repeat=2):
+        w = s.weights(x, y)
+        assert w.min() >= 0 and abs(w.sum() - 1) < 1e-12

@@ -7,7 +7,8 @@ freeform cartesian blend trees, Unreal's blend spaces):
   neighbours (held at the ends; across the ends when the axis wraps).
 - ``BlendSpace2D``: a Delaunay triangulation of the points (Bowyer-Watson, below), barycentric
   weights in the triangle that holds the input; outside the hull, the nearest point on the hull's
-  edges, weighted linearly between that edge's two ends.
+  edges, weighted linearly between that edge's two ends (Unity's "freeform cartesian").
+- ``DirectionalBlendSpace``: Unity's "freeform directional", for samples that are velocities.
 
 The triangulation and every distance are taken on axes normalised to [0, 1] by their min / max, so
 a speed axis in m/s and a direction in degrees weigh alike. ``Axis`` holds the per-axis min / max,
@@ -173,6 +174,61 @@ class BlendSpace2D:
             if barycentric(self.unit[tri], p).min() >= -EPS:
                 return k
         return None
+
+
+class DirectionalBlendSpace:
+    """Unity's "2D freeform directional" (gradient band interpolation in polar space, Johansen 2009):
+    samples are velocities (a direction and a speed, the still pose at the origin). Each sample's
+    influence is the least, over the other samples, of 1 - the input's projection along the band
+    between the two, measured in (relative speed, angle x ANGLE_WEIGHT); normalised to sum 1.
+    Two samples at one speed split by angle, one sample and the origin by speed; no triangles."""
+
+    ANGLE_WEIGHT = 2.0  # radians count double against relative speed (Unity's and Johansen's choice)
+
+    def __init__(self, samples: list[Sample], axes: tuple[Axis, Axis] | None = None):
+        if not samples:
+            raise ValueError("a blend space needs at least one sample")
+        self.samples = list(samples)
+        self.points = np.array([[float(s.position[0]), float(s.position[1])] for s in samples])
+        self.axes = axes if axes is not None else (Axis(-1.0, 1.0), Axis(-1.0, 1.0))
+        d = np.linalg.norm(self.points[:, None] - self.points[None], axis=-1) + np.eye(len(samples))
+        if len(samples) > 1 and d.min() <= EPS:
+            raise ValueError("two blend-space samples at the same point")
+        self.triangles = np.zeros((0, 3), np.int64)
+        self.edges: list[tuple[int, int]] = []
+
+    def weights(self, x: float, y: float) -> np.ndarray:
+        p = np.array([self.axes[0].clamp(x), self.axes[1].clamp(y)])
+        pts = self.points
+        n = len(pts)
+        h = np.ones(n)
+        r = np.linalg.norm(pts, axis=1)
+        rp = float(np.linalg.norm(p))
+        for i in range(n):
+            for j in range(n):
+                if i == j:
+                    continue
+                mean = 0.5 * (r[i] + r[j])
+                a_ij = _angle(pts[i], pts[j]) if r[i] > EPS and r[j] > EPS else 0.0
+                a_ip = _angle(pts[i], p) if r[i] > EPS and rp > EPS and r[j] > EPS else 0.0
+                v_ij = np.array([(r[j] - r[i]) / mean, a_ij * self.ANGLE_WEIGHT])
+                v_ip = np.array([(rp - r[i]) / mean, a_ip * self.ANGLE_WEIGHT])
+                h[i] = min(h[i], 1.0 - float(v_ip @ v_ij) / float(v_ij @ v_ij))
+        h = np.clip(h, 0.0, None)
+        total = h.sum()
+        if total <= EPS:  # beyond every band: the nearest sample
+            h = np.zeros(n)
+            h[int(np.argmin(np.linalg.norm(pts - p, axis=1)))] = 1.0
+            return h
+        return _clean(h / total)
+
+    def containing(self, _x: float, _y: float) -> int | None:
+        return None  # no triangles: the pad draws bands' samples only
+
+
+def _angle(a: np.ndarray, b: np.ndarray) -> float:
+    """The signed angle from direction a to direction b, in (-pi, pi]."""
+    return float(np.arctan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]))
 
 
 def _clean(w: np.ndarray) -> np.ndarray:

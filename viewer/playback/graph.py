@@ -6,7 +6,8 @@ A graph is one motion, the ``root``, with default ``parameters``. A motion is on
   {"type": "blend1d", "parameter": "speed", "axis": {"min": 0, "max": 4, "snap": 0, "wrap": false,
    "smoothing": 0}, "sync": "none|phase|markers", "samples": [{"clip": "walk", "at": 1.5, "rate": 1}],
    "markers": {"walk": [[0.45, "left"], [0.0, "right"]]}}
-  {"type": "blend2d", "parameters": ["x", "y"], "axes": [{...}, {...}], "samples": [{"clip": ..., "at": [x, y]}]}
+  {"type": "blend2d", "parameters": ["x", "y"], "axes": [{...}, {...}], "samples": [{"clip": ..., "at": [x, y]}],
+   "mode": "cartesian|directional"}
   {"type": "machine", "start": "idle", "states": {"idle": MOTION, ...},
    "transitions": [{"from": "idle", "to": "move", "when": [["speed", ">", 0.1], "moving"],
                     "duration": 0.25, "switch": "immediate|sync|at_end", "priority": 1}]}
@@ -29,6 +30,7 @@ from ..anim.sync import SYNCS
 
 SWITCHES = ("immediate", "sync", "at_end")
 OPS = (">", ">=", "<", "<=", "==", "!=")
+MODES_2D = ("cartesian", "directional")
 
 
 class GraphError(ValueError):
@@ -56,6 +58,7 @@ class BlendSpec:
     parameters: tuple[str, ...]
     sync: str = "phase"
     markers: dict = field(default_factory=dict)  # clip -> ((time, label), ...), given in the graph
+    mode: str = "cartesian"  # 2-D: cartesian (Delaunay) | directional (Unity's freeform directional)
 
     @property
     def dims(self) -> int:
@@ -220,7 +223,10 @@ def _blend(node, where: str, dims: int) -> BlendSpec:
     sync = node.get("sync", "phase")
     if sync not in SYNCS:
         raise GraphError(f"{where}: sync {sync!r}: expected one of {', '.join(SYNCS)}")
-    return BlendSpec(tuple(specs), axes, params, sync, _markers(node.get("markers", {}), where))
+    mode = node.get("mode", "cartesian")
+    if mode not in MODES_2D or (dims == 1 and mode != "cartesian"):
+        raise GraphError(f"{where}: mode {mode!r}: expected {' or '.join(MODES_2D)} (2-D only)")
+    return BlendSpec(tuple(specs), axes, params, sync, _markers(node.get("markers", {}), where), mode)
 
 
 def _markers(node, where: str) -> dict:

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from ..anim.blend_space import Axis, BlendSpace1D, BlendSpace2D, Sample, Smoother
+from ..anim.blend_space import Axis, BlendSpace1D, BlendSpace2D, DirectionalBlendSpace, Sample, Smoother
 from ..anim.clip import Clip
 from ..anim.sync import SyncGroup, Track
 from .graph import BlendSpec, ClipSpec, MachineSpec, TransitionSpec
@@ -90,7 +90,12 @@ class BlendPlayer:
     def __init__(self, spec: BlendSpec, clips: list[Clip], markers: list[tuple]):
         self.spec, self.clips = spec, clips
         samples = [Sample(k, s.at, s.rate) for k, s in enumerate(spec.samples)]
-        self.space = BlendSpace1D(samples, spec.axes[0]) if spec.dims == 1 else BlendSpace2D(samples, spec.axes)
+        if spec.dims == 1:
+            self.space = BlendSpace1D(samples, spec.axes[0])
+        elif spec.mode == "directional":
+            self.space = DirectionalBlendSpace(samples, spec.axes)
+        else:
+            self.space = BlendSpace2D(samples, spec.axes)
         tracks = [Track(c.start, _length(c), s.rate, tuple(m))
                   for c, s, m in zip(clips, spec.samples, markers, strict=True)]
         self.group = SyncGroup(tracks, spec.sync)
