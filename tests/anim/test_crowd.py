@@ -1,4 +1,5 @@
-"""The compiled crowd kernel agrees with the numpy reference, on every interpolation."""
+"""The compiled crowd kernel agrees with the numpy reference, on every interpolation, for two
+clips cross-faded and for K clips mixed at per-instance weights."""
 
 import numpy as np
 import pytest
@@ -47,6 +48,12 @@ def mixed_interpolation_model(path):
     return load(path)
 
 
+# The kernel computes in float32 lanes (the reference in float64): each joint level rounds a few
+# products and sums to float32, so the palettes agree within some dozen float32 epsilons of their
+# magnitude (2e-6 for these unit-sized characters: 17 eps).
+F32_TOL = 2e-6
+
+
 def compare(model, clip_a, clip_b, n=257, attenuation=0.3, interp="auto"):
     sk, skin = model.skeleton, model.skins[0]
     mods = shake_modifiers(sk, None, attenuation)
@@ -63,7 +70,7 @@ def compare(model, clip_a, clip_b, n=257, attenuation=0.3, interp="auto"):
     f = rng.uniform(-0.4, 0.4, n)
     got, want = fast.evaluate(ta, tb, w, f), ref.evaluate(ta, tb, w, f)
     assert got.dtype == np.float32 and got.shape == want.shape
-    np.testing.assert_allclose(got, want, atol=2e-6)
+    np.testing.assert_allclose(got, want, atol=F32_TOL)
 
 
 @pytest.mark.parametrize("interp", ["auto", "nearest", "linear", "cubic"])
@@ -141,3 +148,67 @@ def test_out_and_inputs_are_checked_before_the_unchecked_kernel_writes():
         pipe.evaluate(t, t[:1], t[:1], t[:1])
     out = np.zeros((16, k, 4, 4), np.float32)
     assert pipe.evaluate(t, t, t, t, out) is out
+
+
+def k_clip_pipelines(model, clips, interp="auto"):
+    sk, skin = model.skeleton, model.skins[0]
+    args = (sk, skin, clips, shake_modifiers(sk, None, 0.3), (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
+    return CrowdPipeline.mixing(*args, backend="numba", interp=interp), CrowdPipeline.mixing(*args, backend="numpy",
+                                                                                              interp=interp)
+
+
+def test_k_clips_mixed_at_per_instance_weights_match_the_reference(tmp_path):
+    """Three and four clip slots (one clip in two of them), weights summing to 1, below 1 (the rest
+    pose fills the remainder, as blending.mix) and above 1, zero weights, and an all-zero row."""
+    model = load(resources.bundled_character())
+    walk, ride, wave = model.clip("walk"), model.clip("ride"), model.clip("wave")
+    rng = np.random.default_rng(3)
+    for clips in ([walk, ride, wave], [wave, walk, walk, ride]):
+        fast, ref = k_clip_pipelines(model, clips)
+        n, k = 77, len(clips)
+        times = rng.uniform(-0.2, 3.0, (n, k))
+        weights = rng.dirichlet(np.ones(k), n)
+        weights[10:20] *= 0.6  # below 1: part rest pose
+        weights[20:25] *= 1.7  # above 1: normalised
+        weights[25:30, 1:] = 0.0  # one clip alone
+        weights[30] = 0.0  # the rest pose
+        shake = rng.uniform(-0.4, 0.4, n)
+        got, want = fast.mix(times, weights, shake), ref.mix(times, weights, shake)
+        assert got.dtype == np.float32 and got.shape == (n, len(model.skins[0].joints), 4, 4)
+        np.testing.assert_allclose(got, want, atol=F32_TOL)
+        frame = fast.prepare(n)  # the prepared call: the same kernel on its own arrays
+        frame.times[:], frame.weights[:], frame.shake[:] = times, weights, shake
+        assert np.array_equal(frame(), got) and frame() is frame.out
+
+
+def test_the_two_clip_form_is_the_k_clip_mix_with_weights_1_minus_w_and_w():
+    model = load(resources.bundled_character())
+    sk, skin = model.skeleton, model.skins[0]
+    walk, ride = model.clip("walk"), model.clip("ride")
+    args = (sk, skin, shake_modifiers(sk, None, 0.3), (0.3, 1.0, -0.2), (0.05, 0.1, -0.08), 0.017)
+    two = CrowdPipeline(sk, skin, walk, ride, *args[2:], backend="numba")
+    mixing = CrowdPipeline.mixing(sk, skin, [walk, ride], *args[2:], backend="numba")
+    rng = np.random.default_rng(5)
+    ta, tb, w, f = rng.uniform(0, 2, 40), rng.uniform(0, 2, 40), rng.uniform(0, 1, 40), rng.uniform(-0.3, 0.3, 40)
+    want = mixing.mix(np.stack([ta, tb], 1), np.stack([1 - w, w], 1), f)
+    assert np.array_equal(two.evaluate(ta, tb, w, f), want)
+    one = CrowdPipeline.mixing(sk, skin, [walk], *args[2:], backend="numba")
+    ref = CrowdPipeline.mixing(sk, skin, [walk], *args[2:], backend="numpy")
+    np.testing.assert_allclose(one.mix(ta[:, None], np.ones((40, 1)), f), ref.mix(ta[:, None], np.ones((40, 1)), f),
+                               atol=F32_TOL)
+    with pytest.raises(ValueError, match="two-clip form"):
+        one.evaluate(ta, ta, w, f)
+    with pytest.raises(ValueError, match=r"\(40, 2\)"):
+        mixing.mix(np.zeros((40, 3)), np.zeros((40, 2)), f)
+
+
+def test_a_deep_skeleton_stays_within_float32_of_the_reference():
+    """Xbot: 67 joints in chains over 10 deep, palettes of up to about 100 units: the bound scales."""
+    model = load(shared_model("gltf/threejs/Xbot.glb"))
+    clips = model.clips[:3]
+    fast, ref = k_clip_pipelines(model, clips)
+    rng = np.random.default_rng(7)
+    times, weights = rng.uniform(0, 2, (33, 3)), rng.dirichlet(np.ones(3), 33)
+    shake = rng.uniform(-0.3, 0.3, 33)
+    want = ref.mix(times, weights, shake)
+    np.testing.assert_allclose(fast.mix(times, weights, shake), want, atol=F32_TOL * max(1.0, np.abs(want).max()))

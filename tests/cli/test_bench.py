@@ -19,6 +19,9 @@ def test_cpu_bench_json(instances, backend):
     out = json.loads(r.stdout)
     assert out["backend"] == backend and out["instances"] == instances and out["joints"] == 26
     assert out["ms_per_frame_median"] > 0 and out["ns_per_joint"] > 0
+    assert out["machine"]["model"] and isinstance(out["machine"]["vector_extensions"], list)
+    if backend == "numba":
+        assert out["machine"]["numba_target"]["cpu_name"]
 
 
 def test_render_and_parse_bench_json():

@@ -1,5 +1,5 @@
-"""A crowd of N characters per frame: each cross-fades two clips at its own time with the
-shake on every joint, down to float32 palettes ready to upload.
+"""A crowd of N characters per frame: each mixes K clips (two for a cross-fade) at its own times
+and weights with the shake on every joint, down to float32 palettes ready to upload.
 
 ``CrowdPipeline.evaluate`` runs either the pure-numpy reference (the same
 functions as the single-character engine, with a leading N axis) or, when
@@ -161,11 +161,36 @@ class PackedClip:
 
 
 class CrowdPipeline:
+    """N characters a frame, each mixing the same K clips at its own clip times and weights, with
+    the shake on every joint, down to float32 palettes ready to upload.
+
+    ``CrowdPipeline(skeleton, skin, clip_a, clip_b, ...)`` is the two-clip cross-fade (``evaluate``);
+    ``CrowdPipeline.mixing(skeleton, skin, clips, ...)`` takes any K >= 1 clips (``mix``: (N, K)
+    times and weights, as blending.mix weighs them: the rest pose fills what they leave below 1).
+    Both run the compiled kernel when numba is there (``backend``), else the numpy reference.
+    ``prepare(n)`` gives a call made once and reused every frame (CrowdFrame), the cheapest
+    way to drive a few characters.
+    """
+
     def __init__(self, skeleton: Skeleton, skin: Skin, clip_a: Clip, clip_b: Clip,
                  modifiers: np.ndarray, trans, rot, unit: float, backend: str = "auto",
                  threads: int | None = None, interp: str = "auto"):
+        self._setup(skeleton, skin, [clip_a, clip_b], modifiers, trans, rot, unit, backend, threads, interp)
+
+    @classmethod
+    def mixing(cls, skeleton: Skeleton, skin: Skin, clips: list, modifiers: np.ndarray, trans, rot, unit: float,
+               backend: str = "auto", threads: int | None = None, interp: str = "auto") -> CrowdPipeline:
+        """A pipeline over K = len(clips) clip slots (a clip may fill several)."""
+        if not clips:
+            raise ValueError("a crowd pipeline needs at least one clip")
+        self = cls.__new__(cls)
+        self._setup(skeleton, skin, list(clips), modifiers, trans, rot, unit, backend, threads, interp)
+        return self
+
+    def _setup(self, skeleton, skin, clips, modifiers, trans, rot, unit, backend, threads, interp):
         self.skeleton, self.skin = skeleton, skin
-        self.clip_a, self.clip_b = clip_a, clip_b
+        self.clips = clips
+        self.clip_a, self.clip_b = clips[0], clips[-1]
         self.modifiers = np.ascontiguousarray(modifiers, np.float64)
         self.trans = np.asarray(trans, np.float64)
         self.rot = np.asarray(rot, np.float64)
@@ -179,29 +204,75 @@ class CrowdPipeline:
                 if backend == "numba":
                     raise
             else:
-                j = skeleton.joint_count
-                self.kernel = crowd_kernel.CrowdKernel(self, PackedClip.pack(clip_a, j, interp),
-                                                       PackedClip.pack(clip_b, j, interp),
-                                                       threads)
+                packed = {}  # one packing per distinct clip
+                for c in clips:
+                    if id(c) not in packed:
+                        packed[id(c)] = PackedClip.pack(c, skeleton.joint_count, interp)
+                self.kernel = crowd_kernel.CrowdKernel(self, [packed[id(c)] for c in clips], threads)
         self.backend = "numba" if self.kernel is not None else "numpy"
 
     def evaluate(self, time_a: np.ndarray, time_b: np.ndarray, weight_b: np.ndarray,
                  shake: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """Palettes (N, K, 4, 4) float32.
+        """Palettes (N, S, 4, 4) float32 of the two-clip cross-fade.
 
         time_a, time_b: clip times (N,); weight_b: B's cross-fade weight (N,);
         shake: per instance factor * (1 - fade) (N,), times the per-joint modifiers.
         """
+        if len(self.clips) != 2:
+            raise ValueError(f"evaluate is the two-clip form; this pipeline mixes {len(self.clips)}: use mix")
+        n = len(shake)
+        if not len(time_a) == len(time_b) == len(weight_b) == n:
+            raise ValueError("time_a, time_b, weight_b and shake must have one value per instance")
+        times = np.empty((n, 2))
+        times[:, 0], times[:, 1] = time_a, time_b
+        weights = np.empty((n, 2))
+        weights[:, 1] = weight_b
+        weights[:, 0] = 1.0 - weights[:, 1]
+        return self.mix(times, weights, shake, out)
+
+    def mix(self, times: np.ndarray, weights: np.ndarray, shake: np.ndarray,
+            out: np.ndarray | None = None) -> np.ndarray:
+        """Palettes (N, S, 4, 4) float32: instance i mixes clip k at times[i, k] with weight
+        weights[i, k] ((N, K) each), then the shake factor shake[i] times the per-joint modifiers."""
         if self.kernel is not None:
-            return self.kernel(time_a, time_b, weight_b, shake, out)
-        return self.reference(time_a, time_b, weight_b, shake)
+            return self.kernel.mix(times, weights, shake, out)
+        got = self.reference_mix(times, weights, shake)
+        if out is None:
+            return got
+        out[...] = got
+        return out
+
+    def prepare(self, n: int):
+        """A CrowdFrame for n instances: fill its times / weights / shake in place, call it, read out."""
+        if self.kernel is not None:
+            return self.kernel.prepare(n)
+        return _ReferenceFrame(self, n)
 
     def reference(self, time_a, time_b, weight_b, shake) -> np.ndarray:
+        """The two-clip cross-fade on the pure-numpy path."""
+        w = np.asarray(weight_b, np.float64)
+        return self.reference_mix(np.stack([time_a, time_b], axis=1), np.stack([1.0 - w, w], axis=1), shake)
+
+    def reference_mix(self, times, weights, shake) -> np.ndarray:
         """The pure-numpy path: the single-character pipeline (anim.pose) with a leading N axis."""
         sk = self.skeleton
-        w = np.asarray(weight_b, np.float64)[:, None]
-        local = mix([sample(self.clip_a, sk, time_a, self.interp), sample(self.clip_b, sk, time_b, self.interp)],
-                    [1.0 - w, w], sk)
+        times, weights = np.asarray(times, np.float64), np.asarray(weights, np.float64)
+        local = mix([sample(c, sk, times[:, k], self.interp) for k, c in enumerate(self.clips)],
+                    [weights[:, k:k + 1] for k in range(len(self.clips))], sk)
         f = np.asarray(shake, np.float64)[:, None] * self.modifiers[None, :]
         return pose_from_local(sk, [self.skin], local,
                                on_local=lambda m: apply_offsets(m, f, self.trans, self.rot, self.unit)).palettes[0]
+
+
+class _ReferenceFrame:
+    """CrowdFrame's interface over the numpy reference (no numba)."""
+
+    def __init__(self, pipe: CrowdPipeline, n: int):
+        k = len(pipe.clips)
+        self.pipe = pipe
+        self.times, self.weights, self.shake = np.zeros((n, k)), np.zeros((n, k)), np.zeros(n)
+        self.out = np.zeros((n, len(pipe.skin.joints), 4, 4), np.float32)
+
+    def __call__(self) -> np.ndarray:
+        self.out[...] = self.pipe.reference_mix(self.times, self.weights, self.shake)
+        return self.out

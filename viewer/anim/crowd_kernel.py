@@ -1,28 +1,39 @@
 """The crowd frame as one compiled numba kernel (cached on disk after the first run).
 
 It does what CrowdPipeline.reference does, inside compiled code, for blocks of
-W instances at a time:
+W instances at a time, each mixing the pipeline's K clips at its own times and weights:
 
-1. each instance samples both clips into a row of its own (one key search per
+1. each instance samples its K clips into a row of its own (one key search per
    timeline, then each channel kind over a contiguous run of the key blocks:
    STEP, LINEAR translation / scale lerped and LINEAR rotations slerped side by
    side, CUBICSPLINE, and the --interp overrides);
 2. per joint, the block's W lanes are gathered into one lane-major buffer, and
    everything after is a loop over the lanes that LLVM turns into SIMD code:
-   the blend in TRS with quaternion signs aligned to the first clip, T @ R @ S,
-   the shake offset T(trans f u) Rz Ry Rx, world = world[parent] @ local
-   (skipping nodes no skin joint needs), and world @ inverse_bind;
-3. the palettes are written out as float32.
+   the weighted mix in TRS (the rest pose filling what the weights leave, quaternions
+   brought to the first clip's hemisphere), T @ R @ S, the shake offset
+   T(trans f u) Rz Ry Rx, world = world[parent] @ local (skipping nodes no skin joint
+   needs), and world @ inverse_bind;
+3. the palettes are written out.
+
+The lanes are float32 (W = 8: one AVX2 register, a half AVX-512 one, which is what LLVM uses
+there by default, and two SSE2 ones); key times, key searches, interpolation factors and the
+shake's angles are float64. The reference stays float64: the kernel agrees with it within
+what float32 arithmetic through a joint chain allows (tests/anim/test_crowd.py).
 
 Ranges are whole multiples of W, so an instance's lane (its index mod W) and
 its block's width are the same on the serial and the parallel path: the result
-does not depend on the thread count (a test). numpy stays the reference; this
-must agree with it (tests/anim/test_crowd.py).
+does not depend on the thread count (a test).
 
 What keeps the lane loops vectorised (ARCHITECTURE.md): a run-time trip count
 (a literal 8 is unrolled into scalar code first), flat buffers indexed through
 unsigned casts (a signed index carries numba's negative-index wrap-around, which
-turns loads into gathers), no views, and no reference counting (_nrt=False).
+turns loads into gathers), no views, no reference counting (_nrt=False), and every
+constant a float32 (a Python float or int beside a float32 makes the sum a float64).
+
+Calls: every array the kernel reads is named once in an int64 table of addresses and
+shapes (``CrowdKernel.table``), so a frame is one compiled call with five array arguments
+(numba's dispatch costs about 0.1 us an argument); ``CrowdKernel.prepare`` keeps the
+inputs and the output too, for a caller that fills them in place every frame.
 """
 
 from __future__ import annotations
@@ -31,15 +42,28 @@ import math
 
 import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.extending import intrinsic
 
 W = 8  # instances per block: the lanes of every per-joint loop
-# columns of a clip's line table (one row per timeline) and of the joint table: few arguments,
-# because numba's dispatch costs about 0.1 us for each
+F = np.float32  # the lanes' type
+# columns of a clip's line table (one row per timeline) and of the joint table
 LO, HI, STRIDE, VOFF, SBASE, KINDS = 0, 1, 2, 3, 4, 5  # KINDS..KINDS+8: the kind offsets
 PARENT, NEEDED, FIXED, LEVEL = 0, 1, 2, 3
 U = np.uint64  # index casts: an unsigned index has no negative wrap-around to hide the access pattern
 FAST = dict(cache=True, fastmath=True, error_model="numpy", _nrt=False)
+_0, _1, _2, _M1 = F(0.0), F(1.0), F(2.0), F(-1.0)
+
+
+@intrinsic
+def _pointer(_typingctx, address, dtype):
+    """An int64 address as a typed pointer, for numba.carray."""
+    sig = types.CPointer(dtype.dtype)(address, dtype)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(signature.return_type))
+
+    return sig, codegen
 
 
 @njit(inline="always", **FAST)
@@ -58,9 +82,10 @@ def _find(times, lo, hi, t):
 # D. Eberly, "A fast and accurate algorithm for computing SLERP" (JGT 2011): the slerp weights
 # sin((1-u) th) / sin th and sin(u th) / sin th as 8-term polynomials in u^2 and cos th - 1.
 _MU = 1.90110745351730037
-_U0, _U1, _U2, _U3, _U4, _U5, _U6 = (1.0 / (i * (2 * i + 1)) for i in range(1, 8))
-_V0, _V1, _V2, _V3, _V4, _V5, _V6 = (i / (2 * i + 1) for i in range(1, 8))
-_U7, _V7 = _MU / (8 * 17), _MU * 8 / 17
+_U0, _U1, _U2, _U3, _U4, _U5, _U6 = (F(1.0 / (i * (2 * i + 1))) for i in range(1, 8))
+_V0, _V1, _V2, _V3, _V4, _V5, _V6 = (F(i / (2 * i + 1)) for i in range(1, 8))
+_U7, _V7 = F(_MU / (8 * 17)), F(_MU * 8 / 17)
+_NEAR, _FAR = F(0.9995), F(0.7)
 
 
 @njit(inline="always", **FAST)
@@ -70,14 +95,14 @@ def _eberly(u2, xm1):
 
     Written out term by term: a loop over a tuple of coefficients keeps the caller from
     vectorising."""
-    c = 1.0 + (_U7 * u2 - _V7) * xm1
-    c = 1.0 + (_U6 * u2 - _V6) * xm1 * c
-    c = 1.0 + (_U5 * u2 - _V5) * xm1 * c
-    c = 1.0 + (_U4 * u2 - _V4) * xm1 * c
-    c = 1.0 + (_U3 * u2 - _V3) * xm1 * c
-    c = 1.0 + (_U2 * u2 - _V2) * xm1 * c
-    c = 1.0 + (_U1 * u2 - _V1) * xm1 * c
-    return 1.0 + (_U0 * u2 - _V0) * xm1 * c
+    c = _1 + (_U7 * u2 - _V7) * xm1
+    c = _1 + (_U6 * u2 - _V6) * xm1 * c
+    c = _1 + (_U5 * u2 - _V5) * xm1 * c
+    c = _1 + (_U4 * u2 - _V4) * xm1 * c
+    c = _1 + (_U3 * u2 - _V3) * xm1 * c
+    c = _1 + (_U2 * u2 - _V2) * xm1 * c
+    c = _1 + (_U1 * u2 - _V1) * xm1 * c
+    return _1 + (_U0 * u2 - _V0) * xm1 * c
 
 
 @njit(inline="always", **FAST)
@@ -91,30 +116,30 @@ def _lerp(values, a0, a1, out, o, n, u):
 @njit(**FAST)  # a function of its own, so LLVM vectorises its loop on its own terms
 def _slerp(values, a0, a1, out, o, m, u):
     """Slerp m quaternions stored x[m] y[m] z[m] w[m] (from values[a0:] to values[a1:], into out[o:])
-    on the shortest path, side by side.
+    on the shortest path, side by side (u a float32).
 
     Normalised lerp where |cos th| > 0.9995 (as quat.slerp), Eberly's polynomial otherwise.
     Returns how many pairs have |cos th| <= 0.7 (rotations over 91 degrees apart), where the
     polynomial is not accurate: _slerp_far redoes those.
     """
-    d = 1.0 - u
-    end = u >= 1.0
+    d = _1 - u
+    end = u >= _1
     far = 0
     for q in range(m):
         x0, y0, z0, w0 = values[U(a0 + q)], values[U(a0 + m + q)], values[U(a0 + 2 * m + q)], values[U(a0 + 3 * m + q)]
         x1, y1, z1, w1 = values[U(a1 + q)], values[U(a1 + m + q)], values[U(a1 + 2 * m + q)], values[U(a1 + 3 * m + q)]
         dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
-        sign = -1.0 if dot < 0.0 else 1.0
+        sign = _M1 if dot < _0 else _1
         dot = abs(dot)
-        far += 1 if dot <= 0.7 else 0  # an integer count: a float min() would keep the loop scalar
+        far += 1 if dot <= _FAR else 0  # an integer count: a float min() would keep the loop scalar
         # every value computed, then chosen: a branch around the polynomial keeps the loop scalar
-        ea, eb = d * _eberly(d * d, dot - 1.0), u * _eberly(u * u, dot - 1.0)
-        near = dot > 0.9995
-        wa = 0.0 if end else (d if near else ea)
-        wb = (1.0 if end else (u if near else eb)) * sign
+        ea, eb = d * _eberly(d * d, dot - _1), u * _eberly(u * u, dot - _1)
+        near = dot > _NEAR
+        wa = _0 if end else (d if near else ea)
+        wb = (_1 if end else (u if near else eb)) * sign
         x, y, z, w = wa * x0 + wb * x1, wa * y0 + wb * y1, wa * z0 + wb * z1, wa * w0 + wb * w1
-        inv_n = 1.0 / math.sqrt(x * x + y * y + z * z + w * w)
-        inv = inv_n if near & (not end) else 1.0
+        inv_n = _1 / math.sqrt(x * x + y * y + z * z + w * w)
+        inv = inv_n if near & (not end) else _1
         out[U(o + q)], out[U(o + m + q)] = x * inv, y * inv
         out[U(o + 2 * m + q)], out[U(o + 3 * m + q)] = z * inv, w * inv
     return far
@@ -122,12 +147,15 @@ def _slerp(values, a0, a1, out, o, m, u):
 
 @njit(**FAST)  # not inlined: it is rarely needed
 def _slerp_far(values, a0, a1, out, o, m, u):
-    """The pairs over 91 degrees apart, exactly: one acos and one sin / cos pair each."""
+    """The pairs over 91 degrees apart, exactly (in float64): one acos and one sin / cos pair each."""
     if u >= 1.0:
         return
+    f8 = np.float64
     for q in range(m):
-        x0, y0, z0, w0 = values[a0 + q], values[a0 + m + q], values[a0 + 2 * m + q], values[a0 + 3 * m + q]
-        x1, y1, z1, w1 = values[a1 + q], values[a1 + m + q], values[a1 + 2 * m + q], values[a1 + 3 * m + q]
+        x0, y0, z0, w0 = f8(values[a0 + q]), f8(values[a0 + m + q]), f8(values[a0 + 2 * m + q]), \
+            f8(values[a0 + 3 * m + q])
+        x1, y1, z1, w1 = f8(values[a1 + q]), f8(values[a1 + m + q]), f8(values[a1 + 2 * m + q]), \
+            f8(values[a1 + 3 * m + q])
         dot = x0 * x1 + y0 * y1 + z0 * z1 + w0 * w1
         sign = -1.0 if dot < 0.0 else 1.0
         dot = abs(dot)
@@ -157,15 +185,17 @@ def _key(lo, hi, step, times, tc):
 
 
 @njit(inline="always", **FAST)
-def _sample(lines, lstep, times, values, t, out, ob):
-    """Sample every channel of a clip at time t into out[ob:] (its sampled-block layout).
+def _sample(lines, l0, l1, lstep, times, values, t, out, ob):
+    """Sample the channels of timelines l0..l1-1 (one clip) at time t into out[ob:] (its
+    sampled-block layout).
 
     Per timeline: find the key interval once, then run each channel kind over its contiguous
     range of the key blocks (STEP copies, LINEAR lerps and slerps, CUB3 / CUBQ evaluate Hermite
     on (in, value, out) triples, NEAR / CR3 / CRQ for --interp). A single-key timeline reads
-    key 0 twice with u = 0, which every kind turns into that key.
+    key 0 twice with u = 0, which every kind turns into that key. The key search and u are
+    float64; lerps and slerps run on float32 (the cubic kinds in float64, stored as float32).
     """
-    for line in range(lines.shape[0]):
+    for line in range(l0, l1):
         lo, hi, st, voff = lines[line, LO], lines[line, HI], lines[line, STRIDE], lines[line, VOFF]
         tc = min(max(t, times[lo]), times[hi - 1])
         s0 = s1 = 0.0  # Catmull-Rom tangent scales (0 for a single key)
@@ -188,14 +218,15 @@ def _sample(lines, lstep, times, values, t, out, ob):
                 s1 = dt / span1 if span1 > 0 else 0.0
             else:
                 bm = bp = b0
+        uf = F(u)
         so = ob + lines[line, SBASE]
         e0, e1, e2, e3 = lines[line, KINDS], lines[line, KINDS + 1], lines[line, KINDS + 2], lines[line, KINDS + 3]
         src = b0 if u < 1.0 else b1
         for i in range(e0, e1):  # STEP
             out[so + i] = values[src + i]
-        _lerp(values, b0 + e1, b1 + e1, out, so + e1, e2 - e1, u)
+        _lerp(values, b0 + e1, b1 + e1, out, so + e1, e2 - e1, uf)
         m = (e3 - e2) // 4
-        if m and _slerp(values, b0 + e2, b1 + e2, out, so + e2, m, u):
+        if m and _slerp(values, b0 + e2, b1 + e2, out, so + e2, m, uf):
             _slerp_far(values, b0 + e2, b1 + e2, out, so + e2, m, u)
         _cubicspline(values, e3, lines[line, KINDS + 4], lines[line, KINDS + 5], so, b0, b1, u, dt, out)
         near = b0 if u <= 0.5 else b1
@@ -262,52 +293,93 @@ def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
             out[so + i + d] *= inv
 
 
-# ---- the lane loops: flat buffers of rows W lanes long, indexed through unsigned casts ------------
+# ---- the lane loops: flat float32 buffers of rows W lanes long, indexed through unsigned casts -----
 
 @njit(inline="always", **FAST)
-def _gather(rows_a, rows_b, map_a, map_b, j, pose):
-    """pose rows 0-9: clip A's T xyz, R xyzw, S xyz of joint j for every lane; 10-19: clip B's."""
-    size_a, size_b = rows_a.shape[0] // W, rows_b.shape[0] // W
+def _gather(rows, size, maps, k, j, pose):
+    """pose rows 10k..10k+9: clip slot k's T xyz, R xyzw, S xyz of joint j for every lane."""
     for c in range(10):
-        sa, sb = map_a[j, c], map_b[j, c]
+        s = maps[k, j, c]
         for lane in range(W):  # a literal count: unrolled scalar moves, not (slow) gather instructions
-            pose[U(c * W + lane)] = rows_a[U(lane * size_a + sa)]
-            pose[U((10 + c) * W + lane)] = rows_b[U(lane * size_b + sb)]
+            pose[U((10 * k + c) * W + lane)] = rows[U(lane * size + s)]
 
 
 @njit(inline="always", **FAST)
-def _local(pose, lanes, trig, g, fm, fs, tx, ty, tz, m, nl):
-    """m (12 rows): the blended local matrix, T R S or the fixed rest matrix, times the shake
-    (the lanes' weights of clip B are lanes[0:W])."""
+def _mix_first(pose, lanes, rest, j, nk, acc, nl):
+    """acc (10 rows) = the rest pose times the lanes' rest weight plus slot 0 times its weight
+    (lanes[0:W] slot 0's weights, lanes[nk W:(nk+1) W] the rest weights)."""
+    r = rest[j]
+    t0, t1, t2, rx, ry, rz, rw, s0, s1, s2 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9]
     for lane in range(nl):
-        wb = lanes[U(lane)]
-        wa = 1.0 - wb
+        w, wr = lanes[U(lane)], lanes[U(nk * W + lane)]
         ax, ay, az, aw = pose[U(3 * W + lane)], pose[U(4 * W + lane)], pose[U(5 * W + lane)], pose[U(6 * W + lane)]
-        bx, by, bz, bw = pose[U(13 * W + lane)], pose[U(14 * W + lane)], pose[U(15 * W + lane)], pose[U(16 * W + lane)]
-        dot = ax * bx + ay * by + az * bz + aw * bw
-        ws = -wb if dot < 0.0 else wb  # B brought to A's hemisphere, then normalised
-        qx, qy, qz, qw = wa * ax + ws * bx, wa * ay + ws * by, wa * az + ws * bz, wa * aw + ws * bw
+        ws = -wr if rx * ax + ry * ay + rz * az + rw * aw < _0 else wr  # the rest in slot 0's hemisphere
+        acc[U(lane)] = wr * t0 + w * pose[U(lane)]
+        acc[U(W + lane)] = wr * t1 + w * pose[U(W + lane)]
+        acc[U(2 * W + lane)] = wr * t2 + w * pose[U(2 * W + lane)]
+        acc[U(3 * W + lane)] = ws * rx + w * ax
+        acc[U(4 * W + lane)] = ws * ry + w * ay
+        acc[U(5 * W + lane)] = ws * rz + w * az
+        acc[U(6 * W + lane)] = ws * rw + w * aw
+        acc[U(7 * W + lane)] = wr * s0 + w * pose[U(7 * W + lane)]
+        acc[U(8 * W + lane)] = wr * s1 + w * pose[U(8 * W + lane)]
+        acc[U(9 * W + lane)] = wr * s2 + w * pose[U(9 * W + lane)]
+
+
+@njit(inline="always", **FAST)
+def _mix_next(pose, lanes, k, acc, nl):
+    """acc += slot k times its weight (lanes[k W:(k+1) W]), its quaternion in slot 0's hemisphere."""
+    b = 10 * k * W
+    for lane in range(nl):
+        w = lanes[U(k * W + lane)]
+        bx, by, bz, bw = pose[U(b + 3 * W + lane)], pose[U(b + 4 * W + lane)], pose[U(b + 5 * W + lane)], \
+            pose[U(b + 6 * W + lane)]
+        dot = pose[U(3 * W + lane)] * bx + pose[U(4 * W + lane)] * by + pose[U(5 * W + lane)] * bz \
+            + pose[U(6 * W + lane)] * bw
+        ws = -w if dot < _0 else w
+        acc[U(lane)] += w * pose[U(b + lane)]
+        acc[U(W + lane)] += w * pose[U(b + W + lane)]
+        acc[U(2 * W + lane)] += w * pose[U(b + 2 * W + lane)]
+        acc[U(3 * W + lane)] += ws * bx
+        acc[U(4 * W + lane)] += ws * by
+        acc[U(5 * W + lane)] += ws * bz
+        acc[U(6 * W + lane)] += ws * bw
+        acc[U(7 * W + lane)] += w * pose[U(b + 7 * W + lane)]
+        acc[U(8 * W + lane)] += w * pose[U(b + 8 * W + lane)]
+        acc[U(9 * W + lane)] += w * pose[U(b + 9 * W + lane)]
+
+
+_TINY = F(1e-24)
+
+
+@njit(inline="always", **FAST)
+def _local(acc, lanes, trig, g, fm, fs, tx, ty, tz, m, nk, nl):
+    """m (12 rows): the mixed local matrix, T R S (acc's sums over the weights' total, the
+    rotation normalised) or the fixed rest matrix, times the shake (1 / total at
+    lanes[(nk+1) W:])."""
+    fixed, f = fs >= 0, max(fs, 0)  # loaded before the loop: a conditional load keeps it scalar
+    f00, f01, f02, f03 = fm[f, 0, 0], fm[f, 0, 1], fm[f, 0, 2], fm[f, 0, 3]
+    f10, f11, f12, f13 = fm[f, 1, 0], fm[f, 1, 1], fm[f, 1, 2], fm[f, 1, 3]
+    f20, f21, f22, f23 = fm[f, 2, 0], fm[f, 2, 1], fm[f, 2, 2], fm[f, 2, 3]
+    for lane in range(nl):
+        inv_w = lanes[U((nk + 1) * W + lane)]
+        qx, qy, qz, qw = acc[U(3 * W + lane)], acc[U(4 * W + lane)], acc[U(5 * W + lane)], acc[U(6 * W + lane)]
         n2 = qx * qx + qy * qy + qz * qz + qw * qw
-        ok = n2 > 1e-24
-        inv = 1.0 / math.sqrt(n2 if ok else 1.0)
-        qx, qy, qz = (qx * inv, qy * inv, qz * inv) if ok else (0.0, 0.0, 0.0)
-        qw = qw * inv if ok else 1.0
-        sx = wa * pose[U(7 * W + lane)] + wb * pose[U(17 * W + lane)]
-        sy = wa * pose[U(8 * W + lane)] + wb * pose[U(18 * W + lane)]
-        sz = wa * pose[U(9 * W + lane)] + wb * pose[U(19 * W + lane)]
+        # a zero sum (weights cancelling) is the identity; arithmetic, not a branch per lane
+        ok = _1 if n2 > _TINY else _0
+        inv = _1 / math.sqrt(max(n2, _TINY)) * ok
+        qx, qy, qz, qw = qx * inv, qy * inv, qz * inv, qw * inv + (_1 - ok)
+        sx, sy, sz = acc[U(7 * W + lane)] * inv_w, acc[U(8 * W + lane)] * inv_w, acc[U(9 * W + lane)] * inv_w
         xx, yy, zz = qx * qx, qy * qy, qz * qz
         xy, xz, yz = qx * qy, qx * qz, qy * qz
         wx, wy, wz = qw * qx, qw * qy, qw * qz
-        m00, m01, m02 = (1 - 2 * (yy + zz)) * sx, 2 * (xy - wz) * sy, 2 * (xz + wy) * sz
-        m10, m11, m12 = 2 * (xy + wz) * sx, (1 - 2 * (xx + zz)) * sy, 2 * (yz - wx) * sz
-        m20, m21, m22 = 2 * (xz - wy) * sx, 2 * (yz + wx) * sy, (1 - 2 * (xx + yy)) * sz
-        m03 = wa * pose[U(lane)] + wb * pose[U(10 * W + lane)]
-        m13 = wa * pose[U(W + lane)] + wb * pose[U(11 * W + lane)]
-        m23 = wa * pose[U(2 * W + lane)] + wb * pose[U(12 * W + lane)]
-        if fs >= 0:  # a rest matrix with shear, kept exact (the same branch for every lane)
-            m00, m01, m02, m03 = fm[fs, 0, 0], fm[fs, 0, 1], fm[fs, 0, 2], fm[fs, 0, 3]
-            m10, m11, m12, m13 = fm[fs, 1, 0], fm[fs, 1, 1], fm[fs, 1, 2], fm[fs, 1, 3]
-            m20, m21, m22, m23 = fm[fs, 2, 0], fm[fs, 2, 1], fm[fs, 2, 2], fm[fs, 2, 3]
+        m00, m01, m02 = (_1 - _2 * (yy + zz)) * sx, _2 * (xy - wz) * sy, _2 * (xz + wy) * sz
+        m10, m11, m12 = _2 * (xy + wz) * sx, (_1 - _2 * (xx + zz)) * sy, _2 * (yz - wx) * sz
+        m20, m21, m22 = _2 * (xz - wy) * sx, _2 * (yz + wx) * sy, (_1 - _2 * (xx + yy)) * sz
+        m03, m13, m23 = acc[U(lane)] * inv_w, acc[U(W + lane)] * inv_w, acc[U(2 * W + lane)] * inv_w
+        if fixed:  # a rest matrix with shear, kept exact (the same choice for every lane)
+            m00, m01, m02, m03, m10, m11, m12, m13 = f00, f01, f02, f03, f10, f11, f12, f13
+            m20, m21, m22, m23 = f20, f21, f22, f23
         # the shake: local @ T(trans f u) @ Rz Ry Rx (f = 0 leaves local as it is)
         cx, snx = trig[U(g + lane)], trig[U(g + W + lane)]
         cy, sny = trig[U(g + 2 * W + lane)], trig[U(g + 3 * W + lane)]
@@ -385,14 +457,14 @@ def _sincos(x):
 
 # fast math without reassociation, which would fold the Cody-Waite reduction back into one step
 @njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf", "nsz", "arcp", "contract"})
-def _trig(lanes, mod_values, axes, trig, nl):
-    """Per modifier level and lane: cos / sin of the three shake angles and the factor f
-    (the lanes' shake factors are lanes[W:2W])."""
+def _trig(sh, mod_values, axes, trig, nl):
+    """Per modifier level and lane: cos / sin of the three shake angles and the factor f, computed
+    in float64 and stored as float32 (the lanes' shake factors are sh[0:W])."""
     r0, r1, r2 = axes[3], axes[4], axes[5]
     for lv in range(mod_values.shape[0]):
         g, mv = lv * 7 * W, mod_values[lv]
         for lane in range(nl):
-            f = lanes[U(W + lane)] * mv
+            f = sh[U(lane)] * mv
             c0, s0 = _sincos(r0 * f)
             c1, s1 = _sincos(r1 * f)
             c2, s2 = _sincos(r2 * f)
@@ -401,7 +473,7 @@ def _trig(lanes, mod_values, axes, trig, nl):
             trig[U(g + 4 * W + lane)], trig[U(g + 5 * W + lane)] = c2, s2
             trig[U(g + 6 * W + lane)] = f
         for lane in range(nl):  # the rare huge angle, exactly
-            f = trig[g + 6 * W + lane]
+            f = sh[lane] * mv
             for axis in range(3):
                 a = axes[3 + axis] * f
                 if abs(a) >= SINCOS_LIMIT:
@@ -409,63 +481,122 @@ def _trig(lanes, mod_values, axes, trig, nl):
                     trig[g + (2 * axis + 1) * W + lane] = math.sin(a)
 
 
-@njit(**FAST)
-def crowd_range(lo, hi, a_lines, a_lstep, a_times, a_values, a_map, b_lines, b_lstep, b_times, b_values, b_map,
-                time_a, time_b, weight_b, shake, joint_table, axes, mod_values, fixed_matrix, joints, inverse_bind,
-                rows_a, rows_b, world, trig, pal, lanes, pose, m, out):
-    """Instances lo..hi-1 (lo a multiple of W) into out (N * K * 16, flat), with one thread's scratch.
 
-    rows_a / rows_b (W rows of the sampled size, flat) end with the rest pose, and world's last
-    joint slot holds the identity (every root's parent): CrowdKernel sets both once, when it
-    makes the scratch.
+
+@njit(**FAST)
+def crowd_range(lo, hi, st, sc, times_in, weights, shake, out):
+    """Instances lo..hi-1 (lo a multiple of W) into out (N * S * 16 float32, flat), with one
+    thread's scratch ``sc``; ``st`` the kernel's static arrays (CrowdKernel.table).
+
+    The sampled rows end with the rest pose, and world's last joint slot holds the identity
+    (every root's parent): CrowdKernel sets both once, when it makes the scratch.
     """
-    n_joint, n_skin = joint_table.shape[0], joints.shape[0]
-    size_a, size_b = rows_a.shape[0] // W, rows_b.shape[0] // W
-    tx, ty, tz = axes[0], axes[1], axes[2]
-    full = lanes.shape[0] // 2  # W, as a run-time value
+    lines, slots, lstep, times, values, maps, joint_table, axes, mod_values, fixed, joints, ib, rest = st
+    rows, world, trig, pal, lanes, sh, pose, acc, m = sc
+    n_joint, n_skin, nk = joint_table.shape[0], joints.shape[0], slots.shape[0]
+    size = rows.shape[0] // W
+    tx, ty, tz = F(axes[0]), F(axes[1]), F(axes[2])
+    full = sh.shape[0]  # W, as a run-time value
     for n0 in range(lo, hi, W):
         cnt = min(W, hi - n0)  # lanes past the end compute on stale finite data, never written out
-        nl = full if cnt > W // 2 else W // 2  # a short block (one character) does half the lanes
+        nl = full  # every lane even for one character: a shorter run leaves the vector loop for a scalar one
         for lane in range(cnt):
-            _sample(a_lines, a_lstep, a_times, a_values, time_a[n0 + lane], rows_a, lane * size_a)
-            _sample(b_lines, b_lstep, b_times, b_values, time_b[n0 + lane], rows_b, lane * size_b)
-            lanes[lane], lanes[W + lane] = weight_b[n0 + lane], shake[n0 + lane]
-        _trig(lanes, mod_values, axes, trig, nl)
+            i = n0 + lane
+            total = 0.0
+            for k in range(nk):
+                _sample(lines, slots[k, 0], slots[k, 1], lstep, times, values, times_in[i, k], rows, lane * size)
+                total += weights[i, k]
+                lanes[k * W + lane] = weights[i, k]
+            rest_w = max(0.0, 1.0 - total)  # as blending.mix: the rest pose fills what the weights leave
+            lanes[nk * W + lane] = rest_w
+            lanes[(nk + 1) * W + lane] = 1.0 / (total + rest_w)
+            sh[lane] = shake[i]
+        _trig(sh, mod_values, axes, trig, nl)
         for j in range(n_joint):
             if not joint_table[j, NEEDED]:  # no skin joint below: nothing depends on it
                 continue
-            _gather(rows_a, rows_b, a_map, b_map, j, pose)
-            _local(pose, lanes, trig, joint_table[j, LEVEL] * 7 * W, fixed_matrix, joint_table[j, FIXED], tx, ty, tz,
-                   m, nl)
+            for k in range(nk):
+                _gather(rows, size, maps, k, j, pose)
+            _mix_first(pose, lanes, rest, j, nk, acc, nl)
+            for k in range(1, nk):
+                _mix_next(pose, lanes, k, acc, nl)
+            _local(acc, lanes, trig, joint_table[j, LEVEL] * 7 * W, fixed, joint_table[j, FIXED], tx, ty, tz,
+                   m, nk, nl)
             p = joint_table[j, PARENT]
             _chain(world, p if p >= 0 else n_joint, j, m, nl)
         for k in range(n_skin):
-            _palette(world, joints[k], inverse_bind, k, pal, nl)
+            _palette(world, joints[k], ib, k, pal, nl)
         for lane in range(cnt):
             o = (n0 + lane) * n_skin * 16
             for k in range(n_skin):
                 for e in range(12):
                     out[U(o + k * 16 + e)] = pal[U((k * 12 + e) * W + lane)]
                 for c in range(4):
-                    out[U(o + k * 16 + 12 + c)] = inverse_bind[k, 3, c]
+                    out[U(o + k * 16 + 12 + c)] = ib[k, 3, c]
+
+
+# ---- the table: every array the kernel reads as (address, shape) in one int64 array ---------------
+
+STATIC = ("lines", "slots", "lstep", "times", "values", "maps", "joint_table", "axes", "mod_values", "fixed",
+          "joints", "inverse_bind", "rest")
+SCRATCH = ("rows", "world", "trig", "pal", "lanes", "sh", "pose", "acc", "m")  # (threads, size) each
+
+
+@njit(inline="always")
+def _a1(t, s, dtype):
+    return numba.carray(_pointer(t[4 * s], dtype), t[4 * s + 1])
+
+
+@njit(inline="always")
+def _a2(t, s, dtype):
+    return numba.carray(_pointer(t[4 * s], dtype), (t[4 * s + 1], t[4 * s + 2]))
+
+
+@njit(inline="always")
+def _a3(t, s, dtype):
+    return numba.carray(_pointer(t[4 * s], dtype), (t[4 * s + 1], t[4 * s + 2], t[4 * s + 3]))
+
+
+@njit(inline="always")
+def _static(t):
+    """The arrays of STATIC, in that order, from the table."""
+    i8, f8 = np.int64, np.float64
+    return (_a2(t, 0, i8), _a2(t, 1, i8), _a1(t, 2, f8), _a1(t, 3, f8), _a1(t, 4, F), _a3(t, 5, i8),
+            _a2(t, 6, i8), _a1(t, 7, f8), _a1(t, 8, f8), _a3(t, 9, F), _a1(t, 10, i8), _a3(t, 11, F),
+            _a2(t, 12, F))
+
+
+@njit(inline="always")
+def _scratch(t):
+    """The arrays of SCRATCH, each (threads, size), in that order."""
+    return (_a2(t, 13, F), _a2(t, 14, F), _a2(t, 15, F), _a2(t, 16, F), _a2(t, 17, F), _a2(t, 18, np.float64),
+            _a2(t, 19, F), _a2(t, 20, F), _a2(t, 21, F))
+
+
+@njit(inline="always")
+def _thread(sc, t):
+    rows, world, trig, pal, lanes, sh, pose, acc, m = sc
+    return rows[t], world[t], trig[t], pal[t], lanes[t], sh[t], pose[t], acc[t], m[t]
+
+
+@njit(cache=True, error_model="numpy")
+def crowd_serial(table, times, weights, shake, out):
+    """Every instance on the calling thread (the first scratch set)."""
+    crowd_range(0, times.shape[0], _static(table), _thread(_scratch(table), 0), times, weights, shake, out)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def crowd_parallel(ranges, a_lines, a_lstep, a_times, a_values, a_map, b_lines, b_lstep, b_times, b_values, b_map,
-                   time_a, time_b, weight_b, shake, joint_table, axes, mod_values, fixed_matrix, joints, inverse_bind,
-                   rows_a, rows_b, world, trig, pal, lanes, pose, m, out):
+def crowd_parallel(table, times, weights, shake, out, ranges):
     """The instances in ``ranges`` ranges of RANGE, run by the threads of numba's pool.
 
-    Each thread works in its own scratch (the leading axis, by thread id); an instance's
-    arithmetic does not depend on which range or thread it falls in.
+    Each thread works in its own scratch (by thread id); an instance's arithmetic does not
+    depend on which range or thread it falls in.
     """
-    n = time_a.shape[0]
+    st, sc = _static(table), _scratch(table)
+    n = times.shape[0]
     for c in prange(ranges):
-        t = numba.get_thread_id()
-        crowd_range(c * RANGE, min(n, (c + 1) * RANGE),
-                    a_lines, a_lstep, a_times, a_values, a_map, b_lines, b_lstep, b_times, b_values, b_map,
-                    time_a, time_b, weight_b, shake, joint_table, axes, mod_values, fixed_matrix, joints, inverse_bind,
-                    rows_a[t], rows_b[t], world[t], trig[t], pal[t], lanes[t], pose[t], m[t], out)
+        crowd_range(c * RANGE, min(n, (c + 1) * RANGE), st, _thread(sc, numba.get_thread_id()), times, weights,
+                    shake, out)
 
 
 def _needed(parents: np.ndarray, joints: np.ndarray) -> np.ndarray:
@@ -483,6 +614,39 @@ def _line_table(c) -> np.ndarray:
     then its nine kind offsets (PackedClip's arrays side by side)."""
     return np.ascontiguousarray(np.column_stack([c.lstart, c.lend, c.bstride, c.lvoff, c.sbase,
                                                  c.kinds.reshape(-1, 9)]).astype(np.int64).reshape(-1, 14))
+
+
+def _slot_tables(packed: list, joint_count: int) -> dict:
+    """The K packed clips as one set of kernel arrays: the line tables one after another (slot k's
+    timelines at slots[k, 0]:slots[k, 1]), key times and values once per distinct clip, each slot's
+    sampled block at its own offset of one row that ends with the rest pose (10 per joint), and
+    maps[k, j, c]: where slot k reads joint j's component c."""
+    times, values, first = [], [], {}  # id(packed) -> (time offset, value offset)
+    lines, slots, maps, s_off = [], [], [], 0
+    rest_len = 10 * joint_count
+    for p in packed:
+        if id(p) not in first:
+            first[id(p)] = (sum(len(t) for t in times), sum(len(v) for v in values))
+            times.append(p.times)
+            values.append(p.values)
+        t_off, v_off = first[id(p)]
+        table = _line_table(p)
+        table[:, [LO, HI]] += t_off
+        table[:, VOFF] += v_off
+        table[:, SBASE] += s_off
+        slots.append((sum(len(x) for x in lines), sum(len(x) for x in lines) + len(table)))
+        lines.append(table)
+        sampled = p.sampled_size - rest_len  # the clip's own slots; the rest pose after them
+        maps.append(np.where(p.joint_map < sampled, p.joint_map + s_off, p.joint_map - sampled))
+        s_off += sampled
+    maps = np.stack(maps)
+    maps = np.where(maps < 0, 0, maps)  # never: every map entry is a slot or the rest pose
+    rest_at = np.stack([p.joint_map >= p.sampled_size - rest_len for p in packed])
+    maps[rest_at] += s_off
+    return {"lines": np.concatenate(lines), "slots": np.asarray(slots, np.int64).reshape(-1, 2),
+            "lstep": np.concatenate([p.lstep for p in packed]), "times": np.concatenate(times),
+            "values": np.concatenate(values).astype(F), "maps": np.ascontiguousarray(maps, np.int64),
+            "size": s_off + rest_len}
 
 
 def default_threads() -> int:
@@ -505,75 +669,116 @@ MIN_PARALLEL_JOINTS = 6000
 
 
 class CrowdKernel:
-    """Holds the packed clips and per-thread scratch; called like CrowdPipeline.evaluate.
+    """Holds the packed clips, per-thread scratch and the table of both; called like
+    CrowdPipeline.mix.
 
     ``threads`` ranges of instances run in parallel on numba's thread pool (started once, at the
     first parallel call, then reused every frame); 1 runs the serial kernel with no pool at all.
     """
 
-    def __init__(self, pipeline, packed_a, packed_b, threads: int | None = None):
+    def __init__(self, pipeline, packed: list, threads: int | None = None):
         sk, skin = pipeline.skeleton, pipeline.skin
         self.p = pipeline
         self.threads = threads_in_range(threads)
+        self.slot_count = len(packed)
         mod_values, mod_level = np.unique(pipeline.modifiers, return_inverse=True)
         fixed_slot = np.full(sk.joint_count, -1, np.int64)
         fixed_slot[sk.fixed_local_index.astype(np.int64)] = np.arange(len(sk.fixed_local_index))
-        fixed = np.ascontiguousarray(sk.fixed_local_matrix, np.float64).reshape(-1, 4, 4)
+        fixed = np.ascontiguousarray(sk.fixed_local_matrix, F).reshape(-1, 4, 4)
         joint_table = np.stack([sk.parents, _needed(sk.parents, skin.joints), fixed_slot, mod_level], axis=1)
         axes = np.concatenate([np.asarray(pipeline.trans, np.float64) * pipeline.unit,
                                np.asarray(pipeline.rot, np.float64)])
-        self.static = (joint_table.astype(np.int64), axes, mod_values.astype(np.float64),
-                       fixed if len(fixed) else np.eye(4)[None],  # never empty: the kernel indexes slot 0
-                       skin.joints.astype(np.int64), np.ascontiguousarray(skin.inverse_bind, np.float64))
-        self.clips = tuple(x for c in (packed_a, packed_b) for x in (
-            _line_table(c), c.lstep, c.times, c.values, c.joint_map))
-        self.rest = np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1).reshape(-1)
-        self.sizes = (packed_a.sampled_size, packed_b.sampled_size, sk.joint_count, len(mod_values), len(skin.joints))
+        slots = _slot_tables(packed, sk.joint_count)
+        self.rest = np.concatenate([sk.rest_translation, sk.rest_rotation, sk.rest_scale], axis=1).astype(F)
+        self.static = {**{k: slots[k] for k in ("lines", "slots", "lstep", "times", "values", "maps")},
+                       "joint_table": joint_table.astype(np.int64), "axes": axes,
+                       "mod_values": mod_values.astype(np.float64),
+                       "fixed": fixed if len(fixed) else np.eye(4, dtype=F)[None],  # never empty: slot 0 is read
+                       "joints": skin.joints.astype(np.int64),
+                       "inverse_bind": np.ascontiguousarray(skin.inverse_bind, F), "rest": self.rest}
+        self.sizes = (slots["size"], sk.joint_count, len(mod_values), len(skin.joints))
         self._use_scratch(1)
 
-    def _scratch(self, threads: int):
+    def _scratch(self, threads: int) -> dict:
         """One scratch set per thread (the leading axis): sampled rows ending with the rest pose,
         world matrices with the identity after the last joint, and the lane buffers."""
-        a, b, j, m, k = self.sizes
-        rows_a, rows_b = np.zeros((threads, W, a)), np.zeros((threads, W, b))
-        rows_a[:, :, a - len(self.rest):] = self.rest
-        rows_b[:, :, b - len(self.rest):] = self.rest
-        rows_a, rows_b = rows_a.reshape(threads, -1), rows_b.reshape(threads, -1)
-        world = np.zeros((threads, j + 1, 12, W))
+        size, j, levels, k = self.sizes
+        rows = np.zeros((threads, W, size), F)
+        rows[:, :, size - self.rest.size:] = self.rest.reshape(-1)
+        world = np.zeros((threads, j + 1, 12, W), F)
         world[:, j, [0, 5, 10]] = 1.0
-        return (rows_a, rows_b, world.reshape(threads, -1), np.zeros((threads, m * 7 * W)),
-                np.zeros((threads, k * 12 * W)), np.zeros((threads, 2 * W)), np.zeros((threads, 20 * W)),
-                np.zeros((threads, 12 * W)))
-
-    def __call__(self, time_a, time_b, weight_b, shake, out=None):
-        n = len(time_a)
-        shape = (n, len(self.p.skin.joints), 4, 4)
-        if not len(time_b) == len(weight_b) == len(shake) == n:
-            raise ValueError("time_a, time_b, weight_b and shake must have one value per instance")
-        if out is None:
-            out = np.empty(shape, np.float32)
-        elif out.shape != shape or out.dtype != np.float32 or not out.flags.c_contiguous:
-            # the kernel writes through a flat view, with no bounds checks
-            raise ValueError(f"out must be a C-contiguous float32 array of shape {shape}")
-        f64 = np.float64
-        args = (*self.clips, np.asarray(time_a, f64), np.asarray(time_b, f64), np.asarray(weight_b, f64),
-                np.asarray(shake, f64), *self.static)
-        ranges = -(-n // RANGE)
-        if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
-            crowd_range(0, n, *args, *self.serial_scratch, out.reshape(-1))
-            return out
-        pool = numba.config.NUMBA_NUM_THREADS  # thread ids run up to the pool's size
-        if len(self.scratch[0]) < pool:
-            self._use_scratch(pool)
-        numba.set_num_threads(self.threads)
-        with numba.parallel_chunksize(1):
-            crowd_parallel(ranges, *args, *self.scratch, out.reshape(-1))
-        return out
+        z = lambda n, dtype=F: np.zeros((threads, n), dtype)  # noqa: E731
+        return {"rows": rows.reshape(threads, -1), "world": world.reshape(threads, -1), "trig": z(levels * 7 * W),
+                "pal": z(k * 12 * W), "lanes": z((self.slot_count + 2) * W), "sh": z(W, np.float64),
+                "pose": z(self.slot_count * 10 * W), "acc": z(10 * W), "m": z(12 * W)}
 
     def _use_scratch(self, threads: int):
-        """Scratch for ``threads`` threads, and the first thread's (the serial kernel's) as views."""
+        """Scratch for ``threads`` threads and the table of every array (kept alive here)."""
         self.scratch = self._scratch(threads)
-        self.serial_scratch = tuple(s[0] for s in self.scratch)
+        arrays = [self.static[k] for k in STATIC] + [self.scratch[k] for k in SCRATCH]
+        table = np.zeros(4 * len(arrays), np.int64)
+        for s, a in enumerate(arrays):
+            assert a.flags.c_contiguous and a.ndim <= 3
+            table[4 * s] = a.ctypes.data
+            table[4 * s + 1:4 * s + 1 + a.ndim] = a.shape
+        self.table = table
+
+    def _runner(self, n: int):
+        """The call for n instances: serial, or on the pool (whose scratch is made here, once)."""
+        ranges = -(-n // RANGE)
+        if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
+            return crowd_serial
+        if len(self.scratch["rows"]) < numba.config.NUMBA_NUM_THREADS:  # thread ids run up to the pool's size
+            self._use_scratch(numba.config.NUMBA_NUM_THREADS)
+        threads = self.threads
+
+        def parallel(table, times, weights, shake, out):
+            numba.set_num_threads(threads)
+            with numba.parallel_chunksize(1):
+                crowd_parallel(table, times, weights, shake, out, ranges)
+
+        return parallel
+
+    def mix(self, times, weights, shake, out=None):
+        """Palettes (N, S, 4, 4) float32 of N instances mixing the K slots: times and weights
+        (N, K), shake (N,); every shape checked, since the kernel writes without bounds checks."""
+        f64 = np.float64
+        times, weights = np.ascontiguousarray(times, f64), np.ascontiguousarray(weights, f64)
+        shake = np.ascontiguousarray(shake, f64)
+        n, k = len(shake), self.slot_count
+        if times.shape != (n, k) or weights.shape != (n, k):
+            raise ValueError(f"times and weights must be ({n}, {k}): one value per instance and clip, "
+                             f"not {times.shape} and {weights.shape}")
+        shape = (n, len(self.p.skin.joints), 4, 4)
+        if out is None:
+            out = np.empty(shape, F)
+        elif out.shape != shape or out.dtype != F or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous float32 array of shape {shape}")
+        self._runner(n)(self.table, times, weights, shake, out.reshape(-1))
+        return out
+
+    def prepare(self, n: int) -> CrowdFrame:
+        return CrowdFrame(self, n)
+
+
+class CrowdFrame:
+    """One kernel call for n instances, prepared once: write ``times`` / ``weights`` (n, K) and
+    ``shake`` (n,) in place, call it, read ``out`` (n, S, 4, 4) float32. Nothing is checked or
+    converted per call (the arrays are the kernel's own), so a frame of one character costs the
+    kernel's work and one dispatch of five arrays."""
+
+    def __init__(self, kernel: CrowdKernel, n: int):
+        k = kernel.slot_count
+        self.times, self.weights, self.shake = np.zeros((n, k)), np.zeros((n, k)), np.zeros(n)
+        self.out = np.zeros((n, len(kernel.p.skin.joints), 4, 4), F)
+        run = kernel._runner(n)  # first: it may make the pool's scratch and a new table
+        self._arrays = (kernel.static, kernel.scratch)  # what the table points at, kept alive
+        args = (kernel.table, self.times, self.weights, self.shake, self.out.reshape(-1))
+        self._call = lambda: run(*args)
+
+    def __call__(self) -> np.ndarray:
+        self._call()
+        return self.out
 
 
 def threads_in_range(threads: int | None) -> int:

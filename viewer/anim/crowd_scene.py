@@ -33,8 +33,9 @@ class CrowdAnimation:
         if not clips:
             raise ValueError("a crowd needs at least one clip")
         self.skin, self.clips, self.layout, self.shake = skin, clips, layout, shake
-        self.pipelines = [CrowdPipeline(skeleton, skin, c, c, shake.modifiers, shake.trans, shake.rot, unit,
-                                        backend, threads=threads, interp=interp) for c in clips]
+        # one clip slot each: a clip alone samples once per instance
+        self.pipelines = [CrowdPipeline.mixing(skeleton, skin, [c], shake.modifiers, shake.trans, shake.rot, unit,
+                                               backend, threads=threads, interp=interp) for c in clips]
         self.backend = self.pipelines[0].backend
 
     def clip_times(self, now: float, index: np.ndarray) -> np.ndarray:
@@ -62,7 +63,6 @@ class CrowdAnimation:
         for c, pipe in enumerate(self.pipelines):  # one batched call per clip
             sel = np.flatnonzero(clip_of == c)
             if len(sel):
-                t = times[sel]
-                local = pipe.evaluate(t, t, np.zeros(len(sel)), shake[sel])
+                local = pipe.mix(times[sel, None], np.ones((len(sel), 1)), shake[sel])
                 out[sel] = np.matmul(place[sel, None], local)
         return out

@@ -189,11 +189,12 @@ def run_cpu(args) -> int:
     except ImportError as e:
         raise UsageError(f"--backend numba: numba is not importable ({e})") from None
     n = args.instances
-    out = np.empty((n, len(skin.joints), 4, 4), np.float32)
-    inputs = task.inputs(n)
+    call = pipe.prepare(n)  # made once: each frame writes its inputs in place and calls it
+    fill = task.fill(call)
 
     def frame(k):
-        return pipe.evaluate(*inputs(args.time + k * args.speed / args.fps), out)
+        fill(args.time + k * args.speed / args.fps)
+        return call()
 
     for k in range(max(args.warmup, 3)):  # compiles (or loads) the kernel, warms caches
         frame(k)
@@ -203,13 +204,16 @@ def run_cpu(args) -> int:
         frame(k)
         times[k] = time.perf_counter() - start
     if args.dump:
-        ta, tb, w, f = inputs(args.time + (args.frames - 1) * args.speed / args.fps)
-        np.savez(args.dump, time_a=ta, time_b=tb, weight_b=w, shake=f, palettes=frame(args.frames - 1))
+        palettes = frame(args.frames - 1)
+        np.savez(args.dump, time_a=call.times[:, 0], time_b=call.times[:, 1], weight_b=call.weights[:, 1],
+                 shake=call.shake, palettes=palettes)
     return _report_cpu(args, task, pipe, times)
 
 
 def _report_cpu(args, task, pipe, times) -> int:
     import numpy as np
+
+    from .bench_machine import machine
 
     n, skel = args.instances, task.model.skeleton
     median = float(np.median(times))
@@ -229,6 +233,8 @@ def _report_cpu(args, task, pipe, times) -> int:
         "ms_per_frame_median": round(median * 1e3, 5),
         "ms_per_frame_min": round(float(times.min()) * 1e3, 5),
         "ns_per_joint": round(median * 1e9 / (n * joints), 2),
+        "ns_per_joint_min": round(float(times.min()) * 1e9 / (n * joints), 2),
+        "machine": machine(),
     }
     if args.json:
         print(json.dumps(result))
@@ -236,7 +242,8 @@ def _report_cpu(args, task, pipe, times) -> int:
         print(f"{result['model']}: {n} instances x {joints} joints ({skel.joint_count} nodes), "
               f"{result['ms_per_frame_median']:.4f} ms/frame median, {result['ns_per_joint']:.1f} ns/joint "
               f"[{pipe.backend}, {result['threads']} thread(s), {result['clip_a']} + {result['clip_b']}, "
-              f"interp {args.interp}, shake {result['shake']}]")
+              f"interp {args.interp}, shake {result['shake']}] on {result['machine']['model']} "
+              f"({', '.join(result['machine']['vector_extensions']) or 'no vector flags read'})")
     return 0
 
 

@@ -127,6 +127,34 @@ class CrowdTask:
 
         return scalar if n <= 16 else batched
 
+    def fill(self, frame):
+        """A function of the crowd's clock writing the inputs of a prepared kernel call in place:
+        frame.times (n, 2), frame.weights (n, 2) (1 - w, w) and frame.shake (n,)."""
+        n = len(frame.shake)
+        inputs = self.inputs(n)
+        times, weights, shake = frame.times, frame.weights, frame.shake
+        if n > 16:
+            def batched(now):
+                ta, tb, w, f = inputs(now)
+                times[:, 0], times[:, 1], weights[:, 1], shake[:] = ta, tb, w, f
+                np.subtract(1.0, weights[:, 1], out=weights[:, 0])
+            return batched
+        a, b, mode, weight = self.clip_a, self.clip_b, self.mode, self.weight
+        offset_b = 0.5 * max(b.duration - b.start, 0.0) if b is a else 0.0
+        strength = 0.0 if self.shake_label == "none" else self.shake.amplitude * (1.0 - self.shake.fade)
+        speed = self.shake.speed
+        t_flat, w_flat = times.reshape(-1), weights.reshape(-1)  # flat views: one index per store
+
+        def scalar(now):  # a few characters: Python floats stored one by one, no numpy calls
+            for i in range(n):
+                t = now + i * STAGGER
+                t_flat[2 * i] = wrap(t, a, mode)
+                t_flat[2 * i + 1] = wrap(t + offset_b, b, mode)
+                w = weight_at(weight, t, i, math)
+                w_flat[2 * i], w_flat[2 * i + 1] = 1.0 - w, w
+                shake[i] = math.cos(t * speed) * strength
+        return scalar
+
 
 def wrap(t, clip, mode: str):
     """Playback time -> clip time for a loop mode; t a float or an array."""
