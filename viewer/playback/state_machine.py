@@ -161,11 +161,12 @@ class MachinePlayer:
         self.outgoing: list[tuple[object, float]] = []  # (player, its weight when the fade began)
         self.transition: TransitionSpec | None = None  # the fade in progress
         self.elapsed = 0.0  # seconds into that fade
+        self.previous: str | None = None  # the state it left last (what the fade fades out)
 
     def clone(self) -> MachinePlayer:
         c = object.__new__(MachinePlayer)
-        c.spec, c.build, c.current, c.transition, c.elapsed = (self.spec, self.build, self.current,
-                                                               self.transition, self.elapsed)
+        c.spec, c.build, c.current, c.transition, c.elapsed, c.previous = (
+            self.spec, self.build, self.current, self.transition, self.elapsed, self.previous)
         c.player = self.player.clone()
         c.outgoing = [(p.clone(), w) for p, w in self.outgoing]
         return c
@@ -221,7 +222,7 @@ class MachinePlayer:
         new = self.build(self.spec.states[tr.dst])
         if tr.switch == "sync":
             new.set_phase(self.player.phase(params), params)
-        self.current, self.player = tr.dst, new
+        self.previous, self.current, self.player = self.current, tr.dst, new
         if tr.duration > 0:
             self.transition, self.elapsed = tr, 0.0
             self.outgoing = [(o, w) for o, w in audible if w > 0]
