@@ -76,7 +76,7 @@ def window_soak(paths: list[Path], opens: int, warmup: int, rss_mb, frames: int 
             with contextlib.redirect_stdout(io.StringIO()):  # its "opened FILE" lines
                 for _ in range(frames):
                     app.frame(1 / 60)
-            failed += app.model.path != path
+            failed += app.session.model.path != path
             marks.step(k)
     finally:
         app.shutdown()

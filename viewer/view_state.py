@@ -39,3 +39,16 @@ class ViewState:
     contacts: bool = True  # each foot's contacts as bars on the timeline
     playblast_progress: float | None = None  # 0..1 while a playblast records (ui.playblast), else None
     notices: list = field(default_factory=list)  # (level, text, time): ui.notify shows them over the scene
+
+
+@dataclass
+class CrowdView:
+    """The crowd window's live settings (`viewer crowd`), edited by its panel (ui.crowd_panel)."""
+
+    playing: bool = True
+    speed: float = 1.0
+    clock: float = 0.0  # the crowd's playback time (s)
+    culling: bool = True  # draw only the characters in the view frustum
+    lod_pixels: float = 0.0  # characters smaller than this on screen get the coarse mesh
+    show_panel: bool = True
+    screenshot: bool = False  # a request: write the next frame to a PNG

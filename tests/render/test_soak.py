@@ -196,7 +196,7 @@ def test_resident_memory_stays_flat_over_load_render_cycles(gl, synthetic):
 
 
 class _Window:
-    """What App.open asks of the window: its size and title."""
+    """What opening a model asks of the window: its size and title."""
 
     def framebuffer_size(self) -> tuple[int, int]:
         return (320, 240)
@@ -209,22 +209,15 @@ class _Window:
 
 
 def _app_on(gl, model):
-    """The window's App without a window: its model-open path on the headless context."""
-    import argparse
-
+    """The window's App without a window: its session's model-open path, the renderer made on the headless context."""
     from viewer.app import App
-    from viewer.playback.controller import Clock
-    from viewer.playback.engine import Engine
-    from viewer.render.camera import OrbitCamera
-    from viewer.ui.undo import History
-    from viewer.view_state import ViewState
+    from viewer.render.renderer import ModelRenderer
+    from viewer.session import SessionOptions, ViewerSession
 
     app = App.__new__(App)
-    app.args = argparse.Namespace(no_session=True, up="auto", units="auto")
-    app.ctx, app.window, app.view, app.camera = gl, _Window(), ViewState(), OrbitCamera()
-    app.model, app.engine = model, Engine(model)
-    app.clock, app.compare_engines, app.history = Clock(app.engine), [], History()
-    app._setup_model(model)
+    app.ctx, app.window, app.renderer = gl, _Window(), ModelRenderer(gl, model)
+    app.session = ViewerSession(model, options=SessionOptions(keep=False), aspect=app.view_aspect)
+    app.session.opened.append(app._model_opened)  # as App.__init__ listens
     return app
 
 
@@ -241,14 +234,15 @@ def test_the_window_opening_the_next_model_releases_the_old_ones(gl, made, synth
 
     def draw() -> set[int]:
         target.use()
-        app.renderer.draw(app.engine.evaluate(0.1), app.camera, 4 / 3, RenderOptions(), ground=app.bounds)
+        s = app.session
+        app.renderer.draw(s.engine.evaluate(0.1), s.camera, 4 / 3, RenderOptions(), ground=s.bounds)
         return {id(o) for o in live(made)} - mine
 
     first = draw()
     for path in models[1:] + models[:1]:
         before = {id(o) for o in live(made)} - mine
-        app.open(str(path))
-        assert app.model.path == path, "the model did not open"
+        app.session.open(str(path))
+        assert app.session.model.path == path, "the model did not open"
         now = draw()
         assert not before & now, f"opening {path.name}: {len(before & now)} GL objects of the last model remain"
     assert len(now) == len(first)  # the first model again: as many objects as the first time

@@ -7,7 +7,7 @@ from __future__ import annotations
 from imgui_bundle import imgui
 
 from tests.conftest import ROOT, shared_model
-from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the fixture)
+from tests.ui.test_panel import fake_app, frames
 from viewer.io import load
 from viewer.playback.state import AnimState
 from viewer.ui import panel
@@ -26,7 +26,7 @@ def _listed(app, monkeypatch) -> tuple[list[str], list[list[str]]]:
     return nodes, combos
 
 
-def test_the_bone_list_leaves_out_mesh_nodes(gui, monkeypatch):  # noqa: F811
+def test_the_bone_list_leaves_out_mesh_nodes(gui, monkeypatch):
     robot = load(shared_model("gltf/threejs/RobotExpressive.glb"))
     nodes, combos = _listed(fake_app(robot, AnimState()), monkeypatch)
     assert nodes.count("Head") == 1 and nodes.count("Torso") == 1  # the bones; their mesh nodes gone

@@ -11,18 +11,12 @@ from viewer.ui.file_browser import TITLE, FileBrowser
 
 
 @pytest.fixture()
-def gui():
-    imgui.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.display_size = (1280, 720)
-    io.delta_time = 1 / 60
-    io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
-    io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
+def gui(bare_gui):
+    """ImGui with keyboard navigation on, as the app has it; the widgets' rects recorded."""
+    bare_gui.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
     layout.enable(True)
-    yield io
+    yield bare_gui
     layout.enable(False)
-    imgui.destroy_context()
 
 
 def frame(browser, events=()):

@@ -19,7 +19,7 @@ def _app(monkeypatch, tmp_path, **args):
     app.window = SimpleNamespace(wait=waits.append)
     app.args = SimpleNamespace(frames=0, fixed_frames=False, record=None, **args)
     app.pacing, app._still = Pacing(), STILL_FRAMES + 1
-    app.engine.state.playing = False
+    app.session.engine.state.playing = False
     return app, waits
 
 
@@ -39,11 +39,11 @@ def test_a_still_paused_window_waits_for_events(monkeypatch, tmp_path):
     app.pacing.input()  # a mouse move, a key: at once again
     app._pace()
     assert waits == [IDLE_WAIT_S]
-    app.engine.state.playing = True
+    app.session.engine.state.playing = True
     _frames(app, SETTLE_FRAMES + 2)
     app._pace()
     assert waits == [IDLE_WAIT_S]  # playing: never
-    app.engine.state.playing, app.playblast = False, object()
+    app.session.engine.state.playing, app.playblast = False, object()
     _frames(app, SETTLE_FRAMES + 2)
     app._pace()
     assert waits == [IDLE_WAIT_S]  # recording a playblast: never

@@ -50,18 +50,26 @@ def test_the_selected_bone_is_highlighted_and_inspected(display, tmp_path):
         v.kill()
 
 
-@needs_x
-def test_f_frames_the_pose_now(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "jump", "--time", "0.75", "--paused")
+def test_f_frames_the_pose_now(gui, monkeypatch, tmp_path):
+    """F over a session in process (once a window test): the camera aims at the pose now."""
+    from imgui_bundle import imgui
+
+    from tests.ui.inprocess_app import HeadlessUi, windowless_session
+    from viewer.io import load
+    from viewer.playback.schedule import play
+    from viewer.playback.state import AnimState
+
+    state = AnimState(actions=play("jump"), time=0.75, playing=False)
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED), state)
+    ui = HeadlessUi(session)
     try:
-        before = np.array(v.state()["camera"]["target"])
-        v.xdo("key", "f")
-        v.wait(lambda: v.state()["camera"]["target"] != list(before), 10, "the camera to move")
-        after = np.array(v.state()["camera"]["target"])
+        ui.frame()
+        before = np.array(session.snapshot()["camera"]["target"])
+        ui.frame(keys=(imgui.Key.f,))
+        after = np.array(session.snapshot()["camera"]["target"])
         pts = viewer.load(BUNDLED).pose(clip="jump", time=0.75).positions
         centre = (pts.min(0) + pts.max(0)) / 2
         np.testing.assert_allclose(after, centre, atol=0.02 * np.ptp(pts, axis=0).max())
         assert np.abs(before - centre).max() > np.abs(after - centre).max()
-        assert v.quit() == 0
     finally:
-        v.kill()
+        ui.close()

@@ -5,20 +5,20 @@ import numpy as np
 from imgui_bundle import imgui
 
 from tests.conftest import shared_model
-from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the gui fixture)
+from tests.ui.test_panel import fake_app, frames
 from viewer.io import load
 from viewer.playback.state import AnimState
 from viewer.ui import morph_panel
 
 
-def test_section_draws_on_horse_and_robot(gui):  # noqa: F811
+def test_section_draws_on_horse_and_robot(gui):
     for rel in ("threejs/Horse.glb", "threejs/RobotExpressive.glb"):
         app = fake_app(load(shared_model(f"gltf/{rel}")), AnimState())
         frames(app, 3)
         assert not app.state.morph_overrides  # drawing alone changes nothing
 
 
-def test_a_moved_slider_holds_the_weight_and_the_box_releases_it(gui, monkeypatch):  # noqa: F811
+def test_a_moved_slider_holds_the_weight_and_the_box_releases_it(gui, monkeypatch):
     model = load(shared_model("gltf/threejs/RobotExpressive.glb"))
     app = fake_app(model, AnimState())
     real_slider = imgui.slider_float

@@ -4,14 +4,14 @@
 from imgui_bundle import imgui
 
 from tests.conftest import ROOT, shared_model
-from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the fixture)
+from tests.ui.test_panel import fake_app, frames
 from viewer.api import attach_motion
 from viewer.io import load
 from viewer.playback.state import AnimState
 from viewer.ui import motion_panel
 
 
-def test_motion_section_lists_the_map_and_edits_the_state(gui, monkeypatch):  # noqa: F811
+def test_motion_section_lists_the_map_and_edits_the_state(gui, monkeypatch):
     model = load(ROOT / "assets" / "skater.glb")
     name = attach_motion(model, str(shared_model("bvh/01_01.bvh")))
     app = fake_app(model, AnimState())
@@ -53,7 +53,7 @@ def test_screen_to_world_inverts_the_projection():
     assert np.linalg.norm(q - p) > 1e-3 and abs(project(view_proj, q[None], viewport)[0][0] - x - 25.0) < 1e-6
 
 
-def test_look_target_handle_draws_in_a_frame(gui):  # noqa: F811
+def test_look_target_handle_draws_in_a_frame(gui):
     import numpy as np
 
     from viewer.render.camera import OrbitCamera

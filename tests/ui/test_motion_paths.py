@@ -7,7 +7,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from tests.conftest import ROOT, shared_model
-from tests.ui.test_panel import fake_app, gui  # noqa: F401  (the fixture)
+from tests.ui.test_panel import fake_app
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer.anim.ik import foot_contacts
 from viewer.anim.pose import evaluate
@@ -43,7 +43,7 @@ def test_the_contacts_are_the_ankles_low_and_slow_frames():
                                  load(shared_model("gltf/khronos/BoxAnimated.glb")).clips[0]) == []
 
 
-def test_the_timeline_draws_a_contact_row_per_foot(gui):  # noqa: F811
+def test_the_timeline_draws_a_contact_row_per_foot(gui):
     model = load(shared_model("fbx/mixamo.fbx"))
     host = fake_app(model, AnimState(actions=play(model.clips[0].name)))
     _frame(lambda: draw_timeline(host, TimelineView(), (0.0, 0.0, 1280.0, 720.0), 1.0))
@@ -55,7 +55,7 @@ def test_the_timeline_draws_a_contact_row_per_foot(gui):  # noqa: F811
     assert "timeline contacts left" not in layout._shown
 
 
-def test_the_path_and_the_ghosts_draw_in_the_view(gui):  # noqa: F811
+def test_the_path_and_the_ghosts_draw_in_the_view(gui):
     model = load(ROOT / "assets" / "skater.glb")
     clip = model.clip("walk")
     view = fake_app(model, AnimState()).view
@@ -70,7 +70,7 @@ def test_the_path_and_the_ghosts_draw_in_the_view(gui):  # noqa: F811
     assert layout._shown["motion path"] == len(times) and layout._shown["ghosts"] == min(frames, 30)
 
 
-def test_ghosts_step_in_real_frames_and_are_capped(gui):  # noqa: F811
+def test_ghosts_step_in_real_frames_and_are_capped(gui):
     model = load(shared_model("bvh/01_01.bvh"))  # 2752 frames at 120 fps
     clip = model.clips[0]
     times = motion_paths.ghost_times(clip, 5)
@@ -83,7 +83,7 @@ def test_ghosts_step_in_real_frames_and_are_capped(gui):  # noqa: F811
     np.testing.assert_allclose(short, clip.start + np.array([0, 1000, 2000]) / 120.0)
 
 
-def test_ghosts_skip_links_to_non_skin_nodes_and_draw_chains(gui):  # noqa: F811
+def test_ghosts_skip_links_to_non_skin_nodes_and_draw_chains(gui):
     model = load(shared_model("gltf/threejs/Xbot.glb"))
     chains = motion_paths.ghost_chains(model)
     joints = set(np.concatenate(chains).tolist())

@@ -45,20 +45,20 @@ def test_a_models_warnings_name_its_file_and_go_with_it():
 
 
 def test_opening_a_model_replaces_the_last_ones_warnings(monkeypatch, tmp_path):
-    """App.open in process (no window: the renderer and the camera stubbed): a BVH's warning names the
-    file, and opening the bundled character clears it."""
+    """ViewerSession.open in process (no window): a BVH's warning names the file, and opening the
+    bundled character clears it."""
     from tests.conftest import shared_model
-    from tests.ui.inprocess_app import windowless_app
+    from tests.ui.inprocess_app import windowless_session
     from viewer.io import load
 
-    app = windowless_app(monkeypatch, tmp_path, load(BUNDLED))
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED))
     bvh = shared_model("bvh/01_01.bvh")
-    app.open(str(bvh))
-    assert app.model.path.name == "01_01.bvh" and app.model.warnings
-    warned = [n[1] for n in app.view.notices if n[0] != "info"]
+    session.open(str(bvh))
+    assert session.model.path.name == "01_01.bvh" and session.model.warnings
+    warned = [n[1] for n in session.view.notices if n[0] != "info"]
     assert warned and all(w.startswith("warning: 01_01.bvh: ") for w in warned)
-    app.open(str(BUNDLED))
-    assert app.model.path == BUNDLED and not [n for n in app.view.notices if "01_01.bvh" in n[1]]
+    session.open(str(BUNDLED))
+    assert session.model.path == BUNDLED and not [n for n in session.view.notices if "01_01.bvh" in n[1]]
 
 
 @needs_x
@@ -81,19 +81,25 @@ def test_an_error_is_a_dismissible_notice_that_leaves_the_panel_in_place(display
         v.kill()
 
 
-@needs_x
-def test_save_preset_confirms_and_writes_what_the_user_typed(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--paused", "--heat-map")
+def test_save_preset_confirms_and_writes_what_the_user_typed(gui, monkeypatch, tmp_path):
+    """The panel over a session in process (once a window test): the heat map's hint, then Save preset."""
+    from tests.ui.inprocess_app import HeadlessUi, windowless_session
+    from viewer.io import load
+    from viewer.playback.state import AnimState
+
+    monkeypatch.chdir(tmp_path)  # the preset's default path is relative, as in the window
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED), AnimState(playing=False))
+    session.view.heat_map = True  # --heat-map
+    ui = HeadlessUi(session)
     try:
-        assert "heat map hint" in v.layout()["__shown__"]  # no bone selected: it says so
-        v.type_into_slider("amplitude", "0.3")
-        v.type_into_slider("shake speed", "12.7")
-        v.click("Save preset")
+        ui.frame()
+        assert "heat map hint" in ui.shown()  # no bone selected: it says so
+        sh = session.engine.state.shake
+        sh.amplitude, sh.speed = float(np.float32(0.3)), float(np.float32(12.7))  # as the float32 sliders set them
+        ui.frame(press=("Save preset",))
         saved = tmp_path / "shake.json"
-        v.wait(saved.exists, 10, "the preset file")
         data = json.loads(saved.read_text())
         assert data["amplitude"] == 0.3 and data["speed"] == 12.7
-        assert any(f"saved the shake preset to {saved}" in n for n in v.layout()["__shown__"]["notices"])
-        assert v.quit() == 0
+        assert any(f"saved the shake preset to {saved}" in n[1] for n in session.view.notices)
     finally:
-        v.kill()
+        ui.close()

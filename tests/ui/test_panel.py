@@ -6,7 +6,7 @@ from collections import deque
 from types import SimpleNamespace
 
 import pytest
-from imgui_bundle import imgui, implot
+from imgui_bundle import imgui
 
 from tests.conftest import shared_model
 from viewer import resources
@@ -17,22 +17,8 @@ from viewer.playback.schedule import play
 from viewer.playback.state import AnimState, shake_from_preset
 from viewer.ui import panel, plots
 from viewer.ui.host import Host
+from viewer.ui.requests import Requests
 from viewer.view_state import ViewState
-
-
-@pytest.fixture()
-def gui(monkeypatch):
-    imgui.create_context()
-    implot.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.display_size = (1280, 720)
-    io.delta_time = 1 / 60
-    io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
-    monkeypatch.setattr(imgui, "collapsing_header", lambda *a, **k: True)
-    yield
-    implot.destroy_context()
-    imgui.destroy_context()
 
 
 def fake_app(model, state):
@@ -50,7 +36,7 @@ def frames(app, n=3):
     clock = Clock(app.engine)
     for _ in range(n):
         imgui.new_frame()
-        actions = panel.Actions()
+        actions = Requests()
         panel.draw_menu(app, actions)
         panel.draw_panel(app, actions, panel.PanelMemory())
         imgui.render()
@@ -111,7 +97,7 @@ def test_after_a_crossfade_the_panel_shows_the_new_clip(gui, monkeypatch):
     mem = panel.PanelMemory(target_clip=2, fade_duration=0.25)  # ride
     monkeypatch.setattr(panel, "_button", lambda label: label == "Cross-fade now")
     imgui.new_frame()
-    panel.draw_panel(app, panel.Actions(), mem)  # "Cross-fade now" pressed at t = 0
+    panel.draw_panel(app, Requests(), mem)  # "Cross-fade now" pressed at t = 0
     imgui.render()
     monkeypatch.setattr(panel, "_button", lambda label: False)
     frames(app, 30)  # half a second: the fade is over
@@ -126,7 +112,7 @@ def test_after_play_after_clip_the_panel_shows_each_clip_in_turn(gui, monkeypatc
     mem = panel.PanelMemory(target_clip=2, fade_duration=0.2)  # walk (1.1 s), then ride
     monkeypatch.setattr(panel, "_button", lambda label: label == "Play after clip")
     imgui.new_frame()
-    panel.draw_panel(app, panel.Actions(), mem)
+    panel.draw_panel(app, Requests(), mem)
     imgui.render()
     monkeypatch.setattr(panel, "_button", lambda label: False)
     frames(app, 90)  # 1.5 s: walk, the fade, then ride
@@ -139,7 +125,7 @@ def test_a_shake_preset_picked_in_the_panel_binds_the_rigs_bone(gui, monkeypatch
     that rig's neck."""
     import numpy as np
 
-    from tests.ui.inprocess_app import windowless_app
+    from tests.ui.inprocess_app import windowless_session
 
     xbot = load(shared_model("gltf/threejs/Xbot.glb"))
     app = fake_app(xbot, AnimState(actions=play(xbot.clips[0].name)))
@@ -159,6 +145,6 @@ def test_a_shake_preset_picked_in_the_panel_binds_the_rigs_bone(gui, monkeypatch
     assert shown[-1] == "mixamorig:Neck"
     mods = app.engine.shake_modifiers(app.state.shake)
     assert mods[neck] > 0 and np.count_nonzero(mods) < xbot.skeleton.joint_count
-    window = windowless_app(monkeypatch, tmp_path, xbot, app.state)
-    window.open(str(resources.bundled_character()))
-    assert window.engine.state.shake.type == "head-bob" and window.engine.state.shake.bone == "neck"
+    session = windowless_session(monkeypatch, tmp_path, xbot, app.state)
+    session.open(str(resources.bundled_character()))
+    assert session.engine.state.shake.type == "head-bob" and session.engine.state.shake.bone == "neck"

@@ -3,21 +3,21 @@
 from imgui_bundle import imgui
 
 from tests.conftest import shared_model
-from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the ImGui fixture)
+from tests.ui.test_panel import fake_app, frames
 from viewer.io import load
 from viewer.playback.schedule import play
 from viewer.playback.state import AnimState
 from viewer.ui import panel
 
 
-def test_every_section_on_a_bvh_and_an_fbx(gui):  # noqa: F811
+def test_every_section_on_a_bvh_and_an_fbx(gui):
     for rel in ("bvh/01_01.bvh", "fbx/mixamo.fbx"):
         model = load(shared_model(rel))
         app = fake_app(model, AnimState(actions=play(model.clips[0].name)))
         frames(app)
 
 
-def test_choosing_an_up_axis_asks_for_a_reload(gui, monkeypatch):  # noqa: F811
+def test_choosing_an_up_axis_asks_for_a_reload(gui, monkeypatch):
     model = load(shared_model("bvh/01_01.bvh"))
     app = fake_app(model, AnimState())
     app.up_axis = "auto"  # Host.up_axis: what the open model was loaded with

@@ -10,7 +10,7 @@ import stat
 import numpy as np
 from PIL import Image
 
-from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (the fixture)
+from tests.ui.test_panel import fake_app, frames
 from tests.ui.test_still_frame import SIZE, scene_app
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer.playback.schedule import play
@@ -43,12 +43,12 @@ def test_a_60_fps_gif_records_every_second_frame_at_3_hundredths(monkeypatch, tm
     monkeypatch.setattr(timebase, "clip_rate", lambda clip: 60.0)  # the walk as a 60 fps clip
     app, screen, _ = scene_app(monkeypatch, tmp_path)
     try:
-        app.engine.state.actions = play("walk")
-        n = len(range(0, frame_count(app.engine.current_clip()), 2))
+        app.session.engine.state.actions = play("walk")
+        n = len(range(0, frame_count(app.session.engine.current_clip()), 2))
         _record(app, tmp_path / "walk60.gif")
         gif = Image.open(tmp_path / "walk60.gif")
         assert gif.n_frames == n and _delays(gif) == [30] * n  # not 17 ms, stored as 1/100 s (plays 6x slow)
-        assert any("frames at 30 fps" in text for _, text, _ in app.view.notices)
+        assert any("frames at 30 fps" in text for _, text, _ in app.session.view.notices)
     finally:
         app.scene_target and app.scene_target.release()
         app.renderer.release()
@@ -83,14 +83,14 @@ def test_a_gif_spools_its_frames_to_disk_not_memory(tmp_path):
 def test_an_error_mid_recording_ends_it_with_a_notice(monkeypatch, tmp_path):
     app, screen, _ = scene_app(monkeypatch, tmp_path)
     try:
-        app.engine.state.actions = play("walk")
+        app.session.engine.state.actions = play("walk")
         app._start_playblast(str(tmp_path / "bad.gif"))
         app._step_playblast()
         blast = app.playblast
         blast.pose_at = lambda t: (_ for _ in ()).throw(ValueError("a pose went wrong"))
         app._step_playblast()
-        assert app.playblast is None and blast.target is None and app.view.playblast_progress is None
-        assert any("error: playblast: a pose went wrong" in text for _, text, _ in app.view.notices)
+        assert app.playblast is None and blast.target is None and app.session.view.playblast_progress is None
+        assert any("error: playblast: a pose went wrong" in text for _, text, _ in app.session.view.notices)
     finally:
         app.scene_target and app.scene_target.release()
         app.renderer.release()
@@ -100,19 +100,20 @@ def test_an_error_mid_recording_ends_it_with_a_notice(monkeypatch, tmp_path):
 def test_a_gif_and_a_png_folder_of_the_clip_at_its_rate(monkeypatch, tmp_path):
     app, screen, _ = scene_app(monkeypatch, tmp_path)
     try:
-        st = app.engine.state
+        st = app.session.engine.state
         st.actions, st.time, st.playing = play("walk"), 0.4, True
-        clip = app.engine.current_clip()
+        clip = app.session.engine.current_clip()
         n = frame_count(clip)
         assert _record(app, tmp_path / "walk.gif") >= n  # then a few while the file is written
         gif = Image.open(tmp_path / "walk.gif")
         assert gif.n_frames == n and gif.size == SIZE  # the whole view: no panel here
         assert _delays(gif) == [30] * n  # 30 fps: 3/100 s a frame, read back from the file
-        assert st.time == 0.4 and st.playing and app.view.playblast_progress is None  # the clock as it was
-        assert any("playblast: " in text and "walk.gif" in text for _, text, _ in app.view.notices)
+        assert st.time == 0.4 and st.playing and app.session.view.playblast_progress is None  # the clock back
+        assert any("playblast: " in text and "walk.gif" in text for _, text, _ in app.session.view.notices)
         gif.seek(0)
         assert np.asarray(gif.convert("RGB")).std() > 5  # a picture, not a blank
-        app.view.loop_range, app.view.loop_clip = (clip.start, clip.start + 0.5), "walk"  # just the loop range
+        view = app.session.view
+        view.loop_range, view.loop_clip = (clip.start, clip.start + 0.5), "walk"  # just the loop range
         _record(app, tmp_path / "frames")
         pngs = sorted((tmp_path / "frames").glob("frame_*.png"))
         assert len(pngs) == int(round(0.5 * clip_rate(clip))) + 1
@@ -132,30 +133,30 @@ def test_an_mp4_goes_through_ffmpeg_and_cancel_stops(monkeypatch, tmp_path):
     monkeypatch.setenv("PATH", f"{fake.parent}{os.pathsep}{os.environ['PATH']}")
     app, screen, _ = scene_app(monkeypatch, tmp_path)
     try:
-        app.engine.state.actions = play("walk")
-        n = frame_count(app.engine.current_clip())
+        app.session.engine.state.actions = play("walk")
+        n = frame_count(app.session.engine.current_clip())
         _record(app, tmp_path / "walk.mp4")
         raw = (tmp_path / "walk.mp4.raw").read_bytes()
         assert len(raw) == n * SIZE[0] * SIZE[1] * 3
-        assert f"-s {SIZE[0]}x{SIZE[1]} -r {clip_rate(app.engine.current_clip()):g}" in \
+        assert f"-s {SIZE[0]}x{SIZE[1]} -r {clip_rate(app.session.engine.current_clip()):g}" in \
             (tmp_path / "walk.mp4.args").read_text()
         app._start_playblast(str(tmp_path / "cut.gif"))
         app._step_playblast()
-        assert 0 < app.view.playblast_progress < 1
+        assert 0 < app.session.view.playblast_progress < 1
         app._step_playblast(cancel=True)
         assert app.playblast is None and not (tmp_path / "cut.gif").exists()
-        assert any(text == "playblast cancelled" for _, text, _ in app.view.notices)
+        assert any(text == "playblast cancelled" for _, text, _ in app.session.view.notices)
         app._start_playblast(str(tmp_path / "cut2.gif"))
         app._step_playblast()
-        app.open(str(BUNDLED))  # another model (here the same file again): the recording stops first
-        assert app.playblast is None and app.view.playblast_progress is None
+        app.session.open(str(BUNDLED))  # another model (here the same file again): the recording stops first
+        assert app.playblast is None and app.session.view.playblast_progress is None
     finally:
         app.scene_target and app.scene_target.release()
         app.renderer.release()
         screen.release()
 
 
-def test_the_record_button_hands_the_path_to_the_app(gui, monkeypatch):  # noqa: F811
+def test_the_record_button_hands_the_path_to_the_app(gui, monkeypatch):
     from imgui_bundle import imgui
 
     from tests.conftest import ROOT
@@ -208,12 +209,12 @@ def test_a_playblast_from_the_window_writes_the_gif_and_the_window_draws_on(disp
 def test_the_recording_keeps_the_camera_and_pose_of_its_start(monkeypatch, tmp_path):
     app, screen, _ = scene_app(monkeypatch, tmp_path)
     try:
-        st = app.engine.state
+        st = app.session.engine.state
         st.actions, st.time = play("walk"), 0.0
         _record(app, tmp_path / "plain")
         app._start_playblast(str(tmp_path / "meddled"))
         app._step_playblast()
-        app.camera.yaw += 90.0  # orbiting mid-recording
+        app.session.camera.yaw += 90.0  # orbiting mid-recording
         st.actions = play("wave")  # another clip picked mid-recording
         while app.playblast is not None:
             app._step_playblast()
@@ -236,7 +237,7 @@ def test_closing_the_window_mid_recording_drops_its_temporary_frames(monkeypatch
     app, screen, _ = scene_app(monkeypatch, tmp_path)
     released = []
     try:
-        app.engine.state.actions = play("walk")
+        app.session.engine.state.actions = play("walk")
         app._start_playblast(str(tmp_path / "cut.gif"))
         app._step_playblast()
         spool = app.playblast.writer.spool

@@ -8,36 +8,23 @@ from __future__ import annotations
 import subprocess
 from types import SimpleNamespace
 
-import pytest
 from imgui_bundle import imgui
 
 from tests.conftest import shared_model
 from tests.xwindow import Viewer, needs_x
 from viewer.ui.controls import handle_shortcuts
-from viewer.ui.panel import Actions
+from viewer.ui.requests import Requests
 from viewer.view_state import ViewState
-
-
-@pytest.fixture()
-def gui():
-    imgui.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.display_size = (800, 600)
-    io.delta_time = 1 / 60
-    io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
-    yield io
-    imgui.destroy_context()
 
 
 def _frame(host, events=()):
     for e in events:
         e()
     imgui.new_frame()
-    actions = Actions()
-    handle_shortcuts(host, actions)
+    requests = Requests()
+    handle_shortcuts(host, requests)
     imgui.render()
-    return actions
+    return requests
 
 
 def _tap_in_one_frame(io, host):

@@ -5,25 +5,18 @@ session's animation does not fit Xbot.glb (no clip named '01_01' ...)"."""
 from __future__ import annotations
 
 import json
-from types import SimpleNamespace
 
 import numpy as np
 
 from tests.conftest import shared_model
-from tests.ui.inprocess_app import windowless_app
+from tests.ui.inprocess_app import windowless_session
 from viewer.anim.pose import evaluate
 from viewer.io import load
 from viewer.playback.retarget_edit import retarget_again
 
 
-def _app(monkeypatch, tmp_path):
-    from viewer.render.camera import OrbitCamera
-    from viewer.ui.panel import PanelMemory
-
-    app = windowless_app(monkeypatch, tmp_path, load(shared_model("gltf/threejs/Xbot.glb")))
-    app.window = SimpleNamespace(size=lambda: (1280, 720))
-    app.camera, app.mem = OrbitCamera(), PanelMemory()
-    return app
+def _session(monkeypatch, tmp_path):
+    return windowless_session(monkeypatch, tmp_path, load(shared_model("gltf/threejs/Xbot.glb")))
 
 
 def _hips(model, clip, t=0.5):
@@ -33,21 +26,21 @@ def _hips(model, clip, t=0.5):
 
 def test_a_retargeted_motion_comes_back_with_its_edits(monkeypatch, tmp_path, capsys):
     bvh = shared_model("bvh/01_01.bvh")
-    app = _app(monkeypatch, tmp_path)
-    app.load_motion(str(bvh))
-    assert app.engine.state.actions[0].clip == "01_01"
-    retarget_again(app.model, "01_01", {"mixamorig:LeftHand": None}, 0.1, True)
-    data = json.loads(json.dumps(app.session()))  # as written to disk
+    session = _session(monkeypatch, tmp_path)
+    session.load_motion(str(bvh))
+    assert session.engine.state.actions[0].clip == "01_01"
+    retarget_again(session.model, "01_01", {"mixamorig:LeftHand": None}, 0.1, True)
+    data = json.loads(json.dumps(session.snapshot()))  # as written to disk
     assert data["motions"][0]["path"] == str(bvh.resolve())
     assert data["motions"][0]["overrides"] == {"mixamorig:LeftHand": None}
-    before = app.model.clip("01_01")
+    before = session.model.clip("01_01")
 
-    again = _app(monkeypatch, tmp_path)  # a bare `viewer`: the session's model, then its state
-    again._restore_session(data, True)
+    again = _session(monkeypatch, tmp_path)  # a bare `viewer`: the session's model, then its state
+    again.restore(data, True)
     assert "does not fit" not in capsys.readouterr().out
     assert again.engine.state.actions[0].clip == "01_01"
     clip = again.model.clip("01_01")
-    np.testing.assert_allclose(_hips(again.model, clip), _hips(app.model, before), atol=1e-5)  # lifted alike
+    np.testing.assert_allclose(_hips(again.model, clip), _hips(session.model, before), atol=1e-5)  # lifted alike
     _, bm = again.model.source["bone_maps"]["01_01"]
     assert again.model.skeleton.index("mixamorig:LeftHand") not in bm.pairs  # the edit kept
     spec = again.model.source["motion_specs"]["01_01"]
@@ -55,7 +48,7 @@ def test_a_retargeted_motion_comes_back_with_its_edits(monkeypatch, tmp_path, ca
 
 
 def test_a_motion_file_gone_is_a_warning_not_an_error(monkeypatch, tmp_path, capsys):
-    app = _app(monkeypatch, tmp_path)
-    app._restore_session({"motions": [{"name": "x", "path": str(tmp_path / "gone.bvh"), "clip": "x"}],
+    session = _session(monkeypatch, tmp_path)
+    session.restore({"motions": [{"name": "x", "path": str(tmp_path / "gone.bvh"), "clip": "x"}],
                           "state": {}}, True)
     assert "the saved session's motion" in capsys.readouterr().out

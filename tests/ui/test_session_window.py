@@ -6,26 +6,11 @@ from __future__ import annotations
 import json
 from types import SimpleNamespace
 
-import pytest
 from imgui_bundle import imgui
 
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer.playback.state import AnimState
 from viewer.ui import sections, session
-
-
-@pytest.fixture()
-def gui():
-    imgui.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.display_size = (800, 600)
-    io.delta_time = 1 / 60
-    io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
-    sections._open.clear()  # what other tests' panels drew
-    yield
-    imgui.destroy_context()
-    sections.restore(None)
 
 
 def _frame():
@@ -38,7 +23,7 @@ def _frame():
     return sections.open_sections()
 
 
-def test_sections_open_as_the_session_left_them(gui):
+def test_sections_open_as_the_session_left_them(bare_gui):
     assert _frame() == {"Plots": False, "Playback": True}
     sections.restore({"Plots": True, "Playback": False, "gone": True})
     assert _frame() == {"Plots": True, "Playback": False}

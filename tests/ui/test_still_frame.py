@@ -28,10 +28,10 @@ def scene_app(monkeypatch, tmp_path):
     monkeypatch.setattr(type(ctx), "screen", property(lambda self: screen.fbo))  # a surfaceless one has none
     app.ctx, app.renderer = ctx, ModelRenderer(ctx, model)
     app.window = SimpleNamespace(framebuffer_size=lambda: SIZE, size=lambda: SIZE)
-    app.bounds = animated_bounds(model, app.engine.current_clip())
-    app.camera = OrbitCamera().frame(*app.bounds, aspect=SIZE[0] / SIZE[1])
+    app.session.bounds = animated_bounds(model, app.session.engine.current_clip())
+    app.session.camera = OrbitCamera().frame(*app.session.bounds, aspect=SIZE[0] / SIZE[1])
     app.scene_target, app._scene_key, app._still = None, None, 0
-    app.view.msaa, app.view.still_msaa = 0, 4  # llvmpipe's default
+    app.session.view.msaa, app.session.view.still_msaa = 0, 4  # llvmpipe's default
     draws = []
     real = app.renderer.draw
     monkeypatch.setattr(app.renderer, "draw", lambda *a, **k: (draws.append(1), real(*a, **k))[1])
@@ -41,16 +41,16 @@ def scene_app(monkeypatch, tmp_path):
 def test_a_still_scene_is_drawn_once_with_msaa_then_shown_again(monkeypatch, tmp_path):
     app, screen, draws = scene_app(monkeypatch, tmp_path)
     try:
-        pose = app.engine.evaluate(0.3)
+        pose = app.session.engine.evaluate(0.3)
         images = []
         for _ in range(6):
-            app._draw_scene([pose])
+            app._draw_scene(app.scene_views([pose]))
             images.append(screen.read_rgb().copy())
         assert len(draws) == 3, "a still frame was drawn again"  # two plain frames, then one 4x
         assert np.abs(images[2].astype(int) - images[0].astype(int)).max() > 8  # the 4x one is smoother
         for img in images[3:]:
             np.testing.assert_array_equal(img, images[2])  # the anti-aliased image, shown again
-        app._draw_scene([app.engine.evaluate(0.6)])  # the pose moves: drawn, without 4x
+        app._draw_scene(app.scene_views([app.session.engine.evaluate(0.6)]))  # the pose moves: drawn, without 4x
         assert len(draws) == 4
         assert np.abs(screen.read_rgb().astype(int) - images[2].astype(int)).max() > 8
     finally:
@@ -62,13 +62,13 @@ def test_a_still_scene_is_drawn_once_with_msaa_then_shown_again(monkeypatch, tmp
 def test_msaa_on_every_frame_also_shows_a_still_scene_again(monkeypatch, tmp_path):
     app, screen, draws = scene_app(monkeypatch, tmp_path)
     try:
-        app.view.msaa = 4
-        pose = app.engine.evaluate(0.3)
+        app.session.view.msaa = 4
+        pose = app.session.engine.evaluate(0.3)
         for _ in range(4):
-            app._draw_scene([pose])
+            app._draw_scene(app.scene_views([pose]))
         assert len(draws) == 1
-        app.view.wireframe = True  # a view setting is part of the scene
-        app._draw_scene([pose])
+        app.session.view.wireframe = True  # a view setting is part of the scene
+        app._draw_scene(app.scene_views([pose]))
         assert len(draws) == 2
     finally:
         app.scene_target.release()

@@ -7,7 +7,6 @@ import time
 
 import numpy as np
 
-from tests.ui.test_panel import gui  # noqa: F401  (the fixture)
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer.ui.timeline import MIN_TICK_PX, nice_frame_step, thinned
 
@@ -114,7 +113,7 @@ def test_thinned_keys_say_one_key_in_n():
     assert key_note("mixamorig:HeadTop_End", 0, 1) == "mixamorig:HeadTop_End: no keys in this clip"
 
 
-def test_notes_and_contact_labels_stay_off_the_contact_bars(gui):  # noqa: F811
+def test_notes_and_contact_labels_stay_off_the_contact_bars(gui):
     from imgui_bundle import imgui
 
     from tests.conftest import shared_model

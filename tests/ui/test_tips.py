@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import collections
 
-from tests.ui.test_panel import fake_app, frames, gui  # noqa: F401  (gui: a fixture)
+from tests.ui.test_panel import fake_app, frames
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer import resources
 from viewer.io import load
@@ -15,7 +15,7 @@ from viewer.ui import panel
 from viewer.ui.tips import TIPS
 
 
-def test_every_parameter_has_a_tooltip_and_a_label_of_its_own(gui, monkeypatch):  # noqa: F811
+def test_every_parameter_has_a_tooltip_and_a_label_of_its_own(gui, monkeypatch):
     drawn = []
     tip = panel._tip
     monkeypatch.setattr(panel, "_tip", lambda label, mark=None: (drawn.append(label), tip(label, mark)))

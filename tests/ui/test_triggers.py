@@ -1,5 +1,5 @@
 """Triggers fire the shake being tuned (a copy of it, at the moment of the click) as well as
-the presets, and what is scheduled can be cleared."""
+the presets, and what is scheduled can be cleared (the panel over a session, in process)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 
-from tests.xwindow import BUNDLED, Viewer, needs_x
+from tests.xwindow import BUNDLED
 from viewer import resources
 from viewer.io import load
 from viewer.playback.engine import Engine, envelope
@@ -37,20 +37,23 @@ def test_a_tuned_trigger_is_the_tuned_shake_under_the_envelope():
     np.testing.assert_allclose(a, b, atol=1e-9)
 
 
-@needs_x
-def test_trigger_fires_the_shake_being_tuned_and_clear_empties_the_schedule(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused")
+def test_trigger_fires_the_shake_being_tuned_and_clear_empties_the_schedule(gui, monkeypatch, tmp_path):
+    """The panel's Trigger, Rough terrain and Clear triggers on a session in process (once a window test)."""
+    from tests.ui.inprocess_app import HeadlessUi, windowless_session
+
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED), AnimState(actions=play("walk"),
+                                                                                 playing=False))
+    ui = HeadlessUi(session)
     try:
-        v.type_into_slider("shake speed", "21")
-        v.type_into_slider("amplitude", "0.9")
-        v.click("Trigger")  # "(the shake above)" is the default choice
-        v.click("Rough terrain")
-        s = v.state()["state"]
+        st = session.engine.state
+        st.shake.speed, st.shake.amplitude = 21.0, 0.9  # what the sliders set
+        ui.frame(press=("Trigger",))  # "(the shake above)" is the default choice
+        ui.frame(press=("Rough terrain",))
+        s = session.snapshot()["state"]
         first = s["triggers"][0]
         assert first["shake"]["speed"] == 21.0 and abs(first["shake"]["amplitude"] - 0.9) < 1e-6
         assert len(s["triggers"]) > 5 and not s["shake_enabled"]  # fired without switching the shake on
-        v.click("Clear triggers")
-        assert v.state()["state"]["triggers"] == []
-        assert v.quit() == 0
+        ui.frame(press=("Clear triggers",))
+        assert session.snapshot()["state"]["triggers"] == []
     finally:
-        v.kill()
+        ui.close()

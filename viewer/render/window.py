@@ -6,6 +6,9 @@ with imgui_bundle: its C++ glfw backend then drives the same window.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
+
 import glfw
 import imgui_bundle  # noqa: F401  (sets glfw's library search path first)
 import moderngl
@@ -112,3 +115,22 @@ class Window:
         self.ctx.release()
         glfw.destroy_window(self.handle)
         glfw.terminate()
+
+
+def run_frames(window, frame: Callable[[float], None], max_frames: int = 0,
+               pace: Callable[[], float] = lambda: 0.0) -> list[float]:
+    """The frame loop of every window (the viewer's and the crowd's): ``frame(dt)`` until the window
+    closes or ``max_frames`` frames ran (0: no limit). dt is the wall time since the last frame less
+    an idle wait (``pace`` waits when it may and returns the seconds it waited: not animation time).
+    Returns each frame's own duration in seconds."""
+    last = time.perf_counter()
+    times: list[float] = []
+    while not window.should_close():
+        last += pace()
+        now = time.perf_counter()
+        frame(now - last)
+        last = now
+        times.append(time.perf_counter() - now)
+        if max_frames and len(times) >= max_frames:
+            break
+    return times

@@ -47,12 +47,12 @@ SHORTCUTS = [
 ]
 
 
-def handle_input(host, actions):
+def handle_input(host, requests):
     handle_mouse(host)
     if not imgui.get_io().want_text_input:  # keys no widget uses, even while a dropdown is open
-        actions.screenshot |= _pressed(imgui.Key.f12)
+        requests.screenshot |= _pressed(imgui.Key.f12)
     if shortcuts_allowed():
-        handle_shortcuts(host, actions)
+        handle_shortcuts(host, requests)
 
 
 def handle_mouse(host):
@@ -117,22 +117,22 @@ def _ctrl_key(host, name: str, k, shift: bool | None = None) -> bool:
     return io.key_ctrl and _pressed(k) and (shift is None or io.key_shift == shift)
 
 
-def handle_shortcuts(host, actions):
+def handle_shortcuts(host, requests):
     io, key = imgui.get_io(), imgui.Key
     view, st = host.view, host.state
     chorded = [c for c in host.chords or () if c[1]]  # presses made with Ctrl held
     ctrl, shift = io.key_ctrl or bool(chorded), io.key_shift or any(c[2] for c in chorded)
-    actions.quit |= _ctrl_key(host, "q", key.q)
-    actions.open_dialog |= _ctrl_key(host, "o", key.o)
-    actions.undo |= _ctrl_key(host, "z", key.z, shift=False)
-    actions.redo |= _ctrl_key(host, "z", key.z, shift=True) or _ctrl_key(host, "y", key.y)
-    actions.help |= _pressed(key.f1) or (shift and _pressed(key.slash))
+    requests.quit |= _ctrl_key(host, "q", key.q)
+    requests.open_dialog |= _ctrl_key(host, "o", key.o)
+    requests.undo |= _ctrl_key(host, "z", key.z, shift=False)
+    requests.redo |= _ctrl_key(host, "z", key.z, shift=True) or _ctrl_key(host, "y", key.y)
+    requests.help |= _pressed(key.f1) or (shift and _pressed(key.slash))
     if ctrl or io.key_alt:
-        _views(actions, ctrl)
+        _views(requests, ctrl)
         return
-    actions.frame_camera |= _pressed(key.f)
-    actions.reset_camera |= _pressed(key.r)
-    _views(actions, False)
+    requests.frame_camera |= _pressed(key.f)
+    requests.reset_camera |= _pressed(key.r)
+    _views(requests, False)
     if _pressed(key.space):
         st.playing = not st.playing
     toggles = {key.tab: "show_panel", key.s: "skeleton", key.w: "wireframe", key.g: "grid", key.c: "compare",
@@ -144,19 +144,19 @@ def handle_shortcuts(host, actions):
         host.step_key(+1)
     if imgui.is_key_pressed(key.left_arrow):
         host.step_key(-1)
-    actions.range_edge = -1 if _pressed(key.home) else (+1 if _pressed(key.end) else actions.range_edge)
+    requests.range_edge = -1 if _pressed(key.home) else (+1 if _pressed(key.end) else requests.range_edge)
     if _pressed(key.i) or _pressed(key.o):
         from .timeline import set_range_edge
 
         set_range_edge(host, "in" if _pressed(key.i) else "out")
 
 
-def _views(actions, opposite: bool):
+def _views(requests, opposite: bool):
     key = imgui.Key
     for names, view in (((key._1, key.keypad1), "front"), ((key._3, key.keypad3), "right"),
                         ((key._7, key.keypad7), "top")):
         if any(_pressed(k) for k in names):
-            actions.view_axis = {"front": "back", "right": "left", "top": "bottom"}[view] if opposite else view
+            requests.view_axis = {"front": "back", "right": "left", "top": "bottom"}[view] if opposite else view
 
 
 def clicked() -> bool:

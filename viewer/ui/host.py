@@ -1,7 +1,8 @@
 """What the panel, the plots and the input handling may use of the application: this, and no more.
 
-The window (viewer.app) builds one per frame; the tests build one around an Engine.
-Edits go to ``state`` / ``view`` (plain data) or through the three callables.
+The window (viewer.app, through viewer.session.ViewerSession.host) builds one per frame; the tests
+build one around an Engine. Edits go to ``state`` / ``view`` (plain data) or through the three
+callables. The crowd window's panel sees a `CrowdHost` the same way.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 from ..anim.mixer import Action as MixerAction
 from ..playback.controller import Clock
 from ..playback.state import AnimState
-from ..view_state import ViewState
+from ..view_state import CrowdView, ViewState
 
 
 @dataclass
@@ -62,3 +63,18 @@ def inspect(engine, joint: int) -> tuple[Any, Any, str]:
     world = local_to_world(engine.model.skeleton, local)
     note = "world before the spring chain bends it" if engine.state.spring.enabled else ""
     return local[0, joint], world[0, joint], note
+
+
+@dataclass
+class CrowdHost:
+    """What the crowd window's panel and input (ui.crowd_panel) may use of it: its settings to edit,
+    the camera to orbit, the figures to show and one callable (quit)."""
+
+    view: CrowdView
+    camera: Any  # viewer.render.camera.OrbitCamera
+    stats: Any  # per-frame times (app.Stats)
+    history: deque  # (pose ms, draw ms) of the last frames
+    quit: Callable[[], None]
+    title: str = ""  # "MODEL: N instances, V visible, F full detail"
+    kernel: str = ""  # "numba kernel, T thread(s)"
+    ui_scale: float = 1.0

@@ -1,6 +1,6 @@
 """The panel's Motion section: load motion... (another file retargeted onto this character), the bone
 map it used, root motion, foot locking, look-at and camera follow. Edits the AnimState's
-MotionSettings; a motion path is handed to the app as ``actions.load_motion``. The look-at target is
+MotionSettings; a motion path is handed to the session as ``Requests.load_motion``. The look-at target is
 also a dot in the viewport the mouse drags (``look_target_handle``)."""
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ def forget_motion_path() -> None:
     _MEMORY["path"] = ""
 
 
-def draw_motion(host, actions) -> None:
+def draw_motion(host, requests) -> None:
     st, model = host.state, host.model
     opened = sections.header("Motion (retarget, root motion, IK)")
     layout.mark("header Motion (retarget, root motion, IK)")
@@ -30,7 +30,7 @@ def draw_motion(host, actions) -> None:
     changed, _MEMORY["path"] = imgui.input_text("load motion...", _MEMORY["path"],
                                                 imgui.InputTextFlags_.enter_returns_true)
     if changed and _MEMORY["path"].strip():
-        actions.load_motion = _MEMORY["path"].strip()
+        requests.load_motion = _MEMORY["path"].strip()
     m = st.motion
     idx = ROOT_MOTIONS.index(m.root_motion) if m.root_motion in ROOT_MOTIONS else 0
     ch, idx = imgui.combo("root motion", idx, list(ROOT_MOTIONS))

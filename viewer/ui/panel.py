@@ -2,14 +2,13 @@
 
 It sees the application only through a ui.host.Host: it edits the AnimState and
 the ViewState, builds mixer schedules with playback.schedule, and asks for
-actions (open a file, take a screenshot); it holds no animation logic and makes
-no GL calls.
+for what it cannot do itself through a declared ui.requests.Requests (open a file, take a
+screenshot); it holds no animation logic and makes no GL calls.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 
 import numpy as np
 from imgui_bundle import imgui
@@ -23,6 +22,7 @@ from .host import Host
 from .look_controls import look_controls
 from .morph_panel import draw_morphs
 from .playblast import draw_playblast
+from .requests import PanelMemory, Requests
 from .retarget_workspace import draw_workspace
 from .tips import TIPS
 
@@ -30,48 +30,6 @@ INTERPS = ["auto", "nearest", "linear", "cubic"]
 MODES = ["loop", "once", "pingpong"]
 PANEL_WIDTH = 380
 HEAT_MAP_HINT = "the heat map needs a bone: click a joint in the view (skeleton on, S) or pick one under Bones"
-
-
-@dataclass
-class Actions:
-    open_path: str | None = None
-    open_dialog: bool = False
-    open_browser: bool = False  # the in-window browser even where a native dialog exists
-    screenshot: bool = False
-    frame_camera: bool = False
-    reset_camera: bool = False
-    quit: bool = False
-    save_preset: str | None = None
-    load_preset: str | None = None
-    up_axis: str | None = None  # reload the model with this --up
-    reset_defaults: bool = False
-    undo: bool = False
-    redo: bool = False
-    help: bool = False
-    view_axis: str | None = None  # front | back | right | left | top | bottom
-    range_edge: int = 0  # -1: jump to the loop range's start, +1: its end
-    playblast: str | None = None  # record the view over the clip into this path (ui.playblast)
-    retarget: tuple | None = None  # (clip, bone map overrides, hip offset, snap): retarget again
-    save_bone_map: tuple | None = None  # (path, bone map overrides)
-    stop_playblast: bool = False
-
-
-@dataclass
-class PanelMemory:
-    """Widget-local values that are not part of any state (text fields, pending choices)."""
-
-    open_text: str = ""
-    preset_path: str = "shake.json"
-    trigger_preset: int = 0  # 0: the shake being tuned, then the presets by name
-    trigger_strength: float = 1.0
-    trigger_duration: float = 0.8
-    target_clip: int = 1
-    fade_duration: float = 0.5
-    blend_weight: float = 0.5
-    layer_clip: int = 0
-    layer_weight: float = 1.0
-    layer_additive: bool = False
-    warp: bool = False
 
 
 def _clip_names(model) -> list[str]:
@@ -136,35 +94,35 @@ def _begin_menu(label: str, enabled: bool = True) -> bool:
     return opened
 
 
-def draw_menu(host: Host, actions: Actions):
+def draw_menu(host: Host, requests: Requests):
     view = host.view
     if imgui.begin_main_menu_bar():
         view.menu_height = imgui.get_window_height()
         if _begin_menu("File"):
             if _menu_item("Open...", "Ctrl+O")[0]:
-                actions.open_dialog = True
+                requests.open_dialog = True
             if _menu_item("Open in the window...")[0]:
-                actions.open_browser = True
+                requests.open_browser = True
             if _begin_menu("Recent", bool(view.recent_files)):
                 for path in view.recent_files:
                     if imgui.menu_item(path, "", False)[0]:
-                        actions.open_path = path
+                        requests.open_path = path
                 imgui.end_menu()
             if _menu_item("Screenshot", "F12")[0]:
-                actions.screenshot = True
+                requests.screenshot = True
             if _menu_item("Reset to defaults")[0]:
-                actions.reset_defaults = True
+                requests.reset_defaults = True
             imgui.separator()
             if _menu_item("Quit", "Ctrl+Q")[0]:
-                actions.quit = True
+                requests.quit = True
             imgui.end_menu()
         if _begin_menu("View"):
-            _view_menu(view, actions)
+            _view_menu(view, requests)
             imgui.end_menu()
         imgui.end_main_menu_bar()
 
 
-def _view_menu(view, actions: Actions):
+def _view_menu(view, requests: Requests):
     view.show_panel = _menu_item("Panel", "Tab", view.show_panel)[1]
     view.show_timeline = _menu_item("Timeline", "T", view.show_timeline)[1]
     view.skeleton = _menu_item("Skeleton", "S", view.skeleton)[1]
@@ -172,12 +130,12 @@ def _view_menu(view, actions: Actions):
     view.grid = _menu_item("Ground grid", "G", view.grid)[1]
     view.compare = _menu_item("Compare baked / procedural / both", "C", view.compare)[1]
     if _menu_item("Frame the pose", "F")[0]:
-        actions.frame_camera = True
+        requests.frame_camera = True
     if _menu_item("Reset camera", "R")[0]:
-        actions.reset_camera = True
+        requests.reset_camera = True
 
 
-def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
+def draw_panel(host: Host, requests: Requests, mem: PanelMemory):
     view, model = host.view, host.model
     if not view.show_panel:
         return
@@ -189,16 +147,16 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
                                               imgui.InputTextFlags_.enter_returns_true)
     layout.mark("open path")
     if changed and mem.open_text.strip():
-        actions.open_path = mem.open_text.strip()
-    _up_axis(host, actions)
+        requests.open_path = mem.open_text.strip()
+    _up_axis(host, requests)
     _playback(host)
     draw_morphs(host)
     _mixer(host, mem)
-    _shake(host, actions, mem)
+    _shake(host, requests, mem)
     _secondary(host)
-    __import__("viewer.ui.motion_panel", fromlist=["draw_motion"]).draw_motion(host, actions)
+    __import__("viewer.ui.motion_panel", fromlist=["draw_motion"]).draw_motion(host, requests)
     _view_options(host)
-    draw_playblast(host, actions)
+    draw_playblast(host, requests)
     _bones(host)
     from .plots import draw_plots
 
@@ -206,20 +164,20 @@ def draw_panel(host: Host, actions: Actions, mem: PanelMemory):
     _stats(host)
     imgui.pop_item_width()
     imgui.end()
-    draw_workspace(host, actions)  # its own window, when a motion's workspace is open
+    draw_workspace(host, requests)  # its own window, when a motion's workspace is open
 
 
 UP_AXES = ["auto", "y", "z", "x"]
 
 
-def _up_axis(host: Host, actions: Actions):
+def _up_axis(host: Host, requests: Requests):
     """--up for the open model: changing it reloads the file turned that way."""
     current = host.up_axis
     changed, idx = _combo("up axis", UP_AXES.index(current) if current in UP_AXES else 0, UP_AXES)
     imgui.same_line()
     imgui.text_disabled(f"now {host.model.source.get('up', 'Y')}")
     if changed:
-        actions.up_axis = UP_AXES[idx]
+        requests.up_axis = UP_AXES[idx]
 
 
 def _begin_panel(view, scale: float):
@@ -439,7 +397,7 @@ def _joint_combo(host: Host, label: str, current: str | None, allow_none: str | 
     return True, None if (allow_none and idx == 0) else items[idx]
 
 
-def _shake(host: Host, actions: Actions, mem: PanelMemory):
+def _shake(host: Host, requests: Requests, mem: PanelMemory):
     st = host.state
     if not _header("Procedural shake", True):
         return
@@ -476,10 +434,10 @@ def _shake(host: Host, actions: Actions, mem: PanelMemory):
     _, mem.preset_path = imgui.input_text("file", mem.preset_path)
     _tip("preset file")
     if _button("Save preset"):
-        actions.save_preset = mem.preset_path
+        requests.save_preset = mem.preset_path
     imgui.same_line()
     if _button("Load preset"):
-        actions.load_preset = mem.preset_path
+        requests.load_preset = mem.preset_path
     _wrapped_warnings(host.warnings[-3:])
 
 

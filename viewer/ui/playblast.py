@@ -31,7 +31,7 @@ def kind_of(path: str) -> str:
     return "gif" if suffix == ".gif" else "mp4" if suffix in (".mp4", ".mov", ".mkv") else "png"
 
 
-def draw_playblast(host, actions) -> None:
+def draw_playblast(host, requests) -> None:
     opened = sections.header("Playblast")
     layout.mark("header Playblast")
     if not opened:
@@ -42,7 +42,7 @@ def draw_playblast(host, actions) -> None:
         imgui.progress_bar(view.playblast_progress, (-1, 0),
                            "writing the file" if done else f"recording {view.playblast_progress:.0%}")
         if imgui.button("Cancel"):
-            actions.stop_playblast = True
+            requests.stop_playblast = True
         layout.mark("playblast cancel")
         imgui.text_wrapped("the camera and the pose are recorded as they were at Record: orbiting or edits "
                            "change the window now and the recording not")
@@ -67,7 +67,7 @@ def draw_playblast(host, actions) -> None:
     layout.show("playblast frames", len(times))
     imgui.begin_disabled(no_video or not _MEMORY["path"].strip())
     if imgui.button("Record playblast"):
-        actions.playblast = _MEMORY["path"].strip()
+        requests.playblast = _MEMORY["path"].strip()
     imgui.end_disabled()
     layout.mark("playblast record")
 

@@ -52,7 +52,7 @@ def edited_map(model, source, bm) -> dict:
     return {**map_as_overrides(bm, source, model), **_WS["edits"]}
 
 
-def draw_workspace(host, actions) -> None:
+def draw_workspace(host, requests) -> None:
     shown = showing(host.model)
     if shown is None:
         return
@@ -71,15 +71,15 @@ def draw_workspace(host, actions) -> None:
         _, _WS["snap"] = imgui.checkbox("snap to floor", _WS["snap"])
         imgui.set_item_tooltip("first puts the soles' lowest point over the clip on the floor")
         if imgui.button("Apply"):
-            actions.retarget = (name, dict(_WS["edits"]), float(_WS["offset"]), bool(_WS["snap"]))
+            requests.retarget = (name, dict(_WS["edits"]), float(_WS["offset"]), bool(_WS["snap"]))
         layout.mark("workspace apply")
-        _save_row(host.model, name, overrides, actions)
+        _save_row(host.model, name, overrides, requests)
     imgui.end()
     if not keep:
         _WS["clip"] = None
 
 
-def _save_row(model, name: str, overrides: dict, actions) -> None:
+def _save_row(model, name: str, overrides: dict, requests) -> None:
     """The map's path (default under the config folder), where it resolves to, and Save map."""
     if _WS["path"] is None:
         _WS["path"] = str(default_map_path(model, name))
@@ -87,7 +87,7 @@ def _save_row(model, name: str, overrides: dict, actions) -> None:
     _, _WS["path"] = imgui.input_text("##map path", _WS["path"])
     imgui.same_line()
     if imgui.button("Save map"):
-        actions.save_bone_map = (_WS["path"], overrides)
+        requests.save_bone_map = (_WS["path"], overrides)
     layout.mark("workspace save")
     target = resolved(_WS["path"]) if _WS["path"].strip() else None
     imgui.text_disabled(f"saves to {target}; the map only: the hip offset and snap are not in it "
