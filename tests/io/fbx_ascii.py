@@ -127,9 +127,11 @@ Connections:  {{
 """
 
 
-def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0)) -> str:
-    """A triangle with one blend shape (its third corner lifted by 1 along Z) and, when given, a linear
-    DeformPercent curve on the channel."""
+def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0), rest_percent: float = 0.0,
+                      unit_cm: float = 100.0) -> str:
+    """A triangle with one blend shape (its third corner lifted by 1 unit along Z) and, when given, a
+    linear DeformPercent curve on the channel (no curve: an empty ``percent_times``); the channel's
+    DeformPercent at rest ``rest_percent``."""
     k = len(percent_times)
     times = ",".join(str(int(round(t * KTIME))) for t in percent_times)
     values = ",".join(f"{v:.9g}" for v in percents)
@@ -140,8 +142,19 @@ def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0)) -> str:
         '\tGeometry: 300, "Geometry::Lift", "Shape" {\n\t\tVersion: 100\n\t\tIndexes: *1 {\n\t\t\ta: 2\n\t\t}\n'
         '\t\tNormals: *3 {\n\t\t\ta: 0,0,0\n\t\t}\n\t\tVertices: *3 {\n\t\t\ta: 0,0,1\n\t\t}\n\t}',
         '\tDeformer: 400, "Deformer::Morph", "BlendShape" {\n\t\tVersion: 100\n\t}',
-        '\tDeformer: 401, "SubDeformer::Lift", "BlendShapeChannel" {\n\t\tVersion: 100\n\t\tDeformPercent: 0\n'
-        '\t\tFullWeights: *1 {\n\t\t\ta: 100\n\t\t}\n\t}',
+        f'\tDeformer: 401, "SubDeformer::Lift", "BlendShapeChannel" {{\n\t\tVersion: 100\n'
+        f'\t\tDeformPercent: {rest_percent:.9g}\n\t\tFullWeights: *1 {{\n\t\t\ta: 100\n\t\t}}\n\t}}']
+    conns = ['\tC: "OO",10,0', '\tC: "OO",1010,10', '\tC: "OO",400,1010', '\tC: "OO",401,400', '\tC: "OO",300,401']
+    if k:
+        objects += _deform_percent_curve(k, times, values)
+        conns += ['\tC: "OO",901,900', '\tC: "OO",902,901', '\tC: "OP",902,401, "DeformPercent"',
+                  '\tC: "OP",903,902, "d|DeformPercent"']
+    return (HEADER_7.format(unit=unit_cm, **Y_UP) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
+            + "Connections:  {\n" + "\n".join(conns) + "\n}\n")
+
+
+def _deform_percent_curve(k: int, times: str, values: str) -> list[str]:
+    return [
         '\tAnimationStack: 900, "AnimStack::Take", "" {\n\t}',
         '\tAnimationLayer: 901, "AnimLayer::Base", "" {\n\t}',
         '\tAnimationCurveNode: 902, "AnimCurveNode::DeformPercent", "" {\n\t\tProperties70:  {\n'
@@ -152,11 +165,6 @@ def fbx74_blend_shape(percent_times=(0.0, 1.0), percents=(0.0, 100.0)) -> str:
         '\t\tKeyAttrFlags: *1 {\n\t\t\ta: 260\n\t\t}\n'
         '\t\tKeyAttrDataFloat: *4 {\n\t\t\ta: 0,0,218434821,0\n\t\t}\n'
         f'\t\tKeyAttrRefCount: *1 {{\n\t\t\ta: {k}\n\t\t}}\n\t}}']
-    conns = ['\tC: "OO",10,0', '\tC: "OO",1010,10', '\tC: "OO",400,1010', '\tC: "OO",401,400', '\tC: "OO",300,401',
-             '\tC: "OO",901,900', '\tC: "OO",902,901', '\tC: "OP",902,401, "DeformPercent"',
-             '\tC: "OP",903,902, "d|DeformPercent"']
-    return (HEADER_7.format(unit=100.0, **Y_UP) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
-            + "Connections:  {\n" + "\n".join(conns) + "\n}\n")
 
 
 def fbx74_rotating_chain(depth: int, step: float = 10.0) -> str:
@@ -183,3 +191,26 @@ def fbx74_rotating_chain(depth: int, step: float = 10.0) -> str:
                   f'\tC: "OP",{curve},{node}, "d|X"']
     head, sep, tail = text.partition("\n}\nConnections:  {\n")
     return head + "\n" + "\n".join(objects) + sep + tail.rstrip()[:-1] + "\n".join(conns) + "\n}\n"
+
+
+def fbx74_skinned_triangle(influences: list[list[tuple[int, float]]], bones: int) -> str:
+    """A triangle skinned to ``bones`` LimbNodes (children of the mesh's root, at the origin, identity
+    bind); influences[v]: the (bone, weight) pairs of vertex v (0..2), one cluster per bone."""
+    objects = ['\tModel: 10, "Model::Tri", "Mesh" {\n\t\tVersion: 232\n\t\tProperties70:  {\n\t\t}\n\t}',
+               '\tGeometry: 1010, "Geometry::Tri", "Mesh" {\n\t\tVertices: *9 {\n\t\t\ta: 0,0,0,1,0,0,0,1,0\n\t\t}\n'
+               '\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t\tGeometryVersion: 124\n\t}',
+               '\tDeformer: 500, "Deformer::Skin", "Skin" {\n\t\tVersion: 101\n\t\tLink_DeformAcuracy: 50\n\t}']
+    conns = ['\tC: "OO",10,0', '\tC: "OO",1010,10', '\tC: "OO",500,1010']
+    identity = ",".join("1" if i % 5 == 0 else "0" for i in range(16))
+    for b in range(bones):
+        rows = [(v, w) for v, pairs in enumerate(influences) for bone, w in pairs if bone == b]
+        objects.append(f'\tModel: {100 + b}, "Model::b{b}", "LimbNode" {{\n\t\tVersion: 232\n'
+                       '\t\tProperties70:  {\n\t\t}\n\t}')
+        objects.append(f'\tDeformer: {600 + b}, "SubDeformer::b{b}", "Cluster" {{\n\t\tVersion: 100\n'
+                       f'\t\tIndexes: *{len(rows)} {{\n\t\t\ta: {",".join(str(v) for v, _ in rows)}\n\t\t}}\n'
+                       f'\t\tWeights: *{len(rows)} {{\n\t\t\ta: {",".join(f"{w:.9g}" for _, w in rows)}\n\t\t}}\n'
+                       f'\t\tTransform: *16 {{\n\t\t\ta: {identity}\n\t\t}}\n'
+                       f'\t\tTransformLink: *16 {{\n\t\t\ta: {identity}\n\t\t}}\n\t}}')
+        conns += [f'\tC: "OO",{100 + b},0', f'\tC: "OO",{600 + b},500', f'\tC: "OO",{100 + b},{600 + b}']
+    return (HEADER_7.format(unit=100.0, **Y_UP) + "Objects:  {\n" + "\n".join(objects) + "\n}\n"
+            + "Connections:  {\n" + "\n".join(conns) + "\n}\n")

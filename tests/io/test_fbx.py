@@ -2,9 +2,10 @@
 
 The runtime's poses are checked against ufbx.evaluate_scene (the library's direct evaluation of
 the FBX transform chain and skinning, no baking): node world matrices and skinned vertices. That
-checks this reader's extraction, bake and the runtime; tests/io/test_fbx_threejs.py checks
+checks this reader's extraction, keys and the runtime; tests/io/test_fbx_threejs.py checks
 against an implementation that shares nothing with ufbx. Vertices with more than four
-influences are left out of the skinning comparison: the runtime keeps the four largest.
+influences are left out of the skinning comparison (the runtime keeps eight; these files have
+at most four). Between frames: tests/io/test_fbx_sampling.py.
 """
 
 import subprocess
@@ -18,7 +19,7 @@ from tests.io.test_bad_input import assert_one_line_error
 from tests.io.test_fbx_threejs import match_corners, our_vertices
 from viewer.anim.pose import evaluate
 from viewer.errors import ModelError
-from viewer.io import fbx as fbx_reader
+from viewer.io import fbx_process as fbx_reader
 from viewer.io import load
 
 SHARED = ["mixamo.fbx", "animation_with_skeleton.fbx", "morph_test.fbx", "spider.fbx"]
@@ -47,13 +48,17 @@ def test_shared_files_load_y_up_in_metres(shared):
         assert [c.name for c in shared.clips] == ["mixamo.com"]
         assert shared.source["max_influences"] <= 4 and len(shared.skins) == 2
     if shared.path.name == "morph_test.fbx":
-        assert shared.source["morph_targets"] and len(shared.source["blend_shapes"]) >= 1
-        shape = shared.source["blend_shapes"][0]
-        assert len(shape["vertices"]) == len(shape["offsets"]) > 0
+        # the blend shape is a morph target of its mesh, as glTF's are (no longer kept aside in source)
+        assert shared.source["morph_targets"]
+        (mesh,) = [m for m in shared.meshes if m.target_names]
+        assert mesh.target_names == ("Key 1",) and shared.skeleton.morph.size == 1
+        moved = np.abs(mesh.primitives[0].targets.positions[0]).max(axis=1) > 0
+        assert 0 < moved.sum() < mesh.primitives[0].vertex_count
 
 
-# Key times (frame multiples) must agree exactly; between keys the clip interpolates the keys
-# baked at the file's frame rate while ufbx evaluates the curves themselves: a bounded difference.
+# Key times (frame multiples) must agree exactly; between keys the clip interpolates keys that
+# follow ufbx's evaluation of the curves (fbx_sampling): a bounded difference, checked tightly
+# in tests/io/test_fbx_sampling.py.
 @pytest.mark.parametrize("name, times, tolerance", [
     ("mixamo.fbx", [0.0, 2.5, 16.5], 1e-4), ("mixamo.fbx", [7.77, 3.0166], 1e-2),
     ("animation_with_skeleton.fbx", [0.0, 0.25, 0.5, 0.8333333333], 1e-4),

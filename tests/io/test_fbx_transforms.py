@@ -1,6 +1,6 @@
 """FBX's transform chain, checked against the formula the FBX SDK documents, on ASCII files
 written here (7.4 and 6.1): pre/post rotation, rotation and scaling pivots and offsets, every
-rotation order, inherit types, a linear rotation curve.
+rotation order, inherit types, a linear rotation curve. (Blend shapes: tests/io/test_fbx_morph.py.)
 
   World = Parent * T * Roff * Rp * Rpre * R * Rpost^-1 * Rp^-1 * Soff * Sp * S * Sp^-1
   (R and the pre/post rotations as Euler angles in degrees; R in the node's RotationOrder,
@@ -184,19 +184,3 @@ def test_an_embedded_texture(tmp_path):
     model = load(path)
     assert not model.warnings
     assert tuple(model.materials[0].base_color_texture[1, 3]) == (200, 20, 90, 255)
-
-
-def test_blend_shapes_are_kept_with_their_animated_weights(tmp_path):
-    from tests.io.fbx_ascii import fbx74_blend_shape
-
-    path = tmp_path / "morph.fbx"
-    path.write_text(fbx74_blend_shape((0.0, 1.0, 2.0), (0.0, 100.0, 25.0)))
-    model = load(path)
-    (shape,) = model.source["blend_shapes"]
-    assert shape["name"] == "Lift" and list(shape["vertices"]) == [2]
-    np.testing.assert_allclose(shape["offsets"], [[0, 0, 1]], atol=1e-9)
-    (clip,) = model.clips
-    (weights,) = clip.morph_channels
-    assert weights.target == model.meshes[0].node and clip.duration == pytest.approx(2.0)
-    np.testing.assert_allclose(weights.times, [0, 1, 2])
-    np.testing.assert_allclose(weights.values, [[0.0], [1.0], [0.25]], atol=1e-9)

@@ -98,6 +98,9 @@ class Clip:
     morph_tracks: tuple[Track, ...] = ()
     # Rotation keys the file stored off unit length (by more than 1e-3), renormalised here.
     off_unit_rotations: int = 0
+    # The file's own key times where the reader added keys between them (FBX: keys that make the
+    # interpolation follow the curves); None: every key is the file's.
+    authored_times: np.ndarray | None = None
 
     @property
     def channel_count(self) -> int:
@@ -110,7 +113,9 @@ class Clip:
 
     @property
     def key_times(self) -> np.ndarray:
-        """Every distinct key time of the clip, sorted (for timeline ticks and stepping)."""
+        """Every distinct key time of the clip, sorted (for timeline ticks and stepping): the file's."""
+        if self.authored_times is not None:
+            return distinct_times(self.authored_times)
         parts = [t.times for t in self.tracks] + [m.times for m in self.morph_channels]
         return distinct_times(np.concatenate(parts)) if parts else np.zeros(0)
 

@@ -16,12 +16,10 @@ from ..anim.mesh import Primitive
 from . import geometry
 from .reader_common import f32, read_only
 
-WIDTHS = {"pos": 3, "nrm": 3, "uv": 2, "col": 4}
-
 
 class MeshBuilder:
-    def __init__(self, reader, k: int, info: dict, material_count: int):
-        self.r, self.k, self.info = reader, k, info
+    def __init__(self, ctx, k: int, info: dict, material_count: int):
+        self.r, self.k, self.info = ctx, k, info
         self.material_count = material_count
         self.what = f"mesh {info.get('name') or k!r}"
 
@@ -31,8 +29,8 @@ class MeshBuilder:
     def attribute(self, name: str, corners: int):
         if name not in self.info.get("attributes", []):
             return None, None
-        values = self.r.array(f"m{self.k}_{name}", (WIDTHS[name],), np.float64)
-        index = self.r.array(f"m{self.k}_{name}_idx").astype(np.int64)
+        values = self.r.array(name, self.k, finite=True)
+        index = self.r.array(name + "_idx", self.k).astype(np.int64)
         if len(index) != corners:
             self.fail(f"{name} has {len(index)} indices for {corners} polygon corners")
         if len(index) and (index.min() < 0 or index.max() >= len(values)):
@@ -41,10 +39,10 @@ class MeshBuilder:
 
     def build(self):
         """(primitives, per primitive the FBX vertex of each of its vertices) or None when nothing is drawn."""
-        faces = self.r.array(f"m{self.k}_faces", (2,)).astype(np.int64)
+        faces = self.r.array("faces", self.k).astype(np.int64)
         if "pos" not in self.info.get("attributes", []):
             return None
-        corners = len(self.r.array(f"m{self.k}_pos_idx"))
+        corners = len(self.r.array("pos_idx", self.k))
         pos, pos_idx = self.attribute("pos", corners)
         begin, count = faces[:, 0], faces[:, 1]
         if len(faces) and (begin.min() < 0 or np.any(begin + count > corners) or count.min() < 0):
@@ -74,7 +72,7 @@ class MeshBuilder:
         return self._split(tri, tri_face, positions, normals, uvs, colors, pos_idx[corner])
 
     def _split(self, tri, tri_face, positions, normals, uvs, colors, fbx_vertex):
-        face_mat = self.r.array(f"m{self.k}_face_mat").astype(np.int64)
+        face_mat = self.r.array("face_mat", self.k).astype(np.int64)
         slots = self.info.get("materials", [])
         nface = int(tri_face.max()) + 1 if len(tri_face) else 0
         if len(face_mat) < nface:

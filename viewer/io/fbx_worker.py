@@ -1,10 +1,10 @@
 """The FBX parse, run as a child process: ufbx reads the file, this writes plain arrays to stdout.
 
-`python -m viewer.io.fbx_worker FILE` prints a JSON header (``meta`` and a directory of arrays:
-name, dtype, shape, byte range) and then the arrays' raw bytes; viewer.io.fbx builds and
-validates the runtime model from them. No numpy here: importing it would double the start-up
-of a process that lives for one file (ufbx's lists give their bytes through the buffer protocol
-or the array module). ufbx's Python
+`python -m viewer.io.fbx_worker FILE [MAX_KEYS]` prints its output as viewer.io.fbx_protocol
+defines it (a JSON header, then the arrays' raw bytes); viewer.io.fbx builds and validates the
+runtime model from them. MAX_KEYS caps the keys added between the curves' own (fbx_stacks).
+No numpy here: importing it would double the start-up of a process that lives for one file
+(ufbx's lists give their bytes through the buffer protocol or the array module). ufbx's Python
 bindings (ufbx 0.0.5) are young: some access patterns read freed memory and crash the process,
 so the parse lives here, every intermediate object is held until the end, and the process
 leaves through os._exit (their teardown at interpreter exit has crashed too). A failure prints
@@ -14,51 +14,48 @@ ufbx does the FBX semantics: binary and ASCII 6.x-7.x, the full transform chain 
 rotation, pivots and offsets, rotation order) as each node's local TRS, inherit types
 compensated (helper nodes where scale cannot be), axis system and unit converted to Y up,
 right-handed, metres (into the geometry too, so no node carries the unit scale), and each
-animation stack baked: linear keys kept where they are, curves resampled at the file's rate.
+animation stack's keys, followed between keys by ufbx's evaluation of the curves (fbx_stacks).
 """
 
 from __future__ import annotations
 
 import array
-import json
 import os
-import struct
 import sys
 
-MAGIC = b"VFBX0001"
+from . import fbx_protocol, fbx_stacks
+from .fbx_protocol import name
+
+DEFAULT_MAX_KEYS = 200_000
 
 
 class Extract:
     def __init__(self, scene):
         self.scene = scene
         self.hold: list = [scene]  # every binding object stays alive until the process exits
-        self.arrays: dict[str, tuple[str, tuple, bytes]] = {}  # name -> (dtype, shape, bytes)
+        self.arrays: dict[str, bytes] = {}  # fbx_protocol name -> raw bytes
         self.meta: dict = {"warnings": []}
 
     def keep(self, obj):
         self.hold.append(obj)
         return obj
 
-    def put(self, name: str, data, dtype: str, width: tuple = ()) -> str:
-        """``data``: an array.array, or a binding list exposing a C-contiguous buffer of ``dtype``."""
-        raw = memoryview(data).tobytes()
-        size = struct.calcsize(dtype)
-        per = size
-        for w in width:
-            per *= w
-        self.arrays[name] = (dtype, (len(raw) // per, *width), raw)
-        return name
+    def put(self, kind: str, data, *index: int) -> str:
+        """``data``: an array.array, or a binding list exposing a C-contiguous buffer of the kind's dtype."""
+        key = name(kind, *index)
+        self.arrays[key] = memoryview(data).tobytes()
+        return key
 
-    def ints(self, name: str, values) -> str:
+    def ints(self, kind: str, values, *index: int) -> str:
         # list() of a binding list takes its C fast path, several times quicker than iterating it
-        return self.put(name, array.array("q", list(values)), "q")
+        return self.put(kind, array.array("q", list(values)), *index)
 
-    def run(self) -> None:
+    def run(self, max_keys: int = DEFAULT_MAX_KEYS) -> None:
         self.file_info()
         self.nodes()
         self.materials()
         self.meshes()
-        self.animations()
+        fbx_stacks.extract(self, max_keys)
 
     # -- the file and its nodes ---------------------------------------------------------
 
@@ -91,9 +88,9 @@ class Extract:
             s.extend(lt.scale)
             inherit.append(int(node.inherit_mode))
         self.meta["nodes"] = {"names": names, "parents": parents, "inherit": inherit}
-        self.put("node_t", t, "d", (3,))
-        self.put("node_r", r, "d", (4,))
-        self.put("node_s", s, "d", (3,))
+        self.put("node_t", t)
+        self.put("node_r", r)
+        self.put("node_s", s)
         self.node_list = nodes
 
     # -- materials and textures ---------------------------------------------------------
@@ -127,7 +124,7 @@ class Extract:
             entry = {"name": str(tex.name), "relative": str(tex.relative_filename),
                      "absolute": str(tex.absolute_filename), "content": None}
             if content is not None and len(content):
-                entry["content"] = self.put(f"tex{k}", bytes(content), "B")
+                entry["content"] = self.put("texture", bytes(content), k)
             self.textures[key] = k
             self.meta.setdefault("textures", []).append(entry)
         return self.textures[key]
@@ -146,28 +143,28 @@ class Extract:
             out.append(self.mesh(len(out), mesh, nodes))
         self.meta["meshes"] = out
 
-    def attribute(self, k: int, name: str, attr, width: int) -> str | None:
+    def attribute(self, k: int, kind: str, attr) -> str | None:
         attr = self.keep(attr)
         if not attr.exists:
             return None
         values = self.keep(attr.values)
         indices = self.keep(attr.indices)
-        self.put(f"m{k}_{name}", values, "d", (width,))
-        self.ints(f"m{k}_{name}_idx", indices)
-        return name
+        self.put(kind, values, k)
+        self.ints(kind + "_idx", indices, k)
+        return kind
 
     def mesh(self, k: int, mesh, nodes: list[int]) -> dict:
         faces = self.keep(mesh.faces)
-        self.put(f"m{k}_faces", faces, "I", (2,))  # (index_begin, num_indices) as uint32 pairs
-        self.ints(f"m{k}_face_mat", self.keep(mesh.face_material))
+        self.put("faces", faces, k)  # (index_begin, num_indices) as uint32 pairs
+        self.ints("face_mat", self.keep(mesh.face_material), k)
         mats = self.keep(mesh.materials)
         info = {"name": str(mesh.name), "nodes": nodes,
                 "materials": [self.material_index.get(int(self.keep(mats[j]).typed_id)) for j in range(len(mats))],
                 "attributes": [a for a in (
-                    self.attribute(k, "pos", mesh.vertex_position, 3),
-                    self.attribute(k, "nrm", mesh.vertex_normal, 3),
-                    self.attribute(k, "uv", mesh.vertex_uv, 2),
-                    self.attribute(k, "col", mesh.vertex_color, 4)) if a]}
+                    self.attribute(k, "pos", mesh.vertex_position),
+                    self.attribute(k, "nrm", mesh.vertex_normal),
+                    self.attribute(k, "uv", mesh.vertex_uv),
+                    self.attribute(k, "col", mesh.vertex_color)) if a]}
         skins = self.keep(mesh.skin_deformers)
         if len(skins):
             if len(skins) > 1:
@@ -193,10 +190,10 @@ class Extract:
             slot.extend([len(bones)] * len(v))
             bones.append(int(bone.typed_id))
             ibm.extend(_matrix(cl.geometry_to_bone))
-        self.put(f"m{k}_skin_v", verts, "q")
-        self.put(f"m{k}_skin_w", weights, "d")
-        self.put(f"m{k}_skin_c", slot, "q")
-        self.put(f"m{k}_skin_ibm", ibm, "d", (4, 4))
+        self.put("skin_v", verts, k)
+        self.put("skin_w", weights, k)
+        self.put("skin_c", slot, k)
+        self.put("skin_ibm", ibm, k)
         return {"name": str(skin.name), "bones": bones}
 
     def blend_shapes(self, k: int, mesh) -> list[dict]:
@@ -212,77 +209,17 @@ class Extract:
                 shape = self.keep(shape)
                 b = len(out)
                 v, p = self.keep(shape.offset_vertices), self.keep(shape.position_offsets)
-                self.ints(f"m{k}_bs{b}_v", v)
-                self.put(f"m{k}_bs{b}_p", p, "d", (3,))
-                out.append({"name": str(ch.name), "weight": float(ch.weight), "element": int(ch.element_id)})
+                n = self.keep(shape.normal_offsets)
+                self.ints("shape_v", v, k, b)
+                self.put("shape_p", p, k, b)
+                if len(n) == len(v) and len(n):
+                    self.put("shape_n", n, k, b)
+                out.append({"name": str(ch.name), "weight": float(ch.weight), "element": int(ch.element_id),
+                            "in_betweens": max(len(self.keep(ch.keyframes)) - 1, 0)})
         return out
 
-    # -- animation stacks -----------------------------------------------------------------
-
-    def animations(self):
-        import ufbx
-
-        stacks = self.keep(self.scene.anim_stacks)
-        fps = self.meta["file"]["fps"] or 30.0
-        clips = []
-        for i in range(len(stacks)):
-            stack = self.keep(stacks[i])
-            bake = self.keep(ufbx.bake_anim(self.scene, self.keep(stack.anim), resample_rate=fps,
-                                            maximum_sample_rate=max(fps, 1.0)))
-            baked = self.keep(bake.nodes)
-            entry = {"name": str(stack.name), "begin": float(stack.time_begin), "end": float(stack.time_end),
-                     "nodes": []}
-            for path, attr in (("t", "translation_keys"), ("r", "rotation_keys"), ("s", "scale_keys")):
-                targets, counts, rows = [], [], array.array("d")
-                for b in range(len(baked)):
-                    node = self.keep(baked[b])
-                    keys = self.keep(getattr(node, attr))
-                    for kf in keys:
-                        rows.append(kf.time)
-                        rows.extend(kf.value)
-                    targets.append(int(node.typed_id))
-                    counts.append(len(keys))
-                width = 5 if path == "r" else 4
-                self.put(f"c{len(clips)}_{path}", rows, "d", (width,))
-                self.ints(f"c{len(clips)}_{path}_targets", targets)
-                self.ints(f"c{len(clips)}_{path}_counts", counts)
-            entry["nodes"] = len(baked)
-            self.blend_weights(len(clips), bake)
-            clips.append(entry)
-        self.meta["clips"] = clips
-
-    def blend_weights(self, c: int, bake) -> None:
-        """Baked DeformPercent keys of blend channels: rows (time, percent), per channel element id."""
-        elements = self.keep(bake.elements)
-        ids, counts, rows = [], [], array.array("d")
-        for e in range(len(elements)):
-            element = self.keep(elements[e])
-            props = self.keep(element.props)
-            for p in range(len(props)):
-                prop = self.keep(props[p])
-                if str(prop.name) != "DeformPercent":
-                    continue
-                keys = self.keep(prop.keys)
-                for kf in keys:
-                    rows.append(kf.time)
-                    rows.append(kf.value[0])
-                ids.append(int(element.element_id))
-                counts.append(len(keys))
-        self.put(f"c{c}_w", rows, "d", (2,))
-        self.ints(f"c{c}_w_elements", ids)
-        self.ints(f"c{c}_w_counts", counts)
-
     def write(self, stream) -> None:
-        """MAGIC, header length (8 bytes little-endian), the JSON header, then each array's bytes."""
-        directory, offset = {}, 0
-        for name, (dtype, shape, raw) in self.arrays.items():
-            directory[name] = {"dtype": dtype, "shape": list(shape), "offset": offset, "nbytes": len(raw)}
-            offset += len(raw)
-        header = json.dumps({"meta": self.meta, "arrays": directory}).encode()
-        stream.write(MAGIC + struct.pack("<Q", len(header)) + header)
-        for _, _, raw in self.arrays.values():
-            stream.write(raw)
-        stream.flush()
+        fbx_protocol.write(stream, self.meta, self.arrays)
 
 
 def _matrix(m) -> list[float]:
@@ -324,8 +261,8 @@ def limit_memory(path: str) -> None:
 
 def main(argv: list[str]) -> int:
     """Exits the process itself on success (see the module doc); returns the failure status."""
-    if len(argv) != 1:
-        print("usage: python -m viewer.io.fbx_worker FILE", file=sys.stderr)
+    if len(argv) not in (1, 2) or len(argv) == 2 and not argv[1].isdigit():
+        print("usage: python -m viewer.io.fbx_worker FILE [MAX_KEYS]", file=sys.stderr)
         return 3
     limit_memory(argv[0])
     try:
@@ -336,7 +273,7 @@ def main(argv: list[str]) -> int:
     try:
         scene = ufbx.load_file(argv[0], **load_options(ufbx))
         ex = Extract(scene)
-        ex.run()
+        ex.run(int(argv[1]) if len(argv) == 2 else DEFAULT_MAX_KEYS)
     except Exception as e:  # the library's errors and the bindings' own: one line for the parent
         text = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         print(f"{type(e).__name__}: {text}"[:300], file=sys.stderr)

@@ -1,0 +1,133 @@
+"""FBX clips follow the authored curves between the file's keys (viewer/io/fbx_sampling.py): against
+ufbx's own evaluation halfway between the frames of a fast Mixamo clip and at other fractions of
+a frame, within 1e-4 of the size; and the subdivision itself on curves whose answer is known."""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+
+from tests.conftest import ROOT, shared_model
+from tests.io.fbx_ascii import fbx74
+from tests.io.test_fbx_threejs import match_corners, our_vertices
+from viewer.anim import quat
+from viewer.anim.pose import evaluate
+from viewer.io import fbx_animations, load
+from viewer.io.fbx_sampling import MAX_DEPTH, Channel, refine
+
+
+def ufbx_reference(tmp_path, path, stack, times):
+    out = tmp_path / "ufbx.npz"
+    subprocess.run([sys.executable, str(ROOT / "tools/fbx_compare/ufbx_evaluate.py"), str(path), str(stack),
+                    str(out), *map(str, times)], check=True, capture_output=True, timeout=180)
+    return np.load(out)
+
+
+def test_a_fast_clip_agrees_with_ufbx_between_frames(tmp_path):
+    """Before: keys at the frames, linear between: 3.9e-3 of the size off halfway between frames."""
+    path = shared_model("fbx/mixamo.fbx")
+    model = load(path)
+    clip, fps = model.clip("mixamo.com"), model.source["frame_rate"]
+    rng = np.random.default_rng(7)
+    frames = rng.choice(int(clip.duration * fps) - 1, 16, replace=False)
+    times = [*(frames[:10] + 0.5) / fps, *(frames[10:] + rng.uniform(0.05, 0.95, 6)) / fps]
+    ref = ufbx_reference(tmp_path, path, 1, times)
+    mesh = model.meshes[0]
+    name = model.skeleton.names[mesh.node]
+    cand = match_corners(our_vertices(model, clip, times[0])[name][0], ref["bind"], 1e-6)
+    worst = 0.0
+    for k, t in enumerate(times):
+        theirs = ref[f"skinned{k}"]
+        err = np.linalg.norm(our_vertices(model, clip, t)[name][1][np.maximum(cand, 0)] - theirs[:, None], axis=2)
+        worst = max(worst, float(np.where(cand >= 0, err, np.inf).min(axis=1).max() / np.ptp(theirs, axis=0).max()))
+    assert worst <= 1e-4, worst
+    assert model.source["curve_keys_added"] > 0
+
+
+def cubic_spin(tmp_path):
+    """A node turning about Y through 0, 90, 45 degrees at 0, 1, 2 s on an auto-tangent cubic curve."""
+    curve = {"node": 10, "axis": "Y", "times": [0.0, 1.0, 2.0], "degrees": [0.0, 90.0, 45.0]}
+    text = fbx74([{"id": 10, "name": "Spin", "props": {"Lcl Translation": [0, 1, 0]}, "mesh": True}],
+                 rotation_curve=curve).replace("a: 260\n", "a: 264\n")  # KeyAttrFlags: cubic, auto tangents
+    path = tmp_path / "cubic.fbx"
+    path.write_text(text)
+    return path
+
+
+def test_a_cubic_curve_is_followed_between_its_keys(tmp_path):
+    path = cubic_spin(tmp_path)
+    model = load(path)
+    assert model.source["curve_keys_added"] > 0
+    times = [0.1, 0.37, 0.5, 1.23, 1.5, 1.9]
+    ref = ufbx_reference(tmp_path, path, 0, times)
+    j = model.skeleton.names.index("Spin")
+    row = list(ref["names"]).index("Spin")
+    for k, t in enumerate(times):
+        ours = evaluate(model.skeleton, [], model.clips[0], [t]).world[0, j]
+        assert np.abs(ours[:3, :3] - ref[f"world{k}"][row, :3, :3]).max() < 1e-4, t
+
+
+def test_the_key_cap_stops_the_subdivision_with_a_warning(tmp_path, monkeypatch):
+    monkeypatch.setattr(fbx_animations, "MAX_ADDED_KEYS", 2)
+    model = load(cubic_spin(tmp_path))
+    assert model.source["curve_keys_added"] == 2
+    assert any("the key budget is spent" in w for w in model.warnings)
+
+
+def scalar(f, keys, tolerance=1e-4):
+    return Channel("w", [(t, (f(t),)) for t in keys], lambda t: (f(t),), tolerance)
+
+
+def interpolated(ch, t):
+    keys = ch.merged()
+    times = np.array([k[0] for k in keys])
+    return np.interp(t, times, np.array([k[1][0] for k in keys]))
+
+
+def test_a_smooth_curve_gets_keys_until_it_agrees():
+    ch = scalar(lambda t: math.sin(3 * t), [0.0, 0.25, 0.5, 0.75, 1.0])
+    added, capped = refine([ch], 10_000)
+    assert added > 0 and not capped
+    t = np.random.default_rng(1).uniform(0, 1, 2000)
+    # the error of a lerp is largest about an interval's middle, where it was checked
+    assert np.abs(interpolated(ch, t) - np.sin(3 * t)).max() <= 1.1e-4
+
+
+def test_a_straight_line_needs_no_keys():
+    ch = scalar(lambda t: 2 * t + 1, [0.0, 1.0, 3.0])
+    assert refine([ch], 10_000) == (0, False) and ch.merged() == ch.keys
+
+
+def test_a_rotation_is_compared_as_the_runtime_slerps_it():
+    def q(t):  # about a tilted axis, the angle accelerating: slerp between keys is not the curve
+        a = 2.0 * t * t
+        return (0.6 * math.sin(a / 2), 0.8 * math.sin(a / 2), 0.0, math.cos(a / 2))
+
+    ch = Channel("r", [(t, q(t)) for t in (0.0, 0.5, 1.0)], q, 1e-4)
+    refine([ch], 10_000)
+    keys = ch.merged()
+    times = np.array([k[0] for k in keys])
+    values = np.array([k[1] for k in keys])
+    t = np.random.default_rng(2).uniform(0, 1, 500)
+    i = np.clip(np.searchsorted(times, t, "right") - 1, 0, len(times) - 2)
+    got = quat.slerp(values[i], values[i + 1], (t - times[i]) / (times[i + 1] - times[i]))
+    want = np.array([q(x) for x in t])
+    angle = 2 * np.arccos(np.clip(np.abs((got * want).sum(axis=1)), 0, 1))
+    assert angle.max() <= 1.1e-4 and len(keys) > 10
+
+
+def test_a_jump_inside_an_interval_stops_at_the_depth_limit():
+    ch = scalar(lambda t: 0.0 if t < 0.3 else 1.0, [0.0, 1.0])
+    added, capped = refine([ch], 10_000)
+    assert not capped and added <= MAX_DEPTH  # one failing half per level, never the whole interval
+
+
+def test_the_cap_is_reported():
+    ch = scalar(lambda t: math.sin(40 * t), [0.0, 1.0])
+    assert refine([ch], 3) == (3, True)
+
+
+def test_step_keys_are_left_alone():
+    ch = scalar(lambda t: 0.0 if t < 1.0 else 1.0, [0.0, 1.0 - 1e-9, 1.0])
+    assert refine([ch], 100) == (0, False)
