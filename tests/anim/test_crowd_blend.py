@@ -38,3 +38,39 @@ def test_each_character_its_own_input_in_2d():
     np.testing.assert_allclose(w, [[0.5, 0.2, 0.3], [0.0, 1.0, 0.0]], atol=1e-12)
     t = crowd.times(np.array([0.5, 0.5]), w)
     assert t[1, 1] == pytest.approx(0.5)  # alone at its point: its own clock
+
+
+@pytest.mark.parametrize("backend, tol", [("numpy", 1e-6), ("numba", 1e-5)])  # float32 palettes
+@pytest.mark.parametrize("space, sync", [("idle@0,walk@1.5,run@4", "markers"), ("walk@0:0,run@1:0,idle@0:1", "phase")])
+def test_each_character_poses_as_one_engine_with_its_input(backend, tol, space, sync):
+    """The crowd's character i (its input, its clock) equals the single-character engine's graph."""
+    if backend == "numba":
+        pytest.importorskip("numba")
+    from types import SimpleNamespace
+
+    from tests.conftest import shared_model
+    from viewer.anim.crowd_layout import CrowdLayout
+    from viewer.anim.crowd_scene import CrowdShake
+    from viewer.cli import crowd_blend
+    from viewer.io import load
+    from viewer.options import defaults, engine_for
+
+    model = load(shared_model("gltf/threejs/Xbot.glb"))
+    args = SimpleNamespace(blend_space=space, sync=sync, param=None, seed=3, backend=backend, threads=1,
+                           interp="auto")
+    layout = CrowdLayout.seeded(5, 1, 2.0, seed=3)
+    shake = CrowdShake(np.zeros(model.skeleton.joint_count), (0, 0, 0), (0, 0, 0), 0.0, 0.0)
+    anim = crowd_blend.animation(args, model, layout, shake, 1.0)
+    index = np.arange(5)
+    now = 1.3
+    palettes = anim.palettes(now, index)
+    clocks = anim.clocks(now, index)
+    bind = np.linalg.inv(model.skins[0].inverse_bind)
+    for i in index:
+        a = defaults()
+        a.blend_space, a.sync, a.loop = space, sync, "loop"
+        a.param = ":".join(repr(float(v)) for v in anim.inputs[i])
+        one = engine_for(model, a, default_mode="loop").pose_at(float(clocks[i]))
+        want = layout.matrices(np.array([i]))[0] @ one.palettes[0][0]
+        scale = float(np.abs(want[..., :3, 3]).max())
+        assert np.abs(palettes[i].astype(np.float64) @ bind - want @ bind).max() <= tol * max(scale, 1.0), i

@@ -84,3 +84,41 @@ def _time(m, s: np.ndarray) -> np.ndarray:
     if tr.length <= 0:
         return np.full_like(s, tr.start)
     return tr.start + np.mod(_unwrapped(m, s) - tr.start, tr.length)
+
+
+class BlendAnimation:
+    """CrowdAnimation's interface (``palettes``) for a crowd whose every character plays one blend
+    space at its own input: one K-slot pipeline for all, each character on its own clock
+    (layout phase + now x layout speed), its shake as the crowd's."""
+
+    def __init__(self, skeleton, skin, blend: CrowdBlend, clips: list, inputs: np.ndarray, layout, shake,
+                 unit: float, backend: str = "auto", threads: int | None = None, interp: str = "auto"):
+        from .crowd import CrowdPipeline
+
+        self.skin, self.clips, self.layout, self.shake, self.blend = skin, clips, layout, shake, blend
+        self.inputs = np.asarray(inputs, np.float64).reshape(len(inputs), -1)  # (N, D), one per character
+        self.weights = blend.weights(self.inputs)  # (N, K): held inputs, computed once
+        self.pipelines = [CrowdPipeline.mixing(skeleton, skin, clips, shake.modifiers, shake.trans, shake.rot, unit,
+                                               backend, threads=threads, interp=interp)]
+        self.backend = self.pipelines[0].backend
+
+    def clocks(self, now: float, index: np.ndarray) -> np.ndarray:
+        lay = self.layout
+        return lay.phase[index] + now * lay.speed[index]
+
+    def shake_factors(self, now: float, index: np.ndarray) -> np.ndarray:
+        lay, sh = self.layout, self.shake
+        t = lay.phase[index] + now
+        return np.cos(t * sh.speed * lay.shake_rate[index] + lay.shake_phase[index]) \
+            * sh.amplitude * lay.shake_amplitude[index]
+
+    def palettes(self, now: float, index: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """(M, S, 4, 4) float32 world-space palettes of instances ``index``, in that order."""
+        weights = self.weights[index]
+        times = self.blend.times(self.clocks(now, index), weights)
+        local = self.pipelines[0].mix(times, weights, self.shake_factors(now, index))
+        place = self.layout.matrices(index)
+        if out is None:
+            out = np.empty((len(index), len(self.skin.joints), 4, 4), np.float32)
+        out[...] = np.matmul(place[:, None], local)
+        return out

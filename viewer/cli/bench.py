@@ -176,6 +176,10 @@ def run_cpu(args) -> int:
     from .bench_task import CrowdTask
     from .crowd_options import polite_thread_pool
 
+    if getattr(args, "blend_space", None):  # a blend space per character: K clip slots
+        from .crowd_blend import run_bench
+
+        return run_bench(args)
     polite_thread_pool()
     if args.instances < 1:
         raise UsageError("--instances must be at least 1")

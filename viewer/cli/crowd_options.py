@@ -40,6 +40,9 @@ def add_crowd_arguments(p, clip: bool = True):
         g.add_argument("--clip", action="append", default=None, metavar="CLIP",
                        help="a clip the crowd plays (repeatable; default: every clip)")
     g.add_argument("--no-shake", action="store_true", help="no shake on anyone")
+    from .crowd_blend import add_arguments as add_blend_arguments
+
+    add_blend_arguments(g)  # --blend-space / --param / --sync: a blend space per character
     add_lod_argument(g)
     g.add_argument("--threads", type=int, default=None, help="pose kernel threads (default: every core)")
     g.add_argument("--backend", default="auto", choices=["auto", "numpy", "numba"])
@@ -123,7 +126,13 @@ def build_crowd(args, model) -> Crowd:
         raise UsageError("--instances must be 1 to 16384")
     if not model.skins or not model.clips:
         raise ModelError(model.path, "a crowd needs a skinned model with at least one clip")
-    clips = _clips(model, args.clip)
+    blending = getattr(args, "blend_space", None) is not None
+    if blending:
+        from . import crowd_blend
+
+        clips = crowd_blend.setup(args, model).clips
+    else:
+        clips = _clips(model, args.clip)
     engine = Engine(model)
     shake = _shake(args)
     try:
@@ -140,8 +149,11 @@ def build_crowd(args, model) -> Crowd:
                              rot=shake.rot if shake else (0, 0, 0), speed=shake.speed if shake else 0.0,
                              amplitude=shake.amplitude * (1 - shake.fade) if shake else 0.0)
     try:
-        animation = CrowdAnimation(model.skeleton, model.skins[0], clips, layout, crowd_shake, engine.unit,
-                                   backend=args.backend, threads=args.threads, interp=args.interp)
+        if blending:
+            animation = crowd_blend.animation(args, model, layout, crowd_shake, engine.unit)
+        else:
+            animation = CrowdAnimation(model.skeleton, model.skins[0], clips, layout, crowd_shake, engine.unit,
+                                       backend=args.backend, threads=args.threads, interp=args.interp)
     except ValueError as e:
         raise UsageError(f"--threads: {e}") from None
     except ImportError as e:
