@@ -4,6 +4,7 @@ around one with the window itself left to the test (a stand-in with the few call
 
 from __future__ import annotations
 
+import contextlib
 from types import SimpleNamespace
 
 
@@ -45,9 +46,10 @@ class HeadlessUi:
         self.stats = SimpleNamespace(fps=60.0, frame_ms=1.0, pose_ms=0.1, draw_ms=0.5, ui_ms=0.2)
         layout.enable(True)
 
-    def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=()):
-        """One frame; ``press``: the panel's buttons clicked in it (by label); ``keys``: ImGui keys pressed
-        and released in it (io.add_key_event, as the window's backend queues them). Returns its requests."""
+    def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=(), open_trees: tuple[str, ...] = ()):
+        """One frame. ``press``: the buttons and selectables clicked in it (by label, without its ##id);
+        ``keys``: ImGui keys pressed and released in it (io.add_key_event, as the window's backend
+        queues them); ``open_trees``: tree nodes opened (by the start of their label). Returns its requests."""
         from imgui_bundle import imgui
 
         from viewer.ui import panel
@@ -62,13 +64,9 @@ class HeadlessUi:
         requests = Requests()
         host = s.host(stats=self.stats, curves=self.curves)
         handle_input(host, requests)
-        real = panel._button
-        panel._button = lambda label: label in press or real(label)
-        try:
+        with _clicking(press, open_trees):
             panel.draw_menu(host, requests)
             panel.draw_panel(host, requests, s.mem)
-        finally:
-            panel._button = real
         still_editing = editing()
         imgui.render()
         for key in keys:
@@ -86,3 +84,27 @@ class HeadlessUi:
         from viewer.ui import layout
 
         layout.enable(False)
+
+
+@contextlib.contextmanager
+def _clicking(press, open_trees):
+    """ImGui's button, selectable and tree_node as a click on the labels named would make them answer."""
+    from imgui_bundle import imgui
+
+    button, selectable, tree_node = imgui.button, imgui.selectable, imgui.tree_node
+
+    def named(label: str) -> bool:
+        return label.split("##")[0] in press
+
+    def open_tree(label, *args):
+        if any(label.startswith(t) for t in open_trees):
+            imgui.set_next_item_open(True)
+        return tree_node(label, *args)
+
+    imgui.button = lambda label, *a, **k: button(label, *a, **k) or named(label)
+    imgui.selectable = lambda label, *a, **k: (lambda r: (r[0] or named(label), r[1]))(selectable(label, *a, **k))
+    imgui.tree_node = open_tree
+    try:
+        yield
+    finally:
+        imgui.button, imgui.selectable, imgui.tree_node = button, selectable, tree_node

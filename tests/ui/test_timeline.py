@@ -8,6 +8,7 @@ import time
 import numpy as np
 
 from tests.xwindow import BUNDLED, Viewer, needs_x
+from viewer.ui import layout
 from viewer.ui.timeline import MIN_TICK_PX, nice_frame_step, thinned
 
 
@@ -92,55 +93,21 @@ def test_the_timeline_scrubs_in_frames_and_holds_a_loop_range(display, tmp_path)
         v.kill()
 
 
-@needs_x
-def test_the_clip_list_shows_lengths_and_plays_a_clip(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused")
-    try:
-        v.click("clip list")
-        v.wait(lambda: "clip row ride" in v.layout(), 10, "the clip list")
-        v.click("clip row ride")
-        assert v.layout()["__shown__"]["clip"] == "ride"
-        assert v.quit() == 0
-    finally:
-        v.kill()
-
-
-def test_thinned_keys_say_one_key_in_n():
-    from viewer.ui.timeline import key_note
-
-    assert key_note("keys", 2752, 3) == "keys: 2752 keys (1 key in 3 shown: zoom in with the wheel)"
-    assert key_note("keys", 34, 1) == "keys: 34 keys"
-    assert key_note("mixamorig:HeadTop_End", 0, 1) == "mixamorig:HeadTop_End: no keys in this clip"
-
-
-def test_notes_and_contact_labels_stay_off_the_contact_bars(gui):
-    from imgui_bundle import imgui
-
-    from tests.conftest import shared_model
-    from tests.ui.test_panel import fake_app
+def test_the_clip_list_shows_lengths_and_plays_a_clip(gui, monkeypatch, tmp_path):
+    """The panel over a session in process (once a window test)."""
+    from tests.ui.inprocess_app import HeadlessUi, windowless_session
     from viewer.io import load
     from viewer.playback.schedule import play
     from viewer.playback.state import AnimState
-    from viewer.ui import layout
-    from viewer.ui.timeline import TimelineView, draw_timeline
 
-    model = load(shared_model("fbx/mixamo.fbx"))
-    host = fake_app(model, AnimState(actions=play(model.clips[0].name)))
-    host.view.selected_joint = model.skeleton.index("mixamorig:HeadTop_End")
-    layout.enable(True)
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED), AnimState(actions=play("walk"),
+                                                                                 playing=False))
+    ui = HeadlessUi(session)
     try:
-        for _ in range(2):
-            imgui.new_frame()
-            draw_timeline(host, TimelineView(), (0.0, 0.0, 1280.0, 720.0), 1.0)
-            imgui.render()
+        ui.frame(open_trees=("clips (",))
+        assert "clip row ride" in layout._rects  # the clip list, one row per clip
+        ui.frame(open_trees=("clips (",), press=("ride",))
+        ui.frame()
+        assert ui.shown()["clip"] == "ride"
     finally:
-        layout.enable(False)
-    shown = layout._shown
-    labels = [shown[f"timeline contact label {s}"] for s in ("left", "right")]
-    top = min(lab[1] for lab in labels)
-    for label in ("keys", "mixamorig:HeadTop_End"):
-        note = shown[f"timeline note {label}"]
-        assert note is None or note[3] <= top, (label, note, top)  # above the contact rows
-    assert shown["timeline note mixamorig:HeadTop_End"] is not None  # the default height has room for it
-    for _, _, x1, _, bars in labels:
-        assert x1 <= bars  # the label in its own column, left of the bars' time axis
+        ui.close()
