@@ -21,6 +21,9 @@ from ..view_state import CrowdView, ViewState
 
 @dataclass
 class Host:
+    """The application as the main window's panel sees it for one frame: the model (read only), the
+    state and view to edit, what plays now, seeking, and the window's figures to show."""
+
     model: Any  # viewer.model.Model: read only
     view: ViewState
     state: AnimState
