@@ -11,10 +11,10 @@ the whole stack, until every interval agrees, MAX_DEPTH halvings are reached (a 
 interval never agrees) or the key cap the parent passed (from the load's Budget) is spent.
 
 Why this and not a denser uniform resample: the keys go where the curves bend (a held pose costs
-nothing; a cubic Euler curve that spins a joint through 358 degrees within one frame, which
-Mixamo clips have, gets 1/64 of a frame), and each added key is checked against ufbx. ufbx's own
-bake at 8x the frame rate was measured: 194,000 samples (1.2 s to read into Python) and still
-4.7e-4 of the size off between its samples on those spins.
+nothing; on the Mixamo clip the midpoint of keys a frame apart is off by up to 0.08 rad, median
+1e-3), and each added key is checked against ufbx. ufbx's own bake at 8x the frame rate was
+measured: 194,000 samples (1.2 s to read into Python) and still 4.7e-4 of the size off between
+its samples there.
 
 Tolerances are displacements, TOLERANCE of the scene's size: a translation directly; an angle or
 a scale error e at a node moves what hangs from it by about e * reach, so those get TOLERANCE *
