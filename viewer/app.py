@@ -30,7 +30,7 @@ def read_session(args) -> None:
     (then args.restore_session: the window restores its playback and camera too)."""
     import sys
 
-    from .ui.session import last_model, load
+    from .ui.session_file import last_model, load
 
     args.session, args.restore_session = None, False
     if getattr(args, "no_session", False):
@@ -44,7 +44,7 @@ def read_session(args) -> None:
 
 def window_size(args) -> str:
     """The window's --size, else the size the last session's window had, else 1280x720."""
-    from .ui.session import window_size as session_size
+    from .ui.session_file import window_size as session_size
 
     return args.size or session_size(getattr(args, "session", None)) or "1280x720"
 

@@ -106,12 +106,12 @@ class ViewerSession:
         self.frame_camera()
         self.view.selected_joint = None
 
-    # -- the session on disk (ui.session) ------------------------------------------------
+    # -- the session on disk (ui.session_file) ------------------------------------------------
 
     def restore(self, data: dict | None, full: bool) -> None:
         """Window preferences always; the model's playback, camera and selection when the
         session's model is the one open (`viewer` with no model named)."""
-        from .ui import session
+        from .ui import session_file as session
         from .ui.sections import restore as restore_sections
 
         if not data:
@@ -160,7 +160,7 @@ class ViewerSession:
     def snapshot(self) -> dict:
         """The session as saved: model, state, view, camera, panel memory, window size, motions."""
         from .playback.retarget_edit import motion_specs
-        from .ui import session
+        from .ui import session_file as session
 
         c = self.camera
         camera = {"yaw": float(c.yaw), "pitch": float(c.pitch), "distance": float(c.distance),
@@ -170,7 +170,7 @@ class ViewerSession:
 
     def save(self) -> None:
         if self.options.keep:
-            from .ui import session
+            from .ui import session_file as session
 
             session.save(self.snapshot())
 

@@ -10,7 +10,8 @@ from imgui_bundle import imgui
 
 from tests.xwindow import BUNDLED, Viewer, needs_x
 from viewer.playback.state import AnimState
-from viewer.ui import sections, session
+from viewer.ui import sections
+from viewer.ui import session_file as session
 
 
 def _frame():

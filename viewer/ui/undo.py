@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 import json
 
-from . import session
+from . import session_file as session
 
 CLOCK = ("time", "playing", "triggers")  # moved by playback and events, not by edits (and costly to compare)
 LIMIT = 200

@@ -1,6 +1,5 @@
-"""The viewer session without a window (viewer/session.py; tests/ui/test_session.py tests ui/session.py's
-file): a morph-animated model framed the same at load and on F (F ignored morph targets before the one
-deformer); bad files leave the model; the compare
+"""The viewer session without a window (viewer/session.py): a morph-animated model framed the same at
+load and on F (F ignored morph targets before the one deformer); bad files leave the model; the compare
 engines follow the state and keep their own; the declared requests are carried out; undo / redo; a
 session saved and restored; reset to defaults."""
 

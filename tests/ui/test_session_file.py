@@ -1,4 +1,4 @@
-"""The session (ui.session): Esc never quits, Ctrl+Q does and keeps the session, the next
+"""The session file (ui.session_file): Esc never quits, Ctrl+Q does and keeps the session, the next
 start restores it, "Reset to defaults" forgets it; and the JSON round trip itself."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import json
 from tests.xwindow import Viewer, needs_x
 from viewer.playback.schedule import crossfade, play
 from viewer.playback.state import AnimState, Trigger, shake_from_preset
-from viewer.ui import session
+from viewer.ui import session_file as session
 from viewer.view_state import ViewState
 
 
