@@ -32,16 +32,17 @@ def fake_app(model, state):
 
 
 def frames(app, n=3):
-    actions = None
+    """``n`` frames of the menu and the panel; the last frame's requests."""
+    requests = None
     clock = Clock(app.engine)
     for _ in range(n):
         imgui.new_frame()
-        actions = Requests()
-        panel.draw_menu(app, actions)
-        panel.draw_panel(app, actions, panel.PanelMemory())
+        requests = Requests()
+        panel.draw_menu(app, requests)
+        panel.draw_panel(app, requests, panel.PanelMemory())
         imgui.render()
         clock.tick(1 / 60)
-    return actions
+    return requests
 
 
 @pytest.mark.parametrize("select", [None, "chest"])
@@ -53,8 +54,8 @@ def test_every_section_on_the_bundled_character(gui, select):
     app = fake_app(model, state)
     app.view.selected_joint = None if select is None else model.skeleton.index(select)
     app.view.heat_map = True
-    actions = frames(app)
-    assert not actions.quit and state.spring.chain is not None  # the panel picked the ponytail
+    requests = frames(app)
+    assert not requests.quit and state.spring.chain is not None  # the panel picked the ponytail
 
 
 def test_every_section_on_models_without_skins_or_clips(gui, tmp_path):
