@@ -61,7 +61,7 @@ def add_graph_arguments(g):
                         "input (replaces --clip)")
     g.add_argument("--param", metavar="X[:Y]", default=None,
                    help="the blend space's input per axis: a number, or keys T0=V0,T1=V1,... over time")
-    g.add_argument("--sync", default="phase", choices=["none", "phase", "markers"],
+    g.add_argument("--sync", default=None, choices=["none", "phase", "markers"],
                    help="keep the blended clips in step: each on its own clock, by normalized time (default), "
                         "or by the feet's contacts")
     g.add_argument("--graph", metavar="FILE.json", default=None,
@@ -273,9 +273,11 @@ def _graph_options(args, st):
     space, graph = getattr(args, "blend_space", None), getattr(args, "graph", None)
     param, sets = getattr(args, "param", None), getattr(args, "set", None) or []
     if space is None and graph is None:
-        if param is not None or sets:
-            raise UsageError("--param needs --blend-space, --set needs --graph or --blend-space")
+        if param is not None or sets or getattr(args, "sync", None) is not None:
+            raise UsageError("--param and --sync need --blend-space, --set needs --graph or --blend-space")
         return
+    if graph is not None and getattr(args, "sync", None) is not None:
+        raise UsageError("--sync is for --blend-space: a graph file gives each blend space its \"sync\"")
     if space is not None and graph is not None:
         raise UsageError("--blend-space and --graph: give one (a graph file holds its blend spaces)")
     if args.then or args.crossfade or args.blend:

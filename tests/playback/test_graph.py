@@ -115,3 +115,17 @@ def test_the_readme_example_plays_as_it_says(tmp_path):
     assert e.graph().player(8.5).current == "move"  # speed 0 from 7 s: the cycle in progress ends ~9 s
     assert e.graph().player(10.0).current == "idle"
     assert e.span() == (0.0, 7.0)
+
+
+def test_sync_and_param_need_a_blend_space():
+    from viewer.options import defaults, state_from_args
+
+    for attr, value in (("sync", "markers"), ("param", "0.5"), ("set", ["speed=1"])):
+        args = defaults()
+        setattr(args, attr, value)
+        with pytest.raises(UsageError, match="need"):
+            state_from_args(args, None)
+    args = defaults()
+    args.graph, args.sync = {"root": {"type": "clip", "clip": "walk"}}, "phase"
+    with pytest.raises(UsageError, match="a graph file gives each blend space"):
+        state_from_args(args, None)

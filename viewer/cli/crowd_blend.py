@@ -24,7 +24,7 @@ def add_arguments(g):
                    help="every character plays this blend space at its own input (instead of --clip)")
     g.add_argument("--param", metavar="X[:Y]", default=None,
                    help="every character's input (default: spread over the space, from --seed)")
-    g.add_argument("--sync", default="phase", choices=["none", "phase", "markers"],
+    g.add_argument("--sync", default=None, choices=["none", "phase", "markers"],
                    help="keep each character's blended clips in step (default phase)")
 
 
