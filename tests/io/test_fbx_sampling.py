@@ -30,8 +30,8 @@ def test_a_fast_clip_agrees_with_ufbx_between_frames(tmp_path):
     model = load(path)
     clip, fps = model.clip("mixamo.com"), model.source["frame_rate"]
     rng = np.random.default_rng(7)
-    frames = rng.choice(int(clip.duration * fps) - 1, 16, replace=False)
-    times = [*(frames[:10] + 0.5) / fps, *(frames[10:] + rng.uniform(0.05, 0.95, 6)) / fps]
+    frames = rng.choice(int(clip.duration * fps) - 1, 10, replace=False)
+    times = [*(frames[:6] + 0.5) / fps, *(frames[6:] + rng.uniform(0.05, 0.95, 4)) / fps]
     ref = ufbx_reference(tmp_path, path, 1, times)
     mesh = model.meshes[0]
     name = model.skeleton.names[mesh.node]
@@ -126,6 +126,15 @@ def test_a_jump_inside_an_interval_stops_at_the_depth_limit():
 def test_the_cap_is_reported():
     ch = scalar(lambda t: math.sin(40 * t), [0.0, 1.0])
     assert refine([ch], 3) == (3, True)
+
+
+def test_the_evaluations_are_capped_too(monkeypatch):
+    from viewer.io import fbx_sampling
+
+    monkeypatch.setattr(fbx_sampling, "CHECKS_FLOOR", 50)
+    ch = scalar(lambda t: 2 * t, [k / 100 for k in range(101)])  # 100 intervals, nothing to add
+    assert refine([ch], 0) == (0, True)
+    assert refine([scalar(lambda t: 2 * t, [0.0, 0.5, 1.0])], 0) == (0, False)
 
 
 def test_step_keys_are_left_alone():

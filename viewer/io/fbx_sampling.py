@@ -28,6 +28,8 @@ import math
 TOLERANCE = 1.5e-5  # of the size, per node: a chain's errors add up (1e-5 gave 3.8e-5 of the size on Mixamo)
 MAX_DEPTH = 6  # halvings of one key interval: down to 1/64 of it
 MIN_INTERVAL_S = 1e-6  # shorter intervals (ufbx's step keys) are left alone
+CHECKS_FLOOR = 100_000  # evaluations allowed beyond two per key the cap allows: a file of a million
+# linear keys is not checked for seconds (each evaluation costs about 5 us through the bindings)
 
 
 class Channel:
@@ -45,12 +47,16 @@ class Channel:
 
 
 def refine(channels: list[Channel], max_keys: int) -> tuple[int, bool]:
-    """Add keys to ``channels`` until they follow their curves; (keys added, whether the cap stopped it)."""
+    """Add keys to ``channels`` until they follow their curves; (keys added, whether a cap stopped it):
+    at most ``max_keys`` keys and 2 * max_keys + CHECKS_FLOOR evaluations."""
     pending = [(ch, t0, v0, t1, v1, 0) for ch in channels
                for (t0, v0), (t1, v1) in zip(ch.keys, ch.keys[1:], strict=False) if t1 - t0 > MIN_INTERVAL_S]
-    added = 0
+    added, checks = 0, 2 * max_keys + CHECKS_FLOOR
     while pending:
         following = []
+        if len(pending) > checks:
+            return added, True
+        checks -= len(pending)
         for ch, t0, v0, t1, v1, depth in pending:
             tm = 0.5 * (t0 + t1)
             vm = ch.evaluate(tm)
