@@ -2,8 +2,8 @@
 
 ``Engine.evaluate(t)`` without a clock must be a function of t, as it is for springs: the graph is
 simulated from playback time 0 in fixed STEP steps (parameters read at each step's start), the
-last part-step added, with a snapshot every second and the furthest step kept, so evaluating
-forward costs a step or two and any t at most a second of steps. Live (``step_live``), the window's
+last part-step added, with a snapshot every second and the furthest and the last step kept, so
+evaluating forward costs a step or two and any t at most a second of steps. Live (``step_live``), the window's
 clock steps one run by each frame's dt with the parameters as they are now (a slider moves it on
 from where it is, not the whole history); a jump in time re-seeds it from the deterministic run.
 """
@@ -34,6 +34,7 @@ class GraphRun:
         self.graph, self.values, self.build = graph, dict(values), build
         self._snaps = {0: build(graph.root)}
         self._head = (0, self._snaps[0].clone())
+        self._last = self._head
         self._cache: tuple[float, list[Entry], object] | None = None
 
     def params_at(self, t: float) -> dict:
@@ -43,18 +44,20 @@ class GraphRun:
         """The root's run at playback time t (a copy the caller may keep; do not step it)."""
         t = max(float(t), 0.0)
         k = int(math.floor(t / STEP + 1e-9))
-        if self._head[0] <= k:
-            j, p = self._head
-            p = p.clone()
-        else:
-            j = max(i for i in self._snaps if i <= k)
-            p = self._snaps[j].clone()
+        # the nearest run at or before step k: the furthest, the last asked for (a replay from 0, as
+        # springs do, walks forward again), or a snapshot
+        starts = [(i, q) for i, q in (self._head, self._last) if i <= k]
+        j = max(i for i in self._snaps if i <= k)
+        starts.append((j, self._snaps[j]))
+        j, p = max(starts, key=lambda item: item[0])
+        p = p.clone()
         for i in range(j, k):
             p.advance(STEP, self.params_at(i * STEP))
             if (i + 1) % SNAPSHOT == 0 and (i + 1) not in self._snaps:
                 self._snaps[i + 1] = p.clone()
         if k >= self._head[0]:
             self._head = (k, p.clone())
+        self._last = (k, p.clone())
         rest = t - k * STEP
         if rest > 0:
             p.advance(rest, self.params_at(k * STEP))
