@@ -117,3 +117,19 @@ def test_markers_start_the_leader_at_its_clip_start():
     assert g.cycles(w) == pytest.approx(0.0)
     g.advance(w, 1.0)
     assert g.cycles(w) == pytest.approx(1.0) and g.times(w)[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_markers_near_are_where_the_leader_reaches_its_markers():
+    a, b = marker_pair()
+    g = SyncGroup([a, b], "markers")
+    w = np.array([1.0, 0.0])  # a alone: its own pace, its markers at 0.1 and 0.6 of each second
+    g.advance(w, 0.3)
+    near = g.markers_near(w, 1.0, 1.0)
+    assert [(round(dt, 9), label) for dt, label in near] == [
+        (-0.7, "right"), (-0.2, "left"), (0.3, "right"), (0.8, "left")]
+    g2 = SyncGroup([a, b], "markers")
+    w2 = np.array([0.5, 0.5])  # the cycle 0.9 s: a's markers come 0.9 x as often apart
+    g2.advance(w2, 0.0)
+    got = [round(dt, 9) for dt, _ in g2.markers_near(w2, 0.0, 1.0)]
+    assert got == [round(0.1 * 0.9, 9), round(0.6 * 0.9, 9), round(1.1 * 0.9, 9)]
+    assert SyncGroup([a, b], "phase").markers_near(w, 1.0, 1.0) == []

@@ -105,6 +105,7 @@ class SyncGroup:
         self.s: float | None = None  # set by the first call: the leader at its clip's start
         self.s0 = 0.0
         self.free: list[int] = []  # markers mode: the tracks placed by phase (no matching markers)
+        self.labels: list[str] = []  # markers mode: the label of each segment's first marker
         pattern = next((sorted(t.markers) for t in tracks if t.markers), None) if mode == "markers" else None
         if pattern is None:
             self.maps = [MarkerMap(t, _uniform(t, 1)) for t in tracks]
@@ -112,6 +113,7 @@ class SyncGroup:
                 self.free = list(range(len(tracks)))
             return
         labels = [m[1] for m in pattern]
+        self.labels = labels
         self.maps = []
         for i, t in enumerate(tracks):
             knots = _aligned_knots(t, labels)
@@ -168,6 +170,29 @@ class SyncGroup:
             t = self.tracks[self.leader(weights)]
             return self.s * t.rate / t.length if t.length > 0 else 0.0
         return (self.s - self.s0) / self.maps[0].count
+
+    def markers_near(self, weights: np.ndarray, before: float, after: float) -> list[tuple[float, str]]:
+        """The markers within ``before`` seconds back and ``after`` ahead, as (seconds from now, label),
+        the weights held (what the timeline draws): the leader reaches its marker k when the shared
+        position crosses k, at its pace of len / cycle clip seconds per second."""
+        if self.mode != "markers" or not self.labels:
+            return []
+        self._start(weights)
+        m = self.maps[self.leader(weights)]
+        cycle = self.cycle_length(weights)
+        if not (m.track.length > 0 and math.isfinite(cycle) and cycle > 0):
+            return []
+        pace = m.track.length / cycle
+        now = m.unwrapped(self.s)
+        out = []
+        k = math.floor(self.s - before * pace * m.count / m.track.length) - 1
+        while True:
+            dt = (m.unwrapped(k) - now) / pace
+            if dt > after:
+                return out
+            if dt >= -before:
+                out.append((dt, self.labels[k % m.count]))
+            k += 1
 
     def set_phase(self, phase: float, weights: np.ndarray) -> None:
         """Place the group at ``phase`` (0..1) of its cycle: a synced switch starts here."""
