@@ -7,6 +7,8 @@ from __future__ import annotations
 import contextlib
 from types import SimpleNamespace
 
+import numpy as np
+
 
 def windowless_session(monkeypatch, tmp_path, model, state=None, aspect=lambda _view: 16 / 9,
                        window_size=lambda: (1280, 720)):
@@ -23,9 +25,10 @@ def windowless_app(monkeypatch, tmp_path, model, state=None):
 
     app = App.__new__(App)
     app.args = SimpleNamespace(frames=0, fixed_frames=False, record=None)
-    app.renderer = SimpleNamespace(release=lambda: None)
+    app.renderer = SimpleNamespace(release=lambda: None, bone_pairs=np.zeros((0, 2), int))
     app.window = SimpleNamespace(framebuffer_size=lambda: (1280, 720), size=lambda: (1280, 720),
                                  set_title=lambda title: None)
+    app.ui_scale = 1.0
     app.playblast, app._scene_key, app._still = None, None, 0  # as App.__init__ leaves them
     app.session = windowless_session(monkeypatch, tmp_path, model, state, aspect=app.view_aspect)
     app.session.closing.append(lambda: app._step_playblast(cancel=True))
@@ -36,13 +39,14 @@ def windowless_app(monkeypatch, tmp_path, model, state=None):
 class HeadlessUi:
     """The window's UI frame over a session, Dear ImGui in process (a `gui` fixture must be active): the
     session's tick, the input handling, the menu and the panel, then the requests carried out, as
-    App.frame does them, without drawing the scene. What the panel displays is recorded (ui.layout)."""
+    App.frame does them, without drawing the scene. What the panel displays is recorded (ui.layout).
+    With ``app`` (a windowless_app over the session) its overlays too (handles, paths, picking)."""
 
-    def __init__(self, session):
+    def __init__(self, session, app=None):
         from viewer.ui import layout
         from viewer.ui.plots import CurveCache
 
-        self.session, self.curves = session, CurveCache()
+        self.session, self.app, self.curves = session, app, CurveCache()
         self.stats = SimpleNamespace(fps=60.0, frame_ms=1.0, pose_ms=0.1, draw_ms=0.5, ui_ms=0.2)
         layout.enable(True)
 
@@ -57,7 +61,7 @@ class HeadlessUi:
         from viewer.ui.requests import Requests
 
         s = self.session
-        s.tick(dt)
+        poses = s.tick(dt)
         for key in keys:
             imgui.get_io().add_key_event(key, True)
         imgui.new_frame()
@@ -67,6 +71,8 @@ class HeadlessUi:
         with _clicking(press, open_trees):
             panel.draw_menu(host, requests)
             panel.draw_panel(host, requests, s.mem)
+            if self.app is not None:
+                self.app._overlays(self.app.scene_views(poses))
         still_editing = editing()
         imgui.render()
         for key in keys:

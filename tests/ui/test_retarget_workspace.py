@@ -13,7 +13,7 @@ from imgui_bundle import imgui
 
 from tests.conftest import shared_model
 from tests.ui.inprocess_app import windowless_session
-from tests.xwindow import BUNDLED, Viewer, needs_x
+from tests.xwindow import BUNDLED
 from viewer.anim.pose import evaluate
 from viewer.anim.retarget import bake_times
 from viewer.io import load
@@ -92,21 +92,29 @@ def test_the_workspace_lists_the_map_and_draws_the_source(gui, monkeypatch, tmp_
     retarget_workspace._WS["clip"] = None
 
 
-@needs_x
-def test_the_workspace_opens_from_the_motion_section(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--motion", str(shared_model("bvh/01_01.bvh")), "--paused")
+def test_the_workspace_opens_from_the_motion_section(gui, monkeypatch, tmp_path):
+    """The Motion section, the workspace and Save map over a session in process, its overlays drawn by
+    App (once a window test)."""
+    from tests.ui.inprocess_app import HeadlessUi, windowless_app
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    monkeypatch.chdir(tmp_path)
+    app = windowless_app(monkeypatch, tmp_path, load(BUNDLED))
+    app.session.load_motion(str(shared_model("bvh/01_01.bvh")))  # as --motion does
+    app.session.engine.state.playing = False
+    ui = HeadlessUi(app.session, app)
     try:
-        v.click("header Motion (retarget, root motion, IK)")
-        v.wait(lambda: "motion 01_01" in v.layout(), 10, "the motion's entry")
-        v.click("motion 01_01")
-        v.wait(lambda: "workspace 01_01" in v.layout(), 10, "its workspace button")
-        v.click("workspace 01_01")
-        v.wait(lambda: v.layout()["__shown__"].get("retarget workspace") == "01_01", 10, "the workspace")
-        assert v.layout()["__shown__"]["workspace source"] > 10  # the source drawn beside
-        v.click("workspace save")
+        ui.frame()
+        assert "motion 01_01" in layout._rects  # the Motion section lists it
+        ui.frame(open_trees=("01_01:",))
+        assert "workspace 01_01" in layout._rects
+        ui.frame(open_trees=("01_01:",), press=("retarget workspace...",))
+        ui.frame()
+        assert ui.shown().get("retarget workspace") == "01_01"
+        assert ui.shown()["workspace source"] > 10  # the source drawn beside
+        ui.frame(press=("Save map",))
         saved = tmp_path / "config" / "viewer" / "bone_maps" / "skater.01_01.json"  # the default: not the cwd
-        v.wait(lambda: saved.exists(), 10, "the saved map")
         assert json.loads(saved.read_text())["pelvis"] == "Hips" and not (tmp_path / "bone_map.json").exists()
-        assert v.quit() == 0
     finally:
-        v.kill()
+        ui.close()
+        retarget_workspace._WS["clip"] = None
