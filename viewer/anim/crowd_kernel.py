@@ -296,12 +296,19 @@ def _catmull_rom(values, e6, e7, e8, so, bm, b0, b1, bp, u, s0, s1, out):
 # ---- the lane loops: flat float32 buffers of rows W lanes long, indexed through unsigned casts -----
 
 @njit(inline="always", **FAST)
-def _gather(rows, size, maps, k, j, pose):
-    """pose rows 10k..10k+9: clip slot k's T xyz, R xyzw, S xyz of joint j for every lane."""
-    for c in range(10):
-        s = maps[k, j, c]
-        for lane in range(W):  # a literal count: unrolled scalar moves, not (slow) gather instructions
-            pose[U((10 * k + c) * W + lane)] = rows[U(lane * size + s)]
+def _gather(rows, size, maps, k, j, pose, cnt):
+    """pose rows 10k..10k+9: clip slot k's T xyz, R xyzw, S xyz of joint j for the block's cnt
+    lanes (the others keep finite values of an earlier block, never written out)."""
+    if cnt == W:
+        for c in range(10):
+            s = maps[k, j, c]
+            for lane in range(W):  # a literal count: unrolled scalar moves, not (slow) gather instructions
+                pose[U((10 * k + c) * W + lane)] = rows[U(lane * size + s)]
+    else:
+        for c in range(10):
+            s = maps[k, j, c]
+            for lane in range(cnt):
+                pose[U((10 * k + c) * W + lane)] = rows[U(lane * size + s)]
 
 
 @njit(inline="always", **FAST)
@@ -404,65 +411,75 @@ def _local(acc, lanes, trig, g, fm, fs, tx, ty, tz, m, nk, nl):
 
 @njit(inline="always", **FAST)
 def _chain(world, p, j, m, nl):
-    """world[j] = world[p] @ m, affine 3x4 per lane (12 rows of W for each joint)."""
-    for r in range(3):
-        a, b, c, d = 4 * r * W, (4 * r + 1) * W, (4 * r + 2) * W, (4 * r + 3) * W
-        pa, ja = p * 12 * W, j * 12 * W
-        for lane in range(nl):
-            w0, w1, w2, w3 = world[U(pa + a + lane)], world[U(pa + b + lane)], world[U(pa + c + lane)], \
-                world[U(pa + d + lane)]
-            world[U(ja + a + lane)] = w0 * m[U(lane)] + w1 * m[U(4 * W + lane)] + w2 * m[U(8 * W + lane)]
-            world[U(ja + b + lane)] = w0 * m[U(W + lane)] + w1 * m[U(5 * W + lane)] + w2 * m[U(9 * W + lane)]
-            world[U(ja + c + lane)] = w0 * m[U(2 * W + lane)] + w1 * m[U(6 * W + lane)] + w2 * m[U(10 * W + lane)]
-            world[U(ja + d + lane)] = w0 * m[U(3 * W + lane)] + w1 * m[U(7 * W + lane)] + w2 * m[U(11 * W + lane)] + w3
+    """world[j] = world[p] @ m, affine 3x4 per lane (12 rows of W for each joint): one loop with
+    all twelve results, since a loop of eight lanes costs its set-up as much as its work."""
+    pa, ja = p * 12 * W, j * 12 * W
+    for lane in range(nl):
+        m00, m01, m02, m03 = m[U(lane)], m[U(W + lane)], m[U(2 * W + lane)], m[U(3 * W + lane)]
+        m10, m11, m12, m13 = m[U(4 * W + lane)], m[U(5 * W + lane)], m[U(6 * W + lane)], m[U(7 * W + lane)]
+        m20, m21, m22, m23 = m[U(8 * W + lane)], m[U(9 * W + lane)], m[U(10 * W + lane)], m[U(11 * W + lane)]
+        for r in range(3):  # a literal count: unrolled
+            a = pa + 4 * r * W + lane
+            w0, w1, w2, w3 = world[U(a)], world[U(a + W)], world[U(a + 2 * W)], world[U(a + 3 * W)]
+            b = ja + 4 * r * W + lane
+            world[U(b)] = w0 * m00 + w1 * m10 + w2 * m20
+            world[U(b + W)] = w0 * m01 + w1 * m11 + w2 * m21
+            world[U(b + 2 * W)] = w0 * m02 + w1 * m12 + w2 * m22
+            world[U(b + 3 * W)] = w0 * m03 + w1 * m13 + w2 * m23 + w3
 
 
 @njit(inline="always", **FAST)
 def _palette(world, jj, ib, k, pal, nl):
-    """pal[k] = world[jj] @ inverse_bind[k], the top three rows (12 rows of W)."""
+    """pal[k] = world[jj] @ inverse_bind[k], the top three rows (12 rows of W), in one loop."""
     wj, pk = jj * 12 * W, k * 12 * W
-    for r in range(3):
-        for c in range(4):
-            i0, i1, i2, i3 = ib[k, 0, c], ib[k, 1, c], ib[k, 2, c], ib[k, 3, c]
-            e = pk + (4 * r + c) * W
-            w = wj + 4 * r * W
-            for lane in range(nl):
-                pal[U(e + lane)] = (world[U(w + lane)] * i0 + world[U(w + W + lane)] * i1
-                                    + world[U(w + 2 * W + lane)] * i2 + world[U(w + 3 * W + lane)] * i3)
+    i00, i01, i02, i03 = ib[k, 0, 0], ib[k, 0, 1], ib[k, 0, 2], ib[k, 0, 3]
+    i10, i11, i12, i13 = ib[k, 1, 0], ib[k, 1, 1], ib[k, 1, 2], ib[k, 1, 3]
+    i20, i21, i22, i23 = ib[k, 2, 0], ib[k, 2, 1], ib[k, 2, 2], ib[k, 2, 3]
+    i30, i31, i32, i33 = ib[k, 3, 0], ib[k, 3, 1], ib[k, 3, 2], ib[k, 3, 3]
+    for lane in range(nl):
+        for r in range(3):  # a literal count: unrolled
+            a = wj + 4 * r * W + lane
+            w0, w1, w2, w3 = world[U(a)], world[U(a + W)], world[U(a + 2 * W)], world[U(a + 3 * W)]
+            e = pk + 4 * r * W + lane
+            pal[U(e)] = w0 * i00 + w1 * i10 + w2 * i20 + w3 * i30
+            pal[U(e + W)] = w0 * i01 + w1 * i11 + w2 * i21 + w3 * i31
+            pal[U(e + 2 * W)] = w0 * i02 + w1 * i12 + w2 * i22 + w3 * i32
+            pal[U(e + 3 * W)] = w0 * i03 + w1 * i13 + w2 * i23 + w3 * i33
 
 
-# Cody-Waite pi/2 in three parts and Cephes' minimax polynomials on [-pi/4, pi/4] (within an ulp
-# or two): numba calls libm's sincos one lane at a time, and the shake needs six per lane and level.
-_P1, _P2, _P3 = 2 * 7.85398125648498535156e-1, 2 * 3.77489470793079817668e-8, 2 * 2.69515142907905952645e-15
-_S0, _S1, _S2 = 1.58962301576546568060e-10, -2.50507477628578072866e-8, 2.75573136213857245213e-6
-_S3, _S4, _S5 = -1.98412698295895385996e-4, 8.33333333332211858878e-3, -1.66666666666666307295e-1
-_C0, _C1, _C2 = -1.13585365213876817300e-11, 2.08757008419747316778e-9, -2.75573141792967388112e-7
-_C3, _C4, _C5 = 2.48015872888517045348e-5, -1.38888888888730564116e-3, 4.16666666666665929218e-2
-SINCOS_LIMIT = 1e6  # radians: past this the three-part reduction loses bits, and libm is used
+# Cody-Waite pi/2 in three parts and Cephes' sinf / cosf minimax polynomials on [-pi/4, pi/4] (within
+# an ulp or two of float32): numba calls libm's sincos one lane at a time, and the shake needs six
+# per lane and level.
+_P1, _P2, _P3 = F(1.5703125), F(4.837512969970703125e-4), F(7.54978995489188216e-8)
+_S0, _S1, _S2 = F(-1.9515295891e-4), F(8.3321608736e-3), F(-1.6666654611e-1)
+_C0, _C1, _C2 = F(2.443315711809948e-5), F(-1.388731625493765e-3), F(4.166664568298827e-2)
+_2PI, _HALF, _QUARTER, _4 = F(2 / math.pi), F(0.5), F(0.25), F(4.0)
+_Q1, _Q2 = F(1.0), F(2.0)
+SINCOS_LIMIT = 8192.0  # radians: past this the three-part float32 reduction loses bits, and libm is used
 
 
 @njit(inline="always", cache=True, error_model="numpy", _nrt=False)
 def _sincos(x):
-    """(cos x, sin x) for |x| < SINCOS_LIMIT, branch-free, so a loop of them vectorises."""
-    k = math.floor(x * (2 / math.pi) + 0.5)
+    """(cos x, sin x) of a float32 |x| < SINCOS_LIMIT, branch-free, so a loop of them vectorises."""
+    k = math.floor(x * _2PI + _HALF)
     r = ((x - k * _P1) - k * _P2) - k * _P3  # no reassociation allowed here (see _trig's flags)
     z = r * r
-    sn = r + r * z * (((((_S0 * z + _S1) * z + _S2) * z + _S3) * z + _S4) * z + _S5)
-    cs = 1.0 - 0.5 * z + z * z * (((((_C0 * z + _C1) * z + _C2) * z + _C3) * z + _C4) * z + _C5)
-    q = k - 4.0 * math.floor(k * 0.25)  # the quadrant, 0 to 3
-    c = cs if q == 0.0 else (-sn if q == 1.0 else (-cs if q == 2.0 else sn))
-    s_ = sn if q == 0.0 else (cs if q == 1.0 else (-sn if q == 2.0 else -cs))
+    sn = r + r * z * ((_S0 * z + _S1) * z + _S2)
+    cs = _1 - _HALF * z + z * z * ((_C0 * z + _C1) * z + _C2)
+    q = k - _4 * math.floor(k * _QUARTER)  # the quadrant, 0 to 3
+    c = cs if q == _0 else (-sn if q == _Q1 else (-cs if q == _Q2 else sn))
+    s_ = sn if q == _0 else (cs if q == _Q1 else (-sn if q == _Q2 else -cs))
     return c, s_
 
 
 # fast math without reassociation, which would fold the Cody-Waite reduction back into one step
 @njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf", "nsz", "arcp", "contract"})
 def _trig(sh, mod_values, axes, trig, nl):
-    """Per modifier level and lane: cos / sin of the three shake angles and the factor f, computed
-    in float64 and stored as float32 (the lanes' shake factors are sh[0:W])."""
-    r0, r1, r2 = axes[3], axes[4], axes[5]
+    """Per modifier level and lane: cos / sin of the three shake angles and the factor f, in
+    float32 (the lanes' shake factors are sh[0:W])."""
+    r0, r1, r2 = F(axes[3]), F(axes[4]), F(axes[5])
     for lv in range(mod_values.shape[0]):
-        g, mv = lv * 7 * W, mod_values[lv]
+        g, mv = lv * 7 * W, F(mod_values[lv])
         for lane in range(nl):
             f = sh[U(lane)] * mv
             c0, s0 = _sincos(r0 * f)
@@ -472,15 +489,13 @@ def _trig(sh, mod_values, axes, trig, nl):
             trig[U(g + 2 * W + lane)], trig[U(g + 3 * W + lane)] = c1, s1
             trig[U(g + 4 * W + lane)], trig[U(g + 5 * W + lane)] = c2, s2
             trig[U(g + 6 * W + lane)] = f
-        for lane in range(nl):  # the rare huge angle, exactly
-            f = sh[lane] * mv
+        for lane in range(nl):  # the rare huge angle, with libm
+            f = np.float64(sh[lane] * mv)
             for axis in range(3):
-                a = axes[3 + axis] * f
+                a = np.float64(F(axes[3 + axis])) * f
                 if abs(a) >= SINCOS_LIMIT:
                     trig[g + 2 * axis * W + lane] = math.cos(a)
                     trig[g + (2 * axis + 1) * W + lane] = math.sin(a)
-
-
 
 
 @njit(**FAST)
@@ -510,13 +525,13 @@ def crowd_range(lo, hi, st, sc, times_in, weights, shake, out):
             rest_w = max(0.0, 1.0 - total)  # as blending.mix: the rest pose fills what the weights leave
             lanes[nk * W + lane] = rest_w
             lanes[(nk + 1) * W + lane] = 1.0 / (total + rest_w)
-            sh[lane] = shake[i]
+            sh[lane] = shake[i]  # float32 from here: the shake's angles are small
         _trig(sh, mod_values, axes, trig, nl)
         for j in range(n_joint):
             if not joint_table[j, NEEDED]:  # no skin joint below: nothing depends on it
                 continue
             for k in range(nk):
-                _gather(rows, size, maps, k, j, pose)
+                _gather(rows, size, maps, k, j, pose, cnt)
             _mix_first(pose, lanes, rest, j, nk, acc, nl)
             for k in range(1, nk):
                 _mix_next(pose, lanes, k, acc, nl)
@@ -569,7 +584,7 @@ def _static(t):
 @njit(inline="always")
 def _scratch(t):
     """The arrays of SCRATCH, each (threads, size), in that order."""
-    return (_a2(t, 13, F), _a2(t, 14, F), _a2(t, 15, F), _a2(t, 16, F), _a2(t, 17, F), _a2(t, 18, np.float64),
+    return (_a2(t, 13, F), _a2(t, 14, F), _a2(t, 15, F), _a2(t, 16, F), _a2(t, 17, F), _a2(t, 18, F),
             _a2(t, 19, F), _a2(t, 20, F), _a2(t, 21, F))
 
 
@@ -709,7 +724,7 @@ class CrowdKernel:
         world[:, j, [0, 5, 10]] = 1.0
         z = lambda n, dtype=F: np.zeros((threads, n), dtype)  # noqa: E731
         return {"rows": rows.reshape(threads, -1), "world": world.reshape(threads, -1), "trig": z(levels * 7 * W),
-                "pal": z(k * 12 * W), "lanes": z((self.slot_count + 2) * W), "sh": z(W, np.float64),
+                "pal": z(k * 12 * W), "lanes": z((self.slot_count + 2) * W), "sh": z(W),
                 "pose": z(self.slot_count * 10 * W), "acc": z(10 * W), "m": z(12 * W)}
 
     def _use_scratch(self, threads: int):
