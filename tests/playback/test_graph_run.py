@@ -128,3 +128,21 @@ def test_the_python_api_takes_the_same_options(xbot):
     assert np.abs(q.raw.world - engine(xbot, clip="walk").pose_at(0.4).world).max() <= 1e-6
     with pytest.raises(UsageError, match="unknown motion"):
         ch.pose(None, 0.0, graph={"root": {"type": "clap"}})
+
+
+def test_no_pop_when_the_leader_changes_on_xbot(xbot):
+    """walk -> run over 2 s with markers: the step where run takes the lead moves the joints no more
+    than the steps around it."""
+    e = engine(xbot, blend_space="walk@0,run@1", param="0=0,2=1", sync="markers")
+    times = np.arange(121) / 60.0
+    world = np.concatenate([e.pose_at(float(t)).world[:, :, :3, 3] for t in times])
+    moves = np.linalg.norm(np.diff(world, axis=0), axis=-1).max(axis=1)  # per step, the farthest joint
+    leaders = []
+    for t in times:
+        ws = {c.name: w for c, _, w in e.graph().entries(float(t))}
+        leaders.append(max(ws, key=ws.get))
+    change = leaders.index("run")
+    assert 0 < change < len(times) - 1
+    around = np.concatenate([moves[change - 10:change - 1], moves[change + 1:change + 10]])
+    at = moves[change - 1:change + 1].max()  # the steps into and out of the first frame run leads
+    assert at <= 1.5 * around.max(), (at, around.max())
