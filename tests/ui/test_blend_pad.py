@@ -110,3 +110,13 @@ def test_a_moved_slider_holds_the_parameter(gui, xbot, monkeypatch):
                         (True, 0.9) if label.startswith("speed") else real(label, v, lo, hi, fmt))
     frame(host_for(e))
     assert e.state.params["speed"] == 0.9
+
+
+def test_the_leaders_markers_for_the_timeline(xbot):
+    e = Engine(xbot, AnimState(graph={"root": GRAPH["root"]["states"]["move"]}, params={"speed": 1.3}))
+    host = host_for(e)
+    walk, run = xbot.clip("walk"), xbot.clip("run")
+    marks = blend_pad.leader_markers(host, walk)  # walk leads at 1.3 (0.7 against run's 0.3)
+    assert [label for _, label in marks] == ["left", "right"]
+    assert marks == sorted(e.graph().markers_of(walk, None))
+    assert blend_pad.leader_markers(host, run) == []  # a follower's own markers are not where feet land

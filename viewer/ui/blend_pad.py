@@ -201,3 +201,38 @@ def _machine(m: MachinePlayer, name: str) -> None:
     if m.transition is not None:
         tr = m.transition
         imgui.progress_bar(m.progress(), (-1.0, 0.0), f"{tr.src} -> {tr.dst} ({tr.switch}, {tr.duration:g} s)")
+
+
+def leader_markers(host, clip) -> list[tuple[float, str]]:
+    """The sync markers (clip time, label) of ``clip`` where it leads a markers-synced blend space
+    now: where the blended feet come down, every follower aligned to them. [] otherwise."""
+    playback = host.graph() if getattr(host, "graph", None) is not None else None
+    if host.state.graph is None or playback is None or clip is None:
+        return []
+    params = playback.run().params_at(host.state.time)
+    for _, bp in blend_players(playback.player(host.state.time)):
+        if bp.spec.sync != "markers":
+            continue
+        k = bp.leader(params)
+        if bp.clips[k] is clip and k not in bp.group.free:
+            return sorted(bp.group.tracks[k].markers)
+    return []
+
+
+def draw_marker_ticks(draw, host, clip, lo: float, hi: float, x0: float, width: float, top: float,
+                      h: float) -> int:
+    """The leader's markers as ticks across the timeline's contact rows (left foot's row, then the
+    right's, as motion_paths draws them); how many were drawn."""
+    from imgui_bundle import imgui
+
+    rows = {"left": 0, "right": 1}
+    colour = imgui.get_color_u32((1.0, 0.85, 0.3, 1.0))
+    drawn = 0
+    for t, label in leader_markers(host, clip):
+        if not lo <= t <= hi or hi <= lo:
+            continue
+        x = x0 + (t - lo) / (hi - lo) * width
+        y = top + rows.get(label, 0) * (h + 2)
+        draw.add_line((x, y - 2), (x, y + h + 2), colour, 2.0)
+        drawn += 1
+    return drawn
