@@ -14,8 +14,9 @@ A graph is one motion, the ``root``, with default ``parameters``. A motion is on
 
 A parameter's value is a number (true / false count as 1 / 0) or keys over playback time
 [[t0, v0], [t1, v1], ...] (linear between, held outside). Conditions are all required; a bare name
-is "that parameter is not 0". Priorities as Godot's: the lower number wins, then the transition
-declared last. "markers" missing for a clip: its foot contacts are found from the clip.
+is "that parameter is not 0"; a parameter neither declared nor set reads 0. Priorities as Godot's:
+the lower number wins, then the transition declared last. "markers" missing for a clip: its foot
+contacts are found from the clip.
 """
 
 from __future__ import annotations
