@@ -54,3 +54,20 @@ def test_curves_are_the_clips_weights():
     for i in range(15):
         np.testing.assert_allclose(w[:, i], np.interp(t, track.times, track.values[:, i]), atol=1e-9)
     assert np.all(w.max(0) > 0.5)  # every target of the gallop is used
+
+
+def test_an_fbx_blend_shape_is_a_slider(gui, monkeypatch, tmp_path):
+    """FBX blend shapes are morph targets (io/fbx_morph.py): the section shows and holds them too."""
+    from tests.io.fbx_ascii import fbx74_blend_shape
+
+    path = tmp_path / "lift.fbx"
+    path.write_text(fbx74_blend_shape((0.0, 1.0, 2.0), (0.0, 100.0, 25.0)))
+    model = load(path)
+    app = fake_app(model, AnimState())
+    real_slider = imgui.slider_float
+    monkeypatch.setattr(imgui, "slider_float", lambda label, value, lo, hi, fmt="%.3f": (True, 0.3)
+                        if label.startswith("Lift##") else real_slider(label, value, lo, hi, fmt))
+    frames(app, 2)
+    slot = model.morph_slot("Tri", "Lift")
+    assert app.state.morph_overrides == {slot: 0.3}
+    assert app.engine.evaluate(1.0).morph_weights[0, slot] == 0.3  # over the clip's 1.0 at t = 1
