@@ -76,6 +76,7 @@ def foot_errors(xbot, sync: str, windows: int) -> list[float]:
     return errors
 
 
+@pytest.mark.slow
 def test_markers_keep_each_foots_lowest_point_where_walk_and_run_have_it(xbot):
     walk, run = xbot.clip("walk"), xbot.clip("run")
     assert walk.duration == pytest.approx(0.97, abs=0.01) and run.duration == pytest.approx(0.70, abs=0.01)
@@ -146,3 +147,17 @@ def test_no_pop_when_the_leader_changes_on_xbot(xbot):
     around = np.concatenate([moves[change - 10:change - 1], moves[change + 1:change + 10]])
     at = moves[change - 1:change + 1].max()  # the steps into and out of the first frame run leads
     assert at <= 1.5 * around.max(), (at, around.max())
+
+
+def test_a_seek_reseeds_the_live_run_and_a_slider_moves_it_on(xbot):
+    e = engine(xbot, blend_space="walk@0,run@1", param="0.2", sync="markers")
+    g = e.graph()
+    for k in range(1, 31):
+        g.step_live(k / 60)
+    g.step_live(0.25)  # backwards: re-seeded from the deterministic run
+    assert [(c.name, t, w) for c, t, w in g.entries(0.25)] == [(c.name, t, w) for c, t, w in g.run().at(0.25)[0]]
+    e.state.params["x"] = 0.9  # a slider: the live run goes on from where it is, under the new input
+    before = {c.name: t for c, t, _ in g.entries(0.25)}
+    g.step_live(0.25 + 1 / 60)
+    after = {c.name: (t, w) for c, t, w in g.entries(0.25 + 1 / 60)}
+    assert after["run"][1] == pytest.approx(0.9) and abs(after["run"][0] - before["run"]) < 0.05
