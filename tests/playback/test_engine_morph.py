@@ -1,5 +1,5 @@
-"""The engine and morph weights: the kernel path falls back on animated weights (and runs with
-default weights only), hand-set weights hold over both paths."""
+"""The engine and morph weights: the kernel path samples animated weights beside the kernel (and
+runs with default weights), hand-set weights hold over both paths."""
 
 import numpy as np
 import pytest
@@ -17,11 +17,13 @@ def chain(tmp_path_factory):
     return load(path)
 
 
-def test_kernel_path_falls_back_on_animated_weights(chain):
+def test_kernel_path_samples_animated_weights_beside_the_kernel(chain):
+    pytest.importorskip("numba")
     engine = Engine(chain, AnimState())
-    assert engine.kernel.unsupported(engine, 0.3) == "animated morph weights"
-    engine.evaluate(0.3, draw_only=True)
-    assert engine.path == "numpy (animated morph weights)"
+    assert engine.kernel.unsupported(engine, 0.3) is None
+    fast = engine.evaluate(0.3, draw_only=True)
+    assert engine.path == "kernel"
+    np.testing.assert_allclose(fast.morph_weights, engine.evaluate(0.3).morph_weights, atol=1e-12)
 
 
 def test_without_weights_channels_the_kernel_runs_and_the_default_weights_hold(tmp_path):

@@ -795,6 +795,19 @@ class CrowdFrame:
         self._call()
         return self.out
 
+    def world(self) -> np.ndarray:
+        """(J, 4, 4) float64: the world matrices of the last block's first instance (instance 0 of
+        a one-character frame) after a call, read from the serial scratch; NaN for nodes no skin
+        joint needs (the kernel skips them)."""
+        kernel = self._arrays
+        j = kernel[0]["joint_table"].shape[0]
+        rows = kernel[1]["world"][0].reshape(j + 1, 12, W)[:j, :, 0].astype(np.float64)
+        out = np.empty((j, 4, 4))
+        out[:, :3] = rows.reshape(j, 3, 4)
+        out[:, 3] = (0.0, 0.0, 0.0, 1.0)
+        out[kernel[0]["joint_table"][:, NEEDED] == 0] = np.nan
+        return out
+
 
 def threads_in_range(threads: int | None) -> int:
     """``threads`` checked against numba's pool size (NUMBA_NUM_THREADS); None: default_threads()."""

@@ -60,6 +60,16 @@ def sample(clip: Clip | None, skeleton: Skeleton, times, mode: str = "auto") -> 
     return out
 
 
+def sample_weights(clip: Clip, skeleton: Skeleton, times, mode: str = "auto") -> np.ndarray:
+    """The morph weights (N, S) alone (what ``sample`` gives as ``weights``), for a caller whose
+    joints come from elsewhere (playback/kernel_path.py)."""
+    t = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    out = np.repeat(skeleton.morph.rest[None], len(t), axis=0)
+    for track in clip.morph_tracks:
+        _sample_weights(track, skeleton, t, mode, out)
+    return out
+
+
 def _sample_weights(track: Track, skeleton: Skeleton, t: np.ndarray, mode: str, out: np.ndarray) -> None:
     """Scatter a weights track's (N, C, W) samples into the (N, S) slots of the nodes it drives."""
     layout = skeleton.morph

@@ -1,11 +1,13 @@
 """The fast path for one character: the crowd's compiled kernel (anim/crowd_kernel.py) with N = 1.
 
-The kernel does what the numpy reference does for up to two mixed clips and one
-shake, to float32 palettes, in ~0.01 ms instead of ~0.4 ms. ``unsupported``
-is the one place that decides when it may run: anything it lacks (springs,
-noise, an active trigger, layers, a forced interpolation, base weights that
-leave room for the rest pose, several skins, a static mesh) sends the frame to
-the reference, with the reason the panel shows.
+The kernel does what the numpy reference does for any number of mixed clips (one slot each,
+their weights as blending.mix weighs them: the rest pose fills what they leave below 1), the
+shake and any --interp mode, to float32 palettes, in a few microseconds instead of ~0.4 ms;
+animated morph weights are sampled and mixed beside it in numpy (the weights tracks alone).
+``unsupported`` is the one place that decides when it may run: anything it lacks (springs,
+noise, an active trigger, masked / additive layers, root motion, foot locking and look-at,
+which edit the mixed local pose the kernel never builds, several skins, a static mesh) sends
+the frame to the reference, with the reason the panel shows.
 """
 
 from __future__ import annotations
@@ -15,12 +17,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..anim.pose import Pose
+from ..anim.sampling import sample_weights
 from ..model import Model
 
 if TYPE_CHECKING:
     from .engine import Engine
 
 _UNAVAILABLE: list[str] = []  # why numba cannot load, once per process
+PIPELINES_KEPT = 16  # clip sets and shakes whose prepared kernels are kept (a cross-fade swaps sets)
 
 
 def _pipeline_class():
@@ -38,9 +42,7 @@ def _pipeline_class():
 class KernelPath:
     def __init__(self, model: Model):
         self.model = model
-        self._pipe = None
-        self._key = None
-        self._bind = None
+        self._calls: dict = {}  # (clip ids, interp, shake) -> a prepared one-character kernel call
         self.static = self._model_reason(model)
 
     @staticmethod
@@ -49,8 +51,6 @@ class KernelPath:
             return f"{len(model.skins)} skins"
         if any(m.in_scene and m.skin != 0 for m in model.meshes):
             return "an unskinned mesh"
-        if any(c.morph_tracks for c in model.clips):  # the kernel samples no weights channels
-            return "animated morph weights"
         try:
             np.linalg.inv(model.skins[0].inverse_bind)
         except np.linalg.LinAlgError:
@@ -67,7 +67,6 @@ class KernelPath:
             (st.spring.enabled, "springs"),
             (st.noise.enabled, "noise"),
             (engine.motion.active(), "root motion / IK layers"),
-            (st.interp != "auto", f"interpolation forced to {st.interp}"),
             (any(envelope(t - x.start, x.duration) > 0 for x in st.triggers), "a triggered shake"),
         ]
         for on, why in reasons:
@@ -76,50 +75,58 @@ class KernelPath:
         mixer = engine.mixer()
         if mixer.layers(t):
             return "a masked or additive layer"
-        base = mixer.base(t)
-        if not base:
+        if not mixer.base(t):
             return "the rest pose"
-        if len(base) > 2:
-            return f"{len(base)} clips mixed"
-        if abs(sum(x.weight for x in base) - 1.0) > 1e-9:
-            return "base weights below 1"
         if _pipeline_class() is None:
             return _UNAVAILABLE[0]
         return None
 
-    def _pipeline(self, engine, clip_a, clip_b):
+    def _call(self, engine, clips: list):
+        """The prepared kernel call for these clip slots, the state's interpolation and shake."""
         st = engine.state
         if st.shake_enabled:
             sh = st.shake
             mods = engine.shake_modifiers(sh)
-            key = (id(clip_a), id(clip_b), mods.tobytes(), tuple(sh.trans), tuple(sh.rot))
+            shake_key = (mods.tobytes(), tuple(sh.trans), tuple(sh.rot))
         else:
-            mods, sh, key = None, None, (id(clip_a), id(clip_b))
-        if key != self._key:
+            mods, sh, shake_key = None, None, None
+        key = (tuple(id(c) for c in clips), st.interp, shake_key)
+        call = self._calls.get(key)
+        if call is None:
             skel, skin = self.model.skeleton, self.model.skins[0]
             if mods is None:
                 mods, trans, rot = np.zeros(skel.joint_count), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
             else:
                 trans, rot = sh.trans, sh.rot
-            self._pipe = _pipeline_class()(skel, skin, clip_a, clip_b, mods, trans, rot, engine.unit,
-                                           backend="numba")
-            self._key = key
-        return self._pipe
+            pipe = _pipeline_class().mixing(skel, skin, clips, mods, trans, rot, engine.unit, backend="numba",
+                                            interp=st.interp)
+            if len(self._calls) >= PIPELINES_KEPT:
+                self._calls.clear()
+            call = self._calls[key] = (pipe.prepare(1), list(clips))  # the clips kept: their ids are the key
+        return call[0]
 
     def evaluate(self, engine: Engine, t: float) -> Pose:
         from ..anim.procedural import shake_factor
 
         st = engine.state
         base = engine.mixer().base(t)
-        a, b = base[0], base[-1]
-        weight_b = b.weight if len(base) == 2 else 0.0
-        pipe = self._pipeline(engine, a.clip, b.clip)
-        shake = float(shake_factor(t, st.shake.speed, st.shake.amplitude)) * (1.0 - st.shake.fade) \
+        frame = self._call(engine, [x.clip for x in base])
+        for k, x in enumerate(base):
+            frame.times[0, k], frame.weights[0, k] = x.time, x.weight
+        frame.shake[0] = float(shake_factor(t, st.shake.speed, st.shake.amplitude)) * (1.0 - st.shake.fade) \
             if st.shake_enabled else 0.0
-        palette = pipe.evaluate(np.array([a.time]), np.array([b.time]), np.array([weight_b]), np.array([shake]))
-        skin = self.model.skins[0]
-        if self._bind is None:
-            self._bind = np.linalg.inv(skin.inverse_bind)
-        world = np.full((1, self.model.skeleton.joint_count, 4, 4), np.nan)
-        world[0, skin.joints] = palette[0].astype(np.float64) @ self._bind  # world = palette @ bind
-        return Pose(local=None, world=world, palettes=[palette])
+        palette = frame().copy()  # the frame's buffer is reused: a pose outlives the next frame
+        return Pose(local=None, world=frame.world()[None], palettes=[palette],
+                    morph_weights=self._morph_weights(base, st.interp))
+
+    def _morph_weights(self, base, interp: str) -> np.ndarray | None:
+        """(1, S) morph weights mixed as blending.mix mixes them; None where no clip animates any."""
+        if not any(x.clip.morph_tracks for x in base):
+            return None
+        layout = self.model.skeleton.morph
+        total = sum(x.weight for x in base)
+        rest_w = max(0.0, 1.0 - total)
+        out = rest_w * layout.rest[None]
+        for x in base:
+            out = out + x.weight * sample_weights(x.clip, self.model.skeleton, [x.time], interp)
+        return out / (total + rest_w)
