@@ -57,6 +57,7 @@ def refine(channels: list[Channel], max_keys: int) -> tuple[int, bool]:
         if len(pending) > checks:
             return added, True
         checks -= len(pending)
+        push = following.append
         for ch, t0, v0, t1, v1, depth in pending:
             tm = 0.5 * (t0 + t1)
             vm = ch.evaluate(tm)
@@ -67,7 +68,8 @@ def refine(channels: list[Channel], max_keys: int) -> tuple[int, bool]:
             ch.extra.append((tm, vm))
             added += 1
             if depth + 1 < MAX_DEPTH:
-                following += [(ch, t0, v0, tm, vm, depth + 1), (ch, tm, vm, t1, v1, depth + 1)]
+                push((ch, t0, v0, tm, vm, depth + 1))
+                push((ch, tm, vm, t1, v1, depth + 1))
         pending = following
     return added, False
 

@@ -58,15 +58,14 @@ def _node_channels(ex, ufbx, anim, bake, size: float, reach: dict) -> list:
         index = int(node.typed_id)
         turned = moved / reach.get(index, size)
         scene_node = ex.keep(scene_nodes[index])
-        for path, attr, constant in TRS_KEYS:
+        for field, (path, attr, constant) in enumerate(TRS_KEYS):
             keys = [(kf.time, tuple(kf.value)) for kf in ex.keep(getattr(node, attr))]
             if getattr(node, constant):
                 keys = keys[:1]  # nothing to follow
-            field = {"t": "translation", "r": "rotation", "s": "scale"}[path]
 
             def at(t: float, node=scene_node, field=field) -> tuple:
-                # a Transform is plain Python values (copied out of ufbx): nothing of the scene to hold
-                return tuple(getattr(ufbx.evaluate_transform(anim, node, t), field))
+                # a Transform is named tuples of plain values (copied out of ufbx): nothing to hold
+                return ufbx.evaluate_transform(anim, node, t)[field]
 
             out.append((index, Channel(path, keys, at, moved if path == "t" else turned)))
     return out
