@@ -19,6 +19,9 @@ def extract(ex, max_keys: int) -> None:
     import ufbx
 
     stacks = ex.keep(ex.scene.anim_stacks)
+    ex.meta["clips"] = []
+    if not len(stacks):
+        return  # nor the sizes below (a pass over every vertex)
     size, reach = fbx_sampling.reaches(ex.scene, ex.hold)
     blend_channels = ex.keep(ex.scene.blend_channels)
     by_id = {int(ex.keep(blend_channels[i]).element_id): ex.keep(blend_channels[i])
