@@ -91,3 +91,16 @@ def test_render_bench_honours_animation_options():
     assert json.loads(a.stdout)["clip"] == "wave"
     bad = run_cli("bench", BUNDLED, "--render", "--frames", "2", "--size", "64x36", "--layer", "nope:spine")
     assert bad.returncode == 2 and bad.stderr.startswith("error: ")
+
+
+@pytest.mark.parametrize("load,spin", [(0.3, "300000"), (40.0, "0")])
+def test_the_pool_spins_only_where_a_core_is_free(monkeypatch, load, spin):
+    import os
+
+    from viewer.cli.crowd_options import polite_thread_pool
+
+    monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
+    monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
+    monkeypatch.setattr(os, "getloadavg", lambda: (load, load, load))
+    polite_thread_pool()
+    assert os.environ["OMP_WAIT_POLICY"] == "PASSIVE" and os.environ["GOMP_SPINCOUNT"] == spin

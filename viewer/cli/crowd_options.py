@@ -27,7 +27,11 @@ def polite_thread_pool():
 
     if "OMP_WAIT_POLICY" not in os.environ:  # a policy the user chose is kept as it is
         os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
-        os.environ.setdefault("GOMP_SPINCOUNT", "300000")
+        # a spin pays only where a core is free: with more runnable threads than cores, the frame's
+        # last range waited on a spinning thread (2 threads at a load of 5: 600-700 ns/joint, 90-170
+        # with no spin, AMD EPYC 2 cores)
+        busy = os.getloadavg()[0] > len(os.sched_getaffinity(0)) + 1 if hasattr(os, "sched_getaffinity") else False
+        os.environ.setdefault("GOMP_SPINCOUNT", "0" if busy else "300000")
 
 
 def add_crowd_arguments(p, clip: bool = True):
