@@ -99,8 +99,9 @@ def test_the_pool_spins_only_where_a_core_is_free(monkeypatch, load, spin):
 
     from viewer.cli.crowd_options import polite_thread_pool
 
-    monkeypatch.delenv("OMP_WAIT_POLICY", raising=False)
-    monkeypatch.delenv("GOMP_SPINCOUNT", raising=False)
+    for name in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT"):  # set, then removed: restored after the test
+        monkeypatch.setenv(name, "")
+        monkeypatch.delenv(name)
     monkeypatch.setattr(os, "getloadavg", lambda: (load, load, load))
     polite_thread_pool()
     assert os.environ["OMP_WAIT_POLICY"] == "PASSIVE" and os.environ["GOMP_SPINCOUNT"] == spin
