@@ -12,7 +12,13 @@ STAMP  := $(VENV)/.installed
 APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xdotool assimp-utils nodejs npm chromium chromium-driver
 THREE_DIR := $(VENV)/node_three
 
-.PHONY: venv run test system-deps node-deps notebook-js lint goldens character demos clean fuzz
+.PHONY: venv run test test-fast system-deps node-deps notebook-js lint goldens character demos clean fuzz
+
+# pytest-xdist: one worker per core; a file's tests stay on one worker, in their order, so a module's
+# fixtures (a private Xvfb, a browser, an audit's first run) are made once.
+PYTEST_JOBS ?= auto
+PYTEST := $(PY) -m pytest -q -n $(PYTEST_JOBS) --dist loadfile
+FAST   := not window and not oracle and not slow
 
 venv: $(STAMP)
 
@@ -57,8 +63,14 @@ notebook-js: node-deps
 	@$(PY) tools/build_notebook_js.py --node-dir $(THREE_DIR) >/dev/null \
 	  || echo "warning: the notebook front end could not be built; the notebook tests will skip"
 
+# Everything, as CI runs it (.ci/run: make lint, then this).
 test: venv system-deps node-deps notebook-js
 	$(PY) -m pytest -q
+
+# The in-process lane (about a minute on 2 cores): no real window, no outside oracle (three.js, assimp,
+# Chromium, Dask), nothing marked slow; see the markers in pyproject.toml.
+test-fast: venv notebook-js
+	$(PYTEST) -m "$(FAST)"
 
 lint: venv
 	$(VENV)/bin/ruff check viewer tests tools

@@ -34,6 +34,7 @@ def test_onto_itself_reproduces_the_clip():
     assert np.abs(got[:, mapped, :3, 3] - want[:, mapped, :3, 3]).max() < 1e-6
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("source", ["bvh/01_01.bvh", "fbx/mixamo.fbx"])
 @pytest.mark.parametrize("target", ["assets/skater.glb", "gltf/khronos/CesiumMan.glb", "gltf/threejs/Xbot.glb"])
 def test_shared_motion_on_each_target_without_a_hand_written_map(source, target):
@@ -54,6 +55,7 @@ def test_shared_motion_on_each_target_without_a_hand_written_map(source, target)
     assert abs(m["floor"]["offset_share"]) < 0.05  # stands where the source stands, neither floats nor sinks
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("target", ["assets/skater.glb", "gltf/khronos/CesiumMan.glb", "gltf/threejs/Xbot.glb",
                                     "gltf/khronos/RiggedFigure.glb", "gltf/threejs/RobotExpressive.glb"])
 def test_cmu_walk_stands_on_each_targets_floor(target):

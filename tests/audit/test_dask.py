@@ -18,6 +18,8 @@ import viewer
 from tests.audit.defects import chain, write_defects
 from tests.conftest import ROOT
 
+pytestmark = pytest.mark.oracle  # a Dask cluster of processes
+
 pytest.importorskip("distributed")
 DASK = Path(sys.executable).with_name("dask")
 

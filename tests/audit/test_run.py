@@ -117,6 +117,7 @@ def _audit_children() -> set[int]:
     return out
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_what_finished(tmp_path):
     folder = tmp_path / "many"
     folder.mkdir()
@@ -178,6 +179,7 @@ def test_a_missing_file_that_appears_is_audited_again(tmp_path):
     assert not second.assets[0].cached and second.assets[0].status == "ok"
 
 
+@pytest.mark.slow  # Dask's 30 s connect timeout
 def test_a_scheduler_that_cannot_be_reached_keeps_the_last_report(library, tmp_path):
     folder, _ = library
     out = tmp_path / "out"

@@ -92,6 +92,7 @@ def test_a_grown_process_is_recycled(files, monkeypatch):
         worker.close()
 
 
+@pytest.mark.slow
 def test_a_reused_worker_does_not_grow_with_each_model(tmp_path, monkeypatch):
     """Three passes over a dozen different models, thumbnails drawn: the worker's resident memory
     after the third pass stays within 1.25x of its size after the first (each model's GL objects

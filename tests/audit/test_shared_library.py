@@ -12,6 +12,8 @@ import pytest
 import viewer
 from tests.conftest import ROOT, SHARED_MODELS, shared_model
 
+pytestmark = pytest.mark.slow
+
 # What the audit says of the untouched shared models, each explained in the README ("viewer audit").
 EXPLAINED = {
     "bvh/01_01.bvh": {"warn.units", "clip.root-motion"},

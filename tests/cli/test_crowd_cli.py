@@ -71,6 +71,7 @@ def test_crowd_render_bench_json():
     assert bad.returncode == 2 and bad.stderr.startswith("error: ")
 
 
+@pytest.mark.window
 @pytest.mark.skipif(not shutil.which("xvfb-run"), reason="xvfb-run not installed (make test installs Xvfb)")
 def test_crowd_window_draws_the_crowd(tmp_path):
     snap = tmp_path / "window.png"

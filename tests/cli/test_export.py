@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from tests.conftest import ROOT, run_cli, shared_model
 from viewer.anim.pose import evaluate
@@ -43,6 +44,7 @@ def test_bundled_character_with_the_shake_round_trips(tmp_path):
                 engine_options={"clip": "walk", "shake": "arm-shake"})
 
 
+@pytest.mark.slow
 def test_retargeted_motion_with_foot_lock_round_trips(tmp_path):
     bvh = shared_model("bvh/01_01.bvh")
     _round_trip(ROOT / "assets" / "skater.glb", tmp_path, "--motion", bvh, "--foot-lock", "--seconds", "1.5",

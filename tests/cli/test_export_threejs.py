@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from tests.conftest import ROOT, run_cli, shared_model
 from tests.io.threejs import run_script
 from viewer.io import load
 from viewer.options import defaults, engine_for
+
+pytestmark = pytest.mark.oracle  # three.js in node
 
 
 def _check(model_path, tmp_path, motion=None, extra=(), **options):

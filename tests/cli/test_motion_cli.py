@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from tests.conftest import ROOT, run_cli, shared_model
 
@@ -24,6 +25,7 @@ def test_map_json_is_a_usable_bone_map_file(tmp_path):
     assert r.returncode == 0 and "head" not in json.loads(r.stdout)["map"]
 
 
+@pytest.mark.slow
 def test_retarget_report_json_meets_the_issue(tmp_path):
     r = run_cli("retarget-report", shared_model("fbx/mixamo.fbx"), SKATER, "--json", "--frames", "400")
     assert r.returncode == 0, r.stderr
@@ -33,6 +35,7 @@ def test_retarget_report_json_meets_the_issue(tmp_path):
         assert side["locked_cm_s"] <= side["raw_cm_s"] / 3.0
 
 
+@pytest.mark.slow
 def test_retarget_report_gives_the_floor_offset_beside_skate_and_angles():
     """The target's lowest point against the source's (shares of their heights, and in metres), in the
     JSON and in the text: CMU's walk on the bundled character stands on the floor (it floated ~1 m)."""

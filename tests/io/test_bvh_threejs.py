@@ -4,11 +4,14 @@ Times are frame times: between frames three.js's mixer and this clip interpolate
 check is about reading the file."""
 
 import numpy as np
+import pytest
 
 from tests.conftest import shared_model
 from tests.io.threejs import run_script
 from viewer.cli.pose import pose_arrays
 from viewer.io.bvh import load_bvh
+
+pytestmark = pytest.mark.oracle  # three.js in node
 
 
 def test_01_01_agrees_with_threejs(tmp_path):

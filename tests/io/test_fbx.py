@@ -59,6 +59,7 @@ def test_shared_files_load_y_up_in_metres(shared):
 # Key times (frame multiples) must agree exactly; between keys the clip interpolates keys that
 # follow ufbx's evaluation of the curves (fbx_sampling): a bounded difference, checked tightly
 # in tests/io/test_fbx_sampling.py.
+@pytest.mark.slow
 @pytest.mark.parametrize("name, times, tolerance", [
     ("mixamo.fbx", [0.0, 2.5, 16.5], 1e-4), ("mixamo.fbx", [7.77, 3.0166], 1e-2),
     ("animation_with_skeleton.fbx", [0.0, 0.25, 0.5, 0.8333333333], 1e-4),

@@ -18,6 +18,8 @@ from viewer.anim.pose import evaluate
 from viewer.anim.skinning import cpu_skin
 from viewer.io import load
 
+pytestmark = pytest.mark.oracle  # three.js in node
+
 CASES = {
     "mixamo.fbx": ("mixamo.com", [0.0, 1.0, 4.5, 9.9, 16.8]),
     "morph_test.fbx": (None, [0.0]),

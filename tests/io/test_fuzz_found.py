@@ -32,6 +32,7 @@ def assert_model_or_one_line(r):
         assert r.returncode == 2 and len(lines) == 1 and lines[0].startswith("error: "), r.stderr
 
 
+@pytest.mark.slow  # a limited process per file
 @pytest.mark.skipif(not MODELS, reason="../shared/fuzz-found is absent")
 @pytest.mark.parametrize("model", MODELS, ids=lambda p: p.parent.name)
 def test_hostile_input_gives_a_model_or_one_line(model, tmp_path):

@@ -15,6 +15,7 @@ import re
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -24,6 +25,8 @@ from viewer.anim.bounds import animated_bounds
 from viewer.cli.pose import pose_arrays
 from viewer.errors import ModelError
 from viewer.io import load
+
+pytestmark = pytest.mark.slow  # 4 x 1000 hypothesis examples
 
 EXAMPLES = int(os.environ.get("VIEWER_FUZZ_EXAMPLES", "1000"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,

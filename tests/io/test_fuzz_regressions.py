@@ -102,6 +102,7 @@ def test_a_fuzz_finding_keeps_the_promise(tmp_path, suffix, content, refusal):
             load_strict(path)
 
 
+@pytest.mark.slow
 def test_thirty_thousand_sibling_frames_load_in_seconds(tmp_path):
     """The .x fuzzer's one timeout (28,681 frames 'A' under one root, past 10 s instrumented): 0.6 s
     uninstrumented, linear in the frames; held here to a few seconds."""

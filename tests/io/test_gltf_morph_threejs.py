@@ -8,6 +8,8 @@ from tests.io.threejs import run_script
 from viewer.api import Character
 from viewer.io import load
 
+pytestmark = pytest.mark.oracle  # three.js in node
+
 REL = 1e-4  # of the model's size (the bar)
 
 CASES = [  # (model, clip index, fractions of the clip's length)

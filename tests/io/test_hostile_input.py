@@ -173,6 +173,7 @@ def test_no_python_warnings_reach_the_terminal(tmp_path):
 
 # -- 3. hangs -----------------------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_twenty_thousand_equal_names_are_made_unique_in_linear_time(tmp_path):
     from viewer.io.reader_common import unique_names
 

@@ -18,7 +18,8 @@ from tests.conftest import shared_model
 from viewer.cli.pose import pose_arrays
 from viewer.io import load
 
-pytestmark = pytest.mark.skipif(shutil.which("assimp") is None, reason="assimp (assimp-utils) is not installed")
+pytestmark = [pytest.mark.oracle,
+              pytest.mark.skipif(shutil.which("assimp") is None, reason="assimp (assimp-utils) is not installed")]
 
 
 def assimp_scene(tmp_path, model):

@@ -9,7 +9,7 @@ import pytest
 
 from tests.conftest import ROOT
 
-pytestmark = pytest.mark.usefixtures("bundle")
+pytestmark = [pytest.mark.slow, pytest.mark.usefixtures("bundle")]
 pytest.importorskip("anywidget", reason="the notebook extra is not installed (pip install -e '.[notebook]')")
 
 NOTEBOOK = ROOT / "docs" / "notebook_example.ipynb"

@@ -29,6 +29,7 @@ def test_a_missing_bundle_names_the_build(monkeypatch, tmp_path):
         frontend.bundle_text()
 
 
+@pytest.mark.slow  # builds the wheel
 def test_the_wheel_carries_the_front_end(tmp_path):
     r = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
                         "-w", str(tmp_path), str(ROOT)], capture_output=True, text=True, timeout=300)

@@ -25,6 +25,7 @@ def test_show_is_lazy_and_documented():
     assert "driver" in viewer.show.__doc__ and "show" in viewer.__all__
 
 
+@pytest.mark.slow
 def test_the_readme_notebook_example_runs(tmp_path):
     text = (ROOT / "README.md").read_text()
     block = next(b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "viewer.show(" in b)

@@ -150,6 +150,7 @@ def test_triggers_envelope_and_overlap(skater):
     assert np.abs(one - plain).max() > 1e-4 and np.abs(two - one).max() > 1e-4
 
 
+@pytest.mark.slow
 def test_spring_settles_onto_the_animation(skater):
     st = clip_state("jump", mode="once")
     st.spring.enabled, st.spring.chain = True, "ponytail_01"
@@ -162,6 +163,7 @@ def test_spring_settles_onto_the_animation(skater):
     np.testing.assert_allclose(late, plain.pose_at(6.0).world[0, tip, :3, 3], atol=1e-4)
 
 
+@pytest.mark.slow
 def test_spring_is_frame_rate_independent(skater):
     # the same 1.2 s of the jump stepped at 30, 144 and 150 fps: the ponytail tip of a 1.75 m
     # character agrees with a 600 fps run within 1 mm (0.06% of its height)

@@ -47,6 +47,7 @@ def test_brdf_lut_limits():
     assert np.all(np.diff(b[0]) <= 1e-3)  # Fresnel's bias grows towards grazing
 
 
+@pytest.mark.slow  # computes the studio's IBL
 def test_the_studio_is_computed_once_then_read_from_the_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("VIEWER_CACHE_DIR", str(tmp_path))
     env.studio.cache_clear()
@@ -62,6 +63,7 @@ def test_the_studio_is_computed_once_then_read_from_the_cache(tmp_path, monkeypa
         env.studio.cache_clear()
 
 
+@pytest.mark.slow  # computes the studio's IBL
 def test_a_broken_cache_file_is_recomputed(tmp_path, monkeypatch):
     monkeypatch.setenv("VIEWER_CACHE_DIR", str(tmp_path))
     env.studio.cache_clear()

@@ -173,6 +173,7 @@ def test_a_view_that_fails_half_way_releases_what_it_made(made, synthetic, monke
     assert made and live(made) == []
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc/self/status")
 def test_resident_memory_stays_flat_over_load_render_cycles(gl, synthetic):
     """Two rounds of warm-up (allocator pools, shader compiles, the studio's IBL), then four more:
@@ -221,6 +222,7 @@ def _app_on(gl, model):
     return app
 
 
+@pytest.mark.slow
 def test_the_window_opening_the_next_model_releases_the_old_ones(gl, made, synthetic, tmp_path, monkeypatch):
     from viewer.io import load
     from viewer.render.offscreen import Offscreen

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from tests.conftest import shared_model
 from tests.ui.inprocess_app import windowless_session
@@ -24,6 +25,7 @@ def _hips(model, clip, t=0.5):
     return evaluate(model.skeleton, [], clip, np.array([t])).world[0, j, :3, 3]
 
 
+@pytest.mark.slow
 def test_a_retargeted_motion_comes_back_with_its_edits(monkeypatch, tmp_path, capsys):
     bvh = shared_model("bvh/01_01.bvh")
     session = _session(monkeypatch, tmp_path)
