@@ -50,10 +50,12 @@ class HeadlessUi:
         self.stats = SimpleNamespace(fps=60.0, frame_ms=1.0, pose_ms=0.1, draw_ms=0.5, ui_ms=0.2)
         layout.enable(True)
 
-    def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=(), open_trees: tuple[str, ...] = ()):
-        """One frame. ``press``: the buttons and selectables clicked in it (by label, without its ##id);
-        ``keys``: ImGui keys pressed and released in it (io.add_key_event, as the window's backend
-        queues them); ``open_trees``: tree nodes opened (by the start of their label). Returns its requests."""
+    def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=(), open_trees: tuple[str, ...] = (),
+              menus: tuple[str, ...] = ()):
+        """One frame. ``press``: the buttons, selectables and menu items clicked in it (by label, without
+        its ##id); ``keys``: ImGui keys pressed and released in it (io.add_key_event, as the window's
+        backend queues them); ``open_trees``: tree nodes opened (by the start of their label);
+        ``menus``: the menus held open (File, View). Returns its requests."""
         from imgui_bundle import imgui
 
         from viewer.ui import panel
@@ -68,7 +70,7 @@ class HeadlessUi:
         requests = Requests()
         host = s.host(stats=self.stats, curves=self.curves)
         handle_input(host, requests)
-        with _clicking(press, open_trees):
+        with _clicking(press, open_trees, menus):
             panel.draw_menu(host, requests)
             panel.draw_panel(host, requests, s.mem)
             if self.app is not None:
@@ -93,11 +95,27 @@ class HeadlessUi:
 
 
 @contextlib.contextmanager
-def _clicking(press, open_trees):
-    """ImGui's button, selectable and tree_node as a click on the labels named would make them answer."""
+def _clicking(press, open_trees, menus=()):
+    """ImGui's button, selectable, menu item and tree_node as a click on the labels named would make them
+    answer; the menus named as if open (their items drawn in the menu bar, the popup not opened)."""
     from imgui_bundle import imgui
 
     button, selectable, tree_node = imgui.button, imgui.selectable, imgui.tree_node
+    menu_item, begin_menu, end_menu = imgui.menu_item, imgui.begin_menu, imgui.end_menu
+    opened: list[bool] = []  # per begun menu: held open here (no ImGui popup to end)
+
+    def begin(label, *a, **k):
+        if label in menus:
+            opened.append(True)
+            return True
+        shown = begin_menu(label, *a, **k)
+        if shown:
+            opened.append(False)
+        return shown
+
+    def end():
+        if not opened.pop():
+            end_menu()
 
     def named(label: str) -> bool:
         return label.split("##")[0] in press
@@ -110,7 +128,10 @@ def _clicking(press, open_trees):
     imgui.button = lambda label, *a, **k: button(label, *a, **k) or named(label)
     imgui.selectable = lambda label, *a, **k: (lambda r: (r[0] or named(label), r[1]))(selectable(label, *a, **k))
     imgui.tree_node = open_tree
+    imgui.menu_item = lambda label, *a, **k: (lambda r: (r[0] or named(label), r[1]))(menu_item(label, *a, **k))
+    imgui.begin_menu, imgui.end_menu = begin, end
     try:
         yield
     finally:
         imgui.button, imgui.selectable, imgui.tree_node = button, selectable, tree_node
+        imgui.menu_item, imgui.begin_menu, imgui.end_menu = menu_item, begin_menu, end_menu

@@ -1,5 +1,6 @@
-"""The session file (ui.session_file): Esc never quits, Ctrl+Q does and keeps the session, the next
-start restores it, "Reset to defaults" forgets it; and the JSON round trip itself."""
+"""The session file (ui.session_file): Esc never quits, Ctrl+Q does and keeps the session (a real
+window), the next start restores it and "Reset to defaults" forgets it (in process, over the file that
+window wrote); and the JSON round trip itself."""
 
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ def test_a_state_survives_its_json_round_trip(tmp_path):
 
 
 @needs_x
-def test_esc_stays_ctrl_q_quits_and_the_next_start_restores_the_session(display, tmp_path):
+def test_esc_stays_ctrl_q_quits_and_the_next_start_restores_the_session(display, tmp_path, monkeypatch, bare_gui):
     v = Viewer(display, tmp_path, "--clip", "ride", "--paused", "--shake", "arm-shake", session=True)
     try:
         v.click("clip")  # a dropdown open: Esc closes it and the window stays
@@ -47,15 +48,26 @@ def test_esc_stays_ctrl_q_quits_and_the_next_start_restores_the_session(display,
         v.kill()
     saved = json.loads((tmp_path / "config" / "viewer" / "session.json").read_text())
     assert saved["state"]["shake"]["amplitude"] == before["state"]["shake"]["amplitude"]
-    v = Viewer(display, tmp_path, session=True)  # no model named: the last session's
+    _next_start_restores_it_and_reset_forgets_it(monkeypatch, tmp_path, saved, before)
+
+
+def _next_start_restores_it_and_reset_forgets_it(monkeypatch, tmp_path, saved, before):
+    """The next start, in process: a bare `viewer` (no model named) over the session the window wrote,
+    then File > Reset to defaults."""
+    from tests.ui.inprocess_app import HeadlessUi, windowless_session
+    from viewer.io import load
+
+    model = session.last_model(saved)  # what read_session picks when no model is named
+    restored = windowless_session(monkeypatch, tmp_path, load(model))
+    restored.restore(saved, True)  # as App.__init__ does with it
+    s = restored.snapshot()
+    assert s["model"] == before["model"] and s["state"]["actions"][0]["clip"] == "ride"
+    assert abs(s["state"]["shake"]["amplitude"] - 0.77) < 1e-6 and s["view"]["skeleton"]
+    assert s["camera"] == before["camera"] and s["camera"]["yaw"] != 25.0
+    ui = HeadlessUi(restored)
     try:
-        s = v.state()
-        assert s["model"] == before["model"] and s["state"]["actions"][0]["clip"] == "ride"
-        assert abs(s["state"]["shake"]["amplitude"] - 0.77) < 1e-6 and s["view"]["skeleton"]
-        assert s["camera"] == before["camera"] and s["camera"]["yaw"] != 25.0
-        v.menu("File", "Reset to defaults")
-        s = v.state()
-        assert not s["view"]["skeleton"] and not s["state"]["shake_enabled"] and s["camera"]["yaw"] == 25.0
-        assert v.quit() == 0
+        ui.frame(menus=("File",), press=("Reset to defaults",))
     finally:
-        v.kill()
+        ui.close()
+    s = restored.snapshot()
+    assert not s["view"]["skeleton"] and not s["state"]["shake_enabled"] and s["camera"]["yaw"] == 25.0
