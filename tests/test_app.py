@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from tests.xwindow import BUNDLED, Viewer, needs_x
@@ -42,11 +40,7 @@ def test_a_broken_file_leaves_the_window_and_the_model(display, tmp_path):
         v.click("notice 0 close")  # the notice sits over the scene until dismissed
         after = v.screenshot()
         np.testing.assert_array_equal(v.scene(before), v.scene(after))  # still the skater, same frame
-        fifo = tmp_path / "pipe.x"  # hostile input (issue 9): reading it would block the window forever
-        os.mkfifo(fifo)
-        v.open_path(fifo)
-        v.wait(lambda: "error: pipe.x: " in v.output() and "not a regular file" in v.output(), 20, "the FIFO's error")
-        assert v.proc.poll() is None
+        # a FIFO typed in (issue 9): tests/test_session.py::test_a_bad_file_leaves_the_model_with_one_error
         assert v.quit() == 0
     finally:
         v.kill()

@@ -62,9 +62,10 @@ def test_a_bad_file_leaves_the_model_with_one_error(monkeypatch, tmp_path, capsy
     assert any("truncated GLB" in n[1] for n in session.view.notices)
     fifo = tmp_path / "pipe.x"  # hostile input (issue 9): reading it would block the window forever
     os.mkfifo(fifo)
-    assert not session.open(str(fifo))
+    assert not session.open(str(fifo))  # returns (the window's frame goes on): not blocked on the pipe
     out = capsys.readouterr().out
     assert "error: pipe.x: " in out and "not a regular file" in out
+    assert session.model.path == BUNDLED
 
 
 def test_opening_a_model_tells_the_window_and_keeps_the_settings(monkeypatch, tmp_path):
