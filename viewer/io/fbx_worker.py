@@ -23,13 +23,16 @@ import array
 import os
 import sys
 
-from . import fbx_protocol, fbx_stacks
+from . import fbx_protocol, fbx_stacks, fbx_worker_meshes
 from .fbx_protocol import name
 
 DEFAULT_MAX_KEYS = 200_000
 
 
 class Extract:
+    """One parse's output as it is gathered: the file, nodes and materials here, the meshes
+    (fbx_worker_meshes) and the animation stacks (fbx_stacks), every binding object held."""
+
     def __init__(self, scene):
         self.scene = scene
         self.hold: list = [scene]  # every binding object stays alive until the process exits
@@ -54,7 +57,7 @@ class Extract:
         self.file_info()
         self.nodes()
         self.materials()
-        self.meshes()
+        fbx_worker_meshes.extract(self)
         fbx_stacks.extract(self, max_keys)
 
     # -- the file and its nodes ---------------------------------------------------------
@@ -129,103 +132,8 @@ class Extract:
             self.meta.setdefault("textures", []).append(entry)
         return self.textures[key]
 
-    # -- meshes -------------------------------------------------------------------------
-
-    def meshes(self):
-        out = []
-        meshes = self.keep(self.scene.meshes)
-        for i in range(len(meshes)):
-            mesh = self.keep(meshes[i])
-            instances = self.keep(mesh.instances)
-            nodes = [int(self.keep(instances[k]).typed_id) for k in range(len(instances))]
-            if not nodes:
-                continue
-            out.append(self.mesh(len(out), mesh, nodes))
-        self.meta["meshes"] = out
-
-    def attribute(self, k: int, kind: str, attr) -> str | None:
-        attr = self.keep(attr)
-        if not attr.exists:
-            return None
-        values = self.keep(attr.values)
-        indices = self.keep(attr.indices)
-        self.put(kind, values, k)
-        self.ints(kind + "_idx", indices, k)
-        return kind
-
-    def mesh(self, k: int, mesh, nodes: list[int]) -> dict:
-        faces = self.keep(mesh.faces)
-        self.put("faces", faces, k)  # (index_begin, num_indices) as uint32 pairs
-        self.ints("face_mat", self.keep(mesh.face_material), k)
-        mats = self.keep(mesh.materials)
-        info = {"name": str(mesh.name), "nodes": nodes,
-                "materials": [self.material_index.get(int(self.keep(mats[j]).typed_id)) for j in range(len(mats))],
-                "attributes": [a for a in (
-                    self.attribute(k, "pos", mesh.vertex_position),
-                    self.attribute(k, "nrm", mesh.vertex_normal),
-                    self.attribute(k, "uv", mesh.vertex_uv),
-                    self.attribute(k, "col", mesh.vertex_color)) if a]}
-        skins = self.keep(mesh.skin_deformers)
-        if len(skins):
-            if len(skins) > 1:
-                self.meta["warnings"].append(f"mesh {mesh.name!r} has {len(skins)} skin deformers; "
-                                             "the first is used")
-            info["skin"] = self.skin(k, self.keep(skins[0]))
-        info["blend_shapes"] = self.blend_shapes(k, mesh)
-        return info
-
-    def skin(self, k: int, skin) -> dict:
-        clusters = self.keep(skin.clusters)
-        bones = []
-        ibm, verts, weights, slot = array.array("d"), array.array("q"), array.array("d"), array.array("q")
-        for c in range(len(clusters)):
-            cl = self.keep(clusters[c])
-            bone = cl.bone_node
-            if bone is None:
-                continue
-            bone = self.keep(bone)
-            v, w = self.keep(cl.vertices), self.keep(cl.weights)
-            verts.extend(list(v))
-            weights.extend(list(w))
-            slot.extend([len(bones)] * len(v))
-            bones.append(int(bone.typed_id))
-            ibm.extend(_matrix(cl.geometry_to_bone))
-        self.put("skin_v", verts, k)
-        self.put("skin_w", weights, k)
-        self.put("skin_c", slot, k)
-        self.put("skin_ibm", ibm, k)
-        return {"name": str(skin.name), "bones": bones}
-
-    def blend_shapes(self, k: int, mesh) -> list[dict]:
-        out = []
-        deformers = self.keep(mesh.blend_deformers)
-        for d in range(len(deformers)):
-            channels = self.keep(self.keep(deformers[d]).channels)
-            for c in range(len(channels)):
-                ch = self.keep(channels[c])
-                shape = ch.target_shape
-                if shape is None:
-                    continue
-                shape = self.keep(shape)
-                b = len(out)
-                v, p = self.keep(shape.offset_vertices), self.keep(shape.position_offsets)
-                n = self.keep(shape.normal_offsets)
-                self.ints("shape_v", v, k, b)
-                self.put("shape_p", p, k, b)
-                if len(n) == len(v) and len(n):
-                    self.put("shape_n", n, k, b)
-                out.append({"name": str(ch.name), "weight": float(ch.weight), "element": int(ch.element_id),
-                            "in_betweens": max(len(self.keep(ch.keyframes)) - 1, 0)})
-        return out
-
     def write(self, stream) -> None:
         fbx_protocol.write(stream, self.meta, self.arrays)
-
-
-def _matrix(m) -> list[float]:
-    """ufbx's affine matrix (four column vectors) as 16 numbers, row-major, for column vectors."""
-    c = [tuple(m.c0), tuple(m.c1), tuple(m.c2), tuple(m.c3)]
-    return [c[j][i] for i in range(3) for j in range(4)] + [0.0, 0.0, 0.0, 1.0]
 
 
 def load_options(ufbx) -> dict:
