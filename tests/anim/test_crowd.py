@@ -64,9 +64,9 @@ def compare(model, clip_a, clip_b, n=257, attenuation=0.3, interp="auto"):
     rng = np.random.default_rng(0)
     span = max(clip_a.duration, clip_b.duration) + 0.5
     ta, tb = rng.uniform(-0.2, span, n), rng.uniform(-0.2, span, n)
-    ta[:3] = [clip_a.start, clip_a.duration, 0.3]  # exactly on keys and at the ends
+    ta[:3] = [clip_a.start, clip_a.duration, 0.3][:n]  # exactly on keys and at the ends
     w = rng.uniform(0, 1, n)
-    w[:2] = [0.0, 1.0]
+    w[:2] = [0.0, 1.0][:n]
     f = rng.uniform(-0.4, 0.4, n)
     got, want = fast.evaluate(ta, tb, w, f), ref.evaluate(ta, tb, w, f)
     assert got.dtype == np.float32 and got.shape == want.shape
@@ -212,3 +212,24 @@ def test_a_deep_skeleton_stays_within_float32_of_the_reference():
     shake = rng.uniform(-0.3, 0.3, 33)
     want = ref.mix(times, weights, shake)
     np.testing.assert_allclose(fast.mix(times, weights, shake), want, atol=F32_TOL * max(1.0, np.abs(want).max()))
+
+
+@pytest.mark.parametrize("n", [1, 2])
+def test_one_or_two_characters_take_their_own_path_and_match_the_reference(tmp_path, n):
+    """crowd_one (a character at a time, vectorised over its joints): every interpolation, K clips."""
+    model = mixed_interpolation_model(tmp_path / "mixed.glb")
+    for interp in ("auto", "nearest", "cubic"):
+        fast, ref = k_clip_pipelines(model, [model.clip("a"), model.clip("b")], interp)
+        rng = np.random.default_rng(11)
+        times = rng.uniform(-0.2, 2.4, (40, 2))
+        times[:4, 0] = [0.0, 0.3, 1.9, 0.35]  # on keys and at the ends
+        weights, shake = rng.uniform(0, 1, (40, 2)), rng.uniform(-0.4, 0.4, 40)
+        want = ref.mix(times, weights, shake)
+        for i in range(0, 40, n):
+            np.testing.assert_allclose(fast.mix(times[i:i + n], weights[i:i + n], shake[i:i + n]), want[i:i + n],
+                                       atol=F32_TOL)
+    bundled = load(resources.bundled_character())
+    fast, ref = k_clip_pipelines(bundled, [bundled.clip("walk"), bundled.clip("ride"), bundled.clip("wave")])
+    rng = np.random.default_rng(n)
+    times, weights, shake = rng.uniform(0, 2, (n, 3)), rng.uniform(0, 0.6, (n, 3)), rng.uniform(-0.4, 0.4, n)
+    np.testing.assert_allclose(fast.mix(times, weights, shake), ref.mix(times, weights, shake), atol=F32_TOL)

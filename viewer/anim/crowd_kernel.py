@@ -550,6 +550,141 @@ def crowd_range(lo, hi, st, sc, times_in, weights, shake, out):
                     out[U(o + k * 16 + 12 + c)] = ib[k, 3, c]
 
 
+# ---- a few characters: one at a time, the per-joint steps vectorised over the joints ----------------
+
+@njit(**FAST)
+def crowd_one(i, st, sc, times_in, weights, shake, out):
+    """Instance i alone, in the thread's scratch (world holds, joint-major, its world matrices
+    (12 per joint), then the local matrices and the mix's sums as rows of J): what a block of W
+    costs in set-up per joint, one character does not pay. The same arithmetic as crowd_range per
+    value, in another order: it agrees with the reference within the same float32 bound, but is
+    not bit-identical with the block path."""
+    lines, slots, lstep, times, values, maps, joint_table, axes, mod_values, fixed, joints, ib, rest = st
+    rows, world, trig, pal, lanes, sh, pose, acc, m = sc
+    nj, n_skin, nk = joint_table.shape[0], joints.shape[0], slots.shape[0]
+    total = 0.0
+    for k in range(nk):
+        _sample(lines, slots[k, 0], slots[k, 1], lstep, times, values, times_in[i, k], rows, 0)
+        total += weights[i, k]
+        lanes[k] = weights[i, k]
+    rest_w = max(0.0, 1.0 - total)
+    wr, inv_w = F(rest_w), F(1.0 / (total + rest_w))
+    sh[0] = shake[i]
+    _trig_one(sh, mod_values, axes, trig)
+    loc, sums = 12 * (nj + 1), 24 * (nj + 1)  # where the local matrices and the sums start in world
+    for j in range(nj):  # rest and slot 0
+        w0 = lanes[0]
+        ax, ay = rows[U(maps[0, j, 3])], rows[U(maps[0, j, 4])]
+        az, aw = rows[U(maps[0, j, 5])], rows[U(maps[0, j, 6])]
+        rx, ry, rz, rw = rest[j, 3], rest[j, 4], rest[j, 5], rest[j, 6]
+        ws = -wr if rx * ax + ry * ay + rz * az + rw * aw < _0 else wr
+        for c in range(10):
+            r = ws if 3 <= c < 7 else wr
+            world[U(sums + c * nj + j)] = r * rest[j, c] + w0 * rows[U(maps[0, j, c])]
+    for k in range(1, nk):
+        w = lanes[k]
+        for j in range(nj):
+            dot = rows[U(maps[0, j, 3])] * rows[U(maps[k, j, 3])] + rows[U(maps[0, j, 4])] * rows[U(maps[k, j, 4])] \
+                + rows[U(maps[0, j, 5])] * rows[U(maps[k, j, 5])] + rows[U(maps[0, j, 6])] * rows[U(maps[k, j, 6])]
+            ws = -w if dot < _0 else w
+            for c in range(10):
+                world[U(sums + c * nj + j)] += (ws if 3 <= c < 7 else w) * rows[U(maps[k, j, c])]
+    tx, ty, tz = F(axes[0]), F(axes[1]), F(axes[2])
+    for j in range(nj):
+        _local_one(world, sums, loc, nj, j, inv_w, trig, joint_table[j, LEVEL] * 7, fixed, joint_table[j, FIXED],
+                   tx, ty, tz)
+    for j in range(nj):  # world = world[parent] @ local, skipping what no skin joint needs
+        if not joint_table[j, NEEDED]:
+            continue
+        p = joint_table[j, PARENT]
+        a, b = j * 12, loc + j * 12
+        for r in range(3):
+            if p >= 0:
+                w0, w1, w2, w3 = world[U(p * 12 + 4 * r)], world[U(p * 12 + 4 * r + 1)], \
+                    world[U(p * 12 + 4 * r + 2)], world[U(p * 12 + 4 * r + 3)]
+            else:
+                w0, w1, w2, w3 = F(r == 0), F(r == 1), F(r == 2), _0
+            for c in range(4):
+                world[U(a + 4 * r + c)] = w0 * world[U(b + c)] + w1 * world[U(b + 4 + c)] \
+                    + w2 * world[U(b + 8 + c)] + (w3 if c == 3 else _0)
+    o = i * n_skin * 16
+    for k in range(n_skin):  # the palettes: world @ inverse_bind, straight into out
+        jj = joints[k] * 12
+        for r in range(3):
+            w0, w1, w2, w3 = world[U(jj + 4 * r)], world[U(jj + 4 * r + 1)], world[U(jj + 4 * r + 2)], \
+                world[U(jj + 4 * r + 3)]
+            for c in range(4):
+                out[U(o + k * 16 + 4 * r + c)] = w0 * ib[k, 0, c] + w1 * ib[k, 1, c] + w2 * ib[k, 2, c] \
+                    + w3 * ib[k, 3, c]
+        for c in range(4):
+            out[U(o + k * 16 + 12 + c)] = ib[k, 3, c]
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, fastmath={"nnan", "ninf", "nsz", "arcp", "contract"})
+def _trig_one(sh, mod_values, axes, trig):
+    """_trig for one character: per level l, trig[7 l:7 l + 7] = cos / sin of the three angles, f
+    (the loop over the levels is the vector one)."""
+    r0, r1, r2, f = F(axes[3]), F(axes[4]), F(axes[5]), sh[0]
+    for lv in range(mod_values.shape[0]):
+        fl = f * F(mod_values[lv])
+        c0, s0 = _sincos(r0 * fl)
+        c1, s1 = _sincos(r1 * fl)
+        c2, s2 = _sincos(r2 * fl)
+        trig[U(lv * 7)], trig[U(lv * 7 + 1)], trig[U(lv * 7 + 2)], trig[U(lv * 7 + 3)] = c0, s0, c1, s1
+        trig[U(lv * 7 + 4)], trig[U(lv * 7 + 5)], trig[U(lv * 7 + 6)] = c2, s2, fl
+    for lv in range(mod_values.shape[0]):  # the rare huge angle, with libm
+        fl = np.float64(f * F(mod_values[lv]))
+        for axis in range(3):
+            a = np.float64(F(axes[3 + axis])) * fl
+            if abs(a) >= SINCOS_LIMIT:
+                trig[lv * 7 + 2 * axis], trig[lv * 7 + 2 * axis + 1] = math.cos(a), math.sin(a)
+
+
+@njit(inline="always", **FAST)
+def _local_one(world, sums, loc, nj, j, inv_w, trig, g, fm, fs, tx, ty, tz):
+    """Joint j's local matrix (T R S of the mix's sums, or the fixed rest matrix) times the shake,
+    into world[loc + 12 j:]: _local for one character."""
+    qx, qy = world[U(sums + 3 * nj + j)], world[U(sums + 4 * nj + j)]
+    qz, qw = world[U(sums + 5 * nj + j)], world[U(sums + 6 * nj + j)]
+    n2 = qx * qx + qy * qy + qz * qz + qw * qw
+    ok = _1 if n2 > _TINY else _0
+    inv = _1 / math.sqrt(max(n2, _TINY)) * ok
+    qx, qy, qz, qw = qx * inv, qy * inv, qz * inv, qw * inv + (_1 - ok)
+    sx, sy = world[U(sums + 7 * nj + j)] * inv_w, world[U(sums + 8 * nj + j)] * inv_w
+    sz = world[U(sums + 9 * nj + j)] * inv_w
+    xx, yy, zz = qx * qx, qy * qy, qz * qz
+    xy, xz, yz = qx * qy, qx * qz, qy * qz
+    wx, wy, wz = qw * qx, qw * qy, qw * qz
+    m00, m01, m02 = (_1 - _2 * (yy + zz)) * sx, _2 * (xy - wz) * sy, _2 * (xz + wy) * sz
+    m10, m11, m12 = _2 * (xy + wz) * sx, (_1 - _2 * (xx + zz)) * sy, _2 * (yz - wx) * sz
+    m20, m21, m22 = _2 * (xz - wy) * sx, _2 * (yz + wx) * sy, (_1 - _2 * (xx + yy)) * sz
+    m03, m13 = world[U(sums + j)] * inv_w, world[U(sums + nj + j)] * inv_w
+    m23 = world[U(sums + 2 * nj + j)] * inv_w
+    if fs >= 0:
+        m00, m01, m02, m03 = fm[fs, 0, 0], fm[fs, 0, 1], fm[fs, 0, 2], fm[fs, 0, 3]
+        m10, m11, m12, m13 = fm[fs, 1, 0], fm[fs, 1, 1], fm[fs, 1, 2], fm[fs, 1, 3]
+        m20, m21, m22, m23 = fm[fs, 2, 0], fm[fs, 2, 1], fm[fs, 2, 2], fm[fs, 2, 3]
+    cx, snx, cy, sny = trig[g], trig[g + 1], trig[g + 2], trig[g + 3]
+    cz, snz, f = trig[g + 4], trig[g + 5], trig[g + 6]
+    o00, o01, o02 = cz * cy, cz * sny * snx - snz * cx, cz * sny * cx + snz * snx
+    o10, o11, o12 = snz * cy, snz * sny * snx + cz * cx, snz * sny * cx - cz * snx
+    o20, o21, o22 = -sny, cy * snx, cy * cx
+    o03, o13, o23 = tx * f, ty * f, tz * f
+    b = loc + 12 * j
+    world[U(b)] = m00 * o00 + m01 * o10 + m02 * o20
+    world[U(b + 1)] = m00 * o01 + m01 * o11 + m02 * o21
+    world[U(b + 2)] = m00 * o02 + m01 * o12 + m02 * o22
+    world[U(b + 3)] = m00 * o03 + m01 * o13 + m02 * o23 + m03
+    world[U(b + 4)] = m10 * o00 + m11 * o10 + m12 * o20
+    world[U(b + 5)] = m10 * o01 + m11 * o11 + m12 * o21
+    world[U(b + 6)] = m10 * o02 + m11 * o12 + m12 * o22
+    world[U(b + 7)] = m10 * o03 + m11 * o13 + m12 * o23 + m13
+    world[U(b + 8)] = m20 * o00 + m21 * o10 + m22 * o20
+    world[U(b + 9)] = m20 * o01 + m21 * o11 + m22 * o21
+    world[U(b + 10)] = m20 * o02 + m21 * o12 + m22 * o22
+    world[U(b + 11)] = m20 * o03 + m21 * o13 + m22 * o23 + m23
+
+
 # ---- the table: every array the kernel reads as (address, shape) in one int64 array ---------------
 
 STATIC = ("lines", "slots", "lstep", "times", "values", "maps", "joint_table", "axes", "mod_values", "fixed",
@@ -598,6 +733,14 @@ def _thread(sc, t):
 def crowd_serial(table, times, weights, shake, out):
     """Every instance on the calling thread (the first scratch set)."""
     crowd_range(0, times.shape[0], _static(table), _thread(_scratch(table), 0), times, weights, shake, out)
+
+
+@njit(cache=True, error_model="numpy")
+def crowd_few(table, times, weights, shake, out):
+    """Up to FEW instances, one at a time (crowd_one), on the calling thread."""
+    st, sc = _static(table), _thread(_scratch(table), 0)
+    for i in range(times.shape[0]):
+        crowd_one(i, st, sc, times, weights, shake, out)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
@@ -681,6 +824,9 @@ RANGE = 4 * W
 # Below this many joints per frame (about 0.5 ms on one core) waking the pool costs more than it
 # saves: a worker thread that has gone to sleep can take a scheduler slice to come back.
 MIN_PARALLEL_JOINTS = 6000
+# Up to this many instances go one at a time (crowd_one): a block's lane loops cost the same for
+# one lane as for W, so a single character paid for eight.
+FEW = 2
 
 
 class CrowdKernel:
@@ -741,6 +887,8 @@ class CrowdKernel:
     def _runner(self, n: int):
         """The call for n instances: serial, or on the pool (whose scratch is made here, once)."""
         ranges = -(-n // RANGE)
+        if n <= FEW:
+            return crowd_few
         if self.threads == 1 or ranges == 1 or n * len(self.p.skin.joints) < MIN_PARALLEL_JOINTS:
             return crowd_serial
         if len(self.scratch["rows"]) < numba.config.NUMBA_NUM_THREADS:  # thread ids run up to the pool's size
@@ -796,12 +944,15 @@ class CrowdFrame:
         return self.out
 
     def world(self) -> np.ndarray:
-        """(J, 4, 4) float64: the world matrices of the last block's first instance (instance 0 of
-        a one-character frame) after a call, read from the serial scratch; NaN for nodes no skin
-        joint needs (the kernel skips them)."""
+        """(J, 4, 4) float64: the world matrices of the last instance of a frame of up to FEW (the
+        last block's first instance of a larger one) after a call, read from the serial scratch;
+        NaN for nodes no skin joint needs (the kernel skips them)."""
         kernel = self._arrays
         j = kernel[0]["joint_table"].shape[0]
-        rows = kernel[1]["world"][0].reshape(j + 1, 12, W)[:j, :, 0].astype(np.float64)
+        if len(self.shake) <= FEW:  # crowd_one's layout: 12 per joint
+            rows = kernel[1]["world"][0][:12 * j].reshape(j, 12).astype(np.float64)
+        else:
+            rows = kernel[1]["world"][0].reshape(j + 1, 12, W)[:j, :, 0].astype(np.float64)
         out = np.empty((j, 4, 4))
         out[:, :3] = rows.reshape(j, 3, 4)
         out[:, 3] = (0.0, 0.0, 0.0, 1.0)

@@ -143,16 +143,30 @@ class CrowdTask:
         offset_b = 0.5 * max(b.duration - b.start, 0.0) if b is a else 0.0
         strength = 0.0 if self.shake_label == "none" else self.shake.amplitude * (1.0 - self.shake.fade)
         speed = self.shake.speed
-        t_flat, w_flat = times.reshape(-1), weights.reshape(-1)  # flat views: one index per store
+        # memoryviews of the arrays: a store costs a third of a numpy one (a frame of one character
+        # is a few microseconds, and this is part of it)
+        tv, wv, sv = memoryview(times.reshape(-1)), memoryview(weights.reshape(-1)), memoryview(shake)
+        if mode == "loop" and weight == ("oscillate",):  # the default task, written out
+            sa, la = a.start, max(a.duration - a.start, 1e-9)
+            sb, lb = b.start, max(b.duration - b.start, 1e-9)
+            sin, cos = math.sin, math.cos
+
+            def looping(now):
+                for i in range(n):
+                    t = now + i * STAGGER
+                    tv[2 * i], tv[2 * i + 1] = sa + (t - sa) % la, sb + (t + offset_b - sb) % lb
+                    w = 0.5 + 0.5 * sin(0.8 * t + i)
+                    wv[2 * i], wv[2 * i + 1], sv[i] = 1.0 - w, w, cos(t * speed) * strength
+            return looping
 
         def scalar(now):  # a few characters: Python floats stored one by one, no numpy calls
             for i in range(n):
                 t = now + i * STAGGER
-                t_flat[2 * i] = wrap(t, a, mode)
-                t_flat[2 * i + 1] = wrap(t + offset_b, b, mode)
+                tv[2 * i] = wrap(t, a, mode)
+                tv[2 * i + 1] = wrap(t + offset_b, b, mode)
                 w = weight_at(weight, t, i, math)
-                w_flat[2 * i], w_flat[2 * i + 1] = 1.0 - w, w
-                shake[i] = math.cos(t * speed) * strength
+                wv[2 * i], wv[2 * i + 1] = 1.0 - w, w
+                sv[i] = math.cos(t * speed) * strength
         return scalar
 
 
