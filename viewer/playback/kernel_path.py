@@ -43,6 +43,7 @@ class KernelPath:
     def __init__(self, model: Model):
         self.model = model
         self._calls: dict = {}  # (clip ids, interp, shake) -> a prepared one-character kernel call
+        self._base = None  # (engine, t, the mix actions) that unsupported found at t
         self.static = self._model_reason(model)
 
     @staticmethod
@@ -75,8 +76,10 @@ class KernelPath:
         mixer = engine.mixer()
         if mixer.layers(t):
             return "a masked or additive layer"
-        if not mixer.base(t):
+        base = mixer.base(t)
+        if not base:
             return "the rest pose"
+        self._base = (engine, t, base)  # evaluate(engine, t), which follows, reuses it
         if _pipeline_class() is None:
             return _UNAVAILABLE[0]
         return None
@@ -109,7 +112,9 @@ class KernelPath:
         from ..anim.procedural import shake_factor
 
         st = engine.state
-        base = engine.mixer().base(t)
+        known = self._base
+        self._base = None
+        base = known[2] if known is not None and known[0] is engine and known[1] == t else engine.mixer().base(t)
         frame = self._call(engine, [x.clip for x in base])
         for k, x in enumerate(base):
             frame.times[0, k], frame.weights[0, k] = x.time, x.weight
