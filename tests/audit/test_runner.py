@@ -53,11 +53,24 @@ def test_an_asset_past_its_time_is_stopped_and_the_next_runs(files):
 
 
 def test_an_asset_over_its_memory_is_stopped(files):
-    worker = GuardedWorker(timeout=60, memory_mb=40)  # an interpreter with numpy is past 40 MB
+    # the child is ready at ~30 MB (an interpreter with numpy); drawing the thumbnail loads Mesa's
+    # llvmpipe, which takes it far past 60 MB: the asset, not the start, goes over
+    worker = GuardedWorker(timeout=60, memory_mb=60)
+    try:
+        result = worker.run(files[0], "still")
+        assert codes(result) == ["load.memory"]
+        assert "went over 60 MB" in result["record"]["findings"][0]["message"]
+        assert worker.started == 1 and worker.proc is None  # killed, and no other started for it
+    finally:
+        worker.close()
+
+
+def test_a_child_over_its_memory_before_it_is_ready_is_ended_and_said_so(files):
+    worker = GuardedWorker(timeout=60, memory_mb=5)  # the interpreter alone is past 5 MB
     try:
         result = worker.run(files[0], "none")
         assert codes(result) == ["load.memory"]
-        assert "went over 40 MB" in result["record"]["findings"][0]["message"]
+        assert worker.proc is None  # not left running behind the finding
     finally:
         worker.close()
 

@@ -53,8 +53,9 @@ class GuardedWorker:
         self.stopped = False  # set by kill(): the run is ending
         self._lock = threading.Lock()
 
-    def _start(self) -> subprocess.Popen | None:
-        """A fresh child, once it says it is ready (its imports done: an asset's time is its own)."""
+    def _start(self) -> tuple[subprocess.Popen | None, str]:
+        """A fresh child once it says it is ready (its imports done: an asset's time is its own), or
+        None and why not ("timeout" | "memory" | "crash"; the child is ended, never left behind)."""
         env = dict(os.environ, PYTHONUNBUFFERED="1")
         proc = subprocess.Popen([sys.executable, "-m", "viewer.audit.child"], stdin=subprocess.PIPE,
                                 stdout=subprocess.PIPE, stderr=None if os.environ.get("VIEWER_DEBUG")
@@ -62,20 +63,22 @@ class GuardedWorker:
         with self._lock:
             if self.stopped:
                 _end(proc)
-                return None
+                return None, "crash"
             self.proc = proc
         self.done, self.baseline_mb = 0, 0.0
         self.started += 1
         kind, answer = _receive(proc, time.perf_counter(), START_TIMEOUT, self.memory_mb)
-        return proc if (kind, answer) == ("answer", READY) else None
+        if (kind, answer) == ("answer", READY):
+            return proc, kind
+        self._discard(proc)
+        return None, "crash" if kind == "answer" else kind
 
     def run(self, path: str, thumbnails: str) -> dict:
         """The asset's result (asset.audit_asset's dict); a failure record when the child did not answer."""
-        proc = self.proc
+        proc, kind, answer = self.proc, "crash", None
         if proc is None or proc.poll() is not None:
-            proc = self._start()
+            proc, kind = self._start()
         t0 = time.perf_counter()
-        kind, answer = "crash", None
         if proc is not None:
             try:
                 write_message(proc.stdin, (path, thumbnails))
