@@ -255,7 +255,6 @@ class App:
         """The ImGui frame: input, menu, timeline, panel, browser, overlays, gizmo, HUD, help; this
         frame's requests and whether a widget is being edited (an undo step waits for its end)."""
         from .ui.controls import editing, handle_input
-        from .ui.panel import draw_menu, draw_panel
         from .ui.requests import Requests
 
         self.ui.new_frame()
@@ -264,15 +263,22 @@ class App:
                                  chords=list(self._chords))
         handle_input(host, requests)
         self._chords.clear()
+        self.draw_ui(host, requests, views)
+        still_editing = editing()
+        self.ui.render()
+        return requests, still_editing
+
+    def draw_ui(self, host, requests, views):
+        """Inside the ImGui frame, after the input: the menu, timeline, panel, browser, overlays, gizmo,
+        HUD and help (what tests/ui's HeadlessUi draws in process, without a window)."""
+        from .ui.panel import draw_menu, draw_panel
+
         draw_menu(host, requests)
         self._timeline(host)
         draw_panel(host, requests, self.session.mem)
         requests.open_path = self.browser.draw(self.session.view.recent_files, self.ui_scale) or requests.open_path
         self._overlays(views)
         self._extras(host, requests, views)
-        still_editing = editing()
-        self.ui.render()
-        return requests, still_editing
 
     def _is_still(self) -> bool:
         """This frame changed nothing: paused, the scene shown again (its 4x image drawn), nothing recording."""

@@ -22,6 +22,8 @@ def windowless_app(monkeypatch, tmp_path, model, state=None):
     """App over a windowless session: the renderer a stand-in (tests that draw put a real one), the
     3D view's aspect from App.viewports once the test gives it a window."""
     from viewer.app import App
+    from viewer.ui.file_browser import FileBrowser
+    from viewer.ui.timeline import TimelineView
 
     app = App.__new__(App)
     app.args = SimpleNamespace(frames=0, fixed_frames=False, record=None)
@@ -29,6 +31,7 @@ def windowless_app(monkeypatch, tmp_path, model, state=None):
     app.window = SimpleNamespace(framebuffer_size=lambda: (1280, 720), size=lambda: (1280, 720),
                                  set_title=lambda title: None)
     app.ui_scale = 1.0
+    app.browser, app.timeline = FileBrowser(), TimelineView()
     app.playblast, app._scene_key, app._still = None, None, 0  # as App.__init__ leaves them
     app.session = windowless_session(monkeypatch, tmp_path, model, state, aspect=app.view_aspect)
     app.session.closing.append(lambda: app._step_playblast(cancel=True))
@@ -40,7 +43,8 @@ class HeadlessUi:
     """The window's UI frame over a session, Dear ImGui in process (a `gui` fixture must be active): the
     session's tick, the input handling, the menu and the panel, then the requests carried out, as
     App.frame does them, without drawing the scene. What the panel displays is recorded (ui.layout).
-    With ``app`` (a windowless_app over the session) its overlays too (handles, paths, picking)."""
+    With ``app`` (a windowless_app over the session) all the window's UI (App.draw_ui: the timeline, the
+    file browser, overlays, gizmo, HUD and help beside the menu and panel)."""
 
     def __init__(self, session, app=None):
         from viewer.ui import layout
@@ -51,37 +55,49 @@ class HeadlessUi:
         layout.enable(True)
 
     def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=(), open_trees: tuple[str, ...] = (),
-              menus: tuple[str, ...] = ()):
+              menus: tuple[str, ...] = (), mouse: tuple[float, float] | None = None, button: bool | None = None):
         """One frame. ``press``: the buttons, selectables and menu items clicked in it (by label, without
         its ##id); ``keys``: ImGui keys pressed and released in it (io.add_key_event, as the window's
         backend queues them); ``open_trees``: tree nodes opened (by the start of their label);
-        ``menus``: the menus held open (File, View). Returns its requests."""
+        ``menus``: the menus held open (File, View); ``mouse``: the pointer moved there before it;
+        ``button``: the left button pressed (True) or released (False) before it. Returns its requests."""
         from imgui_bundle import imgui
 
         from viewer.ui import panel
         from viewer.ui.controls import editing, handle_input
         from viewer.ui.requests import Requests
 
-        s = self.session
+        s, io = self.session, imgui.get_io()
         poses = s.tick(dt)
+        if mouse is not None:
+            io.add_mouse_pos_event(*mouse)
+        if button is not None:
+            io.add_mouse_button_event(0, button)
         for key in keys:
-            imgui.get_io().add_key_event(key, True)
+            io.add_key_event(key, True)
         imgui.new_frame()
         requests = Requests()
         host = s.host(stats=self.stats, curves=self.curves)
         handle_input(host, requests)
         with _clicking(press, open_trees, menus):
-            panel.draw_menu(host, requests)
-            panel.draw_panel(host, requests, s.mem)
             if self.app is not None:
-                self.app._overlays(self.app.scene_views(poses))
+                self.app.draw_ui(host, requests, self.app.scene_views(poses))
+            else:
+                panel.draw_menu(host, requests)
+                panel.draw_panel(host, requests, s.mem)
         still_editing = editing()
         imgui.render()
         for key in keys:
-            imgui.get_io().add_key_event(key, False)
+            io.add_key_event(key, False)
         s.carry_out(requests)
         s.after_frame(still_editing)
         return requests
+
+    def click(self, x: float, y: float, **frame):
+        """A left click at (x, y) as a hand makes it: the pointer there, the button down, then up."""
+        self.frame(mouse=(x, y), **frame)
+        self.frame(button=True)
+        return self.frame(button=False)
 
     def shown(self) -> dict:
         from viewer.ui import layout

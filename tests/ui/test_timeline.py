@@ -3,11 +3,10 @@ rate, a loop in / out range, key ticks per selected bone that never merge, a cli
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
+from imgui_bundle import imgui
 
-from tests.xwindow import BUNDLED, Viewer, needs_x
+from tests.xwindow import BUNDLED
 from viewer.ui import layout
 from viewer.ui.timeline import MIN_TICK_PX, nice_frame_step, thinned
 
@@ -59,38 +58,47 @@ def test_the_shared_fbx_takes_keys_are_its_frames():
     assert thinned(keys, clip.start, clip.duration, 1200.0)[1] <= 2
 
 
-@needs_x
-def test_the_timeline_scrubs_in_frames_and_holds_a_loop_range(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--clip", "walk", "--paused", "--select", "chest")
+def test_the_timeline_scrubs_in_frames_and_holds_a_loop_range(gui, monkeypatch, tmp_path):
+    """The window's timeline over a session in process (once a window test): clicks on the track, I and O."""
+    from tests.ui.inprocess_app import HeadlessUi, windowless_app
+    from viewer.io import load
+    from viewer.playback.schedule import play
+    from viewer.playback.state import AnimState
+
+    key = imgui.Key
+    app = windowless_app(monkeypatch, tmp_path, load(BUNDLED), AnimState(actions=play("walk"), playing=False))
+    session = app.session
+    session.view.selected_joint = session.model.skeleton.index("chest")  # --select chest
+    ui = HeadlessUi(session, app)
     try:
-        x0, y0, x1, y1 = v.layout()["timeline track"]
+        ui.frame()
+        ui.frame()
+        x0, y0, x1, y1 = layout._rects["timeline track"]
         assert x0 < 20 and x1 > 1260 and y1 > 700  # the window's width, at the bottom
-        assert v.layout()["__shown__"]["timeline keys chest"] == [34, 1]
-        y = int((y0 + y1) / 2)
-        x0, x1 = v.layout()["__shown__"]["timeline axis"]  # the time axis: right of the contact labels
-        v.xdo("mousemove", str(int(x0 + (x1 - x0) * 0.25)), str(y))
-        v.xdo("click", "1")
-        first = v.layout()["__shown__"]["timeline frame"]
+        assert ui.shown()["timeline keys chest"] == [34, 1]
+        y = (y0 + y1) / 2
+        x0, x1 = ui.shown()["timeline axis"]  # the time axis: right of the contact labels
+        ui.click(x0 + (x1 - x0) * 0.25, y)
+        ui.frame()
+        first = ui.shown()["timeline frame"]
         assert first == round(first) and 7 <= first <= 9  # a whole frame, a quarter into 34 frames
-        v.xdo("mousemove", "900", "300")
-        v.xdo("key", "i")
-        v.xdo("mousemove", str(int(x0 + (x1 - x0) * 0.6)), str(y))
-        v.xdo("click", "1")
-        v.xdo("mousemove", "900", "300")
-        v.xdo("key", "o")
-        view = v.state()["view"]
+        ui.frame(mouse=(900, 300))
+        ui.frame(keys=(key.i,))
+        ui.click(x0 + (x1 - x0) * 0.6, y)
+        ui.frame(mouse=(900, 300))
+        ui.frame(keys=(key.o,))
+        view = session.snapshot()["view"]
         lo, hi = view["loop_range"]
         assert view["loop_clip"] == "walk" and abs(lo * 30 - first) < 1e-3 and hi > lo
-        v.xdo("key", "space")
+        ui.frame(keys=(key.space,))
         frames = []
         for _ in range(12):
-            time.sleep(0.15)
-            frames.append(v.layout()["__shown__"]["timeline frame"])
+            ui.frame(dt=0.05)  # 20 fps, as the window draws on a loaded machine
+            frames.append(ui.shown()["timeline frame"])
         assert all(lo * 30 - 1e-3 <= f <= hi * 30 + 1e-3 for f in frames), (lo * 30, hi * 30, frames)
         assert len(set(frames)) > 3  # it plays, round and round the range
-        assert v.quit() == 0
     finally:
-        v.kill()
+        ui.close()
 
 
 def test_the_clip_list_shows_lengths_and_plays_a_clip(gui, monkeypatch, tmp_path):
