@@ -77,7 +77,7 @@ class HeadlessUi:
             io.add_key_event(key, True)
         imgui.new_frame()
         requests = Requests()
-        host = s.host(stats=self.stats, curves=self.curves)
+        host = s.host(stats=self.stats, curves=self.curves, **({"ui_scale": self.app.ui_scale} if self.app else {}))
         handle_input(host, requests)
         with _clicking(press, open_trees, menus):
             if self.app is not None:
@@ -92,6 +92,14 @@ class HeadlessUi:
         s.carry_out(requests)
         s.after_frame(still_editing)
         return requests
+
+    def drag(self, x0: float, y0: float, x1: float, y1: float, steps: int = 6):
+        """Press at (x0, y0), move in steps (ImGui sees a drag over frames), release at (x1, y1)."""
+        self.frame(mouse=(x0, y0))
+        self.frame(button=True)
+        for k in range(1, steps + 1):
+            self.frame(mouse=(x0 + (x1 - x0) * k / steps, y0 + (y1 - y0) * k / steps))
+        return self.frame(button=False)
 
     def click(self, x: float, y: float, **frame):
         """A left click at (x, y) as a hand makes it: the pointer there, the button down, then up."""

@@ -21,6 +21,18 @@ def load_font(scale: float) -> bool:
     return True
 
 
+def style_for(content_scale: float) -> None:
+    """The current context's look: dark, rounded, its sizes and font scaled (HiDPI: bigger widgets and text)."""
+    imgui.style_colors_dark()
+    style = imgui.get_style()
+    style.window_rounding = 4.0
+    style.frame_rounding = 3.0
+    if content_scale != 1.0:
+        style.scale_all_sizes(content_scale)
+    if not load_font(content_scale) and content_scale != 1.0:
+        imgui.get_io().font_global_scale = content_scale
+
+
 class ImGuiLayer:
     def __init__(self, window_address: int, content_scale: float = 1.0):
         imgui.create_context()
@@ -28,14 +40,7 @@ class ImGuiLayer:
         io = imgui.get_io()
         io.set_ini_filename(ini_path())  # in ~/.config/viewer, never the working folder
         io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
-        imgui.style_colors_dark()
-        style = imgui.get_style()
-        style.window_rounding = 4.0
-        style.frame_rounding = 3.0
-        if content_scale != 1.0:  # HiDPI: bigger widgets and text
-            style.scale_all_sizes(content_scale)
-        if not load_font(content_scale) and content_scale != 1.0:
-            io.font_global_scale = content_scale
+        style_for(content_scale)
         imgui.backends.glfw_init_for_opengl(window_address, True)
         imgui.backends.opengl3_init("#version 330")
 
