@@ -590,8 +590,9 @@ def crowd_one(i, st, sc, times_in, weights, shake, out):
             for c in range(10):
                 world[U(sums + c * nj + j)] += (ws if 3 <= c < 7 else w) * rows[U(maps[k, j, c])]
     tx, ty, tz = F(axes[0]), F(axes[1]), F(axes[2])
+    fixed_flat = fixed.reshape(fixed.size)
     for j in range(nj):
-        _local_one(world, sums, loc, nj, j, inv_w, trig, joint_table[j, LEVEL] * 7, fixed, joint_table[j, FIXED],
+        _local_one(world, sums, loc, nj, j, inv_w, trig, joint_table[j, LEVEL] * 7, fixed_flat, joint_table[j, FIXED],
                    tx, ty, tz)
     for j in range(nj):  # world = world[parent] @ local, skipping what no skin joint needs
         if not joint_table[j, NEEDED]:
@@ -660,10 +661,20 @@ def _local_one(world, sums, loc, nj, j, inv_w, trig, g, fm, fs, tx, ty, tz):
     m20, m21, m22 = _2 * (xz - wy) * sx, _2 * (yz + wx) * sy, (_1 - _2 * (xx + yy)) * sz
     m03, m13 = world[U(sums + j)] * inv_w, world[U(sums + nj + j)] * inv_w
     m23 = world[U(sums + 2 * nj + j)] * inv_w
-    if fs >= 0:
-        m00, m01, m02, m03 = fm[fs, 0, 0], fm[fs, 0, 1], fm[fs, 0, 2], fm[fs, 0, 3]
-        m10, m11, m12, m13 = fm[fs, 1, 0], fm[fs, 1, 1], fm[fs, 1, 2], fm[fs, 1, 3]
-        m20, m21, m22, m23 = fm[fs, 2, 0], fm[fs, 2, 1], fm[fs, 2, 2], fm[fs, 2, 3]
+    # the sheared rest matrix: loaded for every joint and chosen (a load under a branch keeps the loop scalar)
+    fixed, f = fs >= 0, U(max(fs, 0) * 16)
+    m00 = fm[f] if fixed else m00
+    m01 = fm[f + U(1)] if fixed else m01
+    m02 = fm[f + U(2)] if fixed else m02
+    m03 = fm[f + U(3)] if fixed else m03
+    m10 = fm[f + U(4)] if fixed else m10
+    m11 = fm[f + U(5)] if fixed else m11
+    m12 = fm[f + U(6)] if fixed else m12
+    m13 = fm[f + U(7)] if fixed else m13
+    m20 = fm[f + U(8)] if fixed else m20
+    m21 = fm[f + U(9)] if fixed else m21
+    m22 = fm[f + U(10)] if fixed else m22
+    m23 = fm[f + U(11)] if fixed else m23
     cx, snx, cy, sny = trig[g], trig[g + 1], trig[g + 2], trig[g + 3]
     cz, snz, f = trig[g + 4], trig[g + 5], trig[g + 6]
     o00, o01, o02 = cz * cy, cz * sny * snx - snz * cx, cz * sny * cx + snz * snx
