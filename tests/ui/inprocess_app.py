@@ -55,12 +55,14 @@ class HeadlessUi:
         layout.enable(True)
 
     def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=(), open_trees: tuple[str, ...] = (),
-              menus: tuple[str, ...] = (), mouse: tuple[float, float] | None = None, button: bool | None = None):
+              menus: tuple[str, ...] = (), mouse: tuple[float, float] | None = None, button: bool | None = None,
+              wheel: float = 0.0):
         """One frame. ``press``: the buttons, selectables and menu items clicked in it (by label, without
         its ##id); ``keys``: ImGui keys pressed and released in it (io.add_key_event, as the window's
         backend queues them); ``open_trees``: tree nodes opened (by the start of their label);
         ``menus``: the menus held open (File, View); ``mouse``: the pointer moved there before it;
-        ``button``: the left button pressed (True) or released (False) before it. Returns its requests."""
+        ``button``: the left button pressed (True) or released (False) before it; ``wheel``: the mouse
+        wheel turned (negative: down, the panel scrolls on). Returns its requests."""
         from imgui_bundle import imgui
 
         from viewer.ui import panel
@@ -73,6 +75,8 @@ class HeadlessUi:
             io.add_mouse_pos_event(*mouse)
         if button is not None:
             io.add_mouse_button_event(0, button)
+        if wheel:
+            io.add_mouse_wheel_event(0.0, wheel)
         for key in keys:
             io.add_key_event(key, True)
         imgui.new_frame()

@@ -44,23 +44,45 @@ def test_the_window_size_comes_from_size_else_the_session():
     assert session.window_size({"window": [0, "x"]}) is None and session.window_size({"window": [9, 9]}) is None
 
 
-@needs_x
-def test_the_next_start_restores_the_window_size_and_sections_and_recent_lists_the_model(display, tmp_path):
-    v = Viewer(display, tmp_path, str(BUNDLED), "--paused", session=True)
+def _saved_by_a_session(bare_gui, monkeypatch, tmp_path) -> dict:
+    """A session in process (once the first window start): the model the command line named listed
+    under File > Recent, the Noise and springs header opened with a click, the session saved."""
+    import dataclasses
+
+    from tests.ui.inprocess_app import HeadlessUi, windowless_session
+    from viewer.io import load
+    from viewer.ui import layout
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    sess = windowless_session(monkeypatch, tmp_path, load(BUNDLED), AnimState(playing=False))
+    sess.options = dataclasses.replace(sess.options, keep=True)
+    recent = json.loads((tmp_path / "recent.json").read_text())
+    assert recent == [str(BUNDLED.resolve())]  # named on the command line, listed under File > Recent
+    ui = HeadlessUi(sess)
     try:
-        recent = json.loads((tmp_path / "config" / "viewer" / "recent.json").read_text())
-        assert recent == [str(BUNDLED.resolve())]  # named on the command line, listed under File > Recent
-        v.click("header Noise and springs")
-        assert v.state()["sections"]["Noise and springs"]
-        assert v.quit() == 0
+        ui.frame()
+        ui.frame(mouse=(30, 360))  # over the panel drawn
+        ui.frame(wheel=-3)  # scrolled, as a user would, until the header is in view
+        ui.frame()
+        x0, y0, x1, y1 = layout._rects["header Noise and springs"]
+        assert y1 < layout._rects["panel"][3]
+        ui.click((x0 + x1) / 2, (y0 + y1) / 2)
+        assert sess.snapshot()["sections"]["Noise and springs"]
     finally:
-        v.kill()
-    path = tmp_path / "config" / "viewer" / "session.json"
-    saved = json.loads(path.read_text())
+        ui.close()
+    sess.save()  # as Ctrl+Q does
+    saved = json.loads((tmp_path / "config" / "viewer" / "session.json").read_text())
     assert saved["window"] == [1280, 720] and saved["sections"]["Noise and springs"] and saved["sections"]["Playback"]
+    return saved
+
+
+@needs_x
+def test_the_next_start_restores_the_window_size_and_sections_and_recent_lists_the_model(display, tmp_path,
+                                                                                        monkeypatch, bare_gui):
+    saved = _saved_by_a_session(bare_gui, monkeypatch, tmp_path)
     saved["window"] = [1000, 640]
-    path.write_text(json.dumps(saved))
-    v = Viewer(display, tmp_path, session=True, size=None)
+    (tmp_path / "config" / "viewer" / "session.json").write_text(json.dumps(saved))
+    v = Viewer(display, tmp_path, session=True, size=None)  # the real window: its size, ImGui's headers
     try:
         s = v.state()
         assert s["window"] == [1000, 640] and s["sections"]["Noise and springs"]
