@@ -105,3 +105,27 @@ def test_the_pool_spins_only_where_a_core_is_free(monkeypatch, load, spin):
     monkeypatch.setattr(os, "getloadavg", lambda: (load, load, load))
     polite_thread_pool()
     assert os.environ["OMP_WAIT_POLICY"] == "PASSIVE" and os.environ["GOMP_SPINCOUNT"] == spin
+
+
+def test_the_in_place_inputs_are_the_tasks_inputs():
+    """The default task's frame inputs written in place (many characters, a few) equal CrowdTask.inputs."""
+    import argparse
+
+    import numpy as np
+
+    from viewer.anim.crowd import CrowdPipeline
+    from viewer.cli import bench
+    from viewer.cli.bench_task import CrowdTask
+
+    p = argparse.ArgumentParser()
+    bench.add_arguments(p)
+    task = CrowdTask.from_args(p.parse_args([str(BUNDLED), "--clip", "walk"]))
+    pipe = CrowdPipeline(task.model.skeleton, task.skin, task.clip_a, task.clip_b, task.modifiers, task.shake.trans,
+                         task.shake.rot, task.unit, "numpy")
+    for n in (3, 100):
+        call = pipe.prepare(n)
+        task.fill(call)(3.7)
+        ta, tb, w, f = task.inputs(n)(3.7)
+        np.testing.assert_allclose(call.times, np.stack([ta, tb], 1), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(call.weights, np.stack([1 - w, w], 1), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(call.shake, f, rtol=0, atol=1e-12)

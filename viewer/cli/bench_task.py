@@ -133,6 +133,8 @@ class CrowdTask:
         n = len(frame.shake)
         inputs = self.inputs(n)
         times, weights, shake = frame.times, frame.weights, frame.shake
+        if n > 16 and self.mode == "loop" and self.weight == ("oscillate",):
+            return self._fill_looping(frame)
         if n > 16:
             def batched(now):
                 ta, tb, w, f = inputs(now)
@@ -168,6 +170,41 @@ class CrowdTask:
                 wv[2 * i], wv[2 * i + 1] = 1.0 - w, w
                 sv[i] = math.cos(t * speed) * strength
         return scalar
+
+
+    def _fill_looping(self, frame):
+        """The default task for many characters, in place: each input written once, in contiguous
+        work arrays (this runs on the calling thread while the kernel's pool waits: at 2 threads
+        it was a tenth of the frame)."""
+        a, b = self.clip_a, self.clip_b
+        n = len(frame.shake)
+        offset_b = 0.5 * max(b.duration - b.start, 0.0) if b is a else 0.0
+        strength = 0.0 if self.shake_label == "none" else self.shake.amplitude * (1.0 - self.shake.fade)
+        sa, la = a.start, max(a.duration - a.start, 1e-9)
+        sb, lb = b.start, max(b.duration - b.start, 1e-9)
+        base, idx = np.arange(n) * STAGGER, np.arange(n, dtype=np.float64)
+        t, u = np.empty(n), np.empty(n)
+        times, weights, shake, speed = frame.times, frame.weights, frame.shake, self.shake.speed
+
+        def looping(now):
+            np.add(base, now, out=t)
+            np.subtract(t, sa, out=u)
+            np.mod(u, la, out=u)
+            np.add(u, sa, out=times[:, 0])
+            np.add(t, offset_b, out=u)
+            np.subtract(u, sb, out=u)
+            np.mod(u, lb, out=u)
+            np.add(u, sb, out=times[:, 1])
+            np.multiply(t, 0.8, out=u)  # w = 0.5 + 0.5 sin(0.8 t + i), as weight_at
+            np.add(u, idx, out=u)
+            np.sin(u, out=u)
+            np.multiply(u, 0.5, out=u)
+            np.add(u, 0.5, out=weights[:, 1])
+            np.subtract(1.0, weights[:, 1], out=weights[:, 0])
+            np.multiply(t, speed, out=u)
+            np.cos(u, out=u)
+            np.multiply(u, strength, out=shake)
+        return looping
 
 
 def wrap(t, clip, mode: str):
