@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 
-from tests.xwindow import BUNDLED, Viewer, needs_x
+from tests.xwindow import BUNDLED
 from viewer.playback.state import ShakeParams
 from viewer.ui.plots import fit_range
 from viewer.ui.presets import rounded_shake
@@ -61,24 +61,9 @@ def test_opening_a_model_replaces_the_last_ones_warnings(monkeypatch, tmp_path):
     assert session.model.path == BUNDLED and not [n for n in session.view.notices if "01_01.bvh" in n[1]]
 
 
-@needs_x
-def test_an_error_is_a_dismissible_notice_that_leaves_the_panel_in_place(display, tmp_path):
-    broken = tmp_path / "broken.glb"
-    broken.write_bytes(b"glTF\x02\x00\x00\x00\xff\xff\x00\x00" + b"\x00" * 16)
-    v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
-    try:
-        where = v.layout()["amplitude"]
-        v.open_path(broken)
-        v.wait(lambda: any("truncated GLB" in n for n in v.layout()["__shown__"]["notices"]), 20, "the notice")
-        assert v.layout()["amplitude"] == where, "the error pushed the panel down"
-        img = v.screenshot()
-        x0, y0, x1, y1 = (int(c) for c in v.layout()["notice 0 close"])
-        assert x0 > v.scene_rect()[0] and img[y0:y1, x0:x1].std() > 10  # over the scene, drawn
-        v.click("notice 0 close")
-        assert v.layout()["__shown__"]["notices"] == []
-        assert v.quit() == 0
-    finally:
-        v.kill()
+# An error as a notice over the scene that leaves the panel in place, dismissed by its close button, in
+# the real window: tests/test_app.py::test_a_broken_file_leaves_the_window_and_the_model (one window start
+# for the app's file checks); its error line and notice in process: tests/test_session.py.
 
 
 def test_save_preset_confirms_and_writes_what_the_user_typed(gui, monkeypatch, tmp_path):
