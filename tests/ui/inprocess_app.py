@@ -29,7 +29,8 @@ def windowless_app(monkeypatch, tmp_path, model, state=None):
     app.args = SimpleNamespace(frames=0, fixed_frames=False, record=None)
     app.renderer = SimpleNamespace(release=lambda: None, bone_pairs=np.zeros((0, 2), int))
     app.window = SimpleNamespace(framebuffer_size=lambda: (1280, 720), size=lambda: (1280, 720),
-                                 set_title=lambda title: None)
+                                 set_title=lambda title: None, close=lambda: setattr(app, "closed", True))
+    app.closed, app.dialog = False, None
     app.ui_scale = 1.0
     app.browser, app.timeline = FileBrowser(), TimelineView()
     app.playblast, app._scene_key, app._still = None, None, 0  # as App.__init__ leaves them
@@ -56,13 +57,15 @@ class HeadlessUi:
 
     def frame(self, press: tuple[str, ...] = (), dt: float = 1 / 60, keys=(), open_trees: tuple[str, ...] = (),
               menus: tuple[str, ...] = (), mouse: tuple[float, float] | None = None, button: bool | None = None,
-              wheel: float = 0.0):
+              wheel: float = 0.0, text: str = ""):
         """One frame. ``press``: the buttons, selectables and menu items clicked in it (by label, without
         its ##id); ``keys``: ImGui keys pressed and released in it (io.add_key_event, as the window's
         backend queues them); ``open_trees``: tree nodes opened (by the start of their label);
         ``menus``: the menus held open (File, View); ``mouse``: the pointer moved there before it;
         ``button``: the left button pressed (True) or released (False) before it; ``wheel``: the mouse
-        wheel turned (negative: down, the panel scrolls on). Returns its requests."""
+        wheel turned (negative: down, the panel scrolls on); ``text``: typed into the field with the
+        keyboard. With an app, the window's part of the requests too (App._carry_out: quit, the file
+        dialogs, the playblast). Returns its requests."""
         from imgui_bundle import imgui
 
         from viewer.ui import panel
@@ -77,6 +80,8 @@ class HeadlessUi:
             io.add_mouse_button_event(0, button)
         if wheel:
             io.add_mouse_wheel_event(0.0, wheel)
+        if text:
+            io.add_input_characters_utf8(text)
         for key in keys:
             io.add_key_event(key, True)
         imgui.new_frame()
@@ -94,6 +99,8 @@ class HeadlessUi:
         for key in keys:
             io.add_key_event(key, False)
         s.carry_out(requests)
+        if self.app is not None:
+            self.app._carry_out(requests)
         s.after_frame(still_editing)
         return requests
 

@@ -1,11 +1,9 @@
 """The in-window file browser (ui.file_browser): Ctrl+O where no native dialog exists,
-the extension filter, folders first, recent folders; driven in a real window."""
+the extension filter, folders first, recent folders; the window's UI in process."""
 
 from __future__ import annotations
 
-import time
-
-from tests.xwindow import BUNDLED, Viewer, needs_x
+from tests.xwindow import BUNDLED
 from viewer.ui.file_browser import FILTERS, list_folder, recent_folders
 
 
@@ -50,27 +48,52 @@ def test_every_format_the_readers_take_is_a_model_and_has_its_own_filter(tmp_pat
     assert set().union(*(s for _, s in FILTERS[1:-1])) == set(SUFFIXES)
 
 
-@needs_x
-def test_ctrl_o_without_a_native_dialog_browses_and_opens(display, tmp_path):
+def test_ctrl_o_without_a_native_dialog_browses_and_opens(gui, monkeypatch, tmp_path):
+    """The window's UI in process (once a window test): Ctrl+O, the path typed, a file picked, Open."""
+    from imgui_bundle import imgui
+
+    from tests.ui.inprocess_app import HeadlessUi, windowless_app
+    from viewer.io import load
+    from viewer.playback.state import AnimState
+    from viewer.ui import layout
+
+    monkeypatch.setattr("viewer.ui.files.native_dialog_available", lambda: False)
     folder = _tree(tmp_path)
-    v = Viewer(display, tmp_path, str(BUNDLED), "--paused")
+    app = windowless_app(monkeypatch, tmp_path, load(BUNDLED), AnimState(playing=False))
+    app.session.opened.clear()
+    app.session.opened.append(lambda model: None)  # the window would make a renderer for it
+    ui = HeadlessUi(app.session, app)
+    key = imgui.Key
+
+    def click(name):
+        x0, y0, x1, y1 = layout._rects[name]
+        ui.click((x0 + x1) / 2, (y0 + y1) / 2)
+
     try:
-        v.chord("ctrl", "o")
-        v.wait(lambda: "browser path" in v.layout(), 10, "the file browser")
-        assert "browser entry skater.glb" in v.layout()  # it starts in the open model's folder
-        time.sleep(0.5)  # the modal settles where its layout says before it is clicked
-        v.click("browser path")
-        time.sleep(0.5)  # the field takes the keyboard on the frame after the click
-        v.chord("ctrl", "a")
-        v.xdo("type", str(folder))
-        v.xdo("key", "Return")
-        v.wait(lambda: "browser entry twist.glb" in v.layout(), 10, "the folder's files")
-        shown = [k for k in v.layout() if k.startswith("browser entry")]
+        ui.frame()
+        io = imgui.get_io()
+        for m in (key.left_ctrl, key.mod_ctrl):
+            io.add_key_event(m, True)
+        ui.frame()
+        ui.frame(keys=(key.o,))
+        for m in (key.mod_ctrl, key.left_ctrl):
+            io.add_key_event(m, False)
+        ui.frame()
+        ui.frame()
+        assert "browser path" in layout._rects
+        assert "browser entry skater.glb" in layout._rects  # it starts in the open model's folder
+        for name in [k for k in layout._rects if k.startswith("browser entry")]:
+            del layout._rects[name]  # only what the next folder lists
+        click("browser path")
+        ui.frame(keys=(key.mod_ctrl, key.left_ctrl, key.a))
+        ui.frame(text=str(folder))
+        ui.frame(keys=(key.enter,))
+        ui.frame()
+        shown = [k for k in layout._rects if k.startswith("browser entry")]
+        assert "browser entry twist.glb" in shown
         assert "browser entry notes.txt" not in shown and "browser entry sub/" in shown
-        v.click("browser entry twist.glb")  # select (a double-click opens too, but ImGui times it in frames:
-        v.click("browser Open")  # on a loaded machine two clicks can fall a second apart)
-        v.wait(lambda: f"opened {folder / 'twist.glb'}" in v.output(), 20, "the model to open")
-        assert v.state()["model"] == str(folder / "twist.glb")
-        assert v.quit() == 0
+        click("browser entry twist.glb")  # select, then Open
+        click("browser Open")
+        assert app.session.snapshot()["model"] == str(folder / "twist.glb")
     finally:
-        v.kill()
+        ui.close()
