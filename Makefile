@@ -14,10 +14,11 @@ THREE_DIR := $(VENV)/node_three
 
 .PHONY: venv run test test-fast system-deps node-deps notebook-js lint goldens character demos clean fuzz
 
-# pytest-xdist: one worker per core; a file's tests stay on one worker, in their order, so a module's
-# fixtures (a private Xvfb, a browser, an audit's first run) are made once.
+# pytest-xdist: one worker per core. --dist loadgroup with the groups tests/conftest.py gives: a file's
+# tests stay on one worker, in their order, so its module fixtures (a browser, an audit's first run)
+# are made once, and every window test runs on one worker, one window at a time.
 PYTEST_JOBS ?= auto
-PYTEST := $(PY) -m pytest -q -n $(PYTEST_JOBS) --dist loadfile
+PYTEST := $(PY) -m pytest -q -n $(PYTEST_JOBS) --dist loadgroup
 FAST   := not window and not oracle and not slow
 
 venv: $(STAMP)

@@ -32,11 +32,19 @@ def pytest_addoption(parser):
                      help="rewrite tests/render/goldens/*.png from the current renderer")
 
 
+@pytest.hookimpl(tryfirst=True)  # before pytest-xdist reads the groups
 def pytest_collection_modifyitems(config, items):
+    grouped = getattr(config.option, "loadgroup", False)  # set in each xdist worker for --dist loadgroup
     for item in items:
         for fixture, marker in MARKER_BY_FIXTURE.items():
             if fixture in getattr(item, "fixturenames", ()):
                 item.add_marker(marker)
+        if grouped and not item.get_closest_marker("xdist_group"):
+            # `make test` (--dist loadgroup): a module's tests on one worker in their order, its module
+            # fixtures made once; every window test on one worker, so two windows (an Xvfb, llvmpipe and a
+            # viewer each) never compete for the cores and their frame waits
+            group = "window" if item.get_closest_marker("window") else item.nodeid.split("::")[0]
+            item.add_marker(pytest.mark.xdist_group(group))
 
 
 def shared_model(rel: str) -> Path:

@@ -1,17 +1,10 @@
 """`viewer info` lists morph targets per mesh; `viewer pose` writes morph_weights and morphed positions;
 --morph sets weights by hand (and a wrong name is one error line)."""
 
-import subprocess
-import sys
-
 import numpy as np
 
+from tests.conftest import run_cli as viewer
 from tests.conftest import shared_model
-
-
-def viewer(*args):
-    return subprocess.run([sys.executable, "-m", "viewer", *map(str, args)], capture_output=True, text=True,
-                          timeout=120)
 
 
 def test_info_lists_targets_with_their_names():

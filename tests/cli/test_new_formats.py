@@ -16,7 +16,21 @@ def pose(tmp_path, rel, *options, name="p.npz"):
     out = tmp_path / name
     result = run_cli("pose", shared_model(rel), "--time", "2", "--out", out, *options)
     assert result.returncode == 0, result.stderr
-    return np.load(out)
+    with np.load(out) as arrays:
+        return dict(arrays)
+
+
+@pytest.fixture(scope="module")
+def base(tmp_path_factory):
+    """``base(rel)``: the file's pose at 2 s with no option, made once for the module's comparisons."""
+    made = {}
+
+    def get(rel):
+        if rel not in made:
+            made[rel] = pose(tmp_path_factory.mktemp("base"), rel, name="base.npz")
+        return made[rel]
+
+    return get
 
 
 @pytest.mark.parametrize("rel, options", [
@@ -27,22 +41,21 @@ def pose(tmp_path, rel, *options, name="p.npz"):
     (MOCAP, ["--noise", "0.2"]),
     (MOCAP, ["--then", "01_01", "--transition", "0.5"]),
 ])
-def test_pose_options_change_the_pose(tmp_path, rel, options):
-    base = pose(tmp_path, rel, name="base.npz")
+def test_pose_options_change_the_pose(tmp_path, base, rel, options):
+    plain = base(rel)
     changed = pose(tmp_path, rel, *options)
-    assert base["world"].shape == changed["world"].shape
+    assert plain["world"].shape == changed["world"].shape
     if options[0] == "--then":  # 2 s into A of a longer A-then-B timeline: unchanged
-        np.testing.assert_allclose(base["world"], changed["world"], atol=1e-9)
+        np.testing.assert_allclose(plain["world"], changed["world"], atol=1e-9)
     else:
-        assert np.abs(base["world"] - changed["world"]).max() > 1e-4, options
+        assert np.abs(plain["world"] - changed["world"]).max() > 1e-4, options
     if rel == MIXAMO:
         assert len(changed["positions"]) == changed["counts"].sum() > 60000
 
 
-def test_blend_of_a_clip_with_itself_is_the_clip(tmp_path):
-    base = pose(tmp_path, MOCAP, name="base.npz")
+def test_blend_of_a_clip_with_itself_is_the_clip(tmp_path, base):
     blended = pose(tmp_path, MOCAP, "--blend", "01_01:0.5")
-    np.testing.assert_allclose(base["world"], blended["world"], atol=1e-9)
+    np.testing.assert_allclose(base(MOCAP)["world"], blended["world"], atol=1e-9)
 
 
 def test_shots_lbs_dqs_and_render_anim(tmp_path):
