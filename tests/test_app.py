@@ -1,5 +1,5 @@
 """The window (viewer.app) driven like a user: the shake slider, opening good and bad files (one window
-for the three), a still frame's anti-aliasing."""
+for the three); a still frame's anti-aliasing, App's scene in process."""
 
 from __future__ import annotations
 
@@ -74,21 +74,27 @@ def test_opening_a_good_file_switches_the_model(skater, tmp_path):
     assert (np.abs(v.scene(before).astype(int) - v.scene(after).astype(int)).max(axis=2) > 16).mean() > 0.01
 
 
-@needs_x
-def test_a_still_frame_is_drawn_with_msaa_when_moving_frames_are_not(display, tmp_path):
+def test_a_still_frame_is_drawn_with_msaa_when_moving_frames_are_not(monkeypatch, tmp_path):
     """--msaa 0 (llvmpipe's default): a paused frame gets 4x all the same, the same pixels as --msaa 4;
-    --still-msaa 0 keeps it aliased."""
+    --still-msaa 0 keeps it aliased. App's scene on the headless context, at the window's scene size
+    (once three window starts; a real window's MSAA: tests/render/test_screen.py)."""
+    from tests.ui.test_still_frame import scene_app
+    from viewer.playback.schedule import play
+
     scenes = {}
-    for name, flags in (("still", ()), ("never", ("--still-msaa", "0")), ("always", ("--msaa", "4"))):
-        (tmp_path / name).mkdir()
-        v = Viewer(display, tmp_path / name, str(BUNDLED), "--clip", "walk", "--time", "0.2", "--paused",
-                   "--msaa", "0", *flags, still_msaa=True)
+    for name, (msaa, still_msaa) in (("still", (0, 4)), ("never", (0, 0)), ("always", (4, 4))):
+        app, screen, _ = scene_app(monkeypatch, tmp_path, (900, 580))
         try:
-            v.settle(5)
-            scenes[name] = v.scene(v.screenshot()).astype(int)
-            assert v.quit() == 0
+            app.session.engine.state.actions = play("walk")
+            app.session.view.msaa, app.session.view.still_msaa = msaa, still_msaa
+            pose = app.session.engine.evaluate(0.2)
+            for _ in range(5):  # paused: the same frame, past STILL_FRAMES
+                app._draw_scene(app.scene_views([pose]))
+            scenes[name] = screen.read_rgb().astype(int)
         finally:
-            v.kill()
+            app.scene_target and app.scene_target.release()
+            app.renderer.release()
+            screen.release()
     edges = (np.abs(scenes["still"] - scenes["never"]).max(axis=2) > 24).mean()
     assert 0.0005 < edges < 0.05, f"{edges:.4f} of the pixels changed: anti-aliasing touches the edges only"
     assert (np.abs(scenes["still"] - scenes["always"]).max(axis=2) > 4).mean() < 0.0005

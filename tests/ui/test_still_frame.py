@@ -13,7 +13,9 @@ from tests.xwindow import BUNDLED
 SIZE = (160, 120)
 
 
-def scene_app(monkeypatch, tmp_path):
+def scene_app(monkeypatch, tmp_path, size=SIZE):
+    """App over a windowless session drawing its scene on the headless context into a single-sampled
+    offscreen of ``size`` (the window's framebuffer), the camera framed as at load; and its draws."""
     from viewer.anim.bounds import animated_bounds
     from viewer.io import load
     from viewer.render.camera import OrbitCamera
@@ -24,12 +26,12 @@ def scene_app(monkeypatch, tmp_path):
     ctx = shared_context()
     model = load(BUNDLED)
     app = windowless_app(monkeypatch, tmp_path, model)
-    screen = Offscreen(ctx, SIZE, 0)
+    screen = Offscreen(ctx, size, 0)
     monkeypatch.setattr(type(ctx), "screen", property(lambda self: screen.fbo))  # a surfaceless one has none
     app.ctx, app.renderer = ctx, ModelRenderer(ctx, model)
-    app.window = SimpleNamespace(framebuffer_size=lambda: SIZE, size=lambda: SIZE)
+    app.window = SimpleNamespace(framebuffer_size=lambda: size, size=lambda: size)
     app.session.bounds = animated_bounds(model, app.session.engine.current_clip())
-    app.session.camera = OrbitCamera().frame(*app.session.bounds, aspect=SIZE[0] / SIZE[1])
+    app.session.camera = OrbitCamera().frame(*app.session.bounds, aspect=size[0] / size[1])
     app.scene_target, app._scene_key, app._still = None, None, 0
     app.session.view.msaa, app.session.view.still_msaa = 0, 4  # llvmpipe's default
     draws = []
