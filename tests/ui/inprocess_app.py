@@ -112,6 +112,22 @@ class HeadlessUi:
             self.frame(mouse=(x0 + (x1 - x0) * k / steps, y0 + (y1 - y0) * k / steps))
         return self.frame(button=False)
 
+    def reveal(self, name: str) -> list[float]:
+        """Scroll the panel with the wheel, as a user would, until the widget ``name`` is in view; its rect."""
+        from viewer.ui import layout
+
+        for _ in range(60):
+            panel, rect = layout._rects["panel"], layout._rects[name]
+            if rect[1] < panel[1] + 4:
+                wheel = 1.0
+            elif rect[3] > panel[3] - 4:
+                wheel = -1.0
+            else:
+                return rect
+            self.frame(mouse=(panel[0] + 30, (panel[1] + panel[3]) / 2))
+            self.frame(wheel=wheel)
+        raise AssertionError(f"{name} never came into view")
+
     def click(self, x: float, y: float, **frame):
         """A left click at (x, y) as a hand makes it: the pointer there, the button down, then up."""
         self.frame(mouse=(x, y), **frame)

@@ -13,9 +13,10 @@ from tests.xwindow import BUNDLED
 SIZE = (160, 120)
 
 
-def scene_app(monkeypatch, tmp_path, size=SIZE):
-    """App over a windowless session drawing its scene on the headless context into a single-sampled
-    offscreen of ``size`` (the window's framebuffer), the camera framed as at load; and its draws."""
+def scene_app(monkeypatch, tmp_path, size=SIZE, path=BUNDLED):
+    """App over a windowless session (the model at ``path``) drawing its scene on the headless context
+    into a single-sampled offscreen of ``size`` (the window's framebuffer), the camera framed as at
+    load; and its draws."""
     from viewer.anim.bounds import animated_bounds
     from viewer.io import load
     from viewer.render.camera import OrbitCamera
@@ -24,7 +25,7 @@ def scene_app(monkeypatch, tmp_path, size=SIZE):
     from viewer.render.renderer import ModelRenderer
 
     ctx = shared_context()
-    model = load(BUNDLED)
+    model = load(path)
     app = windowless_app(monkeypatch, tmp_path, model)
     screen = Offscreen(ctx, size, 0)
     monkeypatch.setattr(type(ctx), "screen", property(lambda self: screen.fbo))  # a surfaceless one has none
