@@ -233,3 +233,16 @@ def test_one_or_two_characters_take_their_own_path_and_match_the_reference(tmp_p
     rng = np.random.default_rng(n)
     times, weights, shake = rng.uniform(0, 2, (n, 3)), rng.uniform(0, 0.6, (n, 3)), rng.uniform(-0.4, 0.4, n)
     np.testing.assert_allclose(fast.mix(times, weights, shake), ref.mix(times, weights, shake), atol=F32_TOL)
+
+
+def test_a_clip_without_tracks_is_the_rest_pose_in_its_slot():
+    """A slot whose clip animates nothing reads the rest pose (a pose clip of a model with no keys)."""
+    from viewer.anim.clip import Clip
+
+    model = load(resources.bundled_character())
+    still = Clip("still", 0.0, ())
+    for n in (1, 20):  # crowd_one and the block path
+        fast, ref = k_clip_pipelines(model, [still, model.clip("walk")])
+        rng = np.random.default_rng(n)
+        times, weights, shake = rng.uniform(0, 2, (n, 2)), rng.uniform(0, 1, (n, 2)), rng.uniform(-0.4, 0.4, n)
+        np.testing.assert_allclose(fast.mix(times, weights, shake), ref.mix(times, weights, shake), atol=F32_TOL)

@@ -809,7 +809,6 @@ def _slot_tables(packed: list, joint_count: int) -> dict:
         maps.append(np.where(p.joint_map < sampled, p.joint_map + s_off, p.joint_map - sampled))
         s_off += sampled
     maps = np.stack(maps)
-    maps = np.where(maps < 0, 0, maps)  # never: every map entry is a slot or the rest pose
     rest_at = np.stack([p.joint_map >= p.sampled_size - rest_len for p in packed])
     maps[rest_at] += s_off
     return {"lines": np.concatenate(lines), "slots": np.asarray(slots, np.int64).reshape(-1, 2),
