@@ -754,6 +754,18 @@ def crowd_few(table, times, weights, shake, out):
         crowd_one(i, st, sc, times, weights, shake, out)
 
 
+IO = ("times", "weights", "shake", "out")  # a prepared frame's own arrays, after SCRATCH in its table
+
+
+@njit(cache=True, error_model="numpy")
+def crowd_few_prepared(table):
+    """crowd_few over a prepared frame's table, which names its inputs and output too: one
+    argument to dispatch."""
+    io = len(STATIC) + len(SCRATCH)
+    crowd_few(table, _a2(table, io, np.float64), _a2(table, io + 1, np.float64), _a1(table, io + 2, np.float64),
+              _a1(table, io + 3, F))
+
+
 @njit(cache=True, error_model="numpy", parallel=True)
 def crowd_parallel(table, times, weights, shake, out, ranges):
     """The instances in ``ranges`` ranges of RANGE, run by the threads of numba's pool.
@@ -815,6 +827,16 @@ def _slot_tables(packed: list, joint_count: int) -> dict:
             "lstep": np.concatenate([p.lstep for p in packed]), "times": np.concatenate(times),
             "values": np.concatenate(values).astype(F), "maps": np.ascontiguousarray(maps, np.int64),
             "size": s_off + rest_len}
+
+
+def _addresses(arrays: list) -> np.ndarray:
+    """The table of ``arrays``: per array its address and up to three dimensions (4 int64)."""
+    table = np.zeros(4 * len(arrays), np.int64)
+    for s, a in enumerate(arrays):
+        assert a.flags.c_contiguous and a.ndim <= 3
+        table[4 * s] = a.ctypes.data
+        table[4 * s + 1:4 * s + 1 + a.ndim] = a.shape
+    return table
 
 
 def default_threads() -> int:
@@ -886,13 +908,7 @@ class CrowdKernel:
     def _use_scratch(self, threads: int):
         """Scratch for ``threads`` threads and the table of every array (kept alive here)."""
         self.scratch = self._scratch(threads)
-        arrays = [self.static[k] for k in STATIC] + [self.scratch[k] for k in SCRATCH]
-        table = np.zeros(4 * len(arrays), np.int64)
-        for s, a in enumerate(arrays):
-            assert a.flags.c_contiguous and a.ndim <= 3
-            table[4 * s] = a.ctypes.data
-            table[4 * s + 1:4 * s + 1 + a.ndim] = a.shape
-        self.table = table
+        self.table = _addresses([self.static[k] for k in STATIC] + [self.scratch[k] for k in SCRATCH])
 
     def _runner(self, n: int):
         """The call for n instances: serial, or on the pool (whose scratch is made here, once)."""
@@ -946,8 +962,13 @@ class CrowdFrame:
         self.out = np.zeros((n, len(kernel.p.skin.joints), 4, 4), F)
         run = kernel._runner(n)  # first: it may make the pool's scratch and a new table
         self._arrays = (kernel.static, kernel.scratch)  # what the table points at, kept alive
-        args = (kernel.table, self.times, self.weights, self.shake, self.out.reshape(-1))
-        self._call = lambda: run(*args)
+        flat = self.out.reshape(-1)
+        if n <= FEW:  # the inputs and output in the table as well: one argument to dispatch
+            table = np.concatenate([kernel.table, _addresses([self.times, self.weights, self.shake, flat])])
+            self._call = lambda: crowd_few_prepared(table)
+        else:
+            args = (kernel.table, self.times, self.weights, self.shake, flat)
+            self._call = lambda: run(*args)
 
     def __call__(self) -> np.ndarray:
         self._call()
