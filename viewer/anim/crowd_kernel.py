@@ -33,7 +33,8 @@ constant a float32 (a Python float or int beside a float32 makes the sum a float
 Calls: every array the kernel reads is named once in an int64 table of addresses and
 shapes (``CrowdKernel.table``), so a frame is one compiled call with five array arguments
 (numba's dispatch costs about 0.1 us an argument); ``CrowdKernel.prepare`` keeps the
-inputs and the output too, for a caller that fills them in place every frame.
+inputs and the output too, for a caller that fills them in place every frame (for one or two
+characters its own table names them as well: one argument).
 """
 
 from __future__ import annotations
