@@ -7,14 +7,18 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from tests.conftest import ROOT, shared_model
 from tests.io.fbx_ascii import fbx74
 from tests.io.test_fbx_threejs import match_corners, our_vertices
 from viewer.anim import quat
+from viewer.anim.clip import Channel as ClipChannel
+from viewer.anim.clip import build_clip
 from viewer.anim.pose import evaluate
+from viewer.anim.sampling import sample_track
 from viewer.io import fbx_animations, load
-from viewer.io.fbx_sampling import MAX_DEPTH, Channel, refine
+from viewer.io.fbx_sampling import MAX_DEPTH, Channel, fit_cubic, refine
 
 
 def ufbx_reference(tmp_path, path, stack, times):
@@ -45,9 +49,9 @@ def test_a_fast_clip_agrees_with_ufbx_between_frames(tmp_path):
     assert model.source["curve_keys_added"] > 0
 
 
-def cubic_spin(tmp_path):
-    """A node turning about Y through 0, 90, 45 degrees at 0, 1, 2 s on an auto-tangent cubic curve."""
-    curve = {"node": 10, "axis": "Y", "times": [0.0, 1.0, 2.0], "degrees": [0.0, 90.0, 45.0]}
+def cubic_spin(tmp_path, degrees=(0.0, 90.0, 45.0)):
+    """A node turning about Y through ``degrees`` at 0, 1, 2 s on an auto-tangent cubic curve."""
+    curve = {"node": 10, "axis": "Y", "times": [0.0, 1.0, 2.0], "degrees": list(degrees)}
     text = fbx74([{"id": 10, "name": "Spin", "props": {"Lcl Translation": [0, 1, 0]}, "mesh": True}],
                  rotation_curve=curve).replace("a: 260\n", "a: 264\n")  # KeyAttrFlags: cubic, auto tangents
     path = tmp_path / "cubic.fbx"
@@ -58,7 +62,8 @@ def cubic_spin(tmp_path):
 def test_a_cubic_curve_is_followed_between_its_keys(tmp_path):
     path = cubic_spin(tmp_path)
     model = load(path)
-    assert model.source["curve_keys_added"] > 0
+    # followed through the curve's slopes (a linear clip on the three keys is far off below)
+    assert model.source["curve_keys_added"] > 0 or "CUBICSPLINE" in model.clips[0].interpolations
     times = [0.1, 0.37, 0.5, 1.23, 1.5, 1.9]
     ref = ufbx_reference(tmp_path, path, 0, times)
     j = model.skeleton.names.index("Spin")
@@ -70,7 +75,7 @@ def test_a_cubic_curve_is_followed_between_its_keys(tmp_path):
 
 def test_the_key_cap_stops_the_subdivision_with_a_warning(tmp_path, monkeypatch):
     monkeypatch.setattr(fbx_animations, "MAX_ADDED_KEYS", 2)
-    model = load(cubic_spin(tmp_path))
+    model = load(cubic_spin(tmp_path, (0.0, 3000.0, 0.0)))  # 100 degrees a frame: too fast for one cubic a frame
     assert model.source["curve_keys_added"] == 2
     assert any("the key budget is spent" in w for w in model.warnings)
 
@@ -140,3 +145,56 @@ def test_the_evaluations_are_capped_too(monkeypatch):
 def test_step_keys_are_left_alone():
     ch = scalar(lambda t: 0.0 if t < 1.0 else 1.0, [0.0, 1.0 - 1e-9, 1.0])
     assert refine([ch], 100) == (0, False)
+
+
+# -- cubic keys (fit_cubic): T / R / S as the runtime's CUBICSPLINE, checked through its sampler --
+
+def cubic_track(path, rows):
+    times = np.array([r[0] for r in rows])
+    values = np.array([[r[1], r[2], r[3]] for r in rows])
+    return build_clip("c", [ClipChannel(0, path, "CUBICSPLINE", times, values)]).tracks[0]
+
+
+def vector(f, keys, tolerance=1e-4):
+    return Channel("t", [(t, (f(t), 0.0, 0.0)) for t in keys], lambda t: (f(t), 0.0, 0.0), tolerance)
+
+
+def test_cubic_keys_follow_a_smooth_curve_with_fewer_keys_than_lines():
+    keys = [0.0, 0.25, 0.5, 0.75, 1.0]
+    (rows,), added, capped = fit_cubic([vector(lambda t: math.sin(3 * t), keys)], 10_000)
+    linear = scalar(lambda t: math.sin(3 * t), keys)
+    assert not capped and added < refine([linear], 10_000)[0]
+    t = np.random.default_rng(1).uniform(0, 1, 2000)
+    got = sample_track(cubic_track("translation", rows), t, "auto")[:, 0, 0]
+    assert np.abs(got - np.sin(3 * t)).max() <= 1.1e-4  # the runtime's Hermite on the rows, everywhere
+
+
+def test_cubic_rotation_keys_follow_the_curve_as_the_runtime_reads_them():
+    def q(t):  # as in the linear test above: about a tilted axis, the angle accelerating
+        a = 2.0 * t * t
+        return (0.6 * math.sin(a / 2), 0.8 * math.sin(a / 2), 0.0, math.cos(a / 2))
+
+    (rows,), _, capped = fit_cubic([Channel("r", [(t, q(t)) for t in (0.0, 0.5, 1.0)], q, 1e-4)], 10_000)
+    t = np.random.default_rng(2).uniform(0, 1, 500)
+    got = sample_track(cubic_track("rotation", rows), t, "auto")[:, 0]
+    want = np.array([q(x) for x in t])
+    angle = 2 * np.arccos(np.clip(np.abs((got * want).sum(axis=1)), 0, 1))
+    assert not capped and angle.max() <= 1.1e-4
+
+
+def test_cubic_rotation_keys_stay_on_one_side_of_the_sphere():
+    flipped = [(0.0, (0.0, 0.0, 0.0, 1.0)), (1.0, (0.0, 0.0, -0.1, -0.995))]  # q and -q are one rotation
+    (rows,), _, _ = fit_cubic([Channel("r", flipped, lambda t: (0.0, 0.0, 0.0, 1.0), 1.0)], 10)
+    assert rows[1][2][3] > 0
+
+
+def test_cubic_keys_keep_a_kink_at_a_key_without_adding_any():
+    (rows,), added, _ = fit_cubic([vector(lambda t: abs(t - 0.5), [0.0, 0.5, 1.0])], 100)
+    assert added == 0
+    assert rows[1][1][0] == pytest.approx(-1.0) and rows[1][3][0] == pytest.approx(1.0)  # in and out slopes
+
+
+def test_cubic_keys_stop_at_the_depth_limit_on_a_jump_and_at_the_caps():
+    (rows,), added, capped = fit_cubic([vector(lambda t: 0.0 if t < 0.3 else 1.0, [0.0, 1.0])], 10_000)
+    assert not capped and added <= MAX_DEPTH
+    assert fit_cubic([vector(lambda t: math.sin(40 * t), [0.0, 1.0])], 3)[1:] == (3, True)

@@ -10,8 +10,9 @@ transform chain; Y up, metres, right-handed, converted by ufbx at load), meshes 
 fans with one vertex per distinct (position, normal, uv, colour) corner, split per material
 (fbx_mesh), skins from the clusters (fbx_skins: inverse bind = the cluster's geometry-to-bone
 matrix, influences reduced to four or eight as glTF's are), blend shapes as morph targets
-(fbx_morph), and every animation stack with keys as a LINEAR clip (fbx_animations) whose keys
-follow ufbx's evaluation of the curves between the file's keys (fbx_stacks, fbx_sampling).
+(fbx_morph), and every animation stack with keys as a clip (fbx_animations: T / R / S as CUBICSPLINE
+with the curves' slopes, blend weights LINEAR) whose keys follow ufbx's evaluation of the curves
+between the file's keys (fbx_stacks, fbx_sampling).
 """
 
 from __future__ import annotations

@@ -1,6 +1,7 @@
-"""FBX animation stacks as LINEAR clips: the worker's keys (the curves' own, plus those that make the
-interpolation follow the curves between them, fbx_stacks) per node T / R / S, and blend weights as
-each morphed node's weights channel. A stack that animates nothing is skipped with a warning."""
+"""FBX animation stacks as clips: the worker's keys (the curves' own, plus those that make the
+interpolation follow the curves between them, fbx_stacks) per node T / R / S as CUBICSPLINE channels
+(the curves' slopes as the tangents), and blend weights as each morphed node's LINEAR weights
+channel. A stack that animates nothing is skipped with a warning."""
 
 from __future__ import annotations
 
@@ -26,8 +27,12 @@ def read_clips(ctx, meshes, origin: list[int]) -> list:
     for i, c in enumerate(ctx.meta.get("clips", [])):
         channels = []
         for path, name in (("t", "translation"), ("r", "rotation"), ("s", "scale")):
-            for joint, times, values in _runs(ctx, i, path, f"animation {c['name']!r}"):
-                channels.append(Channel(joint, name, "LINEAR", times, values))
+            cubic = ctx.has("cubic_" + path, i)
+            for joint, times, values in _runs(ctx, i, path, f"animation {c['name']!r}", cubic=cubic):
+                if cubic:  # rows (in slope, value, out slope): glTF CUBICSPLINE's (K, 3, D)
+                    channels.append(Channel(joint, name, "CUBICSPLINE", times, values.reshape(len(times), 3, -1)))
+                else:
+                    channels.append(Channel(joint, name, "LINEAR", times, values))
         morph = _morph_channels(ctx, i, meshes, origin)
         if not channels and not morph:
             ctx.warnings.append(f"animation stack {c['name']!r} animates nothing; skipped")
@@ -40,9 +45,10 @@ def read_clips(ctx, meshes, origin: list[int]) -> list:
             for name, (_, channels, morph, authored) in zip(names, kept, strict=True)]
 
 
-def _runs(ctx, c: int, path: str, what: str, joints: bool = True):
-    """(target, times, values) per run of key rows of ``path`` in clip ``c``; targets as joints for T / R / S."""
-    rows = ctx.array("keys_" + path, c, finite=True)
+def _runs(ctx, c: int, path: str, what: str, joints: bool = True, cubic: bool = False):
+    """(target, times, values) per run of key rows of ``path`` in clip ``c``; targets as joints for T / R / S;
+    ``cubic``: the cubic rows (values (in slope, value, out slope) flat)."""
+    rows = ctx.array(("cubic_" if cubic else "keys_") + path, c, finite=True)
     targets = ctx.array("targets_" + path, c).astype(np.int64)
     counts = ctx.array("counts_" + path, c).astype(np.int64)
     if len(targets) != len(counts) or counts.sum() != len(rows) or np.any(counts < 0):

@@ -26,6 +26,8 @@ KINDS: dict[str, tuple[str, tuple[int, ...]]] = {
     # per clip, rows (time, value) in runs: T / R / S per node, weights (0..1) per blend channel, with
     # each run's target (node, blend channel element id) and length
     **{f"keys_{path}": ("d", (1 + width,)) for path, width in (("t", 3), ("r", 4), ("s", 3), ("w", 1))},
+    # or T / R / S as cubic rows (time, in slope, value, out slope), slopes per second
+    **{f"cubic_{path}": ("d", (1 + 3 * width,)) for path, width in (("t", 3), ("r", 4), ("s", 3))},
     **{f"{what}_{path}": ("q", ()) for what in ("targets", "counts") for path in ("t", "r", "s", "w")},
     "key_times": ("d", ()),  # per clip: the curves' own key times (sorted, distinct)
     "texture": ("B", ()),  # an embedded texture's bytes

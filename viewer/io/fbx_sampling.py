@@ -1,10 +1,11 @@
 """Keys that follow ufbx's evaluation of the curves between the file's keys, in the worker (no numpy).
 
 ufbx's bake gives each animated node's T / R / S and each blend channel's weight at the curves'
-own key times (linear keys kept, constant keys as steps). The runtime interpolates linearly
-(slerp for rotations) between keys, while FBX curves are mostly cubic: on a Mixamo clip keyed at
-every frame the skinned vertices were 3.9e-3 of the size off halfway between frames. So every
-interval between two keys is checked at its midpoint against ufbx's own evaluation
+own key times (linear keys kept, constant keys as steps), while FBX curves are mostly cubic: on a
+Mixamo clip keyed at every frame, linear keys at the frames put the skinned vertices 3.9e-3 of the
+size off halfway between frames. Node T / R / S become cubic keys with the curves' slopes
+(``fit_cubic``, below: few keys added, a quarter of the evaluations); blend weights stay linear
+keys (``refine``): every interval between two keys is checked at its midpoint against ufbx's own evaluation
 (``evaluate_transform``, ``evaluate_blend_weight``); where the interpolated value is off by more
 than the tolerance the midpoint becomes a key and both halves are checked, breadth first over
 the whole stack, until every interval agrees, MAX_DEPTH halvings are reached (a jump inside an
@@ -146,3 +147,113 @@ def _vector_agrees(a: tuple, b: tuple, mid: tuple, tolerance: float) -> bool:
         if abs(0.5 * (x + y) - m) > tolerance:
             return False
     return True
+
+
+# -- cubic keys -------------------------------------------------------------------------------
+# An FBX curve is one cubic per key interval (in Euler angles for rotations), smooth inside it. A
+# cubic Hermite through an interval's ends with the curve's own one-sided slopes there is off by
+# O(h^4), most at the midpoint; a straight line by O(h^2). On mixamo.fbx, keyed at every frame, 94.5%
+# of the rotation intervals are within the tolerance as such a Hermite (median 0.003 of it, checked
+# at 1/4, 1/2 and 3/4) against 25% as straight lines: the few keys that remain to add cost far fewer
+# evaluations than the 120,000 linear keys did. Each interval keeps its own slopes at both ends
+# (glTF CUBICSPLINE's in / out tangents), so a kink at a key is kept.
+
+SLOPE_STEP = 1e-5  # of the interval: how far inside its ends the one-sided slopes are taken
+
+
+def fit_cubic(channels: list[Channel], max_keys: int) -> tuple[list[list], int, bool]:
+    """Cubic keys for ``channels``: (per channel its rows (time, in slope, value, out slope), keys
+    added, whether a cap stopped it); slopes per second, rotations on one side of the sphere.
+
+    Every interval of the file's keys is checked at its midpoint: where a straight line agrees, its
+    slopes are the chord's (the Hermite is that line); else its ends' slopes are taken from the
+    curve, and where the Hermite still misses the midpoint, the midpoint becomes a key with its own
+    slopes and both halves are checked, down to MAX_DEPTH halvings, ``max_keys`` keys and
+    2 * max_keys + CHECKS_FLOOR evaluations (as refine's)."""
+    budget = {"keys": max_keys, "checks": 2 * max_keys + CHECKS_FLOOR, "capped": False}
+    out = []
+    for ch in channels:
+        keys = _one_side(ch.keys) if ch.path == "r" else ch.keys
+        segments = []  # (start time, start value, out slope, in slope at the end)
+        for (t0, v0), (t1, v1) in zip(keys, keys[1:], strict=False):
+            segments += _interval(ch, t0, v0, t1, v1, budget)
+        zero = tuple(0.0 for _ in keys[0][1]) if keys else ()
+        rows = [(t, segments[k - 1][3] if k else zero, v, s) for k, (t, v, s, _) in enumerate(segments)]
+        if keys:
+            rows.append((keys[-1][0], segments[-1][3] if segments else zero, keys[-1][1], zero))
+        out.append(rows)
+    return out, max_keys - budget["keys"], budget["capped"]
+
+
+def _interval(ch: Channel, t0: float, v0: tuple, t1: float, v1: tuple, budget: dict) -> list:
+    chord = tuple((b - a) / (t1 - t0) for a, b in zip(v0, v1, strict=True)) if t1 > t0 else v0
+    line = [(t0, v0, chord, chord)]
+    if t1 - t0 <= MIN_INTERVAL_S:
+        return line
+    if budget["checks"] < 3:
+        budget["capped"] = True
+        return line
+    budget["checks"] -= 1
+    tm = 0.5 * (t0 + t1)
+    vm = ch.evaluate(tm)
+    if ch.agrees(v0, v1, vm, ch.tolerance):
+        return line
+    budget["checks"] -= 2
+    s0, s1 = _slope(ch, t0, v0, t1 - t0), _slope(ch, t1, v1, t0 - t1)
+    return _segments(ch, (t0, v0, s0), (t1, v1, s1), tm, vm, 0, budget)
+
+
+def _segments(ch: Channel, start: tuple, end: tuple, tm: float, vm: tuple, depth: int, budget: dict) -> list:
+    """The Hermite from ``start`` to ``end`` (each (time, value, slope)) as segments, split at its
+    midpoint (evaluated: ``vm``) until it agrees there."""
+    (t0, v0, s0), (t1, _, s1) = start, end
+    if _hermite_agrees(ch, start, end, vm):
+        return [(t0, v0, s0, s1)]
+    if depth + 1 >= MAX_DEPTH:
+        return [(t0, v0, s0, s1)]  # a jump inside the interval never agrees
+    if budget["keys"] < 1 or budget["checks"] < 4:
+        budget["capped"] = True
+        return [(t0, v0, s0, s1)]
+    budget["keys"] -= 1
+    budget["checks"] -= 4
+    if ch.path == "r":
+        vm = _aligned(vm, v0)
+    left, right = _slope(ch, tm, vm, t0 - tm), _slope(ch, tm, vm, t1 - tm)
+    ta, tb = 0.5 * (t0 + tm), 0.5 * (tm + t1)
+    return (_segments(ch, start, (tm, vm, left), ta, ch.evaluate(ta), depth + 1, budget)
+            + _segments(ch, (tm, vm, right), end, tb, ch.evaluate(tb), depth + 1, budget))
+
+
+def _slope(ch: Channel, t: float, v: tuple, toward: float) -> tuple:
+    """The curve's slope at ``t`` on the side of ``toward`` (an offset in seconds), per second."""
+    d = SLOPE_STEP * toward
+    w = ch.evaluate(t + d)
+    if ch.path == "r":
+        w = _aligned(w, v)
+    return tuple((b - a) / d for a, b in zip(v, w, strict=True))
+
+
+def _hermite_agrees(ch: Channel, start: tuple, end: tuple, vm: tuple) -> bool:
+    (t0, v0, s0), (t1, v1, s1) = start, end
+    q = 0.125 * (t1 - t0)
+    guess = tuple(0.5 * (a + b) + q * (c - d) for a, b, c, d in zip(v0, v1, s0, s1, strict=True))
+    if ch.path == "r":
+        n = math.sqrt(_dot(guess, guess))
+        return 1.0 - abs(_dot(guess, vm)) / n <= 0.125 * ch.tolerance * ch.tolerance
+    return all(abs(g - m) <= ch.tolerance for g, m in zip(guess, vm, strict=True))
+
+
+def _one_side(keys: list) -> list:
+    """Rotation keys each on the side of the sphere of the one before (the Hermite has no shortest arc)."""
+    out = keys[:1]
+    for t, q in keys[1:]:
+        out.append((t, _aligned(q, out[-1][1])))
+    return out
+
+
+def _dot(a: tuple, b: tuple) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+
+
+def _aligned(q: tuple, ref: tuple) -> tuple:
+    return tuple(-x for x in q) if _dot(q, ref) < 0.0 else q

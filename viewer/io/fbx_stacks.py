@@ -1,6 +1,7 @@
 """The animation stacks, in the worker: per stack, every animated node's T / R / S keys and every
 animated blend channel's weight keys (0..1), as ufbx's bake gives them at the curves' own key
-times, plus the keys that make the runtime's interpolation follow the curves (fbx_sampling)."""
+times; T / R / S as cubic keys with the curves' slopes (fbx_sampling.fit_cubic), weights as linear
+keys, each with the keys that make the runtime's interpolation follow the curves (fbx_sampling)."""
 
 from __future__ import annotations
 
@@ -37,13 +38,17 @@ def extract(ex, max_keys: int) -> None:
         weights = _weight_channels(ex, ufbx, anim, bake, by_id)
         authored = sorted({t for _, ch in nodes + weights for t, _ in ch.keys})
         ex.put("key_times", array.array("d", authored), i)
-        added, capped = fbx_sampling.refine([ch for _, ch in nodes + weights], max_keys)
+        cubic, added, capped = fbx_sampling.fit_cubic([ch for _, ch in nodes], max_keys)
+        more, capped_w = fbx_sampling.refine([ch for _, ch in weights], max_keys - added)
+        added += more
+        capped = capped or capped_w
         max_keys -= added
         if capped:
             ex.meta["warnings"].append(f"animation {stack.name!r}: the key budget is spent; between some keys "
                                        "the clip interpolates instead of following the curves")
         for path in ("t", "r", "s"):
-            _put_runs(ex, i, path, [(node, ch) for node, ch in nodes if ch.path == path])
+            _put_cubic(ex, i, path, [(node, rows) for (node, ch), rows in zip(nodes, cubic, strict=True)
+                                     if ch.path == path])
         _put_runs(ex, i, "w", weights)
         clips.append({"name": str(stack.name), "begin": float(stack.time_begin), "end": float(stack.time_end),
                       "added_keys": added})
@@ -93,6 +98,23 @@ def _weight_channels(ex, ufbx, anim, bake, by_id: dict) -> list:
 
             out.append((int(element.element_id), Channel("w", keys, at, fbx_sampling.TOLERANCE)))
     return out
+
+
+def _put_cubic(ex, c: int, path: str, channels: list) -> None:
+    """One array of rows (time, in slope, value, out slope) for all channels of ``path``, with each
+    run's target and length."""
+    targets, counts, rows = [], [], array.array("d")
+    for target, keys in channels:
+        for t, a, v, b in keys:
+            rows.append(t)
+            rows.extend(a)
+            rows.extend(v)
+            rows.extend(b)
+        targets.append(target)
+        counts.append(len(keys))
+    ex.put("cubic_" + path, rows, c)
+    ex.ints("targets_" + path, targets, c)
+    ex.ints("counts_" + path, counts, c)
 
 
 def _put_runs(ex, c: int, path: str, channels: list) -> None:
