@@ -43,6 +43,11 @@ class Channel:
 
 @dataclass(frozen=True)
 class Track:
+    """All channels of one path ("translation", "rotation", "scale" or "weights") and one
+    interpolation in a clip, packed: channel c targets joint ``targets[c]`` and owns keys
+    ``offsets[c]:offsets[c + 1]`` of ``times`` / ``values``. ``search`` shifts each channel's times
+    into a range of its own, so one ``searchsorted`` finds every channel's key at once."""
+
     path: str
     interpolation: str
     targets: np.ndarray  # (C,) int32 joint indices
@@ -89,6 +94,11 @@ class MorphChannel:
 
 @dataclass(frozen=True)
 class Clip:
+    """One animation as read from a file: keyed joint properties grouped into ``tracks`` (one per
+    path and interpolation), morph weights as ``morph_channels`` (packed again as ``morph_tracks``),
+    over [``start``, ``duration``] in the clip's own seconds. Read-only; anim/sampling.py samples it
+    and the mixer (anim/mixer.py) says at which clip time each playback time reads it."""
+
     name: str
     duration: float  # the largest key time: playback runs over [0, duration]
     tracks: tuple[Track, ...]

@@ -22,6 +22,16 @@ def _frozen(a: np.ndarray, dtype) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Skeleton:
+    """Every transform node of a model as one joint, parents before children, read-only.
+
+    ``names`` are unique (the readers make them so); ``parents[i] < i`` (-1 for a root); the rest
+    pose is TRS per joint (``rest_translation``, ``rest_rotation`` xyzw, ``rest_scale``), except the
+    joints in ``fixed_local_index`` whose rest matrix has a shear TRS cannot hold: they keep
+    ``fixed_local_matrix`` as their local matrix. ``levels`` groups joints by depth, so local-to-world
+    is one vectorised step per level (anim/hierarchy.py). ``morph`` places each morphed node's
+    weights in one flat vector (anim/morph.MorphLayout).
+    """
+
     names: tuple[str, ...]
     parents: np.ndarray  # (J,) int32, parents[i] < i, -1 for roots
     rest_translation: np.ndarray  # (J, 3) float64
