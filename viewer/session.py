@@ -388,7 +388,7 @@ class ViewerSession:
                     current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
                     step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
                     shake_history=self.shake_history, up_axis=self.up, inspect=lambda joint: inspect(engine, joint),
-                    **window)
+                    graph=engine.graph, **window)
 
     def carry_out(self, requests: Requests) -> None:
         """The session's part of this frame's requests, in a fixed order (the window does the rest)."""

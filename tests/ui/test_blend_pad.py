@@ -120,3 +120,22 @@ def test_the_leaders_markers_for_the_timeline(xbot):
     assert [label for _, label in marks] == ["left", "right"]
     assert marks == sorted(e.graph().markers_of(walk, None))
     assert blend_pad.leader_markers(host, run) == []  # a follower's own markers are not where feet land
+
+
+def test_the_panel_draws_the_section_and_the_timeline_the_blended_feet(gui, xbot):
+    from tests.ui.test_panel import fake_app, frames
+    from viewer.ui import layout
+    from viewer.ui.timeline import TimelineView, draw_timeline
+
+    layout.enable(True)
+    try:
+        app = fake_app(xbot, AnimState(graph={"root": GRAPH["root"]["states"]["move"]}, params={"speed": 1.3}))
+        frames(app, 2)
+        assert layout.rect("graph") is not None  # the section's header, drawn by the panel through Host.graph
+        assert app.state.params == {"speed": 1.3}
+        imgui.new_frame()
+        draw_timeline(app, TimelineView(), (0.0, 0.0, 1280.0, 720.0), 1.0)
+        imgui.render()
+        assert layout._shown["timeline sync markers"] == 2  # walk leads: its left and right markers
+    finally:
+        layout.enable(False)

@@ -100,7 +100,7 @@ def draw_graph(host) -> None:
 
     from . import layout, sections
 
-    opened = sections.header("Blend spaces and states")
+    opened = sections.header("Blend spaces and states", default_open=True)
     layout.mark("graph")
     if not opened:
         return

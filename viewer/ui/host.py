@@ -44,6 +44,9 @@ class Host:
     # this frame's key presses as the window saw them, (key, ctrl, shift, alt) with the modifiers held at
     # each press; None (no window): ImGui's key state decides the Ctrl shortcuts
     chords: list[tuple[str, bool, bool, bool]] | None = None
+    # the engine's animation graph as it plays (playback/graph_run.GraphPlayback; None without a graph):
+    # the graph section (ui/blend_pad.py) reads it
+    graph: Callable[[], Any] | None = None
 
     @classmethod
     def around(cls, engine, view: ViewState, **kw) -> Host:
@@ -54,6 +57,7 @@ class Host:
             return engine.mixer().current(engine.state.time)
 
         kw.setdefault("inspect", lambda joint: inspect(engine, joint))
+        kw.setdefault("graph", engine.graph)
         return cls(model=engine.model, view=view, state=engine.state, current=current, seek=clock.seek,
                    step_key=clock.step_key, warnings=engine.warnings, path=engine.path, **kw)
 

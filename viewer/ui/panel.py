@@ -16,6 +16,7 @@ from imgui_bundle import imgui
 from ..playback import schedule
 from ..playback.state import Trigger, preset_names, shake_from_preset
 from . import layout, motion_paths, sections, timebase
+from .blend_pad import draw_graph
 from .bones import bone_mask
 from .controls import NO_NAV
 from .host import Host
@@ -151,6 +152,7 @@ def draw_panel(host: Host, requests: Requests, mem: PanelMemory):
     _up_axis(host, requests)
     _playback(host)
     draw_morphs(host)
+    draw_graph(host)  # blend spaces and state machines (ui/blend_pad.py), with a graph only
     _mixer(host, mem)
     _shake(host, requests, mem)
     _secondary(host)

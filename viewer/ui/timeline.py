@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from imgui_bundle import imgui
 
-from . import layout, motion_paths, timebase
+from . import blend_pad, layout, motion_paths, timebase
 from .controls import NO_NAV
 
 MIN_TICK_PX = 3.0
@@ -155,6 +155,9 @@ def _track(host, current, tl: TimelineView, scale: float):
                  contacts_top - 2)
     if feet:  # under the keys: when each foot is planted
         motion_paths.draw_contact_rows(draw, host.model, clip, lo, hi, x0, span, contacts_top, bar, p0.x + 4)
+        # a graph's blend led by this clip: where the blended feet come down (its sync markers)
+        layout.show("timeline sync markers",
+                    blend_pad.draw_marker_ticks(draw, host, clip, lo, hi, x0, span, contacts_top, bar))
     now = current.time_at(st.time)
     if lo <= now <= hi:
         xp = x_of(now)
