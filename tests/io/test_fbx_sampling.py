@@ -198,3 +198,12 @@ def test_cubic_keys_stop_at_the_depth_limit_on_a_jump_and_at_the_caps():
     (rows,), added, capped = fit_cubic([vector(lambda t: 0.0 if t < 0.3 else 1.0, [0.0, 1.0])], 10_000)
     assert not capped and added <= MAX_DEPTH
     assert fit_cubic([vector(lambda t: math.sin(40 * t), [0.0, 1.0])], 3)[1:] == (3, True)
+
+
+def test_a_slope_that_breaks_at_a_key_is_taken_from_the_right_side_too():
+    def f(t):  # two parabolas meeting at 0.5 with slopes 1 (left) and -1 (right)
+        return t * t if t < 0.5 else 0.25 + 3 * (t - 0.5) ** 2 - (t - 0.5)
+
+    (rows,), added, _ = fit_cubic([vector(f, [0.0, 0.5, 1.0], 1e-5)], 100)
+    assert added == 0  # a Hermite with the true slopes is a parabola exactly
+    assert rows[1][1][0] == pytest.approx(1.0, abs=1e-4) and rows[1][3][0] == pytest.approx(-1.0, abs=1e-4)

@@ -173,10 +173,12 @@ def fit_cubic(channels: list[Channel], max_keys: int) -> tuple[list[list], int, 
     budget = {"keys": max_keys, "checks": 2 * max_keys + CHECKS_FLOOR, "capped": False}
     out = []
     for ch in channels:
-        keys = _one_side(ch.keys) if ch.path == "r" else ch.keys
+        keys = _increasing(_one_side(ch.keys) if ch.path == "r" else ch.keys)
         segments = []  # (start time, start value, out slope, in slope at the end)
+        hint = None  # the curve's slope at the interval's start from the left, where it was taken
         for (t0, v0), (t1, v1) in zip(keys, keys[1:], strict=False):
-            segments += _interval(ch, t0, v0, t1, v1, budget)
+            found, hint = _interval(ch, t0, v0, t1, v1, hint, budget)
+            segments += found
         zero = tuple(0.0 for _ in keys[0][1]) if keys else ()
         rows = [(t, segments[k - 1][3] if k else zero, v, s) for k, (t, v, s, _) in enumerate(segments)]
         if keys:
@@ -185,22 +187,40 @@ def fit_cubic(channels: list[Channel], max_keys: int) -> tuple[list[list], int, 
     return out, max_keys - budget["keys"], budget["capped"]
 
 
-def _interval(ch: Channel, t0: float, v0: tuple, t1: float, v1: tuple, budget: dict) -> list:
-    chord = tuple((b - a) / (t1 - t0) for a, b in zip(v0, v1, strict=True)) if t1 > t0 else v0
+def _interval(ch: Channel, t0: float, v0: tuple, t1: float, v1: tuple, hint, budget: dict) -> tuple:
+    """(segments from ``t0`` to ``t1``, the curve's slope at ``t1`` from the left where it was taken).
+
+    ``hint``: the slope at ``t0`` from the left; a curve smooth at its key has the same slope on
+    the right, so it is tried first (one evaluation fewer) and the right one taken only where the
+    Hermite misses with it (a kink at the key)."""
+    h = t1 - t0
+    chord = tuple((b - a) / h for a, b in zip(v0, v1, strict=True))
     line = [(t0, v0, chord, chord)]
-    if t1 - t0 <= MIN_INTERVAL_S:
-        return line
+    if h <= MIN_INTERVAL_S:
+        return line, None
     if budget["checks"] < 3:
         budget["capped"] = True
-        return line
-    budget["checks"] -= 1
+        return line, None
+    budget["checks"] -= 2
     tm = 0.5 * (t0 + t1)
     vm = ch.evaluate(tm)
     if ch.agrees(v0, v1, vm, ch.tolerance):
-        return line
-    budget["checks"] -= 2
-    s0, s1 = _slope(ch, t0, v0, t1 - t0), _slope(ch, t1, v1, t0 - t1)
-    return _segments(ch, (t0, v0, s0), (t1, v1, s1), tm, vm, 0, budget)
+        return line, None
+    s1 = _slope(ch, t1, v1, -h)
+    if hint is not None and _hermite_agrees(ch, (t0, v0, hint), (t1, v1, s1), vm):
+        return [(t0, v0, hint, s1)], s1
+    budget["checks"] -= 1
+    s0 = _slope(ch, t0, v0, h)
+    return _segments(ch, (t0, v0, s0), (t1, v1, s1), tm, vm, 0, budget), s1
+
+
+def _increasing(keys: list) -> list:
+    """Keys at strictly increasing times, the first of equal ones kept (as the parent keeps them)."""
+    out = keys[:1]
+    for key in keys[1:]:
+        if key[0] > out[-1][0]:
+            out.append(key)
+    return out
 
 
 def _segments(ch: Channel, start: tuple, end: tuple, tm: float, vm: tuple, depth: int, budget: dict) -> list:
@@ -228,19 +248,31 @@ def _slope(ch: Channel, t: float, v: tuple, toward: float) -> tuple:
     """The curve's slope at ``t`` on the side of ``toward`` (an offset in seconds), per second."""
     d = SLOPE_STEP * toward
     w = ch.evaluate(t + d)
-    if ch.path == "r":
-        w = _aligned(w, v)
-    return tuple((b - a) / d for a, b in zip(v, w, strict=True))
+    k = 1.0 / d
+    if ch.path == "r":  # written out: this runs about twice per key interval
+        if _dot(w, v) < 0.0:  # -w: the sample on the key's side of the sphere
+            return ((-w[0] - v[0]) * k, (-w[1] - v[1]) * k, (-w[2] - v[2]) * k, (-w[3] - v[3]) * k)
+        return ((w[0] - v[0]) * k, (w[1] - v[1]) * k, (w[2] - v[2]) * k, (w[3] - v[3]) * k)
+    return tuple([(b - a) * k for a, b in zip(v, w, strict=True)])
 
 
 def _hermite_agrees(ch: Channel, start: tuple, end: tuple, vm: tuple) -> bool:
+    """Whether the Hermite from ``start`` to ``end`` (each (time, value, slope)) is within the
+    tolerance of ``vm`` at its midpoint: (v0 + v1) / 2 + h (s0 - s1) / 8."""
     (t0, v0, s0), (t1, v1, s1) = start, end
     q = 0.125 * (t1 - t0)
-    guess = tuple(0.5 * (a + b) + q * (c - d) for a, b, c, d in zip(v0, v1, s0, s1, strict=True))
     if ch.path == "r":
-        n = math.sqrt(_dot(guess, guess))
-        return 1.0 - abs(_dot(guess, vm)) / n <= 0.125 * ch.tolerance * ch.tolerance
-    return all(abs(g - m) <= ch.tolerance for g, m in zip(guess, vm, strict=True))
+        x = 0.5 * (v0[0] + v1[0]) + q * (s0[0] - s1[0])
+        y = 0.5 * (v0[1] + v1[1]) + q * (s0[1] - s1[1])
+        z = 0.5 * (v0[2] + v1[2]) + q * (s0[2] - s1[2])
+        w = 0.5 * (v0[3] + v1[3]) + q * (s0[3] - s1[3])
+        n = math.sqrt(x * x + y * y + z * z + w * w)
+        return 1.0 - abs(x * vm[0] + y * vm[1] + z * vm[2] + w * vm[3]) / n <= 0.125 * ch.tolerance * ch.tolerance
+    tolerance = ch.tolerance
+    for a, b, c, d, m in zip(v0, v1, s0, s1, vm, strict=True):
+        if abs(0.5 * (a + b) + q * (c - d) - m) > tolerance:
+            return False
+    return True
 
 
 def _one_side(keys: list) -> list:
