@@ -66,7 +66,7 @@ notebook-js: node-deps
 
 # Everything, as CI runs it (.ci/run: make lint, then this).
 test: venv system-deps node-deps notebook-js
-	$(PY) -m pytest -q
+	$(PYTEST)
 
 # The in-process lane (about a minute on 2 cores): no real window, no outside oracle (three.js, assimp,
 # Chromium, Dask), nothing marked slow; see the markers in pyproject.toml.
