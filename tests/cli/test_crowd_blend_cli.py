@@ -31,3 +31,10 @@ def test_bad_blend_options_are_one_line(tmp_path, command, extra, message):
         args += ["--out", tmp_path / "c.png"]
     r = run_cli(*args, *extra)
     assert r.returncode == 2 and message in r.stderr and r.stderr.count("\n") == 1, r.stderr
+
+
+@pytest.mark.parametrize("flag, value", [("--sync", "markers"), ("--param", "0.5")])
+def test_a_blend_option_without_a_blend_space_is_refused(tmp_path, flag, value):
+    r = run_cli("crowd", shared_model("gltf/threejs/Xbot.glb"), "--instances", "4", "--frames", "1",
+                "--out", tmp_path / "c.png", flag, value)
+    assert r.returncode == 2 and f"{flag} needs --blend-space" in r.stderr and r.stderr.count("\n") == 1, r.stderr

@@ -131,6 +131,9 @@ def build_crowd(args, model) -> Crowd:
     if not model.skins or not model.clips:
         raise ModelError(model.path, "a crowd needs a skinned model with at least one clip")
     blending = getattr(args, "blend_space", None) is not None
+    for flag in ("sync", "param"):  # as everywhere else: a blend space's option without one is refused
+        if not blending and getattr(args, flag, None) is not None:
+            raise UsageError(f"--{flag} needs --blend-space")
     if blending:
         from . import crowd_blend
 
