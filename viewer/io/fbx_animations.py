@@ -13,12 +13,13 @@ from ..anim.clip import Channel, MorphChannel, build_clip
 from .reader_common import read_only, unique_names
 
 KEY_BYTES = 160  # what one key costs the parent: its row, the channel's copy, the clip's packed track
+CUBIC_KEY_BYTES = 2 * KEY_BYTES  # a cubic key carries its two slopes beside its value
 MAX_ADDED_KEYS = 200_000  # about two seconds of ufbx evaluations in the worker, whatever the budget
 
 
 def key_cap(budget) -> int:
     """How many keys the worker may add between the curves' own: what the load's budget leaves."""
-    return max(0, min(MAX_ADDED_KEYS, (budget.limit - budget.used) // KEY_BYTES))
+    return max(0, min(MAX_ADDED_KEYS, (budget.limit - budget.used) // CUBIC_KEY_BYTES))
 
 
 def read_clips(ctx, meshes, origin: list[int]) -> list:
@@ -53,7 +54,7 @@ def _runs(ctx, c: int, path: str, what: str, joints: bool = True, cubic: bool = 
     counts = ctx.array("counts_" + path, c).astype(np.int64)
     if len(targets) != len(counts) or counts.sum() != len(rows) or np.any(counts < 0):
         ctx.fail(f"{what}: key arrays of different lengths")
-    ctx.budget.charge(len(rows) * KEY_BYTES, f"{what}'s keys")
+    ctx.budget.charge(len(rows) * (CUBIC_KEY_BYTES if cubic else KEY_BYTES), f"{what}'s keys")
     starts = np.concatenate([[0], np.cumsum(counts)])
     out = []
     for t, a, b in zip(targets, starts[:-1], starts[1:], strict=True):
