@@ -68,6 +68,7 @@ def test_motion_on_pose_moves_the_character_like_the_source(tmp_path):
     assert np.linalg.norm(b["world"][hips, [0, 2], 3] - a["world"][hips, [0, 2], 3]) > 0.5  # it walked
 
 
+@pytest.mark.slow
 def test_motion_on_shot_and_render_anim(tmp_path):
     mixamo = shared_model("fbx/mixamo.fbx")
     r = run_cli("shot", SKATER, "--motion", mixamo, "--time", "3", "--size", "160x120", "--out", tmp_path / "s.png")

@@ -33,10 +33,13 @@ def base(tmp_path_factory):
     return get
 
 
+SLOW = pytest.mark.slow  # mixamo.fbx: seconds a load
+
+
 @pytest.mark.parametrize("rel, options", [
-    (MIXAMO, ["--shake", "arm-shake"]),
-    (MIXAMO, ["--spring", "mixamorig:Spine2"]),
-    (MIXAMO, ["--layer", "mixamo.com:mixamorig:LeftArm:0.5", "--additive", "mixamo.com:0.3"]),
+    pytest.param(MIXAMO, ["--shake", "arm-shake"], marks=SLOW),
+    pytest.param(MIXAMO, ["--spring", "mixamorig:Spine2"], marks=SLOW),
+    pytest.param(MIXAMO, ["--layer", "mixamo.com:mixamorig:LeftArm:0.5", "--additive", "mixamo.com:0.3"], marks=SLOW),
     (MOCAP, ["--shake", "head-bob"]),
     (MOCAP, ["--noise", "0.2"]),
     (MOCAP, ["--then", "01_01", "--transition", "0.5"]),
@@ -58,6 +61,7 @@ def test_blend_of_a_clip_with_itself_is_the_clip(tmp_path, base):
     np.testing.assert_allclose(base(MOCAP)["world"], blended["world"], atol=1e-9)
 
 
+@pytest.mark.slow
 def test_shots_lbs_dqs_and_render_anim(tmp_path):
     for rel in (MIXAMO, MOCAP):
         shots = []
@@ -78,6 +82,7 @@ def test_shots_lbs_dqs_and_render_anim(tmp_path):
     assert len(list((tmp_path / "anim").glob("*.png"))) == 3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("rel", [MIXAMO, MOCAP])
 def test_bench_cpu_and_parse(rel):
     r = run_cli("bench", shared_model(rel), "--frames", "5", "--warmup", "1", "--json", "--backend", "numpy")

@@ -28,6 +28,7 @@ def ufbx_reference(tmp_path, path, stack, times):
     return np.load(out)
 
 
+@pytest.mark.slow
 def test_a_fast_clip_agrees_with_ufbx_between_frames(tmp_path):
     """Before: keys at the frames, linear between: 3.9e-3 of the size off halfway between frames."""
     path = shared_model("fbx/mixamo.fbx")
