@@ -11,8 +11,7 @@
 
 from __future__ import annotations
 
-import argparse
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -38,43 +37,6 @@ def check_showable(model) -> None:
     hold no scene and no nodes (``viewer info`` describes it; pose, shot and the rest refuse it)."""
     if model.skeleton.joint_count == 0:
         raise ModelError(model.path, "nothing to show: the file has no nodes")
-
-
-def _option_value(key: str, value):
-    """An API value as the command line would spell it (lists stay lists for repeatable options)."""
-    if key == "shake" and isinstance(value, dict):
-        return None  # handled by the caller as --shake-set pairs
-    if key == "blend" and isinstance(value, (tuple, list)):
-        return f"{value[0]}:{value[1]}"
-    if key in ("layer", "additive", "trigger", "shake_set", "morph") and isinstance(value, str):
-        return [value]
-    if key == "morph" and isinstance(value, dict):  # {"Head:Surprised": 1.0}
-        return [f"{k}={v}" for k, v in value.items()]
-    return value
-
-
-def animation_defaults() -> argparse.Namespace:
-    """Every animation option (clip, time, interp, speed, loop, blend, ...) at its CLI default."""
-    from .options import defaults
-
-    return defaults()
-
-
-def _namespace(clip, time: float, options: dict) -> argparse.Namespace:
-    ns = animation_defaults()
-    known = set(vars(ns))
-    unknown = sorted(set(options) - known)
-    if unknown:
-        raise UsageError(f"unknown option(s) {', '.join(unknown)} (known: {', '.join(sorted(known))})")
-    ns.clip = None if clip is None else str(clip)
-    ns.time = float(time)
-    for key, value in options.items():
-        setattr(ns, key, _option_value(key, value))
-    shake = options.get("shake")
-    if isinstance(shake, dict):  # {"amplitude": 0.3, "trans": (0, 1, 0)}: --shake-set per key
-        ns.shake_set = list(ns.shake_set) + [
-            f"{k}={','.join(map(str, v)) if isinstance(v, (tuple, list)) else v}" for k, v in shake.items()]
-    return ns
 
 
 MAX_VIEWS = 3  # headless views a character keeps (one per size, msaa, palette), least recent dropped
@@ -115,12 +77,25 @@ class Character:
     def joint_names(self) -> list[str]:
         return list(self.model.skeleton.names)
 
-    def engine(self, clip=None, time: float = 0.0, **options):
+    def engine(self, clip=None, time: float = 0.0, options=None, **keywords):
         """The playback Engine for these options, every name checked (UsageError / ModelError)."""
         from .options import engine_for
 
-        clip = self.with_motion(clip, options)
-        return engine_for(self.model, _namespace(clip, time, options))
+        return engine_for(self.model, self.animation_options(clip, time, options, **keywords))
+
+    def animation_options(self, clip=None, time: float = 0.0, options=None, **keywords):
+        """The typed AnimationOptions of ``pose``'s keywords (or ``options`` as given), the motion file
+        retargeted onto this character and its clip the default."""
+        from .options import AnimationOptions
+
+        if options is None:
+            options = AnimationOptions.from_keywords(clip, time, **keywords)
+        elif keywords or clip is not None or time:
+            raise UsageError("give options=AnimationOptions or keywords, not both")
+        if not options.motion.file:
+            return options
+        name = attach_motion(self.model, options.motion.file, options.motion.bone_map)
+        return options if options.clip is not None else replace(options, clip=name)
 
     def with_motion(self, clip, options: dict):
         """Retarget ``options["motion"]`` (FILE[:CLIP]) onto this character once; the clip to play."""
@@ -129,24 +104,28 @@ class Character:
         name = attach_motion(self.model, options["motion"], options.get("bone_map"))
         return name if clip is None else clip
 
-    def pose(self, clip: int | str | None = None, time: float = 0.0, **options) -> PoseResult:
+    def pose(self, clip: int | str | None = None, time: float = 0.0, options=None, **keywords) -> PoseResult:
         """The pose at ``time`` with the command line's animation options as keywords: interp, speed,
         loop, blend=("idle", 0.3), then / transition, crossfade / at / duration / warp, layer,
         additive, shake (a preset, a JSON file or a dict of parameters), trigger, bumps, noise...,
         spring..., morph={"Head:Surprised": 1.0} (weights by hand), blend_space="walk@0,run@1" /
         param=0.5 / sync="markers" or graph="FILE.json" (or its dict) / set={"speed": 1.5} (README:
-        Locomotion). ``clip``: index, name or "none" (default: the first clip)."""
+        Locomotion). ``clip``: index, name or "none" (default: the first clip). ``options``: an
+        AnimationOptions (viewer.options) instead of the keywords, clip and time."""
+        from .options import engine_for
+
         check_showable(self.model)
-        clip = self.with_motion(clip, options)
+        options = self.animation_options(clip, time, options, **keywords)
+        clip = options.clip
         try:
             base = self.model.clip(clip) if clip is not None else (self.clips[0] if self.clips else None)
         except KeyError as e:
             raise ModelError(self.model.path, e.args[0]) from None
-        engine = self.engine(clip, time, **options)
-        pose = engine.pose_at(float(time))
+        engine = engine_for(self.model, options)
+        pose = engine.pose_at(options.time)
         if engine.state.graph is not None:  # the graph's base: the clip weighing most at ``time``
-            base = engine.current_clip(float(time))
-        return PoseResult(self, pose_arrays(self.model, pose), pose, float(time), base)
+            base = engine.current_clip(options.time)
+        return PoseResult(self, pose_arrays(self.model, pose), pose, options.time, base)
 
 
 def split_motion(spec: str) -> tuple[str, str | None]:

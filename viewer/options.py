@@ -1,13 +1,19 @@
-"""The animation options, one definition for the command line (pose, shot, render-anim, bench,
-the window) and the Python API (viewer.api), which both turn them into an AnimState here."""
+"""The animation options: their command-line definition (pose, shot, render-anim, export, bench, crowd,
+the window), one typed record of them (``AnimationOptions``: filled from a parsed command line by
+``from_args``, where every CLI spelling is parsed once, or from the Python API's values by
+``from_keywords``, never through text) and the engine's AnimState made from it (``state_from_options``,
+``engine_for``)."""
 
 from __future__ import annotations
 
 import argparse
+import copy
 import math
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import UsageError
+from .playback.state import ShakeParams, Trigger
 
 
 def add_animation_arguments(p):
@@ -96,6 +102,166 @@ def defaults() -> argparse.Namespace:
     return p.parse_args([])
 
 
+_DEFAULTS = vars(defaults())  # every option's name (the API's keywords) and its command-line default
+KEYWORDS = frozenset(_DEFAULTS)
+
+
+
+
+@dataclass(frozen=True)
+class Layer:
+    """--layer CLIP:SUBTREE[:W]: the subtree under SUBTREE played from CLIP at ``weight``."""
+
+    clip: str
+    subtree: str
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class Additive:
+    """--additive CLIP[:W]: CLIP minus its first frame, added at ``weight``."""
+
+    clip: str
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class MorphWeight:
+    """--morph MESH:TARGET=W: a morph target's weight by hand (TARGET: name or index text)."""
+
+    mesh: str
+    target: str
+    weight: float
+    spelled: str = ""  # as the user wrote it, for the error line naming it
+
+
+@dataclass
+class MixOptions:
+    """What the mixer plays over --clip: a follower, a cross-fade, a blend, override and additive layers."""
+
+    blend: tuple[str, float] | None = None
+    then: str | None = None
+    transition: float = 0.3
+    crossfade: str | None = None
+    at: float = 0.0
+    duration: float = 0.5
+    warp: bool = False
+    layers: list[Layer] = field(default_factory=list)
+    additives: list[Additive] = field(default_factory=list)
+
+
+@dataclass
+class ShakeOptions:
+    """The procedural shake (``params`` None: off), event-triggered shakes and the rough-terrain seed."""
+
+    params: ShakeParams | None = None
+    triggers: list[Trigger] = field(default_factory=list)
+    bumps: int | None = None
+
+
+@dataclass(frozen=True)
+class NoiseOptions:
+    amplitude: float
+    frequency: float = 1.5
+    seed: int = 0
+    bone: str | None = None
+
+
+@dataclass(frozen=True)
+class SpringOptions:
+    chain: str
+    stiffness: float = 120.0
+    damping: float = 8.0
+    gravity: float = 0.0
+
+
+@dataclass
+class MotionOptions:
+    """A retargeted motion file (attached by viewer.api / cli.common) and the motion layers."""
+
+    file: str | None = None  # FILE[:CLIP]
+    bone_map: str | None = None
+    root_motion: str = "clip"
+    foot_lock: float = 0.0
+    look_at: tuple[float, float, float] | None = None
+    look_weight: float = 1.0
+    follow: bool = False
+
+
+@dataclass
+class GraphOptions:
+    """A blend space or a graph file as its document (playback/graph.py), and its parameters."""
+
+    document: dict
+    params: dict = field(default_factory=dict)
+    file: str | None = None  # the graph file it was read from (its errors name it)
+
+
+@dataclass
+class AnimationOptions:
+    """Every animation option, parsed: what ``viewer pose / shot / render-anim / export / bench / crowd``, the
+    window and ``viewer.api`` play. ``from_args`` reads an argparse Namespace (every CLI spelling parsed
+    here, once); ``from_keywords`` the API's Python values (tuples, dicts, lists), never turned into
+    text; ``state_from_options`` makes the engine's AnimState."""
+
+    clip: str | None = None  # a clip's name or index text; "none": the rest pose
+    time: float = 0.0
+    interp: str = "auto"
+    speed: float = 1.0
+    loop: str | None = None  # None: the command's default mode
+    mix: MixOptions = field(default_factory=MixOptions)
+    shake: ShakeOptions = field(default_factory=ShakeOptions)
+    noise: NoiseOptions | None = None
+    spring: SpringOptions | None = None
+    morph: list[MorphWeight] = field(default_factory=list)
+    motion: MotionOptions = field(default_factory=MotionOptions)
+    graph: GraphOptions | None = None
+
+    @classmethod
+    def from_args(cls, args) -> AnimationOptions:
+        """The options of a parsed command line (a Namespace of add_animation_arguments and --clip /
+        --time / --interp); a missing one is at its default. UsageError with one line on bad text."""
+        flat = dict(_DEFAULTS)
+        flat.update({k: getattr(args, k) for k in KEYWORDS if hasattr(args, k)})
+        return _from_flat(flat)
+
+    @classmethod
+    def from_keywords(cls, clip=None, time: float = 0.0, **options) -> AnimationOptions:
+        """The options of the Python API's keywords (viewer.api: ``Character.pose`` / ``engine``): typed values
+        (blend=("idle", 0.3), shake={"amplitude": 0.3}, look_at=(0, 1.6, 2), morph={"Head:Surprised": 1},
+        set={"speed": 1.5}, ...); a text value is read as the command line spells it."""
+        unknown = sorted(set(options) - KEYWORDS)
+        if unknown:
+            raise UsageError(f"unknown option(s) {', '.join(unknown)} (known: {', '.join(sorted(KEYWORDS))})")
+        flat = dict(_DEFAULTS)
+        flat.update(options, clip=None if clip is None else (clip if isinstance(clip, str) else str(int(clip))),
+                    time=float(time))
+        return _from_flat(flat)
+
+
+
+
+def _from_flat(flat: dict) -> AnimationOptions:
+    """One option per keyword (the Namespace's names) into the typed record, checked in the CLI's order."""
+    mix = _mix_options(flat)
+    graph = _graph_options(flat, mix)
+    noise = None if flat["noise"] is None else NoiseOptions(
+        float(flat["noise"]), float(flat["noise_frequency"]), int(flat["noise_seed"]), flat["noise_bone"])
+    spring = SpringOptions(flat["spring"], float(flat["spring_stiffness"]), float(flat["spring_damping"]),
+                           float(flat["spring_gravity"])) if flat["spring"] else None
+    return AnimationOptions(clip=flat["clip"], time=float(flat["time"]), interp=flat["interp"],
+                            speed=float(flat["speed"]), loop=flat["loop"], mix=mix, shake=_shake_options(flat),
+                            noise=noise, spring=spring, morph=_morphs(flat["morph"]),
+                            motion=_motion_options(flat), graph=graph)
+
+
+def _items(value) -> list:
+    """A repeatable option's entries: one text or record alone, or a list / tuple of them."""
+    if value is None:
+        return []
+    return list(value) if isinstance(value, (list, tuple)) else [value]
+
+
 def _split_weight(text: str) -> tuple[str, float | None]:
     """("name", weight) from "name:weight"; weight None when the text has no numeric suffix."""
     head, sep, tail = text.rpartition(":")
@@ -107,39 +273,163 @@ def _split_weight(text: str) -> tuple[str, float | None]:
     return text, None
 
 
-def state_from_args(args, model, default_mode: str = "once"):
-    """An AnimState from parsed options; every clip and joint name is checked by ``engine_for``."""
-    from .playback.state import AnimState
-
-    st = AnimState(time=args.time, interp=args.interp, speed=args.speed, mode=args.loop or default_mode)
-    st.actions = _actions(args, model)
-    _graph_options(args, st)
-    _shake_options(args, st)
-    _trigger_options(args, st)
-    st.morph_overrides = _morph_options(args.morph, model)
-    if args.noise is not None:
-        st.noise.enabled = True
-        st.noise.amplitude = args.noise
-        st.noise.frequency = args.noise_frequency
-        st.noise.seed = args.noise_seed
-        st.noise.bone = args.noise_bone
-    if args.spring:
-        st.spring.enabled = True
-        st.spring.chain = args.spring
-        st.spring.stiffness = args.spring_stiffness
-        st.spring.damping = args.spring_damping
-        st.spring.gravity = args.spring_gravity
-    _motion_options(args, st)
-    return st
+def _record(kind, value, where: str, expected: str):
+    """``kind(*value)`` for a tuple / list from the API (numbers checked), UsageError otherwise."""
+    try:
+        fields = list(value)
+        names = [f for f in kind.__dataclass_fields__ if f != "spelled"]
+        return kind(*(float(v) if names[k] == "weight" else v for k, v in enumerate(fields)))
+    except (TypeError, ValueError, IndexError):
+        raise UsageError(f"{where} {value!r}: expected {expected}") from None
 
 
-def _motion_options(args, st):
-    m = st.motion
-    m.root_motion = getattr(args, "root_motion", "clip")
-    m.foot_lock = float(getattr(args, "foot_lock", 0.0) or 0.0)
+def _mix_options(flat: dict) -> MixOptions:
+    """--blend, --then / --transition, --crossfade / --at / --duration / --warp, --layer and --additive."""
+    m = MixOptions(then=flat["then"], transition=float(flat["transition"]), crossfade=flat["crossfade"],
+                   at=float(flat["at"]), duration=float(flat["duration"]), warp=bool(flat["warp"]))
+    if m.then and m.transition < 0:
+        raise UsageError("--transition must be >= 0")
+    if m.crossfade and m.duration < 0:
+        raise UsageError("--duration must be >= 0")
+    blend = flat["blend"]
+    if isinstance(blend, str) and blend:
+        name, w = _split_weight(blend)
+        if w is None:
+            raise UsageError(f"--blend {blend!r}: expected CLIP_B:WEIGHT")
+        m.blend = (name, w)
+    elif blend:
+        if not isinstance(blend, (tuple, list)) or len(blend) != 2:
+            raise UsageError(f"blend {blend!r}: expected (CLIP_B, WEIGHT)")
+        pair = _record(Additive, blend, "blend", "(CLIP_B, WEIGHT)")
+        m.blend = (pair.clip, pair.weight)
+    for spec in _items(flat["layer"]):
+        m.layers.append(_layer(spec))
+    for spec in _items(flat["additive"]):
+        if isinstance(spec, str):
+            clip, w = _split_weight(spec)
+            spec = Additive(clip, 1.0 if w is None else w)
+        m.additives.append(spec if isinstance(spec, Additive) else
+                           _record(Additive, spec, "additive", "(CLIP[, WEIGHT])"))
+    return m
+
+
+def _layer(spec) -> Layer:
+    if isinstance(spec, Layer):
+        return spec
+    if not isinstance(spec, str):
+        return _record(Layer, spec, "layer", "(CLIP, SUBTREE[, WEIGHT])")
+    rest, w = _split_weight(spec)
+    clip, sep, subtree = rest.partition(":")
+    if not sep or not subtree:
+        raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
+    return Layer(clip, subtree, 1.0 if w is None else w)
+
+
+def _morphs(value) -> list[MorphWeight]:
+    """--morph MESH:TARGET=W texts, or the API's {"MESH:TARGET": W} / MorphWeight records."""
+    if isinstance(value, dict):
+        out = []
+        for key, w in value.items():
+            mesh, colon, target = str(key).rpartition(":")
+            if not colon or isinstance(w, bool) or not isinstance(w, (int, float)):
+                raise UsageError(f"morph {key!r}: {w!r}: expected {{\"MESH:TARGET\": WEIGHT}}")
+            out.append(MorphWeight(mesh, target, w))
+        return out
+    return [spec if isinstance(spec, MorphWeight) else _morph(spec) if isinstance(spec, str) else
+            _record(MorphWeight, spec, "morph", "(MESH, TARGET, WEIGHT)") for spec in _items(value)]
+
+
+def _morph(spec: str) -> MorphWeight:
+    """A mesh name may hold ':' (the last one splits)."""
+    names, sep, value = str(spec).rpartition("=")
+    mesh, colon, target = names.rpartition(":")
+    try:
+        weight = float(value)
+    except ValueError:
+        weight = None
+    if not sep or not colon or weight is None:
+        raise UsageError(f"--morph {spec!r}: expected MESH:TARGET=WEIGHT")
+    return MorphWeight(mesh, target, weight, spec)
+
+
+def _shake_options(flat: dict) -> ShakeOptions:
+    """--shake PRESET|FILE (the API: also a dict of parameters or a ShakeParams), --shake-set, --trigger,
+    --bumps."""
+    from .playback.state import set_shake_param
+
+    shake, sets = flat["shake"], flat["shake_set"]
+    out = ShakeOptions(triggers=[_trigger(spec) for spec in _items(flat["trigger"])],
+                       bumps=None if flat["bumps"] is None else int(flat["bumps"]))
+    pairs = _shake_pairs(sets) + (list(shake.items()) if isinstance(shake, dict) else [])
+    if not (pairs or (shake and not isinstance(shake, dict))):
+        return out
+    out.params = _shake_base(shake)
+    for key, value in pairs:
+        try:
+            set_shake_param(out.params, key, value, "--shake-set")
+        except ValueError as e:
+            raise UsageError(str(e)) from None
+    return out
+
+
+def _shake_pairs(sets) -> list[tuple[str, object]]:
+    if isinstance(sets, dict):
+        return list(sets.items())
+    out = []
+    for kv in _items(sets):
+        key, sep, value = kv.partition("=")
+        if not sep:
+            raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
+        out.append((key.strip(), value.strip()))
+    return out
+
+
+def _shake_base(shake) -> ShakeParams:
+    from .playback.state import load_shake, preset_names, shake_from_preset
+
+    if isinstance(shake, ShakeParams):
+        return copy.deepcopy(shake)
+    if not shake or isinstance(shake, dict):
+        return ShakeParams()
+    try:
+        if shake in preset_names():
+            return shake_from_preset(shake)
+        if str(shake).endswith(".json") or Path(shake).exists():
+            return load_shake(shake)
+    except ValueError as e:
+        raise UsageError(f"--shake: {e}") from None
+    raise UsageError(f"--shake {shake!r}: not a preset ({', '.join(preset_names())}) or a JSON file")
+
+
+def _trigger(spec) -> Trigger:
+    """PRESET@T0[:STRENGTH[:DURATION]], or the API's (PRESET, T0[, STRENGTH[, DURATION]]) / Trigger."""
+    from .playback.state import preset_names
+
+    if isinstance(spec, Trigger):
+        return spec
+    if isinstance(spec, str):
+        preset, sep, rest = spec.partition("@")
+        parts = rest.split(":") if sep else []
+    else:
+        items = list(spec) if isinstance(spec, (tuple, list)) else []
+        preset, sep, parts = (items[0], "@", items[1:]) if items else ("", "", [])
+    try:
+        vals = [float(v) for v in parts]
+    except (TypeError, ValueError):
+        vals = []
+    if not sep or not 1 <= len(vals) <= 3 or preset not in preset_names():
+        raise UsageError(f"--trigger {spec!r}: expected PRESET@T0[:STRENGTH[:DURATION]] with PRESET "
+                         f"one of {', '.join(preset_names())}")
+    return Trigger(preset, *vals)
+
+
+def _motion_options(flat: dict) -> MotionOptions:
+    m = MotionOptions(file=flat["motion"], bone_map=flat["bone_map"], root_motion=flat["root_motion"] or "clip",
+                      foot_lock=float(flat["foot_lock"] or 0.0), look_weight=float(flat["look_weight"]),
+                      follow=bool(flat["follow"]))
     if not 0.0 <= m.foot_lock <= 1.0:
         raise UsageError("--foot-lock must be between 0 and 1")
-    look = getattr(args, "look_at", None)
+    look = flat["look_at"]
     if look is not None:
         try:
             vals = [float(v) for v in (look.split(",") if isinstance(look, str) else look)]
@@ -148,152 +438,124 @@ def _motion_options(args, st):
         if len(vals) != 3:
             raise UsageError(f"--look-at {look!r}: expected X,Y,Z")
         m.look_at = tuple(vals)
-    m.look_weight = float(getattr(args, "look_weight", 1.0))
-    m.follow = bool(getattr(args, "follow", False))
+    return m
 
 
-def _actions(args, model) -> list:
-    """The mixer schedule for --clip, --then, --crossfade, --blend, --layer and --additive."""
-    from .playback import schedule
-
-    if args.then and args.transition < 0:
-        raise UsageError("--transition must be >= 0")
-    if args.crossfade and args.duration < 0:
-        raise UsageError("--duration must be >= 0")
-    blend_clip = None
-    if args.blend:
-        blend_clip, w = _split_weight(args.blend)
-        if w is None:
-            raise UsageError(f"--blend {args.blend!r}: expected CLIP_B:WEIGHT")
-    actions = schedule.play(args.clip)
-    if args.then:
-        actions = schedule.then(model, args.clip, args.then, args.transition)
-    if args.crossfade:
-        actions = schedule.crossfade(model, actions, args.crossfade, args.at, args.duration, args.warp)
-    if blend_clip is not None:
-        actions = schedule.blend(actions, blend_clip, w)
-    for spec in args.layer:
-        rest, w = _split_weight(spec)
-        clip, sep, subtree = rest.partition(":")
-        if not sep or not subtree:
-            raise UsageError(f"--layer {spec!r}: expected CLIP:SUBTREE[:WEIGHT]")
-        actions.append(schedule.override_layer(clip, subtree, 1.0 if w is None else w))
-    for spec in args.additive:
-        clip, w = _split_weight(spec)
-        actions.append(schedule.additive_layer(clip, 1.0 if w is None else w))
-    return actions
-
-
-def _morph_options(specs: list[str], model) -> dict[int, float]:
-    """--morph MESH:TARGET=W as {slot: weight}; a mesh name may hold ':' (the last one splits)."""
-    out = {}
-    for spec in specs:
-        names, sep, value = spec.rpartition("=")
-        mesh, colon, target = names.rpartition(":")
-        try:
-            weight = float(value)
-        except ValueError:
-            weight = None
-        if not sep or not colon or weight is None:
-            raise UsageError(f"--morph {spec!r}: expected MESH:TARGET=WEIGHT")
-        try:
-            out[model.morph_slot(mesh, target)] = weight
-        except KeyError as e:
-            raise UsageError(f"--morph {spec!r}: {e.args[0]}") from None
-    return out
-
-
-def _shake_options(args, st):
-    from .playback.state import load_shake, preset_names, set_shake_param, shake_from_preset
-
-    if not (args.shake or args.shake_set):
-        return
-    st.shake_enabled = True
-    if args.shake:
-        try:
-            if args.shake in preset_names():
-                st.shake = shake_from_preset(args.shake)
-            elif args.shake.endswith(".json") or Path(args.shake).exists():
-                st.shake = load_shake(args.shake)
-            else:
-                raise UsageError(f"--shake {args.shake!r}: not a preset ({', '.join(preset_names())}) "
-                                 "or a JSON file")
-        except ValueError as e:
-            raise UsageError(f"--shake: {e}") from None
-    for kv in args.shake_set:
-        key, sep, value = kv.partition("=")
-        if not sep:
-            raise UsageError(f"--shake-set {kv!r}: expected KEY=VALUE")
-        try:
-            set_shake_param(st.shake, key.strip(), value.strip(), "--shake-set")
-        except ValueError as e:
-            raise UsageError(str(e)) from None
-
-
-def _trigger_options(args, st):
-    from .playback.state import Trigger, preset_names
-
-    for spec in args.trigger:
-        preset, sep, rest = spec.partition("@")
-        parts = rest.split(":") if sep else []
-        try:
-            vals = [float(v) for v in parts]
-        except ValueError:
-            vals = []
-        if not sep or not 1 <= len(vals) <= 3 or preset not in preset_names():
-            raise UsageError(f"--trigger {spec!r}: expected PRESET@T0[:STRENGTH[:DURATION]] with PRESET "
-                             f"one of {', '.join(preset_names())}")
-        st.triggers.append(Trigger(preset, *vals))
-    if args.bumps is not None:
-        from .playback.events import rough_terrain_triggers
-
-        st.triggers += rough_terrain_triggers(seed=args.bumps, duration=max(args.time, 10.0) + 10.0)
-
-
-def engine_for(model, args, default_mode: str = "once"):
-    """An Engine for the options, with every clip and joint name checked now (one-line errors)."""
-    from .errors import ModelError
-    from .playback.engine import Engine, EngineError
-
-    try:
-        engine = Engine(model, state_from_args(args, model, default_mode))
-        engine.validate()
-    except EngineError as e:
-        graph = getattr(args, "graph", None)
-        if isinstance(graph, (str, Path)) and str(e).startswith("graph: "):  # the graph file's problem
-            raise UsageError(f"{graph}: {str(e)[len('graph: '):]} in {Path(model.path).name}") from None
-        raise ModelError(model.path, str(e)) from None
-    return engine
-
-
-def _graph_options(args, st):
-    """--blend-space / --param / --sync or --graph / --set into AnimState.graph and .params."""
+def _graph_options(flat: dict, mix: MixOptions) -> GraphOptions | None:
+    """--blend-space / --param / --sync or --graph / --set: the graph's document and its parameters."""
     from .playback.graph import GraphError, load_graph, parse
 
-    space, graph = getattr(args, "blend_space", None), getattr(args, "graph", None)
-    param, sets = getattr(args, "param", None), getattr(args, "set", None) or []
+    space, graph, param, sync = flat["blend_space"], flat["graph"], flat["param"], flat["sync"]
+    sets = flat["set"] or []
     if space is None and graph is None:
-        if param is not None or sets or getattr(args, "sync", None) is not None:
+        if param is not None or sets or sync is not None:
             raise UsageError("--param and --sync need --blend-space, --set needs --graph or --blend-space")
-        return
-    if graph is not None and getattr(args, "sync", None) is not None:
+        return None
+    if graph is not None and sync is not None:
         raise UsageError("--sync is for --blend-space: a graph file gives each blend space its \"sync\"")
     if space is not None and graph is not None:
         raise UsageError("--blend-space and --graph: give one (a graph file holds its blend spaces)")
-    if args.then or args.crossfade or args.blend:
+    if mix.then or mix.crossfade or mix.blend:
         raise UsageError("--blend-space / --graph make the base pose: not with --then, --crossfade or --blend")
     try:
         if space is not None:
-            st.graph = blend_space_graph(space, getattr(args, "sync", "phase") or "phase")
-            st.params = _axis_params(param, len(st.graph["root"]["parameters"])
-                                     if "parameters" in st.graph["root"] else 1)
+            doc = blend_space_graph(space, sync or "phase")
+            out = GraphOptions(doc, _axis_params(param, len(doc["root"].get("parameters", ["x"]))))
+        elif isinstance(graph, dict):
+            parse(graph)
+            out = GraphOptions(graph)
         else:
-            st.graph = graph if isinstance(graph, dict) else load_graph(graph)
-            if isinstance(graph, dict):
-                parse(graph)
-        st.params.update(_set_params(sets))
+            out = GraphOptions(load_graph(graph), file=str(graph))
+        out.params.update(_set_params(sets))
     except GraphError as e:
         raise UsageError(str(e)) from None
+    return out
+
+
+def state_from_options(options: AnimationOptions, model, default_mode: str = "once"):
+    """The engine's AnimState for parsed options (a fresh copy of every mutable part: the options stay as
+    they are); clip and joint names are checked by ``engine_for``, morph targets here."""
+    from .playback.state import AnimState
+
+    o = options
+    st = AnimState(time=o.time, interp=o.interp, speed=o.speed, mode=o.loop or default_mode)
+    st.actions = _actions(o, model)
+    if o.graph is not None:
+        st.graph, st.params = copy.deepcopy(o.graph.document), copy.deepcopy(o.graph.params)
+    if o.shake.params is not None:
+        st.shake_enabled, st.shake = True, copy.deepcopy(o.shake.params)
+    st.triggers = [copy.deepcopy(t) for t in o.shake.triggers]
+    if o.shake.bumps is not None:
+        from .playback.events import rough_terrain_triggers
+
+        st.triggers += rough_terrain_triggers(seed=o.shake.bumps, duration=max(o.time, 10.0) + 10.0)
+    st.morph_overrides = _morph_slots(o.morph, model)
+    if o.noise is not None:
+        n = st.noise
+        n.enabled, n.amplitude, n.frequency, n.seed, n.bone = (True, o.noise.amplitude, o.noise.frequency,
+                                                               o.noise.seed, o.noise.bone)
+    if o.spring is not None:
+        s = st.spring
+        s.enabled, s.chain, s.stiffness, s.damping, s.gravity = (True, o.spring.chain, o.spring.stiffness,
+                                                                 o.spring.damping, o.spring.gravity)
+    m, om = st.motion, o.motion
+    m.root_motion, m.foot_lock, m.look_at = om.root_motion, om.foot_lock, om.look_at
+    m.look_weight, m.follow = om.look_weight, om.follow
+    return st
+
+
+def state_from_args(args, model, default_mode: str = "once"):
+    """``state_from_options`` of a parsed command line."""
+    return state_from_options(AnimationOptions.from_args(args), model, default_mode)
+
+
+def _actions(o: AnimationOptions, model) -> list:
+    """The mixer schedule for --clip, --then, --crossfade, --blend, --layer and --additive."""
+    from .playback import schedule
+
+    m = o.mix
+    actions = schedule.play(o.clip)
+    if m.then:
+        actions = schedule.then(model, o.clip, m.then, m.transition)
+    if m.crossfade:
+        actions = schedule.crossfade(model, actions, m.crossfade, m.at, m.duration, m.warp)
+    if m.blend is not None:
+        actions = schedule.blend(actions, *m.blend)
+    for layer in m.layers:
+        actions.append(schedule.override_layer(layer.clip, layer.subtree, layer.weight))
+    for add in m.additives:
+        actions.append(schedule.additive_layer(add.clip, add.weight))
+    return actions
+
+
+def _morph_slots(morphs: list[MorphWeight], model) -> dict[int, float]:
+    """{slot: weight}, the later of two on one target winning."""
+    out = {}
+    for mw in morphs:
+        try:
+            out[model.morph_slot(mw.mesh, mw.target)] = mw.weight
+        except KeyError as e:
+            raise UsageError(f"--morph {mw.spelled or f'{mw.mesh}:{mw.target}={mw.weight}'!r}: {e.args[0]}") from None
+    return out
+
+
+def engine_for(model, options, default_mode: str = "once"):
+    """An Engine for the options (AnimationOptions, or a parsed command line), with every clip and joint
+    name checked now (one-line errors)."""
+    from .errors import ModelError
+    from .playback.engine import Engine, EngineError
+
+    if not isinstance(options, AnimationOptions):
+        options = AnimationOptions.from_args(options)
+    try:
+        engine = Engine(model, state_from_options(options, model, default_mode))
+        engine.validate()
+    except EngineError as e:
+        graph = options.graph.file if options.graph is not None else None
+        if graph is not None and str(e).startswith("graph: "):  # the graph file's problem
+            raise UsageError(f"{graph}: {str(e)[len('graph: '):]} in {Path(model.path).name}") from None
+        raise ModelError(model.path, str(e)) from None
+    return engine
 
 
 def blend_space_graph(spec: str, sync: str = "phase") -> dict:
@@ -316,12 +578,17 @@ def blend_space_graph(spec: str, sync: str = "phase") -> dict:
     return {"parameters": {name: 0.0 for name in root.get("parameters", [root.get("parameter")])}, "root": root}
 
 
-def _axis_params(text: str | None, dims: int) -> dict:
-    if text is None:
+def _axis_params(value, dims: int) -> dict:
+    """--param X[:Y] text, or the API's number (1-D) / (x, y) pair (2-D); each a number or keys."""
+    if value is None:
         return {}
-    parts = str(text).split(":")
+    if isinstance(value, str):
+        parts = value.split(":")
+    else:
+        parts = [value] if dims == 1 or not isinstance(value, (tuple, list)) else list(value)
     if len(parts) != dims:
-        raise UsageError(f"--param {text!r}: expected {'X' if dims == 1 else 'X:Y'} for this blend space")
+        raise UsageError(f"--param {value!r}: expected {'X' if dims == 1 else 'X:Y'} for this blend space")
+    parts = [float(v) if isinstance(v, int) and not isinstance(v, bool) else v for v in parts]
     return {name: _param_value(v, "--param") for name, v in zip(("x", "y"), parts, strict=False)}
 
 

@@ -56,7 +56,7 @@ class CrowdTask:
 
     @classmethod
     def from_args(cls, args) -> CrowdTask:
-        from ..options import _split_weight, engine_for
+        from ..options import AnimationOptions, engine_for
         from ..playback.state import shake_from_preset
         from .common import load_model, resolve_clip
 
@@ -67,12 +67,14 @@ class CrowdTask:
         clip_a = resolve_clip(model, args.clip)
         if clip_a is None:
             raise UsageError("bench: --clip none leaves nothing to sample")
-        engine = engine_for(model, args, default_mode="loop")  # checks clip and bone names
-        if args.blend:
-            name, w = _split_weight(args.blend)
+        options = AnimationOptions.from_args(args)
+        engine = engine_for(model, options, default_mode="loop")  # checks clip and bone names
+        mix = options.mix
+        if mix.blend is not None:
+            name, w = mix.blend
             clip_b, weight = engine.clip(name), ("fixed", float(w))
-        elif args.crossfade:
-            clip_b, weight = engine.clip(args.crossfade), ("crossfade", args.at, args.duration)
+        elif mix.crossfade:
+            clip_b, weight = engine.clip(mix.crossfade), ("crossfade", mix.at, mix.duration)
         else:
             clip_b = model.clips[1] if len(model.clips) > 1 and clip_a is not model.clips[1] else \
                 (model.clips[0] if clip_a is not model.clips[0] else clip_a)

@@ -35,17 +35,15 @@ def arrays_from_pose(model, pose) -> dict:
 
 
 def run(args) -> int:
-    from ..api import Character, animation_defaults
+    from ..api import Character
+    from ..options import AnimationOptions, engine_for
 
     model = load_model(args.model, args)
     clip = resolve_clip(model, args.clip)
-    known = vars(animation_defaults())
-    options = {k: v for k, v in vars(args).items() if k in known and k not in ("clip", "time")}
-    arrays = dict(Character(model).pose(args.clip, args.time, **options).arrays)
-    if args.graph or args.blend_space:  # a graph's base: the clip weighing most at --time
-        from ..options import engine_for
-
-        clip = engine_for(model, args).current_clip(args.time)
+    options = AnimationOptions.from_args(args)
+    arrays = dict(Character(model).pose(options=options).arrays)
+    if options.graph is not None:  # a graph's base: the clip weighing most at --time
+        clip = engine_for(model, options).current_clip(options.time)
     arrays["time"] = np.float64(args.time)
     arrays["clip"] = np.array(clip.name if clip is not None else "")
     try:

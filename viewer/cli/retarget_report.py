@@ -28,7 +28,7 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     from ..anim.pose import evaluate
     from ..anim.retarget import _yaw
     from ..anim.retarget_measures import floor_offset, foot_skate, limb_angles, lowest_and_height
-    from ..options import defaults, engine_for
+    from ..options import AnimationOptions, MotionOptions, engine_for
     from ..playback.motion import motion_name
 
     _, bm = target.source["bone_maps"][clip_name]
@@ -38,9 +38,7 @@ def measure(source, target, clip_name: str, frames: int) -> dict:
     src = evaluate(source.skeleton, [], src_clip, times + src_clip.start).world
     worlds, frame_ms = {}, {}
     for lock in (0.0, 1.0):
-        args = defaults()
-        args.clip, args.foot_lock = clip_name, lock
-        engine = engine_for(target, args)
+        engine = engine_for(target, AnimationOptions(clip=clip_name, motion=MotionOptions(foot_lock=lock)))
         poses, spent = [], []
         for t in times:
             t0 = time.perf_counter()

@@ -107,12 +107,13 @@ def run(args) -> int:
     import dataclasses
 
     from .. import api
+    from ..options import AnimationOptions
     from ..render.offscreen import save_png
 
     model, clip, size, camera, options, ground = prepare(args)  # checks the options first
-    anim = {k: v for k, v in vars(args).items() if k in vars(api.animation_defaults()) and k not in ("clip", "time")}
+    anim = AnimationOptions.from_args(args)
     with api.Character(model) as character:  # its GPU upload released once the frame is read
-        pose = character.pose(args.clip, args.time, **anim)
+        pose = character.pose(options=anim)
         rgb = api.render(character, pose, size, args.yaw, args.pitch, args.distance, msaa=args.msaa,
                          palette=args.palette, **dataclasses.asdict(options))
     try:
