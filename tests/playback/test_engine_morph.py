@@ -20,7 +20,7 @@ def chain(tmp_path_factory):
 def test_kernel_path_samples_animated_weights_beside_the_kernel(chain):
     pytest.importorskip("numba")
     engine = Engine(chain, AnimState())
-    assert engine.kernel.unsupported(engine, 0.3) is None
+    assert engine.kernel.unsupported(engine.resolve(0.3)) is None
     fast = engine.evaluate(0.3, draw_only=True)
     assert engine.path == "kernel"
     np.testing.assert_allclose(fast.morph_weights, engine.evaluate(0.3).morph_weights, atol=1e-12)
@@ -37,7 +37,7 @@ def test_without_weights_channels_the_kernel_runs_and_the_default_weights_hold(t
     w.save_glb(path)
     model = load(path)
     engine = Engine(model, AnimState())
-    assert engine.kernel.unsupported(engine, 0.3) is None
+    assert engine.kernel.unsupported(engine.resolve(0.3)) is None
     pose = engine.evaluate(0.3, draw_only=True)
     assert engine.path == "kernel"
     np.testing.assert_array_equal(pose.morph_weights, [[0.4]])

@@ -39,7 +39,7 @@ def test_world_accumulates_each_loop_and_turns_the_kernel_off():
     moved = at(engine, clip.start + 2 * length + 0.2) - at(plain, clip.start + 0.2)
     if np.linalg.norm(step) > 1e-6:
         assert np.linalg.norm(moved[[0, 2]]) > 1.5 * np.linalg.norm(step[[0, 2]])
-    assert engine.kernel.unsupported(engine, 0.1) == "root motion / IK layers"
+    assert engine.kernel.unsupported(engine.resolve(0.1)) == "root motion / IK layers"
 
 
 def test_look_at_turns_the_head_towards_the_target():

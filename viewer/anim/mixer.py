@@ -128,6 +128,11 @@ class Weighted:
 
 
 class Mixer:
+    """A list of actions played together: at each playback time, the ``mix`` actions audible then
+    (``base``) blended into the base pose, the ``override`` / ``add`` ones (``layers``) on top in
+    order. It holds no time and no state between calls: every method is a function of t.
+    Engine.resolve builds one per evaluation from AnimState.actions (SourcedMixer for a graph)."""
+
     def __init__(self, actions: list[Action]):
         for a in actions:
             if a.blend not in BLENDS:
@@ -166,13 +171,20 @@ class Mixer:
 
     def local_pose(self, skeleton: Skeleton, t: float, interp: str = "auto") -> LocalPose:
         """(1, J, .) local TRS at playback time t."""
-        base = self.base(t)
+        return self.apply_layers(self.mix_base(skeleton, self.base(t), interp), skeleton, self.layers(t), interp)
+
+    @staticmethod
+    def mix_base(skeleton: Skeleton, base: list[Weighted], interp: str = "auto") -> LocalPose:
+        """(1, J, .) the base actions as ``base`` gave them, mixed (the rest pose where there are none)."""
         if base:
-            pose = mix([sample(x.clip, skeleton, [x.time], interp) for x in base], [x.weight for x in base],
+            return mix([sample(x.clip, skeleton, [x.time], interp) for x in base], [x.weight for x in base],
                        skeleton)
-        else:
-            pose = sample(None, skeleton, [0.0])
-        for x in self.layers(t):
+        return sample(None, skeleton, [0.0])
+
+    @staticmethod
+    def apply_layers(pose: LocalPose, skeleton: Skeleton, layers: list[Weighted], interp: str = "auto") -> LocalPose:
+        """``pose`` with the override / add actions as ``layers`` gave them on top, in order."""
+        for x in layers:
             a = x.action
             weight = x.weight if a.mask is None else a.mask * x.weight
             layer = sample(a.clip, skeleton, [x.time], interp)

@@ -128,3 +128,17 @@ def rotation_offsets(angles: np.ndarray) -> np.ndarray:
     m[..., :3, :3] = euler_zyx(angles[..., 0], angles[..., 1], angles[..., 2])
     m[..., 3, 3] = 1.0
     return m
+
+
+def envelope(u: float, duration: float) -> float:
+    """A trigger's strength at u seconds after it starts: fade in, hold, fade out."""
+    if u < 0 or u > duration or duration <= 0:
+        return 0.0
+    attack = min(0.12, 0.25 * duration)
+    release = min(0.5, 0.5 * duration)
+
+    def smooth(x):
+        x = min(max(x, 0.0), 1.0)
+        return x * x * (3 - 2 * x)
+
+    return smooth(u / attack) * (1.0 - smooth((u - (duration - release)) / release))

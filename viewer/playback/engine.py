@@ -1,9 +1,10 @@
 """The animation engine: an AnimState and a model in, the pose at a playback time out.
 
-Per evaluation, in ARCHITECTURE.md's order:
-  the mixer (AnimState.actions resolved: base actions mixed, override / add layers on top)
-  -> anim.pose.pose_from_local: local matrices -> procedural (shake, triggered shakes, noise)
-  -> world -> springs on chains -> palettes
+Per evaluation, in ARCHITECTURE.md's order: ``resolve`` builds the frame (playback/resolved.Frame:
+the mixer, built once, and everything else that plays at t); then the base actions mixed, and
+the layers of resolved.LAYERS that are on, by stage: the local pose (override / add layers,
+root motion / IK) -> local matrices (shake, triggered shakes, noise) -> world (springs) ->
+palettes -> the morph weights (hand-set overrides).
 
 ``evaluate`` is the one entry: every caller (window, CLI, API, tests) goes through it.
 It never moves the playback time (controller.Clock does). Everything is a function
@@ -28,6 +29,7 @@ from ..anim.procedural import (
     NoiseShake,
     apply_offsets,
     bind_height,
+    envelope,
     rotation_offsets,
     shake_factor,
     shake_modifiers,
@@ -37,6 +39,8 @@ from ..anim.springs import SpringChain, SpringParams, chain_from
 from ..model import Model
 from .graph import GraphError
 from .kernel_path import KernelPath
+from .motion_layers import MotionLayers
+from .resolved import LAYERS, ActiveTrigger, Frame, Layer
 from .schedule import clip_of, resolve
 from .state import PRESETS, AnimState, EngineError, ShakeParams, preset_bone_candidates
 
@@ -45,21 +49,17 @@ __all__ = ["Engine", "EngineError", "envelope", "SPRING_FRAME"]
 SPRING_FRAME = 1.0 / 60.0  # the frame step deterministic evaluation simulates springs with
 
 
-def envelope(u: float, duration: float) -> float:
-    """A trigger's strength at u seconds after it starts: fade in, hold, fade out."""
-    if u < 0 or u > duration or duration <= 0:
-        return 0.0
-    attack = min(0.12, 0.25 * duration)
-    release = min(0.5, 0.5 * duration)
-
-    def smooth(x):
-        x = min(max(x, 0.0), 1.0)
-        return x * x * (3 - 2 * x)
-
-    return smooth(u / attack) * (1.0 - smooth((u - (duration - release)) / release))
-
-
 class Engine:
+    """Plays an AnimState on a model: ``evaluate(t)`` is the pose at playback time t.
+
+    It owns what is derived from the model and kept between frames (shake modifiers and joint
+    masks per setting, the noise generators, the spring chain and its motion, the played graph,
+    the compiled kernel's prepared calls in ``kernel``, the motion layers' per-clip facts in
+    ``motion``) and reads ``state`` afresh at each evaluation. ``layers`` (resolved.LAYERS) is
+    what the reference path applies and the kernel gate reads; ``path`` says which path the
+    last evaluation took, ``applied`` which layers it applied, ``warnings`` what the panel shows.
+    """
+
     def __init__(self, model: Model, state: AnimState | None = None):
         self.model = model
         self.state = state if state is not None else AnimState()
@@ -74,10 +74,11 @@ class Engine:
         self.warnings: list[str] = []
         self._spring: SpringChain | None = None
         self._spring_key = None
-        self.kernel = KernelPath(model)
-        from .motion_layers import MotionLayers
-
-        self.motion = MotionLayers(self)  # root motion, foot locking, look-at (after the mixer)
+        self.kernel = KernelPath(model, self.unit)
+        self.motion = MotionLayers(model, self.warnings)  # root motion, foot locking, look-at (after the mixer)
+        self.layers: tuple[Layer, ...] = LAYERS
+        self.applied: tuple[str, ...] = ()  # the layers the last evaluation applied
+        self._appliers = self._layer_appliers()
         self.path = "numpy"  # which path the last evaluation took, and why (the panel shows it)
         self._graph = None  # (document's JSON text, GraphPlayback) for AnimState.graph
 
@@ -182,43 +183,91 @@ class Engine:
         """The playback times over which the schedule plays through once (for the clock)."""
         return self.mixer().span()
 
-    # -- evaluation -----------------------------------------------------------------
+    # -- the frame ------------------------------------------------------------------
+
+    def resolve(self, t: float, spring_dt: float | None = None) -> Frame:
+        """What plays at playback time t, resolved once (the mixer built here): the record the
+        kernel gate, the kernel, the motion layers and the reference path read."""
+        return self._frame_at(self.mixer(), t, spring_dt)
+
+    def _frame_at(self, mixer: Mixer, t: float, spring_dt: float | None = None) -> Frame:
+        st = self.state
+        triggers = []
+        for trig in st.triggers:
+            e = envelope(t - trig.start, trig.duration)
+            if e > 0:
+                params = trig.params()
+                params.amplitude *= trig.strength
+                triggers.append(ActiveTrigger(params, self.shake_modifiers(params), t - trig.start, e))
+        shake = st.shake if st.shake_enabled else None
+        return Frame(t=t, mixer=mixer, base=mixer.base(t), layers=mixer.layers(t), interp=st.interp,
+                     shake=shake, shake_modifiers=self.shake_modifiers(shake) if shake is not None else None,
+                     shake_strength=1.0 - st.shake.fade, triggers=triggers,
+                     noise=st.noise if st.noise.enabled else None,
+                     springs=st.spring if st.spring.enabled else None, spring_dt=spring_dt,
+                     motion=st.motion, morph_overrides=st.morph_overrides)
 
     def local_pose(self, t: float) -> LocalPose:
-        return self.motion.apply(t, self.mixer().local_pose(self.model.skeleton, t, self.state.interp))
+        """(1, J, .) local TRS at t: the base mix with the local-pose layers on."""
+        return self._pose(self.resolve(t))
 
     def local_matrices(self, t: float, pose: LocalPose | None = None) -> np.ndarray:
         """(1, J, 4, 4) local matrices with the shake, triggered shakes and noise applied."""
-        from ..anim.hierarchy import local_matrices
-
-        pose = self.local_pose(t) if pose is None else pose
-        local = local_matrices(self.model.skeleton, pose.translation, pose.rotation, pose.scale)
-        self.procedural(t)(local)
-        return local
+        return self._local_matrices(self.resolve(t), pose)
 
     def procedural(self, t: float) -> Callable[[np.ndarray], None]:
         """The procedural layers at t, as an in-place edit of (1, J, 4, 4) local matrices."""
-        st, skel = self.state, self.model.skeleton
+        return self._on_local(self.resolve(t))
+
+    # -- the layers, by stage (resolved.LAYERS) ---------------------------------------
+
+    def _layer_appliers(self) -> dict[str, Callable]:
+        """Each layer's edit by name: (frame, the stage's value) -> the new value, or None where
+        it edits the value in place (local and world matrices)."""
+        skel = self.model.skeleton
+        return {
+            "a masked or additive layer": lambda f, pose: f.mixer.apply_layers(pose, skel, f.layers, f.interp),
+            "root motion / IK layers": self.motion.apply,
+            "shake": lambda f, local: self._apply_shake(local, f.shake, f.t, f.shake_strength, f.shake_modifiers),
+            "a triggered shake": self._apply_triggers,
+            "noise": self._apply_noise,
+            "springs": self._apply_springs,
+            "morph overrides": self._apply_morph_overrides,
+        }
+
+    def _stage(self, frame: Frame, stage: str) -> list[Callable]:
+        """The edits of the layers on in ``frame`` at ``stage``, in the list's order."""
+        out = []
+        for layer in self.layers:
+            if layer.stage == stage and layer.active(frame):
+                apply = self._appliers.get(layer.name)
+                if apply is None:
+                    raise EngineError(f"layer {layer.name!r}: the engine has no way to apply it")
+                out.append(apply)
+        return out
+
+    def _pose(self, frame: Frame) -> LocalPose:
+        pose = Mixer.mix_base(self.model.skeleton, frame.base, frame.interp)
+        for apply in self._stage(frame, "pose"):
+            pose = apply(frame, pose)
+        return pose
+
+    def _on_local(self, frame: Frame) -> Callable[[np.ndarray], None]:
+        edits = self._stage(frame, "local")
 
         def apply(local: np.ndarray):
-            if st.shake_enabled:
-                self._apply_shake(local, st.shake, t, 1.0 - st.shake.fade)
-            for trig in st.triggers:
-                e = envelope(t - trig.start, trig.duration)
-                if e > 0:
-                    params = trig.params()
-                    params.amplitude *= trig.strength
-                    self._apply_shake(local, params, t - trig.start, e)
-            if st.noise.enabled:
-                n = st.noise
-                key = (n.seed, n.frequency)
-                if key not in self._noise:
-                    self._noise[key] = NoiseShake(skel.joint_count, seed=n.seed, frequency=n.frequency)
-                mods = self.modifiers(n.bone, n.attenuation)
-                angles = self._noise[key].angles([t]) * (n.amplitude * mods)[None, :, None]
-                local[...] = local @ rotation_offsets(angles)
+            for edit in edits:
+                edit(frame, local)
 
         return apply
+
+    def _local_matrices(self, frame: Frame, pose: LocalPose | None = None) -> np.ndarray:
+        from ..anim.hierarchy import local_matrices
+
+        pose = self._pose(frame) if pose is None else pose
+        local = local_matrices(self.model.skeleton, pose.translation, pose.rotation, pose.scale)
+        self._on_local(frame)(local)
+        return local
 
     def shake_modifiers(self, params: ShakeParams) -> np.ndarray:
         # A preset's bone is a list of usual names; an edited bone is taken literally.
@@ -226,10 +275,24 @@ class Engine:
         candidates = preset if preset and params.bone == preset[0] else None
         return self.modifiers(params.bone, params.attenuation, candidates)
 
-    def _apply_shake(self, local: np.ndarray, params: ShakeParams, t: float, strength: float) -> None:
-        mods = self.shake_modifiers(params)
+    def _apply_shake(self, local: np.ndarray, params: ShakeParams, t: float, strength: float,
+                     mods: np.ndarray | None = None) -> None:
+        mods = self.shake_modifiers(params) if mods is None else mods
         f = shake_factor(t, params.speed, params.amplitude) * mods * strength
         apply_offsets(local, f[None], params.trans, params.rot, self.unit)
+
+    def _apply_triggers(self, frame: Frame, local: np.ndarray) -> None:
+        for trig in frame.triggers:
+            self._apply_shake(local, trig.params, trig.time, trig.envelope, trig.modifiers)
+
+    def _apply_noise(self, frame: Frame, local: np.ndarray) -> None:
+        n = frame.noise
+        key = (n.seed, n.frequency)
+        if key not in self._noise:
+            self._noise[key] = NoiseShake(self.model.skeleton.joint_count, seed=n.seed, frequency=n.frequency)
+        mods = self.modifiers(n.bone, n.attenuation)
+        angles = self._noise[key].angles([frame.t]) * (n.amplitude * mods)[None, :, None]
+        local[...] = local @ rotation_offsets(angles)
 
     def _spring_chain(self) -> SpringChain | None:
         sp = self.state.spring
@@ -250,26 +313,35 @@ class Engine:
         """Forget the springs' motion (after a jump in time): they start again at rest."""
         self._spring = None
 
-    def _springs(self, t: float, spring_dt: float | None) -> Callable[[np.ndarray], None] | None:
-        """The spring chain as an in-place edit of world matrices, or None when off."""
+    def _apply_springs(self, frame: Frame, world: np.ndarray) -> None:
+        """The spring chain bending ``world``: stepped by frame.spring_dt, or simulated from 0."""
         chain = self._spring_chain()
         if chain is None:
-            return None
-        if spring_dt is not None:
-            return lambda world: chain.update(world, spring_dt)
-        skel = self.model.skeleton
+            return
+        if frame.spring_dt is not None:
+            chain.update(world, frame.spring_dt)
+            return
+        from ..anim.hierarchy import local_to_world
 
-        def simulate_from_zero(world: np.ndarray):
-            from ..anim.hierarchy import local_to_world
+        skel, t = self.model.skeleton, frame.t
+        chain.reset()
+        steps = int(np.floor(t / SPRING_FRAME + 1e-9))
+        for k in range(steps + 1):
+            tk = k * SPRING_FRAME  # each step's frame from the same mixer
+            chain.update(local_to_world(skel, self._local_matrices(self._frame_at(frame.mixer, tk))),
+                         SPRING_FRAME if k else 0.0)
+        chain.update(world, t - steps * SPRING_FRAME)  # the last part-frame, bending `world`
 
-            chain.reset()
-            steps = int(np.floor(t / SPRING_FRAME + 1e-9))
-            for k in range(steps + 1):
-                tk = k * SPRING_FRAME
-                chain.update(local_to_world(skel, self.local_matrices(tk)), SPRING_FRAME if k else 0.0)
-            chain.update(world, t - steps * SPRING_FRAME)  # the last part-frame, bending `world`
+    def _apply_morph_overrides(self, frame: Frame, pose: Pose) -> Pose:
+        """The state's hand-set morph weights over what the clips gave (slots out of range ignored)."""
+        overrides, layout = frame.morph_overrides, self.model.skeleton.morph
+        slots = np.array([s for s in overrides if 0 <= int(s) < layout.size], np.int64)
+        if len(slots):
+            pose.morph_weights = pose.morph_weights.copy()
+            pose.morph_weights[:, slots] = [float(overrides[int(s)]) for s in slots]
+        return pose
 
-        return simulate_from_zero
+    # -- evaluation -----------------------------------------------------------------
 
     def evaluate(self, t: float, spring_dt: float | None = None, draw_only: bool = False) -> Pose:
         """The pose at playback time t: the one evaluation path.
@@ -277,35 +349,41 @@ class Engine:
         spring_dt: None simulates springs from 0 (deterministic); a number steps them by it.
         draw_only: only what drawing needs is asked for (the palettes, the world matrices of
         skin joints; ``local`` may be None and other nodes' world NaN), so the compiled
-        kernel may run; it does when the state uses nothing it lacks.
+        kernel may run; it does when the frame has no layer on that it lacks.
         """
         graph = self.graph()
         if graph is not None and spring_dt is not None:
             graph.step_live(t)  # the window's clock: the graph stepped on, not replayed from 0
+        frame = self.resolve(t, spring_dt)
+        self.applied = tuple(layer.name for layer in self.layers if layer.active(frame))
         if draw_only:
-            reason = self.kernel.unsupported(self, t)
+            reason = self.kernel.unsupported(frame, self.layers)
             if reason is None:
                 self.path = "kernel"
-                return self._morph_overrides(self.kernel.evaluate(self, t))
+                return self._finish(frame, self.kernel.evaluate(frame))
             self.path = f"numpy ({reason})"
         else:
             self.path = "numpy"
-        local = self.local_pose(t)
-        return self._morph_overrides(pose_from_local(self.model.skeleton, self.model.skins, local,
-                                                     on_local=self.procedural(t),
-                                                     on_world=self._springs(t, spring_dt)))
+        return self._finish(frame, self._reference(frame))
 
-    def _morph_overrides(self, pose: Pose) -> Pose:
-        """The state's hand-set morph weights over what the clips gave (slots out of range ignored)."""
-        overrides = self.state.morph_overrides
-        layout = self.model.skeleton.morph
+    def _reference(self, frame: Frame) -> Pose:
+        """The numpy path: the base mix and every layer on in the frame, stage by stage."""
+        world = self._stage(frame, "world")
+
+        def on_world(w: np.ndarray):
+            for edit in world:
+                edit(frame, w)
+
+        return pose_from_local(self.model.skeleton, self.model.skins, self._pose(frame),
+                               on_local=self._on_local(frame), on_world=on_world if world else None)
+
+    def _finish(self, frame: Frame, pose: Pose) -> Pose:
+        """Either path's pose with its morph weights filled (the rest where no clip animates
+        them) and the morph-stage layers on."""
         if pose.morph_weights is None:
-            pose.morph_weights = np.repeat(layout.rest[None], len(pose.world), axis=0)
-        if overrides:
-            slots = np.array([s for s in overrides if 0 <= int(s) < layout.size], np.int64)
-            if len(slots):
-                pose.morph_weights = pose.morph_weights.copy()
-                pose.morph_weights[:, slots] = [float(overrides[int(s)]) for s in slots]
+            pose.morph_weights = np.repeat(self.model.skeleton.morph.rest[None], len(pose.world), axis=0)
+        for apply in self._stage(frame, "morph"):
+            pose = apply(frame, pose)
         return pose
 
     def pose_at(self, t: float) -> Pose:

@@ -4,24 +4,23 @@ The kernel does what the numpy reference does for any number of mixed clips (one
 their weights as blending.mix weighs them: the rest pose fills what they leave below 1), the
 shake and any --interp mode, to float32 palettes, in a few microseconds instead of ~0.4 ms;
 animated morph weights are sampled and mixed beside it in numpy (the weights tracks alone).
-``unsupported`` is the one place that decides when it may run: anything it lacks (springs,
-noise, an active trigger, masked / additive layers, root motion, foot locking and look-at,
-which edit the mixed local pose the kernel never builds, several skins, a static mesh) sends
-the frame to the reference, with the reason the panel shows.
+``unsupported`` is the one place that decides when it may run, from the engine's resolved
+frame (playback/resolved.Frame) and its list of layers: a layer on that the kernel does not
+do (resolved.LAYERS says which: springs, noise, an active trigger, masked / additive layers,
+root motion, foot locking and look-at, which edit the mixed local pose the kernel never
+builds), or a model it cannot draw (several skins, a static mesh), sends the frame to the
+reference, with the reason the panel shows. It reads the frame, never the Engine.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from ..anim.pose import Pose
+from ..anim.procedural import shake_factor
 from ..anim.sampling import sample_weights
 from ..model import Model
-
-if TYPE_CHECKING:
-    from .engine import Engine
+from .resolved import LAYERS, Frame, Layer, kernel_lacks
 
 _UNAVAILABLE: list[str] = []  # why numba cannot load, once per process
 PIPELINES_KEPT = 16  # clip sets and shakes whose prepared kernels are kept (a cross-fade swaps sets)
@@ -40,10 +39,13 @@ def _pipeline_class():
 
 
 class KernelPath:
-    def __init__(self, model: Model):
+    """The compiled kernel for one character of ``model`` (shake offsets in ``unit``s), with the
+    prepared calls it keeps per clip set, interpolation and shake."""
+
+    def __init__(self, model: Model, unit: float):
         self.model = model
+        self.unit = unit
         self._calls: dict = {}  # (clip ids, interp, shake) -> a prepared one-character kernel call
-        self._base = None  # (engine, t, the mix actions) that unsupported found at t
         self.static = self._model_reason(model)
 
     @staticmethod
@@ -58,71 +60,49 @@ class KernelPath:
             return "a singular inverse bind matrix"
         return None
 
-    def unsupported(self, engine: Engine, t: float) -> str | None:
+    def unsupported(self, frame: Frame, layers: tuple[Layer, ...] = LAYERS) -> str | None:
         """None where the kernel computes this frame exactly as the reference would; else why not."""
-        from .engine import envelope
-
-        st = engine.state
-        reasons = [
-            (self.static is not None, self.static),
-            (st.spring.enabled, "springs"),
-            (st.noise.enabled, "noise"),
-            (engine.motion.active(), "root motion / IK layers"),
-            (any(envelope(t - x.start, x.duration) > 0 for x in st.triggers), "a triggered shake"),
-        ]
-        for on, why in reasons:
-            if on:
-                return why
-        mixer = engine.mixer()
-        if mixer.layers(t):
-            return "a masked or additive layer"
-        base = mixer.base(t)
-        if not base:
+        if self.static is not None:
+            return self.static
+        lacking = kernel_lacks(frame, layers)
+        if lacking is not None:
+            return lacking
+        if not frame.base:
             return "the rest pose"
-        self._base = (engine, t, base)  # evaluate(engine, t), which follows, reuses it
         if _pipeline_class() is None:
             return _UNAVAILABLE[0]
         return None
 
-    def _call(self, engine, clips: list):
-        """The prepared kernel call for these clip slots, the state's interpolation and shake."""
-        st = engine.state
-        if st.shake_enabled:
-            sh = st.shake
-            mods = engine.shake_modifiers(sh)
-            shake_key = (mods.tobytes(), tuple(sh.trans), tuple(sh.rot))
-        else:
-            mods, sh, shake_key = None, None, None
-        key = (tuple(id(c) for c in clips), st.interp, shake_key)
+    def _call(self, frame: Frame, clips: list):
+        """The prepared kernel call for these clip slots, the frame's interpolation and shake."""
+        sh, mods = frame.shake, frame.shake_modifiers
+        shake_key = (mods.tobytes(), tuple(sh.trans), tuple(sh.rot)) if sh is not None else None
+        key = (tuple(id(c) for c in clips), frame.interp, shake_key)
         call = self._calls.get(key)
         if call is None:
             skel, skin = self.model.skeleton, self.model.skins[0]
-            if mods is None:
+            if sh is None:
                 mods, trans, rot = np.zeros(skel.joint_count), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
             else:
                 trans, rot = sh.trans, sh.rot
-            pipe = _pipeline_class().mixing(skel, skin, clips, mods, trans, rot, engine.unit, backend="numba",
-                                            interp=st.interp)
+            pipe = _pipeline_class().mixing(skel, skin, clips, mods, trans, rot, self.unit, backend="numba",
+                                            interp=frame.interp)
             if len(self._calls) >= PIPELINES_KEPT:
                 self._calls.clear()
             call = self._calls[key] = (pipe.prepare(1), list(clips))  # the clips kept: their ids are the key
         return call[0]
 
-    def evaluate(self, engine: Engine, t: float) -> Pose:
-        from ..anim.procedural import shake_factor
-
-        st = engine.state
-        known = self._base
-        self._base = None
-        base = known[2] if known is not None and known[0] is engine and known[1] == t else engine.mixer().base(t)
-        frame = self._call(engine, [x.clip for x in base])
+    def evaluate(self, frame: Frame) -> Pose:
+        """The frame drawn by the kernel (only after ``unsupported(frame)`` said None)."""
+        base, sh = frame.base, frame.shake
+        call = self._call(frame, [x.clip for x in base])
         for k, x in enumerate(base):
-            frame.times[0, k], frame.weights[0, k] = x.time, x.weight
-        frame.shake[0] = float(shake_factor(t, st.shake.speed, st.shake.amplitude)) * (1.0 - st.shake.fade) \
-            if st.shake_enabled else 0.0
-        palette = frame().copy()  # the frame's buffer is reused: a pose outlives the next frame
-        return Pose(local=None, world=frame.world()[None], palettes=[palette],
-                    morph_weights=self._morph_weights(base, st.interp))
+            call.times[0, k], call.weights[0, k] = x.time, x.weight
+        call.shake[0] = float(shake_factor(frame.t, sh.speed, sh.amplitude)) * frame.shake_strength \
+            if sh is not None else 0.0
+        palette = call().copy()  # the call's buffer is reused: a pose outlives the next frame
+        return Pose(local=None, world=call.world()[None], palettes=[palette],
+                    morph_weights=self._morph_weights(base, frame.interp))
 
     def _morph_weights(self, base, interp: str) -> np.ndarray | None:
         """(1, S) morph weights mixed as blending.mix mixes them; None where no clip animates any."""

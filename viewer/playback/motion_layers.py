@@ -1,7 +1,9 @@
 """Root motion, foot locking and look-at as layers on the blended local pose (before the shake).
 
-Engine.local_pose hands the mixer's pose (1, J, .) through ``apply``; with every layer off it
-is returned untouched. What each layer needs from a clip (the hips' path, the feet's contacts)
+The engine's reference path hands the mixed pose (1, J, .) and its resolved frame
+(playback/resolved.Frame: the motion settings, what is playing) through ``apply`` where the
+settings turn a layer on (resolved.motion_active). It is given the model and the engine's
+warnings list, never the Engine. What each layer needs from a clip (the hips' path, the feet's contacts)
 is computed once per clip on the engine's skeleton and cached.
 
 Root motion (``MotionSettings.root_motion``), from the dominant base action:
@@ -14,7 +16,6 @@ Root motion (``MotionSettings.root_motion``), from the dominant base action:
 from __future__ import annotations
 
 import warnings
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -26,34 +27,33 @@ from ..anim.sampling import LocalPose, sample
 from ..anim.transform import compose, decompose
 from .bone_map import Humanoid, analyse
 from .motion import skin_keep
-
-if TYPE_CHECKING:
-    from .engine import Engine
+from .resolved import Frame, motion_active
+from .state import MotionSettings
 
 SIDES = ("left", "right")
 
 
 class MotionLayers:
-    def __init__(self, engine: Engine):
-        self.engine = engine
+    """Root motion, foot locking and look-at for one model; ``warnings`` is the list the panel
+    shows (the engine's), each problem added once."""
+
+    def __init__(self, model, warnings: list[str]):
+        self.model = model
+        self.warnings = warnings
         self._human: Humanoid | None = None
         self._clips: dict[int, dict] = {}
 
     @property
     def human(self) -> Humanoid:
         if self._human is None:
-            self._human = analyse(self.engine.model.skeleton, skin_keep(self.engine.model))
+            self._human = analyse(self.model.skeleton, skin_keep(self.model))
         return self._human
-
-    def active(self) -> bool:
-        m = self.engine.state.motion
-        return m.root_motion != "clip" or m.foot_lock > 0 or m.look_at is not None
 
     def clip_facts(self, clip) -> dict:
         """The hips' world path and each foot's lock track over the clip (cached per clip)."""
         key = id(clip)
         if key not in self._clips:
-            skel, h = self.engine.model.skeleton, self.human
+            skel, h = self.model.skeleton, self.human
             times = bake_times(clip)
             pose = sample(clip, skel, times)
             world = local_to_world(skel, local_matrices(skel, pose.translation, pose.rotation, pose.scale))
@@ -69,39 +69,38 @@ class MotionLayers:
             self._clips[key] = facts
         return self._clips[key]
 
-    def apply(self, t: float, pose: LocalPose) -> LocalPose:
-        if not self.active():
+    def apply(self, frame: Frame, pose: LocalPose) -> LocalPose:
+        """The frame's motion layers on the mixed pose (untouched where its settings turn none on)."""
+        m, t = frame.motion, frame.t
+        if not motion_active(m):
             return pose
-        action = self.engine.mixer().current(t)
+        action = frame.current
         if action is None or "hips" not in self.human.joints:
-            m = self.engine.state.motion
             if "hips" not in self.human.joints and (m.foot_lock > 0 or m.root_motion != "clip"):
                 self._warn("root motion / foot lock: no humanoid hips found in this skeleton "
                            f"({'; '.join(self.human.problems) or 'no legs'})")
-            return self._look(pose) if self.engine.state.motion.look_at is not None else pose
+            return self._look(pose, m) if m.look_at is not None else pose
         facts = self.clip_facts(action.clip)
-        rigid = self._root_rigid(action, t, facts)
+        rigid = self._root_rigid(action, t, facts, m.root_motion)
         pose = LocalPose(pose.translation.copy(), pose.rotation.copy(), pose.scale.copy())
         if rigid is not None:
             self._move_hips(pose, rigid)
-        m = self.engine.state.motion
         if m.foot_lock > 0:
             self._lock_feet(pose, action.time_at(t), facts, rigid, m.foot_lock)
         if m.look_at is not None:
-            pose = self._look(pose)
+            pose = self._look(pose, m)
         return pose
 
     def _warn(self, message: str) -> None:
-        """Once per engine: to the panel (engine.warnings) and, as a Python warning, the command line."""
-        if message not in self.engine.warnings:
-            self.engine.warnings.append(message)
+        """Once per engine: to the panel (the warnings list) and, as a Python warning, the command line."""
+        if message not in self.warnings:
+            self.warnings.append(message)
             warnings.warn(message, stacklevel=3)
 
     # -- root motion ------------------------------------------------------------------
 
-    def _root_rigid(self, action, t: float, facts: dict) -> np.ndarray | None:
+    def _root_rigid(self, action, t: float, facts: dict, mode: str) -> np.ndarray | None:
         """The world rigid motion (4, 4) the hips get at t, or None for "clip"."""
-        mode = self.engine.state.motion.root_motion
         clip = action.clip
         if mode == "clip" or clip.duration <= clip.start:
             return None
@@ -119,7 +118,7 @@ class MotionLayers:
         return np.linalg.matrix_power(step, loops)
 
     def _move_hips(self, pose: LocalPose, rigid: np.ndarray) -> None:
-        skel = self.engine.model.skeleton
+        skel = self.model.skeleton
         hips = self.human.joints["hips"]
         parent = int(skel.parents[hips])
         local = compose(pose.translation[:, hips], pose.rotation[:, hips], pose.scale[:, hips])
@@ -134,7 +133,7 @@ class MotionLayers:
     # -- IK layers --------------------------------------------------------------------
 
     def _lock_feet(self, pose: LocalPose, u: float, facts: dict, rigid, weight: float) -> None:
-        skel, h = self.engine.model.skeleton, self.human
+        skel, h = self.model.skeleton, self.human
         sides = [side for side in SIDES if side in facts
                  and all(f"{side}_{p}" in h.joints for p in ("upperleg", "lowerleg", "foot"))]
         if not sides:
@@ -151,8 +150,8 @@ class MotionLayers:
         solve_limbs(world, skel.parents, limbs, goals[None], pole_points(world, limbs, h.forward), weights[None],
                     pose.rotation)
 
-    def _look(self, pose: LocalPose) -> LocalPose:
-        skel, h, m = self.engine.model.skeleton, self.human, self.engine.state.motion
+    def _look(self, pose: LocalPose, m: MotionSettings) -> LocalPose:
+        skel, h = self.model.skeleton, self.human
         head = h.joints.get("head")
         if head is None:
             self._warn("look-at: no head found in this skeleton")
@@ -167,9 +166,10 @@ class MotionLayers:
         return pose
 
 
-def follow_camera(camera, engine: Engine, pose, last: np.ndarray | None) -> np.ndarray | None:
+def follow_camera(camera, engine, pose, last: np.ndarray | None) -> np.ndarray | None:
     """With ``motion.follow``: move ``camera.target`` by the hips' motion since ``last`` (their world
-    position at the previous frame); returns the position to pass next time (None when off)."""
+    position at the previous frame); returns the position to pass next time (None when off).
+    ``engine``: anything with ``motion`` (MotionLayers) and ``state`` (AnimState), as Engine has."""
     hips = engine.motion.human.joints.get("hips") if engine.state.motion.follow else None
     if hips is None:
         return None
