@@ -209,7 +209,8 @@ class Engine:
 
     def local_pose(self, t: float) -> LocalPose:
         """(1, J, .) local TRS at t: the base mix with the local-pose layers on."""
-        return self._pose(self.resolve(t))
+        frame = self.resolve(t)
+        return self._pose(frame, self._on(frame))
 
     def local_matrices(self, t: float, pose: LocalPose | None = None) -> np.ndarray:
         """(1, J, 4, 4) local matrices with the shake, triggered shakes and noise applied."""
@@ -217,7 +218,8 @@ class Engine:
 
     def procedural(self, t: float) -> Callable[[np.ndarray], None]:
         """The procedural layers at t, as an in-place edit of (1, J, 4, 4) local matrices."""
-        return self._on_local(self.resolve(t))
+        frame = self.resolve(t)
+        return self._on_local(frame, self._on(frame))
 
     # -- the layers, by stage (resolved.LAYERS) ---------------------------------------
 
@@ -235,25 +237,29 @@ class Engine:
             "morph overrides": self._apply_morph_overrides,
         }
 
-    def _stage(self, frame: Frame, stage: str) -> list[Callable]:
-        """The edits of the layers on in ``frame`` at ``stage``, in the list's order."""
+    def _on(self, frame: Frame) -> tuple[Layer, ...]:
+        """The layers on in ``frame``, in the list's order (asked once per frame)."""
+        return tuple(layer for layer in self.layers if layer.active(frame))
+
+    def _stage(self, on: tuple[Layer, ...], stage: str) -> list[Callable]:
+        """The edits of the layers ``on`` at ``stage``, in the list's order."""
         out = []
-        for layer in self.layers:
-            if layer.stage == stage and layer.active(frame):
+        for layer in on:
+            if layer.stage == stage:
                 apply = self._appliers.get(layer.name)
                 if apply is None:
                     raise EngineError(f"layer {layer.name!r}: the engine has no way to apply it")
                 out.append(apply)
         return out
 
-    def _pose(self, frame: Frame) -> LocalPose:
+    def _pose(self, frame: Frame, on: tuple[Layer, ...]) -> LocalPose:
         pose = Mixer.mix_base(self.model.skeleton, frame.base, frame.interp)
-        for apply in self._stage(frame, "pose"):
+        for apply in self._stage(on, "pose"):
             pose = apply(frame, pose)
         return pose
 
-    def _on_local(self, frame: Frame) -> Callable[[np.ndarray], None]:
-        edits = self._stage(frame, "local")
+    def _on_local(self, frame: Frame, on: tuple[Layer, ...]) -> Callable[[np.ndarray], None]:
+        edits = self._stage(on, "local")
 
         def apply(local: np.ndarray):
             for edit in edits:
@@ -264,9 +270,10 @@ class Engine:
     def _local_matrices(self, frame: Frame, pose: LocalPose | None = None) -> np.ndarray:
         from ..anim.hierarchy import local_matrices
 
-        pose = self._pose(frame) if pose is None else pose
+        on = self._on(frame)
+        pose = self._pose(frame, on) if pose is None else pose
         local = local_matrices(self.model.skeleton, pose.translation, pose.rotation, pose.scale)
-        self._on_local(frame)(local)
+        self._on_local(frame, on)(local)
         return local
 
     def shake_modifiers(self, params: ShakeParams) -> np.ndarray:
@@ -355,34 +362,35 @@ class Engine:
         if graph is not None and spring_dt is not None:
             graph.step_live(t)  # the window's clock: the graph stepped on, not replayed from 0
         frame = self.resolve(t, spring_dt)
-        self.applied = tuple(layer.name for layer in self.layers if layer.active(frame))
+        on = self._on(frame)
+        self.applied = tuple(layer.name for layer in on)
         if draw_only:
-            reason = self.kernel.unsupported(frame, self.layers)
+            reason = self.kernel.unsupported(frame, on)
             if reason is None:
                 self.path = "kernel"
-                return self._finish(frame, self.kernel.evaluate(frame))
+                return self._finish(frame, on, self.kernel.evaluate(frame))
             self.path = f"numpy ({reason})"
         else:
             self.path = "numpy"
-        return self._finish(frame, self._reference(frame))
+        return self._finish(frame, on, self._reference(frame, on))
 
-    def _reference(self, frame: Frame) -> Pose:
+    def _reference(self, frame: Frame, on: tuple[Layer, ...]) -> Pose:
         """The numpy path: the base mix and every layer on in the frame, stage by stage."""
-        world = self._stage(frame, "world")
+        world = self._stage(on, "world")
 
         def on_world(w: np.ndarray):
             for edit in world:
                 edit(frame, w)
 
-        return pose_from_local(self.model.skeleton, self.model.skins, self._pose(frame),
-                               on_local=self._on_local(frame), on_world=on_world if world else None)
+        return pose_from_local(self.model.skeleton, self.model.skins, self._pose(frame, on),
+                               on_local=self._on_local(frame, on), on_world=on_world if world else None)
 
-    def _finish(self, frame: Frame, pose: Pose) -> Pose:
+    def _finish(self, frame: Frame, on: tuple[Layer, ...], pose: Pose) -> Pose:
         """Either path's pose with its morph weights filled (the rest where no clip animates
         them) and the morph-stage layers on."""
         if pose.morph_weights is None:
             pose.morph_weights = np.repeat(self.model.skeleton.morph.rest[None], len(pose.world), axis=0)
-        for apply in self._stage(frame, "morph"):
+        for apply in self._stage(on, "morph"):
             pose = apply(frame, pose)
         return pose
 
