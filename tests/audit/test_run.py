@@ -127,24 +127,24 @@ def test_ctrl_c_keeps_what_finished(tmp_path):
     env = dict(os.environ)
     env.pop("DISPLAY", None)
     before = _audit_children()
-    proc = subprocess.Popen([sys.executable, "-m", "viewer", "audit", str(folder), "--out", str(out), "--jobs", "1"],
+    # clip strips make each asset ~0.5 s, and the signal goes after the first: a loaded machine that
+    # reads the progress lines late still interrupts the run long before its 40th asset
+    proc = subprocess.Popen([sys.executable, "-m", "viewer", "audit", str(folder), "--out", str(out), "--jobs", "1",
+                             "--thumbnails", "clips"],
                             stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=ROOT, env=env)
-    lines = []
-    for line in proc.stderr:  # plain progress lines (not a terminal): stop after the third asset
-        lines.append(line)
-        if len(lines) == 3:
-            proc.send_signal(signal.SIGINT)
-            break
+    for _line in proc.stderr:  # plain progress lines (not a terminal): stop after the first asset
+        proc.send_signal(signal.SIGINT)
+        break
     rest = proc.stderr.read()
     assert proc.wait(timeout=30) == 130
     assert "Traceback" not in rest and "interrupted:" in rest, rest
     time.sleep(0.5)
     assert not _audit_children() - before  # no worker left behind
     kept = json.loads((out / "report.json").read_text())
-    assert kept["interrupted"] and 3 <= len(kept["assets"]) < 40
+    assert kept["interrupted"] and 1 <= len(kept["assets"]) < 40
     assert len(list((out / "cache").glob("*.json"))) == len(kept["assets"])
     t0 = time.perf_counter()
-    rest = viewer.audit([str(folder)], out=out, jobs=2, thumbnails="still")
+    rest = viewer.audit([str(folder)], out=out, jobs=2, thumbnails="clips")
     assert sum(a.cached for a in rest.assets) == len(kept["assets"]) and len(rest.assets) == 40
     assert time.perf_counter() - t0 < 120
 
