@@ -107,5 +107,6 @@ def test_killing_a_worker_mid_run_loses_nothing_and_duplicates_nothing(cluster, 
     t0 = time.perf_counter()
     done += [r["record"] for r in results]
     assert sorted(r["path"] for r in done) == paths  # every asset, once
-    assert {r["status"] for r in done} == {"ok"}  # retried on the survivor, not lost as a crash
+    failed = [(r["path"], r["findings"]) for r in done if r["status"] != "ok"]
+    assert not failed  # retried on the survivor, not lost as a crash (the findings say why if not)
     assert time.perf_counter() - t0 < 240
