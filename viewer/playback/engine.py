@@ -368,7 +368,7 @@ class Engine:
             reason = self.kernel.unsupported(frame, on)
             if reason is None:
                 self.path = "kernel"
-                return self._finish(frame, on, self.kernel.evaluate(frame))
+                return self._finish(frame, on, self.kernel.pose(frame))
             self.path = f"numpy ({reason})"
         else:
             self.path = "numpy"

@@ -92,7 +92,7 @@ class KernelPath:
             call = self._calls[key] = (pipe.prepare(1), list(clips))  # the clips kept: their ids are the key
         return call[0]
 
-    def evaluate(self, frame: Frame) -> Pose:
+    def pose(self, frame: Frame) -> Pose:
         """The frame drawn by the kernel (only after ``unsupported(frame)`` said None)."""
         base, sh = frame.base, frame.shake
         call = self._call(frame, [x.clip for x in base])
