@@ -124,8 +124,10 @@ def test_the_frame_holds_what_plays(skater):
         [(x.clip.name, x.time, x.weight) for x in mixer.base(0.5)]
     assert frame.current.clip is mixer.current(0.5).clip
     assert frame.shake is state.shake and frame.shake_strength == 1.0 - state.shake.fade
+    assert frame.shake_factor == pytest.approx(np.cos(0.5 * state.shake.speed) * state.shake.amplitude)
     (trig,) = frame.triggers
     assert trig.time == pytest.approx(0.2) and 0 < trig.envelope <= 1
+    assert trig.factor == pytest.approx(np.cos(0.2 * trig.params.speed) * trig.params.amplitude)
     assert trig.params.amplitude == pytest.approx(0.5 * shake_from_preset("arm-shake").amplitude)
     assert engine.resolve(5.0).triggers == []  # past its duration
 

@@ -198,10 +198,13 @@ class Engine:
             if e > 0:
                 params = trig.params()
                 params.amplitude *= trig.strength
-                triggers.append(ActiveTrigger(params, self.shake_modifiers(params), t - trig.start, e))
+                u = t - trig.start
+                triggers.append(ActiveTrigger(params, self.shake_modifiers(params), u,
+                                              shake_factor(u, params.speed, params.amplitude), e))
         shake = st.shake if st.shake_enabled else None
         return Frame(t=t, mixer=mixer, base=mixer.base(t), layers=mixer.layers(t), interp=st.interp,
                      shake=shake, shake_modifiers=self.shake_modifiers(shake) if shake is not None else None,
+                     shake_factor=shake_factor(t, shake.speed, shake.amplitude) if shake is not None else 0.0,
                      shake_strength=1.0 - st.shake.fade, triggers=triggers,
                      noise=st.noise if st.noise.enabled else None,
                      springs=st.spring if st.spring.enabled else None, spring_dt=spring_dt,
@@ -230,7 +233,8 @@ class Engine:
         return {
             "a masked or additive layer": lambda f, pose: f.mixer.apply_layers(pose, skel, f.layers, f.interp),
             "root motion / IK layers": self.motion.apply,
-            "shake": lambda f, local: self._apply_shake(local, f.shake, f.t, f.shake_strength, f.shake_modifiers),
+            "shake": lambda f, local: self._offsets(local, f.shake,
+                                                    f.shake_factor * f.shake_modifiers * f.shake_strength),
             "a triggered shake": self._apply_triggers,
             "noise": self._apply_noise,
             "springs": self._apply_springs,
@@ -282,15 +286,18 @@ class Engine:
         candidates = preset if preset and params.bone == preset[0] else None
         return self.modifiers(params.bone, params.attenuation, candidates)
 
-    def _apply_shake(self, local: np.ndarray, params: ShakeParams, t: float, strength: float,
-                     mods: np.ndarray | None = None) -> None:
-        mods = self.shake_modifiers(params) if mods is None else mods
-        f = shake_factor(t, params.speed, params.amplitude) * mods * strength
+    def _apply_shake(self, local: np.ndarray, params: ShakeParams, t: float, strength: float) -> None:
+        """``params``' shake at its own time t, scaled by strength, on (1, J, 4, 4) local matrices."""
+        f = shake_factor(t, params.speed, params.amplitude) * self.shake_modifiers(params) * strength
+        self._offsets(local, params, f)
+
+    def _offsets(self, local: np.ndarray, params: ShakeParams, f: np.ndarray) -> None:
+        """The shake's offsets for the per-joint factors f (J,) on local matrices."""
         apply_offsets(local, f[None], params.trans, params.rot, self.unit)
 
     def _apply_triggers(self, frame: Frame, local: np.ndarray) -> None:
         for trig in frame.triggers:
-            self._apply_shake(local, trig.params, trig.time, trig.envelope, trig.modifiers)
+            self._offsets(local, trig.params, trig.factor * trig.modifiers * trig.envelope)
 
     def _apply_noise(self, frame: Frame, local: np.ndarray) -> None:
         n = frame.noise

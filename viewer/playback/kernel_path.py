@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..anim.pose import Pose
-from ..anim.procedural import shake_factor
 from ..anim.sampling import sample_weights
 from ..model import Model
 from .resolved import LAYERS, Frame, Layer, kernel_lacks
@@ -98,8 +97,7 @@ class KernelPath:
         call = self._call(frame, [x.clip for x in base])
         for k, x in enumerate(base):
             call.times[0, k], call.weights[0, k] = x.time, x.weight
-        call.shake[0] = float(shake_factor(frame.t, sh.speed, sh.amplitude)) * frame.shake_strength \
-            if sh is not None else 0.0
+        call.shake[0] = float(frame.shake_factor) * frame.shake_strength if sh is not None else 0.0
         palette = call().copy()  # the call's buffer is reused: a pose outlives the next frame
         return Pose(local=None, world=call.world()[None], palettes=[palette],
                     morph_weights=self._morph_weights(base, frame.interp))

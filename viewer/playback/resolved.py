@@ -37,6 +37,7 @@ class ActiveTrigger:
     params: ShakeParams  # its shake, the amplitude scaled by the trigger's strength
     modifiers: np.ndarray  # (J,) per-bone factors
     time: float  # seconds since it started
+    factor: float  # its shake's cos(time * speed) * amplitude
     envelope: float  # its fade in / hold / out at that time, > 0
 
 
@@ -51,6 +52,7 @@ class Frame:
     interp: str
     shake: ShakeParams | None  # the continuous shake; None when off
     shake_modifiers: np.ndarray | None
+    shake_factor: float  # cos(t * speed) * amplitude (0 when off)
     shake_strength: float  # 1 - its fade
     triggers: list[ActiveTrigger]
     noise: NoiseParams | None  # None when off
