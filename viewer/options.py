@@ -466,10 +466,23 @@ def _graph_options(flat: dict, mix: MixOptions) -> GraphOptions | None:
             out = GraphOptions(graph)
         else:
             out = GraphOptions(load_graph(graph), file=str(graph))
+        _check_set_names(out.document, _set_params(sets), str(graph) if isinstance(graph, (str, Path)) else None)
         out.params.update(_set_params(sets))
     except GraphError as e:
         raise UsageError(str(e)) from None
     return out
+
+
+def _check_set_names(document: dict, sets: dict, file: str | None) -> None:
+    """--set of a name the graph neither declares nor reads would set nothing: refused, naming them."""
+    from .playback.graph import parameters_read, parse
+
+    known = dict.fromkeys([*document.get("parameters", {}), *(n for _, n in parameters_read(parse(document)))])
+    for name in sets:
+        if name not in known:
+            where = f"{file}: " if file else ""
+            raise UsageError(f"--set {name}: {where}the graph has no parameter {name!r} "
+                             f"(parameters: {', '.join(known) or 'none'})")
 
 
 def state_from_options(options: AnimationOptions, model, default_mode: str = "once"):
@@ -547,6 +560,8 @@ def engine_for(model, options, default_mode: str = "once"):
 
     if not isinstance(options, AnimationOptions):
         options = AnimationOptions.from_args(options)
+    if options.graph is not None:
+        _check_graph_clips(options.graph, model)
     try:
         engine = Engine(model, state_from_options(options, model, default_mode))
         engine.validate()
@@ -556,6 +571,19 @@ def engine_for(model, options, default_mode: str = "once"):
             raise UsageError(f"{graph}: {str(e)[len('graph: '):]} in {Path(model.path).name}") from None
         raise ModelError(model.path, str(e)) from None
     return engine
+
+
+def _check_graph_clips(graph: GraphOptions, model) -> None:
+    """Every clip the graph plays, checked now: one line naming the graph's place (or the file)."""
+    from .errors import ModelError
+    from .playback.graph import GraphError, check_clips, parse
+
+    try:
+        check_clips(parse(graph.document), model)
+    except GraphError as e:
+        if graph.file is not None:
+            raise UsageError(f"{graph.file}: {e} in {Path(model.path).name}") from None
+        raise ModelError(model.path, f"graph: {e}") from None
 
 
 def blend_space_graph(spec: str, sync: str = "phase") -> dict:

@@ -59,8 +59,11 @@ def test_the_process_and_the_in_process_runner_agree(case, tmp_path):
     assert "Traceback" not in process.stderr
     if status == 0:
         assert all(line.startswith("warning: ") for line in process.stderr.splitlines()), process.stderr
-    elif case != "unknown option":  # argparse's usage lines come before its error line
+    elif case != "unknown option":
         assert len(process.stderr.splitlines()) == 1 and process.stderr.startswith("error: "), process.stderr
+    else:  # argparse's line: the command, the option and the problem, without the usage lines before it
+        assert process.stderr.splitlines() == [
+            "viewer info: error: unrecognized arguments: --bogus (viewer info --help lists the options)"]
 
 
 def test_the_in_process_runner_leaves_the_environment_and_folder_as_they_were(tmp_path, monkeypatch):
@@ -87,3 +90,20 @@ def test_a_command_past_its_timeout_raises_as_the_process_runner_does(monkeypatc
     with pytest.raises(subprocess.TimeoutExpired):
         run_cli("info", BUNDLED, timeout=0.3)
     assert time.perf_counter() - t0 < 3
+
+
+@pytest.mark.parametrize("args, says", [
+    (("pose", BUNDLED, "--sync", "foo", "--out", "p.npz"), "argument --sync: invalid choice: 'foo'"),
+    (("pose", BUNDLED, "--interp", "smooth", "--out", "p.npz"), "argument --interp: invalid choice: 'smooth'"),
+    (("shot", BUNDLED, "--time", "soon", "--out", "s.png"), "argument --time: invalid float value: 'soon'"),
+])
+def test_a_bad_option_is_one_line(args, says, tmp_path):
+    r = run_cli(*args, cwd=tmp_path)
+    assert r.returncode == 2 and len(r.stderr.splitlines()) == 1 and says in r.stderr, r.stderr
+
+
+def test_viewer_open_is_the_window_command(tmp_path):
+    """`viewer open MODEL` reads as `viewer MODEL` (the window), so a missing model is its one line."""
+    r = run_cli("open", tmp_path / "nowhere.glb", "--frames", "1")
+    same = run_cli(tmp_path / "nowhere.glb", "--frames", "1")
+    assert r.returncode == same.returncode == 2 and r.stderr == same.stderr and "nowhere.glb" in r.stderr

@@ -44,6 +44,13 @@ def test_a_graph_parses_into_specs():
     (lambda d: d["root"]["states"]["move"]["samples"][1].update(at=0), "same point"),
     (lambda d: d["root"]["states"]["move"]["axis"].update(min=5), "max must be above min"),
     (lambda d: d["parameters"].update(speed=[[1, 0], [0, 1]]), "key times must not decrease"),
+    (lambda d: d["root"]["states"]["move"]["axis"].update(smoothng=1),
+     "state 'move', axis: unknown key 'smoothng' (expected: min, max, snap, wrap, smoothing)"),
+    (lambda d: d["root"]["transitions"][0].update(when=[["sped", ">", 0.1]]),
+     "root, transition 0: parameter 'sped' is not declared (parameters: speed, jump)"),
+    (lambda d: d["root"]["states"]["move"].update(parameter="sped"), "parameter 'sped' is not declared"),
+    (lambda d: d["root"]["states"]["move"]["axis"].update(smoothing="fast"),
+     "root, state 'move', axis: \"smoothing\" must be a finite number"),
 ])
 def test_each_problem_is_one_line_naming_the_place(tmp_path, edit, message):
     doc = json.loads(json.dumps(LOCOMOTION))
@@ -60,6 +67,40 @@ def test_bad_json_names_the_file_and_line(tmp_path):
     path.write_text('{"root": {"type": "clip",\n "clip": }}')
     with pytest.raises(GraphError, match=r"broken.json: invalid JSON at line 2"):
         load_graph(path)
+
+
+def test_the_place_is_said_once(tmp_path):
+    doc = json.loads(json.dumps(LOCOMOTION))
+    doc["root"]["states"]["move"]["axis"]["smoothing"] = "fast"
+    with pytest.raises(GraphError) as e:
+        parse(doc)
+    assert str(e.value).count("axis") == 1, e.value
+
+
+@pytest.mark.parametrize("sets, message", [
+    (["sped=1"], "--set sped: "),
+    (["speed=1", "jmp=1"], "--set jmp: "),
+])
+def test_set_of_a_parameter_the_graph_lacks_is_refused(tmp_path, sets, message):
+    path = tmp_path / "loco.json"
+    path.write_text(json.dumps(LOCOMOTION))
+    args = ["pose", shared_model("gltf/threejs/Xbot.glb"), "--graph", path, "--out", tmp_path / "p.npz"]
+    for kv in sets:
+        args += ["--set", kv]
+    r = run_cli(*args)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert message in r.stderr and "(parameters: speed, jump)" in r.stderr, r.stderr
+
+
+def test_a_clip_of_a_state_entered_late_is_checked_at_the_start(tmp_path):
+    """The jump state is never entered with jump unset: its clip is still checked, naming the place."""
+    doc = json.loads(json.dumps(LOCOMOTION))
+    doc["root"]["states"]["jump"]["clip"] = "leap"
+    path = tmp_path / "loco.json"
+    path.write_text(json.dumps(doc))
+    r = run_cli("pose", shared_model("gltf/threejs/Xbot.glb"), "--graph", path, "--out", tmp_path / "p.npz")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1, r.stderr
+    assert r.stderr.startswith(f"error: {path}: root, state 'jump': no clip named 'leap'"), r.stderr
 
 
 def test_the_command_line_says_one_line_and_exits_2(tmp_path):

@@ -29,8 +29,17 @@ COMMANDS = {
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its error as one line (the option and the problem), not the whole usage first."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} ({self.prog} --help lists the options)\n")
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["open"] and not Path("open").exists():  # `viewer open MODEL` says what `viewer MODEL` does
+        argv = argv[1:]
     if argv and argv[0] in COMMANDS:
         name, rest = argv[0], argv[1:]
     else:
@@ -41,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
         import importlib
 
         module = importlib.import_module(COMMANDS[name])
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog=f"viewer {name}" if name != "open" else "viewer",
         description=module.__doc__.strip().splitlines()[0] if module.__doc__ else None,
     )

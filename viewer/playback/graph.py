@@ -14,8 +14,10 @@ A graph is one motion, the ``root``, with default ``parameters``. A motion is on
 
 A parameter's value is a number (true / false count as 1 / 0) or keys over playback time
 [[t0, v0], [t1, v1], ...] (linear between, held outside). Conditions are all required; a bare name
-is "that parameter is not 0"; a parameter neither declared nor set reads 0. Priorities as Godot's:
-the lower number wins, then the transition declared last. "markers" missing for a clip: its foot
+is "that parameter is not 0"; where the graph declares ``parameters``, every name it reads must be one
+of them (a misspelled name would read 0 for ever), and without them a name read but never set reads 0.
+Keys a motion does not take are refused (a misspelled "smoothng" would be ignored), except "comment".
+Priorities as Godot's: the lower number wins, then the transition declared last. "markers" missing for a clip: its foot
 contacts are found from the clip.
 """
 
@@ -120,16 +122,75 @@ def load_graph(path: str | Path) -> dict:
     return data
 
 
+KEYS = {  # what each object of a graph may hold
+    "graph": ("parameters", "root"),
+    "clip": ("type", "clip", "rate", "loop"),
+    "blend1d": ("type", "parameter", "axis", "sync", "samples", "markers", "mode"),
+    "blend2d": ("type", "parameters", "axes", "sync", "samples", "markers", "mode"),
+    "machine": ("type", "start", "states", "transitions"),
+    "sample": ("clip", "at", "rate"),
+    "axis": ("min", "max", "snap", "wrap", "smoothing"),
+    "transition": ("from", "to", "when", "duration", "switch", "priority"),
+}
+
+
+def _only(node: dict, kind: str, where: str) -> None:
+    extra = [k for k in node if k not in KEYS[kind] and k != "comment"]
+    if extra:
+        raise GraphError(f"{where}: unknown key {extra[0]!r} (expected: {', '.join(KEYS[kind])})")
+
+
 def parse(data) -> Graph:
     """The specs of a graph document (a dict as JSON gives it); GraphError naming the place."""
     if not isinstance(data, dict) or "root" not in data:
         raise GraphError("a graph is a JSON object with a \"root\" motion")
+    _only(data, "graph", "the graph")
     params = data.get("parameters", {})
     if not isinstance(params, dict):
         raise GraphError("\"parameters\" must be an object of name: value")
     for name, value in params.items():
         check_value(value, f"parameter {name!r}")
-    return Graph(_motion(data["root"], "root"), dict(params))
+    graph = Graph(_motion(data["root"], "root"), dict(params))
+    if "parameters" in data:
+        for where, name in parameters_read(graph):
+            if name not in params:
+                raise GraphError(f"{where}: parameter {name!r} is not declared (parameters: "
+                                 f"{', '.join(params) or 'none'})")
+    return graph
+
+
+def _walk(spec, where: str, clips: list, params: list) -> None:
+    if isinstance(spec, ClipSpec):
+        clips.append((where, spec.clip))
+    elif isinstance(spec, BlendSpec):
+        clips += [(f"{where}, sample {k}", s.clip) for k, s in enumerate(spec.samples)]
+        params += [(where, p) for p in spec.parameters]
+    else:
+        for name, state in spec.states.items():
+            _walk(state, f"{where}, state {name!r}", clips, params)
+        params += [(f"{where}, transition {k}", c.parameter) for k, t in enumerate(spec.transitions) for c in t.when]
+
+
+def parameters_read(graph: Graph) -> list[tuple[str, str]]:
+    """(where, name) for every parameter a blend space or a condition of the graph reads."""
+    clips, params = [], []
+    _walk(graph.root, "root", clips, params)
+    return params
+
+
+def check_clips(graph: Graph, model) -> None:
+    """GraphError at the first clip the graph plays that ``model`` lacks, naming its place (a state
+    entered late would otherwise fail mid-run)."""
+    from .schedule import clip_of
+    from .state import EngineError
+
+    clips: list = []
+    _walk(graph.root, "root", clips, [])
+    for where, name in clips:
+        try:
+            clip_of(model, name)
+        except EngineError as e:  # its text lists the model's clips
+            raise GraphError(f"{where}: {e}") from None
 
 
 def check_value(value, where: str):
@@ -152,6 +213,8 @@ def _motion(node, where: str):
     if not isinstance(node, dict) or "type" not in node:
         raise GraphError(f"{where}: a motion is an object with a \"type\" (clip, blend1d, blend2d, machine)")
     kind = node["type"]
+    if kind in ("clip", "blend1d", "blend2d", "machine"):
+        _only(node, kind, where)
     if kind == "clip":
         return ClipSpec(_str(node, "clip", where), _num(node, "rate", where, 1.0), bool(node.get("loop", True)))
     if kind in ("blend1d", "blend2d"):
@@ -177,13 +240,16 @@ def _num(node, key, where, default) -> float:
 
 def _axis(node, where: str, positions: list[float]) -> Axis:
     node = node if isinstance(node, dict) else {}
+    _only(node, "axis", where)
     lo = min(positions) if positions else 0.0
     hi = max(positions) if positions else 1.0
     try:
         return Axis(_num(node, "min", where, lo), _num(node, "max", where, hi if hi > lo else lo + 1.0),
                     _num(node, "snap", where, 0.0), bool(node.get("wrap", False)),
                     _num(node, "smoothing", where, 0.0))
-    except ValueError as e:
+    except GraphError:
+        raise
+    except ValueError as e:  # Axis's own checks (a range, a negative snap)
         raise GraphError(f"{where}: {e}") from None
 
 
@@ -196,6 +262,7 @@ def _blend(node, where: str, dims: int) -> BlendSpec:
         w = f"{where}, sample {k}"
         if not isinstance(s, dict):
             raise GraphError(f"{w}: expected {{\"clip\": ..., \"at\": ...}}")
+        _only(s, "sample", w)
         at = s.get("at")
         at = [at] if dims == 1 and _number(at) else at
         if not isinstance(at, list) or len(at) != dims or not all(_number(v) for v in at):
@@ -260,6 +327,7 @@ def _machine(node, where: str) -> MachineSpec:
 def _transition(node, where: str, states: dict, order: int) -> TransitionSpec:
     if not isinstance(node, dict):
         raise GraphError(f"{where}: expected an object with \"from\" and \"to\"")
+    _only(node, "transition", where)
     src, dst = _str(node, "from", where), _str(node, "to", where)
     for name in (src, dst):
         if name not in states and not (name == src == "*"):
