@@ -35,3 +35,7 @@ def test_machine_names_numba_target():
     target = m["numba_target"]
     assert target["cpu_name"] and target["from"] in ("host", "NUMBA_CPU_NAME")
     assert all(not f.startswith(("+", "-")) for f in target["vector_features"])
+
+
+def test_sse3_is_named_as_such_not_as_cpuinfos_pni():
+    assert vector_flags(["sse2", "pni", "ssse3"]) == ["sse2", "sse3", "ssse3"]

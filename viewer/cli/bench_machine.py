@@ -10,9 +10,12 @@ from pathlib import Path
 VECTOR_PREFIXES = ("sse", "ssse3", "avx", "fma", "f16c", "amx", "asimd", "neon", "sve")
 
 
+ALIASES = {"pni": "sse3"}  # /proc/cpuinfo calls SSE3 "pni" (Prescott New Instructions)
+
+
 def vector_flags(flags) -> list[str]:
-    """The vector extensions among CPU flags, sorted."""
-    return sorted({f for f in flags if f.startswith(VECTOR_PREFIXES)})
+    """The vector extensions among CPU flags, sorted, by their usual names."""
+    return sorted({f for f in (ALIASES.get(f, f) for f in flags) if f.startswith(VECTOR_PREFIXES)})
 
 
 def cpuinfo(text: str) -> dict:
