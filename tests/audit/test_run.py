@@ -131,7 +131,10 @@ def test_ctrl_c_keeps_what_finished(tmp_path):
     # reads the progress lines late still interrupts the run long before its 40th asset
     proc = subprocess.Popen([sys.executable, "-m", "viewer", "audit", str(folder), "--out", str(out), "--jobs", "1",
                              "--thumbnails", "clips"],
-                            stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=ROOT, env=env)
+                            stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=ROOT, env=env,
+                            # an xdist worker ignores SIGINT, and a child inherits that: Python then installs
+                            # no KeyboardInterrupt, and the run would go on to its end
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     for _line in proc.stderr:  # plain progress lines (not a terminal): stop after the first asset
         proc.send_signal(signal.SIGINT)
         break
