@@ -138,3 +138,31 @@ def test_the_up_axis_request_reloads_turned(monkeypatch, tmp_path, capsys):
     session.carry_out(Requests(up_axis="z"))
     assert session.up == "z" and "Z (--up)" in session.model.source["up"]
     assert f"opened {BUNDLED}" in capsys.readouterr().out
+
+
+def _graph_state():
+    from viewer.options import blend_space_graph
+
+    doc = blend_space_graph("walk@0,ride@1")
+    return AnimState(actions=play("walk"), graph=doc, params={"x": 0.5})
+
+
+def test_the_procedural_compare_view_plays_no_graph(monkeypatch, tmp_path):
+    """"Procedural only, over the rest pose": a blend space's clips are not played there either."""
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED), _graph_state())
+    session.view.compare = True
+    session.tick(1 / 60)
+    baked, procedural, both = session.compare_engines
+    assert procedural.state.graph is None and procedural.mixer().base(0.3) == []
+    assert baked.state.graph is not None and both.state.graph is not None
+
+
+def test_opening_another_model_drops_the_graph_that_named_the_old_ones_clips(monkeypatch, tmp_path):
+    from tests.render.models import twisted_pair
+
+    other = tmp_path / "twist.glb"
+    twisted_pair(other)
+    session = windowless_session(monkeypatch, tmp_path, load(BUNDLED), dataclasses.replace(_graph_state(), speed=0.5))
+    assert session.open(str(other))
+    assert session.engine.state.graph is None and session.engine.state.params == {}
+    assert session.engine.state.speed == 0.5  # what does not name clips still carries over

@@ -457,6 +457,8 @@ def _graph_options(flat: dict, mix: MixOptions) -> GraphOptions | None:
         raise UsageError("--blend-space and --graph: give one (a graph file holds its blend spaces)")
     if mix.then or mix.crossfade or mix.blend:
         raise UsageError("--blend-space / --graph make the base pose: not with --then, --crossfade or --blend")
+    if flat["root_motion"] == "world":  # a graph's clips loop inside its own cycle: none is counted yet
+        raise UsageError("--root-motion world does not follow a graph's cycles yet: use clip or in-place")
     try:
         if space is not None:
             doc = blend_space_graph(space, sync or "phase")

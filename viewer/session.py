@@ -211,7 +211,8 @@ class ViewerSession:
 
     def _replace_model(self, model) -> None:
         """The settings carry over; what names the old model's clips and joints does not."""
-        state = dataclasses.replace(self.engine.state, actions=play(None), time=0.0)
+        # a graph names the old model's clips too
+        state = dataclasses.replace(self.engine.state, actions=play(None), time=0.0, graph=None, params={})
         state.spring = dataclasses.replace(state.spring, chain=None, enabled=False)
         # root motion, foot lock and look-at were set for the last rig's motion: a fresh start here
         state.motion = dataclasses.replace(MotionSettings(), follow=state.motion.follow)
@@ -316,7 +317,11 @@ class ViewerSession:
         except EngineError as e:
             notify(self.view, "error", f"error: {e}")
             st.shake.bone = None
-            poses = self.advance(0)
+            try:
+                poses = self.advance(0)
+            except EngineError:  # not the shake's bone: the graph's (its own notice said why)
+                st.graph, st.params = None, {}
+                poses = self.advance(0)
         self._warned = engine_warnings(self.view, self.model.path.name, self.engine.warnings, self._warned)
         self._record_shake()
         self._followed = follow_camera(self.camera, self.engine, poses[0], self._followed)
@@ -342,7 +347,7 @@ class ViewerSession:
         baked = dataclasses.replace(st, shake_enabled=False, triggers=[],
                                     noise=dataclasses.replace(st.noise, enabled=False),
                                     spring=dataclasses.replace(st.spring, enabled=False))
-        procedural = dataclasses.replace(st, actions=[])
+        procedural = dataclasses.replace(st, actions=[], graph=None)  # over the rest pose: no clips at all
         if len(self.compare_engines) != 3 or self.compare_engines[2] is not self.engine:
             self.compare_engines = [Engine(self.model, baked), Engine(self.model, procedural), self.engine]
         else:

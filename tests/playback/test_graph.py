@@ -42,6 +42,9 @@ def test_a_graph_parses_into_specs():
     (lambda d: d["root"]["states"]["move"].update(sync="feet"), "sync 'feet'"),
     (lambda d: d["root"]["states"]["move"]["samples"][1].update(at=[1, 2]), "sample 1: \"at\" must be a number"),
     (lambda d: d["root"]["states"]["move"]["samples"][1].update(at=0), "same point"),
+    (lambda d: d["root"]["states"].update(jump={"type": "blend1d", "parameter": "speed", "samples": [
+        {"clip": "walk", "at": 0}, {"clip": "run", "at": 1e-10}]}),
+     "state 'jump': two blend-space samples at the same point"),  # a state entered late: checked at load
     (lambda d: d["root"]["states"]["move"]["axis"].update(min=5), "max must be above min"),
     (lambda d: d["parameters"].update(speed=[[1, 0], [0, 1]]), "key times must not decrease"),
     (lambda d: d["root"]["states"]["move"]["axis"].update(smoothng=1),

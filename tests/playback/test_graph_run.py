@@ -161,3 +161,24 @@ def test_a_seek_reseeds_the_live_run_and_a_slider_moves_it_on(xbot):
     g.step_live(0.25 + 1 / 60)
     after = {c.name: (t, w) for c, t, w in g.entries(0.25 + 1 / 60)}
     assert after["run"][1] == pytest.approx(0.9) and abs(after["run"][0] - before["run"]) < 0.05
+
+
+def test_an_exact_evaluation_after_live_stepping_is_still_a_function_of_t(xbot):
+    """The window steps the graph live and a slider moves a parameter mid-run; evaluate(t) with no clock
+    (a playblast's frozen copy, pose, export) replays from 0 and equals a fresh engine's."""
+    e = engine(xbot, blend_space="walk@0,run@1", param="0")
+    for k in range(61):
+        e.evaluate(k / 60, spring_dt=1 / 60)
+    e.state.params["x"] = 1.0
+    for k in range(61, 121):
+        e.evaluate(k / 60, spring_dt=1 / 60)
+    fresh = engine(xbot, blend_space="walk@0,run@1", param="1")
+    assert np.nanmax(np.abs(e.evaluate(2.0).world - fresh.evaluate(2.0).world)) <= 1e-9
+
+
+def test_root_motion_world_with_a_graph_is_refused_in_one_line(tmp_path):
+    from tests.conftest import run_cli
+
+    r = run_cli("pose", shared_model("gltf/threejs/Xbot.glb"), "--blend-space", "walk@0,run@1", "--param", "0.5",
+                "--root-motion", "world", "--out", tmp_path / "p.npz")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--root-motion world" in r.stderr, r.stderr

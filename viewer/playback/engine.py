@@ -366,8 +366,10 @@ class Engine:
         kernel may run; it does when the frame has no layer on that it lacks.
         """
         graph = self.graph()
-        if graph is not None and spring_dt is not None:
-            graph.step_live(t)  # the window's clock: the graph stepped on, not replayed from 0
+        if graph is not None:
+            graph.clocked = spring_dt is not None
+            if graph.clocked:
+                graph.step_live(t)  # the window's clock: the graph stepped on, not replayed from 0
         frame = self.resolve(t, spring_dt)
         on = self._on(frame)
         self.applied = tuple(layer.name for layer in on)

@@ -28,7 +28,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..anim.blend_space import Axis
+from ..anim.blend_space import Axis, BlendSpace1D, BlendSpace2D, DirectionalBlendSpace, Sample
 from ..anim.sync import SYNCS
 
 SWITCHES = ("immediate", "sync", "at_end")
@@ -202,7 +202,7 @@ def check_value(value, where: str):
         if any(b[0] < a[0] for a, b in zip(value, value[1:], strict=False)):
             raise GraphError(f"{where}: key times must not decrease")
         return
-    raise GraphError(f"{where}: expected a number or keys [[t, v], ...], got {json.dumps(value)[:60]}")
+    raise GraphError(f"{where}: expected a number or keys [[t, v], ...], got {json.dumps(value, default=str)[:60]}")
 
 
 def _number(x) -> bool:
@@ -294,7 +294,22 @@ def _blend(node, where: str, dims: int) -> BlendSpec:
     mode = node.get("mode", "cartesian")
     if mode not in MODES_2D or (dims == 1 and mode != "cartesian"):
         raise GraphError(f"{where}: mode {mode!r}: expected {' or '.join(MODES_2D)} (2-D only)")
-    return BlendSpec(tuple(specs), axes, params, sync, _markers(node.get("markers", {}), where), mode)
+    spec = BlendSpec(tuple(specs), axes, params, sync, _markers(node.get("markers", {}), where), mode)
+    try:  # built once here, so a space that cannot be (points too close) fails at load, not on entering its state
+        blend_space(spec)
+    except ValueError as e:
+        raise GraphError(f"{where}: {e}") from None
+    return spec
+
+
+def blend_space(spec: BlendSpec):
+    """The blend space of a spec, its samples keyed by their index in the spec."""
+    samples = [Sample(k, s.at, s.rate) for k, s in enumerate(spec.samples)]
+    if spec.dims == 1:
+        return BlendSpace1D(samples, spec.axes[0])
+    if spec.mode == "directional":
+        return DirectionalBlendSpace(samples, spec.axes)
+    return BlendSpace2D(samples, spec.axes)
 
 
 def _markers(node, where: str) -> dict:
@@ -353,8 +368,8 @@ def _condition(c, where: str) -> Condition:
     if isinstance(c, list) and len(c) == 3 and isinstance(c[0], str) and c[1] in OPS \
             and (_number(c[2]) or isinstance(c[2], bool)):
         return Condition(c[0], c[1], float(c[2]))
-    raise GraphError(f"{where}: condition {json.dumps(c)[:60]}: expected a name or [name, op, value] with op "
-                     f"one of {' '.join(OPS)}")
+    raise GraphError(f"{where}: condition {json.dumps(c, default=str)[:60]}: expected a name or [name, op, value] "
+                     f"with op one of {' '.join(OPS)}")
 
 
 def value_at(value, t: float) -> float:

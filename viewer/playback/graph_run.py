@@ -96,6 +96,7 @@ class GraphPlayback:
         self._run_key = None
         self.live = None  # (t, run at t) while the window's clock steps it
         self.live_t: float | None = None
+        self.clocked = False  # set by each Engine.evaluate: True when a clock (spring_dt) drives it
 
     def values(self) -> dict:
         return {**self.graph.parameters, **self.engine.state.params}
@@ -108,7 +109,9 @@ class GraphPlayback:
         return self._run
 
     def entries(self, t: float) -> list[Entry]:
-        if self.live is not None and self.live_t == t:
+        """What plays at t: the live run where the last evaluation was the clock's (``clocked``), else
+        the deterministic run from 0, so an exact evaluation is a function of t whatever the window did."""
+        if self.clocked and self.live is not None and self.live_t == t:
             return self.live.entries(self.run().params_at(t))
         return self.run().at(t)[0]
 

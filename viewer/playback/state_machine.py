@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
-from ..anim.blend_space import Axis, BlendSpace1D, BlendSpace2D, DirectionalBlendSpace, Sample, Smoother
+from ..anim.blend_space import Axis, Smoother
 from ..anim.clip import Clip
 from ..anim.sync import SyncGroup, Track
-from .graph import BlendSpec, ClipSpec, MachineSpec, TransitionSpec
+from .graph import BlendSpec, ClipSpec, MachineSpec, TransitionSpec, blend_space
 
 EPS = 1e-9
 Entry = tuple[Clip, float, float]  # (clip, clip time, weight)
@@ -89,13 +89,7 @@ class BlendPlayer:
 
     def __init__(self, spec: BlendSpec, clips: list[Clip], markers: list[tuple]):
         self.spec, self.clips = spec, clips
-        samples = [Sample(k, s.at, s.rate) for k, s in enumerate(spec.samples)]
-        if spec.dims == 1:
-            self.space = BlendSpace1D(samples, spec.axes[0])
-        elif spec.mode == "directional":
-            self.space = DirectionalBlendSpace(samples, spec.axes)
-        else:
-            self.space = BlendSpace2D(samples, spec.axes)
+        self.space = blend_space(spec)
         tracks = [Track(c.start, _length(c), s.rate, tuple(m))
                   for c, s, m in zip(clips, spec.samples, markers, strict=True)]
         self.group = SyncGroup(tracks, spec.sync)
