@@ -173,7 +173,7 @@ def run_cpu(args) -> int:
     import numpy as np
 
     from ..anim.crowd import CrowdPipeline
-    from .bench_task import CrowdTask
+    from .bench_task import CrowdTask, kernel_set_up
     from .crowd_options import polite_thread_pool
 
     if getattr(args, "blend_space", None):  # a blend space per character: K clip slots
@@ -185,13 +185,9 @@ def run_cpu(args) -> int:
         raise UsageError("--instances must be at least 1")
     task = CrowdTask.from_args(args)
     skel, skin = task.model.skeleton, task.skin
-    try:
+    with kernel_set_up():
         pipe = CrowdPipeline(skel, skin, task.clip_a, task.clip_b, task.modifiers, task.shake.trans,
                              task.shake.rot, task.unit, args.backend, threads=args.threads, interp=args.interp)
-    except ValueError as e:
-        raise UsageError(f"--threads: {e}") from None
-    except ImportError as e:
-        raise UsageError(f"--backend numba: numba is not importable ({e})") from None
     n = args.instances
     call = pipe.prepare(n)  # made once: each frame writes its inputs in place and calls it
     fill = task.fill(call)

@@ -19,6 +19,7 @@ part of the batched kernel and is refused with one line rather than silently ign
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -230,3 +231,14 @@ def weight_at(weight: tuple, t, i, xp):
         u = (t - at) / duration if duration > 0 else (t >= at) * 1.0
         return min(max(u, 0.0), 1.0) if xp is math else np.clip(u, 0.0, 1.0)
     return 0.5 + 0.5 * xp.sin(0.8 * t + i)
+
+
+@contextmanager
+def kernel_set_up():
+    """A crowd pipeline being made: a bad thread count or a missing numba as one usage line."""
+    try:
+        yield
+    except ValueError as e:
+        raise UsageError(f"--threads: {e}") from None
+    except ImportError as e:
+        raise UsageError(f"--backend numba: numba is not importable ({e})") from None

@@ -116,7 +116,7 @@ def run_bench(args) -> int:
     through one prepared kernel call: sync times and weights in, palettes out, timed per frame."""
     from ..anim.crowd import CrowdPipeline
     from .bench import _report_cpu
-    from .bench_task import STAGGER, CrowdTask
+    from .bench_task import STAGGER, CrowdTask, kernel_set_up
     from .crowd_options import polite_thread_pool
 
     polite_thread_pool()
@@ -125,13 +125,9 @@ def run_bench(args) -> int:
     base = CrowdTask.from_args(args)
     task = BlendTask(base, setup(args, base.model), args.blend_space)
     skel = base.model.skeleton
-    try:
+    with kernel_set_up():
         pipe = CrowdPipeline.mixing(skel, base.skin, task.setup.clips, base.modifiers, base.shake.trans,
                                     base.shake.rot, base.unit, args.backend, threads=args.threads, interp=args.interp)
-    except ValueError as e:
-        raise UsageError(f"--threads: {e}") from None
-    except ImportError as e:
-        raise UsageError(f"--backend numba: numba is not importable ({e})") from None
     n = args.instances
     call = pipe.prepare(n)
     weights = task.setup.blend.weights(inputs(args, task.setup, n))

@@ -106,15 +106,13 @@ class Graph:
 
 def load_graph(path: str | Path) -> dict:
     """The graph document of a JSON file; GraphError "FILE: problem" when it is not one."""
+    from .state import read_json
+
     path = Path(path)
     try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise GraphError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise GraphError(f"{path}: cannot read ({e})") from None
-    except json.JSONDecodeError as e:
-        raise GraphError(f"{path}: invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
+        data = read_json(path, str(path))
+    except ValueError as e:
+        raise GraphError(str(e)) from None
     try:
         parse(data)
     except GraphError as e:

@@ -248,17 +248,22 @@ def save_shake(params: ShakeParams, path: str | Path) -> None:
         raise
 
 
+def read_json(path: Path, shown: str):
+    """A JSON file's data; ValueError "SHOWN: problem" (missing, unreadable, the line of bad JSON)."""
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{shown}: no such file") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ValueError(f"{shown}: cannot read ({e})") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{shown}: invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
+
+
 def load_shake(path: str | Path) -> ShakeParams:
     """A shake preset from JSON; ValueError with one clear line when it is unusable."""
     path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{path.name}: no such file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ValueError(f"{path.name}: cannot read ({e})") from None
-    except json.JSONDecodeError as e:
-        raise ValueError(f"{path.name}: invalid JSON at line {e.lineno} column {e.colno}: {e.msg}") from None
+    data = read_json(path, path.name)
     if not isinstance(data, dict):
         raise ValueError(f"{path.name}: a shake preset must be a JSON object")
     return shake_from_dict(data, path.name)
