@@ -9,7 +9,7 @@ from viewer.anim import quat
 from viewer.anim.blending import add, mix, override
 from viewer.anim.clip import MorphChannel, build_clip
 from viewer.anim.masks import joint_mask
-from viewer.anim.mixer import Action, Mixer
+from viewer.anim.mixer import ClipAction, Mixer
 from viewer.anim.morph import MorphTargets, apply, build_layout
 from viewer.anim.sampling import sample
 from viewer.anim.skeleton import Skeleton
@@ -91,7 +91,7 @@ def test_a_masked_override_moves_only_the_masked_nodes_weights(skel):
 def test_an_additive_layer_adds_its_change_from_its_first_frame(skel):
     keys = np.array([[0.1, 0.1, 0.1], [0.4, 0.1, 0.0], [0.1, 0.1, 0.1]])
     clip = _clip("LINEAR", keys)
-    mixer = Mixer([Action(_clip("STEP", np.full((3, 3), 0.3))), Action(clip, blend="add", weight=0.5)])
+    mixer = Mixer([ClipAction(_clip("STEP", np.full((3, 3), 0.3))), ClipAction(clip, blend="add", weight=0.5)])
     got = mixer.local_pose(skel, 1.0).weights[0, :3]
     np.testing.assert_allclose(got, 0.3 + 0.5 * (keys[1] - keys[0]))
     base, layer, ref = (sample(c, skel, [t]) for c, t in ((None, 0), (clip, 1.0), (clip, 0.0)))

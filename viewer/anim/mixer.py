@@ -67,7 +67,10 @@ def weight_at(weight: float, fade_in: Fade | None, fade_out: Fade | None, t: flo
 
 
 @dataclass(frozen=True)
-class Action:
+class ClipAction:
+    """A clip as the mixer plays it: the Clip itself with its weight, time mapping, fades, mask and
+    blend (playback.state.Action is the same by name, as plain data; schedule.resolve makes this)."""
+
     clip: Clip
     weight: float = 1.0
     start: float = 0.0  # the playback time at which the clip's time 0 plays
@@ -77,7 +80,7 @@ class Action:
     fade_out: Fade | None = None
     mask: np.ndarray | None = None  # (J,) per-joint factors of the weight; None: every joint
     blend: str = "mix"  # mix | override | add (the clip minus its first frame)
-    sync: Action | None = None  # phase-locked to this action until the fade-in ends (warp)
+    sync: ClipAction | None = None  # phase-locked to this action until the fade-in ends (warp)
 
     def weight_at(self, t: float) -> float:
         return weight_at(self.weight, self.fade_in, self.fade_out, t)
@@ -118,7 +121,7 @@ class Action:
 class Weighted:
     """One base action as sampled at a playback time."""
 
-    action: Action
+    action: ClipAction
     time: float
     weight: float
 
@@ -133,7 +136,7 @@ class Mixer:
     order. It holds no time and no state between calls: every method is a function of t.
     Engine.resolve builds one per evaluation from AnimState.actions (SourcedMixer for a graph)."""
 
-    def __init__(self, actions: list[Action]):
+    def __init__(self, actions: list[ClipAction]):
         for a in actions:
             if a.blend not in BLENDS:
                 raise ValueError(f"blend {a.blend!r}: expected one of {', '.join(BLENDS)}")
@@ -154,7 +157,7 @@ class Mixer:
         return [Weighted(a, a.time_at(t), a.weight_at(t)) for a in self.actions
                 if a.blend != "mix" and a.weight_at(t) > 0]
 
-    def current(self, t: float) -> Action | None:
+    def current(self, t: float) -> ClipAction | None:
         """The base action that weighs most at t (the later one on a tie): what is playing."""
         best = None
         for x in self.base(t):
@@ -199,14 +202,14 @@ class SourcedMixer(Mixer):
     """A mixer whose base pose comes from a source, t -> [(clip, clip time, weight)] (an animation
     graph's blend spaces and states), with the override / add ``actions`` on top as usual."""
 
-    def __init__(self, actions: list[Action], source, span):
+    def __init__(self, actions: list[ClipAction], source, span):
         super().__init__([a for a in actions if a.blend != "mix"])
         self.source = source
         self._span = span  # () -> (start, end): asked only when the clock or an export needs it
 
     def base(self, t: float) -> list[Weighted]:
         # each clip as an action whose time at t is the source's (held, never wrapped again)
-        return [Weighted(Action(clip, weight=w, start=t - time, loop="once"), time, w)
+        return [Weighted(ClipAction(clip, weight=w, start=t - time, loop="once"), time, w)
                 for clip, time, w in self.source(t) if w > 0]
 
     def span(self) -> tuple[float, float]:

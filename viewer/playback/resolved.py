@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..anim.mixer import Action, Mixer, Weighted
+from ..anim.mixer import ClipAction, Mixer, Weighted
 from .state import MotionSettings, NoiseParams, ShakeParams, SpringSettings
 
 STAGES = ("pose", "local", "world", "morph")  # local TRS, local matrices, world matrices, the Pose's weights
@@ -62,7 +62,7 @@ class Frame:
     morph_overrides: dict
 
     @property
-    def current(self) -> Action | None:
+    def current(self) -> ClipAction | None:
         """The base action that weighs most (the later one on a tie), as Mixer.current."""
         best = None
         for x in self.base:

@@ -12,8 +12,7 @@ import dataclasses
 import numpy as np
 
 from ..anim.clip import Clip
-from ..anim.mixer import Action as MixerAction
-from ..anim.mixer import weight_at
+from ..anim.mixer import ClipAction, weight_at
 from ..model import Model
 from .state import Action, EngineError
 
@@ -102,13 +101,13 @@ def additive_layer(clip: str, weight: float = 1.0) -> Action:
     return Action(clip, weight=weight, blend="add", loop="loop")
 
 
-def resolve(model: Model, a: Action, mode: str, mask: np.ndarray | None = None) -> MixerAction | None:
+def resolve(model: Model, a: Action, mode: str, mask: np.ndarray | None = None) -> ClipAction | None:
     """The mixer's action for plain ``a`` (None for the rest pose); ``mask``: its resolved mask."""
     clip = clip_of(model, a.clip)
     if clip is None:
         return None
     sync = resolve(model, a.sync, mode) if a.sync is not None else None
-    return MixerAction(clip=clip, weight=a.weight, start=a.start, speed=a.speed, loop=a.loop or mode,
+    return ClipAction(clip=clip, weight=a.weight, start=a.start, speed=a.speed, loop=a.loop or mode,
                        fade_in=a.fade_in, fade_out=a.fade_out, mask=mask, blend=a.blend, sync=sync)
 
 

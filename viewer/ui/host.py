@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from types import SimpleNamespace
 from typing import Any
 
-from ..anim.mixer import Action as MixerAction
+from ..anim.mixer import ClipAction
 from ..playback.controller import Clock
 from ..playback.state import AnimState
 from ..view_state import CrowdView, ViewState
@@ -27,7 +27,7 @@ class Host:
     model: Any  # viewer.model.Model: read only
     view: ViewState
     state: AnimState
-    current: Callable[[], MixerAction | None]  # what plays now (its clip, its clip time)
+    current: Callable[[], ClipAction | None]  # what plays now (its clip, its clip time)
     seek: Callable[[float], None]  # jump the playback time (springs restart)
     step_key: Callable[[int], None]  # pause on the next (+1) / previous (-1) key
     warnings: list[str] = field(default_factory=list)

@@ -78,7 +78,7 @@ def gif_every(rate: float) -> int:
 
 
 def frame_times(st, view, current, kind: str = "png") -> tuple[list[float], float] | None:
-    """The playback times of the frames of ``current``'s clip (the action playing, mixer.Action; its
+    """The playback times of the frames of ``current``'s clip (the action playing, mixer.ClipAction; its
     loop range where one is set) and their rate (a GIF's every k-th frame, gif_every); None when no
     clip plays."""
     if current is None:
