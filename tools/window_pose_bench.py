@@ -51,7 +51,7 @@ def measure(model, state, frames: int) -> dict:
         start = time.perf_counter()
         engine.evaluate(k * dt, spring_dt=dt, draw_only=True)
         times[k] = time.perf_counter() - start
-    return {"path": engine.path, "ms_median": round(float(np.median(times)) * 1e3, 4),
+    return {"route": engine.route, "ms_median": round(float(np.median(times)) * 1e3, 4),
             "ms_min": round(float(times.min()) * 1e3, 4)}
 
 

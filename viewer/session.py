@@ -391,7 +391,7 @@ class ViewerSession:
         engine = self.engine
         return Host(model=self.model, view=self.view, state=engine.state,
                     current=lambda: engine.mixer().current(engine.state.time), seek=self.seek,
-                    step_key=self.step_key, warnings=engine.warnings, path=engine.path, camera=self.camera,
+                    step_key=self.step_key, warnings=engine.warnings, route=engine.route, camera=self.camera,
                     shake_history=self.shake_history, up_axis=self.up, inspect=lambda joint: inspect(engine, joint),
                     graph=engine.graph, **window)
 

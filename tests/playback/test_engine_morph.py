@@ -22,7 +22,7 @@ def test_kernel_path_samples_animated_weights_beside_the_kernel(chain):
     engine = Engine(chain, AnimState())
     assert engine.kernel.unsupported(engine.resolve(0.3)) is None
     fast = engine.evaluate(0.3, draw_only=True)
-    assert engine.path == "kernel"
+    assert engine.route == "kernel"
     np.testing.assert_allclose(fast.morph_weights, engine.evaluate(0.3).morph_weights, atol=1e-12)
 
 
@@ -39,7 +39,7 @@ def test_without_weights_channels_the_kernel_runs_and_the_default_weights_hold(t
     engine = Engine(model, AnimState())
     assert engine.kernel.unsupported(engine.resolve(0.3)) is None
     pose = engine.evaluate(0.3, draw_only=True)
-    assert engine.path == "kernel"
+    assert engine.route == "kernel"
     np.testing.assert_array_equal(pose.morph_weights, [[0.4]])
 
 

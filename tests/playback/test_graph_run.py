@@ -103,7 +103,7 @@ def test_two_clips_take_the_compiled_kernel(xbot):
     pytest.importorskip("numba")
     e = engine(xbot, blend_space="walk@0,run@1", param="0.3", sync="phase")
     fast = e.evaluate(0.8, spring_dt=None, draw_only=True)
-    assert e.path == "kernel"
+    assert e.route == "kernel"
     ref = e.evaluate(0.8)
     skin = xbot.skins[0].joints
     assert np.abs(fast.world[0, skin] - ref.world[0, skin]).max() <= 1e-4

@@ -41,7 +41,7 @@ def test_the_kernel_draws_what_the_reference_computes(skater, t):
     for state in states(skater):
         e = Engine(skater, state)
         fast = e.evaluate(t, draw_only=True)
-        assert e.path == "kernel", e.path
+        assert e.route == "kernel", e.route
         ref = e.evaluate(t)
         np.testing.assert_allclose(fast.palettes[0], ref.palettes[0], atol=2e-6)  # float32 lanes (test_crowd)
         joints = skater.skins[0].joints
@@ -60,7 +60,7 @@ def test_what_the_kernel_lacks_falls_back_to_the_reference(skater, edit, reason)
     edit(state)
     e = Engine(skater, state)
     got = e.evaluate(0.5, spring_dt=1 / 60, draw_only=True)
-    assert e.path == f"numpy ({reason})"
+    assert e.route == f"numpy ({reason})"
     want = Engine(skater, state).evaluate(0.5, spring_dt=1 / 60)
     np.testing.assert_array_equal(got.palettes[0], want.palettes[0])
 
@@ -68,7 +68,7 @@ def test_what_the_kernel_lacks_falls_back_to_the_reference(skater, edit, reason)
 def test_exact_evaluation_never_takes_the_kernel(skater):
     e = Engine(skater, AnimState(actions=schedule.play("walk")))
     pose = e.evaluate(0.3)
-    assert e.path == "numpy" and pose.local is not None and np.isfinite(pose.world).all()
+    assert e.route == "numpy" and pose.local is not None and np.isfinite(pose.world).all()
 
 
 def test_a_pose_keeps_its_palettes_after_the_next_frame(skater):

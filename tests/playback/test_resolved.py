@@ -80,7 +80,7 @@ def test_the_gate_refuses_a_new_layer_the_kernel_lacks_by_its_name(skater):
     engine.layers = LAYERS + (fake,)
     with pytest.raises(EngineError, match="a fake wobble"):
         engine.evaluate(0.5, draw_only=True)
-    assert engine.path == "numpy (a fake wobble)"
+    assert engine.route == "numpy (a fake wobble)"
     # a layer the kernel does is no reason to fall back (when off, none either)
     done = Layer("a done wobble", "morph", lambda f: True, kernel=True)
     assert engine.kernel.unsupported(frame, LAYERS + (done,)) is None

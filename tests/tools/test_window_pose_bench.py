@@ -14,5 +14,5 @@ def test_every_state_is_timed_and_the_mixes_take_the_kernel(capsys):
     out = json.loads(capsys.readouterr().out)
     assert len(out["states"]) == 4 and out["machine"]["model"]
     for name, row in out["states"].items():
-        assert row["path"] == "kernel", name  # three clips blended included
+        assert row["route"] == "kernel", name  # three clips blended included
         assert 0 < row["ms_min"] <= row["ms_median"]

@@ -79,7 +79,7 @@ class Engine:
         self.layers: tuple[Layer, ...] = LAYERS
         self.applied: tuple[str, ...] = ()  # the layers the last evaluation applied
         self._appliers = self._layer_appliers()
-        self.path = "numpy"  # which path the last evaluation took, and why (the panel shows it)
+        self.route = "numpy"  # which way the last evaluation went (kernel or numpy), and why (the panel shows it)
         self._graph = None  # (document's JSON text, GraphPlayback) for AnimState.graph
 
     # -- lookups --------------------------------------------------------------------
@@ -376,11 +376,11 @@ class Engine:
         if draw_only:
             reason = self.kernel.unsupported(frame, on)
             if reason is None:
-                self.path = "kernel"
+                self.route = "kernel"
                 return self._finish(frame, on, self.kernel.pose(frame))
-            self.path = f"numpy ({reason})"
+            self.route = f"numpy ({reason})"
         else:
-            self.path = "numpy"
+            self.route = "numpy"
         return self._finish(frame, on, self._reference(frame, on))
 
     def _reference(self, frame: Frame, on: tuple[Layer, ...]) -> Pose:

@@ -31,7 +31,7 @@ class Host:
     seek: Callable[[float], None]  # jump the playback time (springs restart)
     step_key: Callable[[int], None]  # pause on the next (+1) / previous (-1) key
     warnings: list[str] = field(default_factory=list)
-    path: str = "numpy"  # the evaluation path of the last frame, with its reason
+    route: str = "numpy"  # how the last frame was evaluated (kernel or numpy), with the reason
     camera: Any = None  # viewer.render.camera.OrbitCamera: the mouse orbits / pans / zooms it
     stats: Any = field(default_factory=lambda: SimpleNamespace(fps=0.0, frame_ms=0.0, pose_ms=0.0, draw_ms=0.0,
                                                                ui_ms=0.0))
@@ -59,7 +59,7 @@ class Host:
         kw.setdefault("inspect", lambda joint: inspect(engine, joint))
         kw.setdefault("graph", engine.graph)
         return cls(model=engine.model, view=view, state=engine.state, current=current, seek=clock.seek,
-                   step_key=clock.step_key, warnings=engine.warnings, path=engine.path, **kw)
+                   step_key=clock.step_key, warnings=engine.warnings, route=engine.route, **kw)
 
 
 def inspect(engine, joint: int) -> tuple[Any, Any, str]:

@@ -595,7 +595,7 @@ def _stats(host: Host):
     s = host.stats
     imgui.text(f"{s.fps:5.1f} fps   frame {s.frame_ms:5.2f} ms")
     imgui.text(f"pose (CPU) {s.pose_ms:5.2f} ms   draw {s.draw_ms:5.2f} ms   ui {s.ui_ms:5.2f} ms")
-    imgui.text_wrapped(f"pose path: {host.path}")
+    imgui.text_wrapped(f"pose evaluated by: {host.route}")
     m = host.model
     verts = sum(x.vertex_count for x in m.meshes)
     imgui.text(f"{m.skeleton.joint_count} joints, {len(m.skins)} skins, {verts} vertices, "
