@@ -73,3 +73,14 @@ def test_x_file_with_several_roots_exports_under_one_root(tmp_path):
     index = [exported.skeleton.names.index(n) for n in model.skeleton.names]
     size = float(np.ptp(ours[..., :3, 3].reshape(-1, 3), axis=0).max())
     assert np.abs(ours[..., :3, 3] - theirs[:, index][..., :3, 3]).max() <= 1e-5 * size
+
+
+@pytest.mark.parametrize("options, name", [
+    (["--blend-space", "walk@0,run@1", "--param", "0.5"], "blend space"),
+    (["--clip", "walk"], "walk"),
+])
+def test_a_blend_is_exported_under_its_own_name_not_a_clips(tmp_path, options, name):
+    out = tmp_path / "b.glb"
+    r = run_cli("export", shared_model("gltf/threejs/Xbot.glb"), *options, "--seconds", "0.2", "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert f"clip {name!r}" in r.stdout

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from ..errors import UsageError
 from .common import add_load_arguments, load_model
 
@@ -17,7 +19,8 @@ def add_arguments(p):
     p.add_argument("--fps", type=float, default=30.0, help="keys per second (default 30)")
     p.add_argument("--seconds", dest="export_duration", type=float, default=None,
                    help="seconds baked (default: the schedule plays through once)")
-    p.add_argument("--name", default=None, help="the exported clip's name (default: the clip's)")
+    p.add_argument("--name", default=None,
+                   help="the exported clip's name (default: the clip's; a graph file's stem; \"blend space\")")
     p.add_argument("--out", required=True, help="the .glb to write")
     add_animation_arguments(p)
     add_load_arguments(p)
@@ -32,8 +35,7 @@ def run(args) -> int:
     engine = engine_for(model, args, default_mode="once")
     times = export_times(engine, args.fps, args.export_duration)
     t, r, s, weights = bake(engine, times)
-    clip = engine.current_clip(float(times[0]))
-    name = args.name or (clip.name if clip is not None else "rest")
+    name = args.name or _default_name(args, engine, float(times[0]))
     try:
         write_model(model, args.out, name, times - times[0], t, r, s, weights)
     except OSError as e:
@@ -41,3 +43,13 @@ def run(args) -> int:
     print(f"wrote {args.out}: clip {name!r}, {len(times)} frames at {args.fps:g} fps, "
           f"{model.skeleton.joint_count} nodes")
     return 0
+
+
+def _default_name(args, engine, t0: float) -> str:
+    """The clip played; a graph's file stem or "blend space" (a blend of clips is none of them)."""
+    if getattr(args, "graph", None) is not None:
+        return Path(args.graph).stem
+    if getattr(args, "blend_space", None) is not None:
+        return "blend space"
+    clip = engine.current_clip(t0)
+    return clip.name if clip is not None else "rest"
