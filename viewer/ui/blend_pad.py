@@ -146,6 +146,8 @@ def _pad(host, bp: BlendPlayer, params: dict) -> None:
     dims = len(bp.spec.axes)
     width = min(PAD_SIZE * scale, max(imgui.get_content_region_avail().x, 60.0))
     height = width if dims == 2 else TRACK_HEIGHT * scale
+    if dims == 2:  # room above for the labels of the samples on the top edge (they overprinted the heading)
+        imgui.dummy(imgui.ImVec2(1.0, 14.0 * scale))
     origin = imgui.get_cursor_screen_pos()
     pad = Pad(origin.x, origin.y, width, height, bp.spec.axes)
     imgui.invisible_button("##pad", (width, height))
@@ -184,7 +186,9 @@ def _draw_pad(imgui, pad: Pad, bp: BlendPlayer, params: dict) -> None:
         draw.add_circle_filled((x, y), SAMPLE_RADIUS + 8.0 * w, imgui.get_color_u32((0.3, 0.75, 1.0, 0.35 + 0.6 * w)))
         if k == leader and bp.spec.sync != "none":
             draw.add_circle((x, y), SAMPLE_RADIUS + 11.0, imgui.get_color_u32((1.0, 0.85, 0.3, 1.0)), 0, 2.0)
-        draw.add_text((x + 6.0, y - 16.0), imgui.get_color_u32((0.92, 0.92, 0.92, 1.0)), bp.spec.samples[k].clip)
+        # beside the leader's ring, not under it
+        draw.add_text((x + SAMPLE_RADIUS + 12.0, y - 16.0), imgui.get_color_u32((0.92, 0.92, 0.92, 1.0)),
+                      bp.spec.samples[k].clip)
     here = pad.to_screen(*bp.inputs(params))
     draw.add_circle_filled(here, INPUT_RADIUS, imgui.get_color_u32((1.0, 0.4, 0.3, 1.0)))
 
