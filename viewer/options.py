@@ -468,8 +468,9 @@ def _graph_options(flat: dict, mix: MixOptions) -> GraphOptions | None:
             out = GraphOptions(graph)
         else:
             out = GraphOptions(load_graph(graph), file=str(graph))
-        _check_set_names(out.document, _set_params(sets), str(graph) if isinstance(graph, (str, Path)) else None)
-        out.params.update(_set_params(sets))
+        values = _set_params(sets)
+        _check_set_names(out.document, values, str(graph) if isinstance(graph, (str, Path)) else None)
+        out.params.update(values)
     except GraphError as e:
         raise UsageError(str(e)) from None
     return out

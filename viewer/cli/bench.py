@@ -173,7 +173,7 @@ def run_cpu(args) -> int:
     import numpy as np
 
     from ..anim.crowd import CrowdPipeline
-    from .bench_task import CrowdTask, kernel_set_up
+    from .bench_task import CrowdTask, kernel_set_up, time_frames
     from .crowd_options import polite_thread_pool
 
     if getattr(args, "blend_space", None):  # a blend space per character: K clip slots
@@ -196,13 +196,7 @@ def run_cpu(args) -> int:
         fill(args.time + k * args.speed / args.fps)
         return call()
 
-    for k in range(max(args.warmup, 3)):  # compiles (or loads) the kernel, warms caches
-        frame(k)
-    times = np.empty(args.frames)
-    for k in range(args.frames):
-        start = time.perf_counter()
-        frame(k)
-        times[k] = time.perf_counter() - start
+    times = time_frames(frame, args.warmup, args.frames)
     if args.dump:
         palettes = frame(args.frames - 1)
         np.savez(args.dump, time_a=call.times[:, 0], time_b=call.times[:, 1], weight_b=call.weights[:, 1],

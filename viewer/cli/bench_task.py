@@ -242,3 +242,18 @@ def kernel_set_up():
         raise UsageError(f"--threads: {e}") from None
     except ImportError as e:
         raise UsageError(f"--backend numba: numba is not importable ({e})") from None
+
+
+def time_frames(frame, warmup: int, frames: int) -> np.ndarray:
+    """Seconds each of ``frames`` calls of ``frame(k)`` took, after at least 3 untimed ones (they
+    compile or load the kernel and warm the caches)."""
+    import time
+
+    for k in range(max(warmup, 3)):
+        frame(k)
+    times = np.empty(frames)
+    for k in range(frames):
+        start = time.perf_counter()
+        frame(k)
+        times[k] = time.perf_counter() - start
+    return times

@@ -9,7 +9,6 @@ weights (held inputs: computed once) and the synced clip times every frame.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -116,7 +115,7 @@ def run_bench(args) -> int:
     through one prepared kernel call: sync times and weights in, palettes out, timed per frame."""
     from ..anim.crowd import CrowdPipeline
     from .bench import _report_cpu
-    from .bench_task import STAGGER, CrowdTask, kernel_set_up
+    from .bench_task import STAGGER, CrowdTask, kernel_set_up, time_frames
     from .crowd_options import polite_thread_pool
 
     polite_thread_pool()
@@ -141,11 +140,4 @@ def run_bench(args) -> int:
         np.multiply(np.cos(clock * base.shake.speed), strength, out=call.shake)
         return call()
 
-    for k in range(max(args.warmup, 3)):
-        frame(k)
-    times = np.empty(args.frames)
-    for k in range(args.frames):
-        start = time.perf_counter()
-        frame(k)
-        times[k] = time.perf_counter() - start
-    return _report_cpu(args, task, pipe, times)
+    return _report_cpu(args, task, pipe, time_frames(frame, args.warmup, args.frames))
