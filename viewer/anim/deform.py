@@ -23,6 +23,7 @@ from .skinning import (
     limit_influences,
     skin_tangents,
     skin_tangents_dqs,
+    unit_vectors,
 )
 from .transform import transform_points
 
@@ -81,9 +82,9 @@ class Deformer:
         p = transform_points(world[:, None], p)
         flip = np.where(np.linalg.det(basis) < 0, -1.0, 1.0)[:, None, None]  # mirrored: keep facing out
         if n is not None:  # normals by the cofactor (the inverse transpose without a divide)
-            n = _unit(np.einsum("nij,nvj->nvi", cofactor3(basis), n) * flip)
+            n = unit_vectors(np.einsum("nij,nvj->nvi", cofactor3(basis), n) * flip)
         if t is not None:  # a direction in the surface: by the matrix itself
-            xyz = _unit(np.einsum("nij,nvj->nvi", basis, t[..., :3]))
+            xyz = unit_vectors(np.einsum("nij,nvj->nvi", basis, t[..., :3]))
             t = np.concatenate([xyz, t[..., 3:] * flip], axis=-1)
         return Deformed(p, n, t)
 
@@ -148,8 +149,3 @@ def _batched(a: np.ndarray, n: int) -> np.ndarray:
     """(V, D) or (N, V, D) -> (N, V, D) (a read-only broadcast where it was one row for every pose)."""
     a = np.asarray(a, np.float64)
     return a if a.ndim == 3 and len(a) == n else np.broadcast_to(a, (n,) + a.shape[-2:])
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return np.where(length > 1e-20, v / np.where(length > 1e-20, length, 1.0), 0.0)

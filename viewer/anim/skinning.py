@@ -107,7 +107,8 @@ def cpu_skin_dqs(positions, joints, weights, dq, normals=None):
     return out, n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
+def unit_vectors(v: np.ndarray) -> np.ndarray:
+    """Each vector of the last axis at length 1; a zero-length one stays zero (a degenerate normal)."""
     length = np.linalg.norm(v, axis=-1, keepdims=True)
     return np.where(length > 1e-20, v / np.where(length > 1e-20, length, 1.0), 0.0)
 
@@ -120,7 +121,7 @@ def skin_tangents(tangents, joints, weights, palette) -> np.ndarray:
     t = np.asarray(tangents, np.float64)
     xyz = np.einsum("...vij,...vj->...vi", basis, t[..., :3])
     w = t[..., 3:] * np.where(np.linalg.det(basis) < 0, -1.0, 1.0)[..., None]
-    return np.concatenate([_unit(xyz), np.broadcast_to(w, xyz.shape[:-1] + (1,))], axis=-1)
+    return np.concatenate([unit_vectors(xyz), np.broadcast_to(w, xyz.shape[:-1] + (1,))], axis=-1)
 
 
 def skin_tangents_dqs(tangents, joints, weights, dq) -> np.ndarray:
@@ -132,4 +133,4 @@ def skin_tangents_dqs(tangents, joints, weights, dq) -> np.ndarray:
     t = np.asarray(tangents, np.float64)
     xyz = quat.rotate(real, t[..., :3] * scale)
     w = t[..., 3:] * np.where(np.prod(scale, axis=-1) < 0, -1.0, 1.0)[..., None]
-    return np.concatenate([_unit(xyz), np.broadcast_to(w, xyz.shape[:-1] + (1,))], axis=-1)
+    return np.concatenate([unit_vectors(xyz), np.broadcast_to(w, xyz.shape[:-1] + (1,))], axis=-1)
